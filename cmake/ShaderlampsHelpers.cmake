@@ -1,0 +1,38 @@
+# Helpers that give every module the same shape: one library, its tests beside it.
+
+set(SL_WARNINGS -Wall -Wextra -Wpedantic -Wno-unused-parameter)
+if(SL_WERROR)
+  list(APPEND SL_WARNINGS -Werror)
+endif()
+
+function(sl_apply_common_options target)
+  target_compile_options(${target} PRIVATE ${SL_WARNINGS})
+  if(SL_ASAN)
+    target_compile_options(${target} PRIVATE -fsanitize=address,undefined -fno-omit-frame-pointer)
+    target_link_options(${target} PRIVATE -fsanitize=address,undefined)
+  endif()
+endfunction()
+
+# sl_add_module(NAME name SOURCES ... [DEPS ...] [PRIVATE_DEPS ...] [TESTS ...] [TEST_DEPS ...])
+# Builds library shaderlamps_<name> from SOURCES and one gtest executable per module from
+# TESTS (registered with ctest by gtest_discover_tests).
+function(sl_add_module)
+  cmake_parse_arguments(ARG "" "NAME" "SOURCES;DEPS;PRIVATE_DEPS;TESTS;TEST_DEPS" ${ARGN})
+  set(lib shaderlamps_${ARG_NAME})
+  add_library(${lib} STATIC ${ARG_SOURCES})
+  target_include_directories(${lib} PUBLIC ${PROJECT_SOURCE_DIR}/src)
+  target_link_libraries(${lib} PUBLIC ${ARG_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
+  sl_apply_common_options(${lib})
+  if(SL_BUILD_TESTS AND ARG_TESTS)
+    set(test_exe ${lib}_test)
+    add_executable(${test_exe} ${ARG_TESTS})
+    target_link_libraries(${test_exe} PRIVATE ${lib} ${ARG_TEST_DEPS} GTest::gtest GTest::gtest_main)
+    target_compile_definitions(${test_exe} PRIVATE
+      SL_SHARED_DATA_DIR="${SL_SHARED_DATA_DIR}" SL_SOURCE_DIR="${SL_SOURCE_DIR}"
+      SL_TEST_OUTPUT_DIR="${CMAKE_BINARY_DIR}/test_output")
+    sl_apply_common_options(${test_exe})
+    include(GoogleTest)
+    gtest_discover_tests(${test_exe} DISCOVERY_TIMEOUT 60
+      PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+  endif()
+endfunction()

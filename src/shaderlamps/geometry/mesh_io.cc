@@ -1,0 +1,244 @@
+#include "shaderlamps/geometry/mesh_io.h"
+
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <unordered_map>
+#include <filesystem>
+#include <memory>
+
+#include <assimp/Exporter.hpp>
+#include <assimp/Importer.hpp>
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+#include <fmt/format.h>
+
+#include "shaderlamps/core/atomic_file.h"
+#include "shaderlamps/core/error.h"
+
+namespace shaderlamps {
+namespace {
+
+std::string Extension(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext;
+}
+
+// Merges vertices whose position, normal and UV are bit-identical. Assimp's own joining
+// step uses a tolerance, which changes the topology of real files (it welds near-duplicate
+// corners); the exact version keeps the file's topology as its author wrote it.
+void WeldIdenticalVertices(TriangleMesh* mesh) {
+  struct Key {
+    std::array<float, 8> values;
+    bool operator==(const Key& other) const { return values == other.values; }
+  };
+  struct KeyHash {
+    size_t operator()(const Key& key) const {
+      size_t h = 1469598103934665603ull;
+      for (float v : key.values) {
+        uint32_t bits;
+        v += 0.0f;
+        std::memcpy(&bits, &v, sizeof(bits));
+        h = (h ^ bits) * 1099511628211ull;
+      }
+      return h;
+    }
+  };
+  std::unordered_map<Key, int, KeyHash> index_of;
+  std::vector<int> remap(mesh->positions.size());
+  TriangleMesh welded;
+  for (size_t i = 0; i < mesh->positions.size(); ++i) {
+    Key key{};
+    for (int k = 0; k < 3; ++k) key.values[k] = mesh->positions[i][k];
+    if (mesh->has_normals()) for (int k = 0; k < 3; ++k) key.values[3 + k] = mesh->normals[i][k];
+    if (mesh->has_uvs()) for (int k = 0; k < 2; ++k) key.values[6 + k] = mesh->uvs[i][k];
+    auto [it, inserted] = index_of.emplace(key, static_cast<int>(welded.positions.size()));
+    if (inserted) {
+      welded.positions.push_back(mesh->positions[i]);
+      if (mesh->has_normals()) welded.normals.push_back(mesh->normals[i]);
+      if (mesh->has_uvs()) welded.uvs.push_back(mesh->uvs[i]);
+    }
+    remap[i] = it->second;
+  }
+  for (Vec3i& t : mesh->triangles) t = Vec3i(remap[t[0]], remap[t[1]], remap[t[2]]);
+  mesh->positions = std::move(welded.positions);
+  mesh->normals = std::move(welded.normals);
+  mesh->uvs = std::move(welded.uvs);
+}
+
+}  // namespace
+
+TriangleMesh ImportMesh(const std::string& path, const MeshImportOptions& options) {
+  if (!(std::isfinite(options.unit_scale) && options.unit_scale > 0)) {
+    throw FileError(path, fmt::format("unit scale {} must be finite and > 0", options.unit_scale));
+  }
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw FileError(path, "cannot open: no such file");
+  if (std::filesystem::is_directory(path, ec)) throw FileError(path, "is a directory, expected a mesh file");
+  if (std::filesystem::file_size(path, ec) == 0) throw FileError(path, "is empty, expected a mesh");
+
+  Assimp::Importer importer;
+  importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
+  const aiScene* scene = importer.ReadFile(
+      path, aiProcess_Triangulate | aiProcess_SortByPType |
+                aiProcess_PreTransformVertices | aiProcess_ValidateDataStructure);
+  if (scene == nullptr) {
+    throw FileError(path, fmt::format("cannot read mesh: {}", importer.GetErrorString()));
+  }
+  TriangleMesh mesh;
+  std::vector<int> material_of_ai(scene->mNumMaterials, -1);
+  bool all_have_normals = true, all_have_uvs = true;
+  for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
+    const aiMesh* ai = scene->mMeshes[m];
+    if (ai->mNumFaces == 0 || !(ai->mPrimitiveTypes & aiPrimitiveType_TRIANGLE)) continue;
+    all_have_normals = all_have_normals && ai->HasNormals();
+    all_have_uvs = all_have_uvs && ai->HasTextureCoords(0);
+  }
+  for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
+    const aiMesh* ai = scene->mMeshes[m];
+    if (ai->mNumFaces == 0 || !(ai->mPrimitiveTypes & aiPrimitiveType_TRIANGLE)) continue;
+    int material = 0;
+    if (ai->mMaterialIndex < scene->mNumMaterials) {
+      int& slot = material_of_ai[ai->mMaterialIndex];
+      if (slot < 0) {
+        aiString name;
+        std::string material_name = fmt::format("material_{}", ai->mMaterialIndex);
+        if (scene->mMaterials[ai->mMaterialIndex]->Get(AI_MATKEY_NAME, name) == AI_SUCCESS &&
+            name.length > 0) {
+          material_name = name.C_Str();
+        }
+        slot = mesh.MaterialIndex(material_name);
+      }
+      material = slot;
+    } else {
+      material = mesh.MaterialIndex("default");
+    }
+    const int offset = static_cast<int>(mesh.positions.size());
+    for (unsigned v = 0; v < ai->mNumVertices; ++v) {
+      const aiVector3D& p = ai->mVertices[v];
+      if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) {
+        throw FileError(path, fmt::format("vertex {} has a non-finite coordinate", offset + v));
+      }
+      mesh.positions.emplace_back(p.x, p.y, p.z);
+      if (all_have_normals) {
+        const aiVector3D& n = ai->mNormals[v];
+        Vec3f normal(n.x, n.y, n.z);
+        mesh.normals.push_back(normal.allFinite() && normal.norm() > 0 ? Vec3f(normal.normalized())
+                                                                      : Vec3f(0, 0, 1));
+      }
+      if (all_have_uvs) {
+        const aiVector3D& uv = ai->mTextureCoords[0][v];
+        mesh.uvs.emplace_back(std::isfinite(uv.x) ? uv.x : 0.f, std::isfinite(uv.y) ? uv.y : 0.f);
+      }
+    }
+    for (unsigned f = 0; f < ai->mNumFaces; ++f) {
+      const aiFace& face = ai->mFaces[f];
+      if (face.mNumIndices != 3) continue;
+      Vec3i tri;
+      for (int k = 0; k < 3; ++k) {
+        if (face.mIndices[k] >= ai->mNumVertices) {
+          throw FileError(path, fmt::format("face {} refers to vertex {} of {}", f, face.mIndices[k],
+                                            ai->mNumVertices));
+        }
+        tri[k] = offset + static_cast<int>(face.mIndices[k]);
+      }
+      mesh.triangles.push_back(tri);
+      mesh.material_ids.push_back(material);
+    }
+  }
+  if (mesh.triangles.empty()) throw FileError(path, "contains no triangles");
+  WeldIdenticalVertices(&mesh);
+
+  // Convert to metres and z up: a y-up file's (x, y, z) becomes (x, -z, y).
+  Rigid3d world_from_file;
+  if (options.up_axis == UpAxis::kY) {
+    world_from_file = Rigid3d(Eigen::Quaterniond(Eigen::AngleAxisd(M_PI / 2, Vec3d::UnitX())), Vec3d::Zero());
+  }
+  mesh.Transform(world_from_file, options.unit_scale);
+  for (const Vec3f& p : mesh.positions) {
+    if (!p.allFinite()) throw FileError(path, "coordinates overflow after unit scaling");
+  }
+  mesh.Validate();
+  return mesh;
+}
+
+void ExportMesh(const std::string& path, const TriangleMesh& mesh) {
+  mesh.Validate();
+  const std::string ext = Extension(path);
+  std::string format;
+  if (ext == ".ply") format = "plyb";
+  else if (ext == ".obj") format = "obj";
+  else if (ext == ".stl") format = "stlb";
+  else if (ext == ".glb") format = "glb2";
+  else throw FileError(path, "unknown mesh extension, expected .ply, .obj, .stl or .glb");
+
+  // Build an aiScene with one mesh per material group.
+  auto scene = std::make_unique<aiScene>();
+  scene->mRootNode = new aiNode();
+  const unsigned num_groups = static_cast<unsigned>(std::max<size_t>(mesh.material_names.size(), 1));
+  scene->mNumMaterials = num_groups;
+  scene->mMaterials = new aiMaterial*[num_groups];
+  scene->mNumMeshes = num_groups;
+  scene->mMeshes = new aiMesh*[num_groups];
+  scene->mRootNode->mNumMeshes = num_groups;
+  scene->mRootNode->mMeshes = new unsigned[num_groups];
+  for (unsigned g = 0; g < num_groups; ++g) {
+    scene->mMaterials[g] = new aiMaterial();
+    const aiString name(g < mesh.material_names.size() ? mesh.material_names[g] : "default");
+    scene->mMaterials[g]->AddProperty(&name, AI_MATKEY_NAME);
+    scene->mRootNode->mMeshes[g] = g;
+    std::vector<size_t> faces;
+    for (size_t t = 0; t < mesh.triangles.size(); ++t) {
+      if (static_cast<unsigned>(mesh.material_ids[t]) == g) faces.push_back(t);
+    }
+    aiMesh* ai = new aiMesh();
+    scene->mMeshes[g] = ai;
+    ai->mMaterialIndex = g;
+    ai->mPrimitiveTypes = aiPrimitiveType_TRIANGLE;
+    // Corners are unshared per group to keep the exporter simple; importers re-join them.
+    ai->mNumVertices = static_cast<unsigned>(faces.size() * 3);
+    ai->mVertices = new aiVector3D[ai->mNumVertices];
+    if (mesh.has_normals()) ai->mNormals = new aiVector3D[ai->mNumVertices];
+    if (mesh.has_uvs()) {
+      ai->mTextureCoords[0] = new aiVector3D[ai->mNumVertices];
+      ai->mNumUVComponents[0] = 2;
+    }
+    ai->mNumFaces = static_cast<unsigned>(faces.size());
+    ai->mFaces = new aiFace[faces.size()];
+    for (size_t f = 0; f < faces.size(); ++f) {
+      aiFace& face = ai->mFaces[f];
+      face.mNumIndices = 3;
+      face.mIndices = new unsigned[3];
+      for (int k = 0; k < 3; ++k) {
+        const unsigned corner = static_cast<unsigned>(f * 3 + k);
+        const int v = mesh.triangles[faces[f]][k];
+        face.mIndices[k] = corner;
+        const Vec3f& p = mesh.positions[v];
+        ai->mVertices[corner] = aiVector3D(p.x(), p.y(), p.z());
+        if (mesh.has_normals()) {
+          const Vec3f& n = mesh.normals[v];
+          ai->mNormals[corner] = aiVector3D(n.x(), n.y(), n.z());
+        }
+        if (mesh.has_uvs()) ai->mTextureCoords[0][corner] = aiVector3D(mesh.uvs[v].x(), mesh.uvs[v].y(), 0);
+      }
+    }
+  }
+  Assimp::Exporter exporter;
+  const aiExportDataBlob* blob = exporter.ExportToBlob(scene.get(), format);
+  if (blob == nullptr) {
+    throw FileError(path, fmt::format("cannot export mesh: {}", exporter.GetErrorString()));
+  }
+  // The first blob is the file itself; OBJ adds a material library named after the file.
+  const std::filesystem::path target(path);
+  for (const aiExportDataBlob* b = blob; b != nullptr; b = b->next) {
+    std::string out_path = path;
+    if (b != blob) {
+      out_path = (target.parent_path() / (target.stem().string() + "." + b->name.C_Str())).string();
+    }
+    WriteFileAtomically(out_path, std::string_view(static_cast<const char*>(b->data), b->size));
+  }
+}
+
+}  // namespace shaderlamps

@@ -1,0 +1,74 @@
+#include "shaderlamps/geometry/mesh_io.h"
+
+#include <filesystem>
+
+#include <gtest/gtest.h>
+
+#include "shaderlamps/core/atomic_file.h"
+#include "shaderlamps/core/error.h"
+#include "shaderlamps/geometry/builtin_objects.h"
+#include "shaderlamps/geometry/mesh_repair.h"
+
+namespace shaderlamps {
+namespace {
+
+std::string OutPath(const std::string& name) {
+  auto dir = std::filesystem::path(SL_TEST_OUTPUT_DIR) / "mesh_io";
+  std::filesystem::create_directories(dir);
+  return (dir / name).string();
+}
+
+TEST(ExportMesh, RoundTripsThroughEveryWrittenFormat) {
+  const TriangleMesh vase = MakeVase();
+  for (const char* ext : {".ply", ".obj", ".stl", ".glb"}) {
+    const std::string path = OutPath(std::string("vase") + ext);
+    ExportMesh(path, vase);
+    const TriangleMesh back = ImportMesh(path);
+    EXPECT_EQ(back.num_triangles(), vase.num_triangles()) << ext;
+    EXPECT_LT((back.Bounds().min() - vase.Bounds().min()).norm(), 1e-6) << ext;
+    EXPECT_LT((back.Bounds().max() - vase.Bounds().max()).norm(), 1e-6) << ext;
+    EXPECT_NEAR(back.SurfaceArea(), vase.SurfaceArea(), 1e-6 * vase.SurfaceArea()) << ext;
+    if (std::string(ext) != ".stl") {
+      EXPECT_TRUE(back.has_uvs()) << ext;
+    }
+  }
+}
+
+TEST(ImportMesh, AppliesUnitScaleAndUpAxis) {
+  const std::string path = OutPath("up.ply");
+  TriangleMesh mesh;
+  mesh.material_names = {"m"};
+  mesh.positions = {{0, 0, 0}, {1000, 0, 0}, {0, 1000, 0}};
+  mesh.triangles = {{0, 1, 2}};
+  mesh.material_ids = {0};
+  ExportMesh(path, mesh);
+  const TriangleMesh z_up = ImportMesh(path, {.unit_scale = 0.001, .up_axis = UpAxis::kY});
+  // The file's +y (up) becomes +z.
+  EXPECT_NEAR(z_up.Bounds().max().z(), 1.0, 1e-6);
+  EXPECT_NEAR(z_up.Bounds().max().x(), 1.0, 1e-6);
+  EXPECT_NEAR(z_up.Bounds().max().y(), 0.0, 1e-6);
+}
+
+// Every file in the broken corpus gives an InputError that starts with its path.
+TEST(ImportMesh, BrokenCorpusGivesClearErrors) {
+  const std::filesystem::path dir = std::filesystem::path(SL_SOURCE_DIR) / "tests/data/broken";
+  int checked = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    const std::string ext = entry.path().extension().string();
+    if (ext != ".stl" && ext != ".obj" && ext != ".ply" && ext != ".off" && ext != ".glb" &&
+        ext != ".gltf")
+      continue;
+    const std::string path = entry.path().string();
+    try {
+      ImportMesh(path);
+      ADD_FAILURE() << "expected an InputError for " << path;
+    } catch (const InputError& e) {
+      EXPECT_EQ(std::string(e.what()).rfind(path, 0), 0u) << e.what();
+    }
+    ++checked;
+  }
+  EXPECT_GE(checked, 10);
+}
+
+}  // namespace
+}  // namespace shaderlamps

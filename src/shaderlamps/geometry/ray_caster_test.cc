@@ -1,0 +1,71 @@
+#include "shaderlamps/geometry/ray_caster.h"
+
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "shaderlamps/geometry/builtin_objects.h"
+
+namespace shaderlamps {
+namespace {
+
+TEST(RayCaster, HitsTheWallAtTheClosedFormDistance) {
+  RayCaster caster;
+  caster.AddMesh(MakeWallOccluder());
+  caster.Commit();
+  // From 2 m in front of the wall (wall face at y = 0), beside the box.
+  Ray ray;
+  ray.origin = Vec3f(0.3f, -2.0f, 0.5f);
+  ray.direction = Vec3f(0, 1, 0);
+  const RayHit hit = caster.Intersect(ray);
+  ASSERT_TRUE(hit.hit);
+  EXPECT_NEAR(hit.t, 2.0f, 1e-5f);
+  EXPECT_NEAR(hit.geometric_normal.y(), -1.0f, 1e-6f);  // faces the ray
+  // Through the box: it stops at the box front face, y = -0.4.
+  ray.origin = Vec3f(0.0f, -2.0f, 0.1f);
+  const RayHit box_hit = caster.Intersect(ray);
+  ASSERT_TRUE(box_hit.hit);
+  EXPECT_NEAR(box_hit.t, 1.6f, 1e-5f);
+  EXPECT_TRUE(caster.Occluded(ray));
+  ray.t_far = 1.5f;
+  EXPECT_FALSE(caster.Occluded(ray));
+}
+
+TEST(RayCaster, BatchedQueriesEqualSingleOnes) {
+  RayCaster caster;
+  caster.AddMesh(MakeVase());
+  caster.Commit();
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> u(-1, 1);
+  std::vector<Ray> rays(5000);
+  for (Ray& ray : rays) {
+    ray.origin = Vec3f(0.5f * u(rng), -1.0f, 0.175f + 0.2f * u(rng));
+    ray.direction = (Vec3f(0.05f * u(rng), 0, 0.175f + 0.2f * u(rng)) - ray.origin).normalized();
+  }
+  std::vector<RayHit> hits(rays.size());
+  std::vector<char> occluded(rays.size());
+  caster.IntersectBatch(rays, hits, 2);
+  caster.OccludedBatch(rays, occluded, 2);
+  int num_hits = 0;
+  for (size_t i = 0; i < rays.size(); ++i) {
+    const RayHit single = caster.Intersect(rays[i]);
+    ASSERT_EQ(single.hit, hits[i].hit);
+    ASSERT_EQ(bool(occluded[i]), single.hit);
+    if (single.hit) {
+      ++num_hits;
+      EXPECT_EQ(single.triangle, hits[i].triangle);
+      EXPECT_FLOAT_EQ(single.t, hits[i].t);
+      // The hit point lies on the triangle's plane.
+      const TriangleMesh& mesh = caster.mesh(0);
+      const Vec3i& tri = mesh.triangles[single.triangle];
+      const Vec3f p = rays[i].origin + single.t * rays[i].direction;
+      const Vec3f q = (1 - single.u - single.v) * mesh.positions[tri[0]] +
+                      single.u * mesh.positions[tri[1]] + single.v * mesh.positions[tri[2]];
+      EXPECT_LT((p - q).norm(), 1e-5f);
+    }
+  }
+  EXPECT_GT(num_hits, 100);
+}
+
+}  // namespace
+}  // namespace shaderlamps

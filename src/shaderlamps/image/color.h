@@ -1,0 +1,32 @@
+// Colour: the sRGB transfer curve (IEC 61966-2-1), linear sRGB -> CIE XYZ -> CIELAB under
+// D65, and the CIEDE2000 colour difference (CIE 142-2001, following Sharma, Wu and Dalal,
+// "The CIEDE2000 colour-difference formula: implementation notes", 2005).
+#pragma once
+
+#include <cstdint>
+
+#include "shaderlamps/image/image.h"
+
+namespace shaderlamps {
+
+struct Lab {
+  double L = 0, a = 0, b = 0;
+};
+
+// Scalar transfer functions on [0, 1] (values outside are clamped first).
+double SrgbToLinear(double encoded);
+double LinearToSrgb(double linear);
+
+// Linear sRGB (primaries BT.709, white D65) to CIELAB. `white_luminance` is the linear value
+// that maps to L* = 100 (the display or exposure white).
+Lab LinearSrgbToLab(double r, double g, double b, double white_luminance = 1.0);
+
+// CIEDE2000 with parametric factors kL = kC = kH = 1.
+double DeltaE2000(const Lab& lab1, const Lab& lab2);
+
+// Image conversions. Encode: linear float (1-4 channels) -> sRGB 8-bit, with rounding and
+// clamping; alpha (channel 4, or 2 of gray+alpha) is stored linearly. Decode: the inverse.
+Image8 EncodeSrgb8(const ImageF& linear);
+ImageF DecodeSrgb8(const Image8& encoded);
+
+}  // namespace shaderlamps

@@ -1,0 +1,77 @@
+#include "shaderlamps/image/image_io.h"
+
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "shaderlamps/core/atomic_file.h"
+#include "shaderlamps/core/error.h"
+
+namespace shaderlamps {
+namespace {
+
+std::string OutPath(const std::string& name) {
+  auto dir = std::filesystem::path(SL_TEST_OUTPUT_DIR) / "image_io";
+  std::filesystem::create_directories(dir);
+  return (dir / name).string();
+}
+
+TEST(Png, RoundTrips8And16Bit) {
+  for (int channels = 1; channels <= 4; ++channels) {
+    Image8 image8(7, 5, channels);
+    Image16 image16(7, 5, channels);
+    for (size_t i = 0; i < image8.values().size(); ++i) {
+      image8.values()[i] = static_cast<uint8_t>(i * 37);
+      image16.values()[i] = static_cast<uint16_t>(i * 4099 + 1);
+    }
+    WritePng(OutPath("a8.png"), image8);
+    WritePng(OutPath("a16.png"), image16);
+    const Image8 back8 = ReadPng8(OutPath("a8.png"));
+    const Image16 back16 = ReadPng16(OutPath("a16.png"));
+    ASSERT_TRUE(back8.SameShape(image8));
+    EXPECT_EQ(back8.values(), image8.values());
+    ASSERT_TRUE(back16.SameShape(image16));
+    EXPECT_EQ(back16.values(), image16.values());
+    // Cross depth: 8-bit read as 16 scales by 257.
+    const Image16 widened = ReadPng16(OutPath("a8.png"));
+    EXPECT_EQ(widened.values()[3], image8.values()[3] * 257);
+  }
+}
+
+TEST(Exr, RoundTripsFloats) {
+  for (int channels : {1, 3, 4}) {
+    ImageF image(9, 4, channels);
+    for (size_t i = 0; i < image.values().size(); ++i) image.values()[i] = 0.001f * i - 0.3f;
+    WriteExr(OutPath("a.exr"), image);
+    const ImageF back = ReadExr(OutPath("a.exr"));
+    ASSERT_TRUE(back.SameShape(image));
+    EXPECT_EQ(back.values(), image.values());
+  }
+}
+
+void ExpectReadFails(const std::string& path, const std::string& fragment) {
+  try {
+    if (path.ends_with(".exr")) ReadExr(path);
+    else ReadPng8(path);
+    FAIL() << "expected an InputError for " << path;
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_EQ(what.rfind(path, 0), 0u) << what;
+    EXPECT_NE(what.find(fragment), std::string::npos) << what;
+  }
+}
+
+TEST(ImageReaders, BrokenFilesGiveClearErrors) {
+  const std::string dir = std::string(SL_SOURCE_DIR) + "/tests/data/broken/";
+  ExpectReadFails(dir + "empty.png", "not a PNG");
+  ExpectReadFails(dir + "wrong_magic.png", "not a PNG");
+  ExpectReadFails(dir + "truncated.png", "invalid PNG");
+  ExpectReadFails(dir + "absurd_size.png", "invalid PNG");
+  ExpectReadFails(dir + "empty.exr", "not an OpenEXR");
+  ExpectReadFails(dir + "truncated.exr", "invalid EXR");
+  ExpectReadFails(dir + "missing.png", "cannot open");
+}
+
+}  // namespace
+}  // namespace shaderlamps
