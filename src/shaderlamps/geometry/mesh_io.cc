@@ -85,15 +85,22 @@ TriangleMesh ImportMesh(const std::string& path, const MeshImportOptions& option
       path, aiProcess_Triangulate | aiProcess_SortByPType |
                 aiProcess_PreTransformVertices | aiProcess_ValidateDataStructure);
   if (scene == nullptr) {
-    throw FileError(path, fmt::format("cannot read mesh: {}", importer.GetErrorString()));
+    std::string reason = importer.GetErrorString();
+    if (reason.find("bad_alloc") != std::string::npos) {
+      reason = "it declares more data than can be allocated (absurd element count?)";
+    }
+    throw FileError(path, "cannot read mesh: " + reason);
   }
+  // STL stores one facet normal per corner, which carries nothing that the faces do not and
+  // is often wrong; dropping it lets the corners weld and the repair compute real normals.
+  const bool keep_normals = Extension(path) != ".stl";
   TriangleMesh mesh;
   std::vector<int> material_of_ai(scene->mNumMaterials, -1);
   bool all_have_normals = true, all_have_uvs = true;
   for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
     const aiMesh* ai = scene->mMeshes[m];
     if (ai->mNumFaces == 0 || !(ai->mPrimitiveTypes & aiPrimitiveType_TRIANGLE)) continue;
-    all_have_normals = all_have_normals && ai->HasNormals();
+    all_have_normals = all_have_normals && keep_normals && ai->HasNormals();
     all_have_uvs = all_have_uvs && ai->HasTextureCoords(0);
   }
   for (unsigned m = 0; m < scene->mNumMeshes; ++m) {

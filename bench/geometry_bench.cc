@@ -1,0 +1,56 @@
+// Geometry throughput: Embree ray casting against the palace (21k triangles) on 1 and 2
+// threads, and mesh repair of the real Taj Mahal STL.
+#include <benchmark/benchmark.h>
+
+#include "shaderlamps/geometry/builtin_objects.h"
+#include "shaderlamps/geometry/mesh_io.h"
+#include "shaderlamps/geometry/mesh_repair.h"
+#include "shaderlamps/geometry/preview_render.h"
+#include "shaderlamps/geometry/ray_caster.h"
+
+namespace shaderlamps {
+namespace {
+
+void BM_PalaceClosestHit1024x768(benchmark::State& state) {
+  const TriangleMesh palace = MakePalace();
+  RayCaster caster;
+  caster.AddMesh(palace);
+  caster.Commit();
+  PinholeCamera camera;
+  Rigid3d cam_from_world;
+  FramePreviewCamera(palace.Bounds(), 1024, 768, &camera, &cam_from_world);
+  const Rigid3d world_from_cam = cam_from_world.Inverse();
+  std::vector<Ray> rays(size_t(1024) * 768);
+  for (int y = 0; y < 768; ++y) {
+    for (int x = 0; x < 1024; ++x) {
+      Ray& ray = rays[size_t(y) * 1024 + x];
+      ray.origin = world_from_cam.translation.cast<float>();
+      ray.direction = (world_from_cam.rotation * camera.Unproject(Vec2d(x + 0.5, y + 0.5))).cast<float>();
+    }
+  }
+  std::vector<RayHit> hits(rays.size());
+  for (auto _ : state) {
+    caster.IntersectBatch(rays, hits, static_cast<int>(state.range(0)));
+    benchmark::DoNotOptimize(hits.data());
+  }
+  state.SetItemsProcessed(state.iterations() * int64_t(rays.size()));
+  state.counters["Mrays/s"] = benchmark::Counter(double(rays.size()) * 1e-6, benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK(BM_PalaceClosestHit1024x768)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_RepairTajMahal(benchmark::State& state) {
+  const TriangleMesh original = ImportMesh(SL_SHARED_DATA_DIR "/taj/tajmahal.stl", {.unit_scale = 0.001});
+  for (auto _ : state) {
+    TriangleMesh mesh = original;
+    benchmark::DoNotOptimize(RepairMesh(&mesh));
+  }
+}
+BENCHMARK(BM_RepairTajMahal)->Unit(benchmark::kMillisecond);
+
+void BM_MakePalace(benchmark::State& state) {
+  for (auto _ : state) benchmark::DoNotOptimize(MakePalace());
+}
+BENCHMARK(BM_MakePalace)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace shaderlamps

@@ -1,0 +1,12 @@
+#include "fuzz_util.h"
+#include "shaderlamps/core/error.h"
+#include "shaderlamps/image/image_io.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  const std::string path = shaderlamps::fuzz::WriteInput(data, size, ".exr");
+  try {
+    shaderlamps::ReadExr(path);
+  } catch (const shaderlamps::InputError&) {
+  }
+  return 0;
+}

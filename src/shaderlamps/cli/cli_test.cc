@@ -1,0 +1,107 @@
+// End-to-end tests of the `shaderlamps` binary: exit codes, messages and files.
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "shaderlamps/core/atomic_file.h"
+
+namespace {
+
+struct Result {
+  int exit_code = -1;
+  std::string out;  // stdout
+  std::string err;  // stderr
+};
+
+Result RunBinary(const std::string& args) {
+  const std::string dir = std::string(SL_TEST_OUTPUT_DIR) + "/cli";
+  std::filesystem::create_directories(dir);
+  const std::string err_path = dir + "/stderr.txt";
+  const std::string command = std::string(SL_BINARY) + " " + args + " 2>" + err_path;
+  Result result;
+  FILE* pipe = popen(command.c_str(), "r");
+  char buffer[4096];
+  size_t n;
+  while ((n = fread(buffer, 1, sizeof(buffer), pipe)) > 0) result.out.append(buffer, n);
+  const int status = pclose(pipe);
+  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  result.err = shaderlamps::ReadFileToString(err_path);
+  return result;
+}
+
+const std::string kTaj = std::string(SL_SHARED_DATA_DIR) + "/taj/tajmahal.stl";
+const std::string kBroken = std::string(SL_SOURCE_DIR) + "/tests/data/broken/";
+
+TEST(Inspect, TajMahalReportsItsRealDefects) {
+  const Result r = RunBinary("inspect " + kTaj);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("triangles             5330"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("boundary edges        292"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("non-manifold edges    322"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("inconsistent edges    472"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("0 non-finite"), std::string::npos) << r.out;
+}
+
+TEST(Inspect, JsonOutputParses) {
+  const Result r = RunBinary("inspect --json " + kTaj);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["before_repair"]["boundary_edges"], 292);
+  EXPECT_EQ(j["before_repair"]["nonmanifold_edges"], 322);
+  EXPECT_EQ(j["before_repair"]["inconsistent_edges"], 472);
+  EXPECT_GT(j["repair"]["reoriented_edges"].get<int>(), 0);
+  EXPECT_EQ(j["repair"]["non_finite_normals"], 0);
+  EXPECT_NEAR(j["bounds"]["size"][0].get<double>(), 141, 2);
+}
+
+TEST(Inspect, ExampleProjectsAreValid) {
+  for (const char* name : {"vase_2proj.json", "palace_3proj.json", "wall_occluder_2proj.json"}) {
+    const Result r = RunBinary(std::string("inspect ") + SL_SOURCE_DIR + "/examples/" + name);
+    EXPECT_EQ(r.exit_code, 0) << name << ": " << r.err;
+    EXPECT_NE(r.out.find("valid"), std::string::npos);
+    EXPECT_EQ(r.out.find("warning"), std::string::npos) << r.out;
+  }
+}
+
+TEST(Inspect, EveryBrokenFileGivesOneLineAndExitOne) {
+  int checked = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(kBroken)) {
+    const std::string ext = entry.path().extension().string();
+    if (ext == ".png" || ext == ".exr" || ext == ".csv") continue;  // not inspectable
+    const std::string path = entry.path().string();
+    const Result r = RunBinary("inspect " + path);
+    EXPECT_EQ(r.exit_code, 1) << path << ": " << r.out << r.err;
+    EXPECT_EQ(r.err.rfind("error: " + path, 0), 0u) << r.err;
+    EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << "one line: " << r.err;
+    ++checked;
+  }
+  EXPECT_GE(checked, 15);
+  const Result missing = RunBinary("inspect /nonexistent/mesh.stl");
+  EXPECT_EQ(missing.exit_code, 1);
+  EXPECT_EQ(missing.err, "error: /nonexistent/mesh.stl: cannot open: no such file\n");
+}
+
+TEST(Demo, QuickWritesObjectsPreviewsAndStatistics) {
+  const std::string out = std::string(SL_TEST_OUTPUT_DIR) + "/cli/demo";
+  std::filesystem::remove_all(out);
+  const Result r = RunBinary("demo --quick --out " + out);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* name : {"vase", "palace", "wall_occluder"}) {
+    EXPECT_NE(r.out.find(name), std::string::npos) << r.out;
+    for (const char* suffix : {".ply", ".obj", "_preview.png"}) {
+      EXPECT_TRUE(std::filesystem::exists(out + "/objects/" + name + suffix)) << name << suffix;
+    }
+  }
+}
+
+TEST(Cli, UnknownSubcommandIsAnError) {
+  EXPECT_NE(RunBinary("frobnicate").exit_code, 0);
+  EXPECT_NE(RunBinary("").exit_code, 0);
+}
+
+}  // namespace

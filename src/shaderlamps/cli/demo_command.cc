@@ -1,0 +1,61 @@
+#include <cstdio>
+#include <filesystem>
+#include <map>
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include "shaderlamps/cli/commands.h"
+#include "shaderlamps/core/error.h"
+#include "shaderlamps/core/logging.h"
+#include "shaderlamps/core/timer.h"
+#include "shaderlamps/geometry/builtin_objects.h"
+#include "shaderlamps/geometry/mesh_repair.h"
+#include "shaderlamps/geometry/preview_render.h"
+#include "shaderlamps/image/color.h"
+#include "shaderlamps/image/image_io.h"
+#include "shaderlamps/image/procedural_texture.h"
+
+namespace shaderlamps {
+
+int RunDemo(const DemoOptions& options) {
+  const std::filesystem::path out = options.out_dir;
+  const std::filesystem::path objects_dir = out / "objects";
+  std::error_code ec;
+  std::filesystem::create_directories(objects_dir, ec);
+  if (ec) throw FileError(objects_dir.string(), "cannot create directory: " + ec.message());
+
+  const int width = options.quick ? 320 : 640, height = options.quick ? 240 : 480;
+  std::printf("%-14s %9s %9s %22s %10s %8s %s\n", "object", "triangles", "vertices",
+              "size (m)", "area (m²)", "closed", "material groups");
+  for (const std::string& name : BuiltinObjectNames()) {
+    Timer timer;
+    const TriangleMesh mesh = *MakeBuiltinObject(name);
+    ExportMesh((objects_dir / (name + ".ply")).string(), mesh);
+    ExportMesh((objects_dir / (name + ".obj")).string(), mesh);
+
+    std::map<std::string, ImageF> textures;
+    for (const std::string& group : mesh.material_names) {
+      if (auto texture = MakeProceduralTexture(group, 256)) textures.emplace(group, std::move(*texture));
+    }
+    PinholeCamera camera;
+    Rigid3d cam_from_world;
+    FramePreviewCamera(mesh.Bounds(), width, height, &camera, &cam_from_world);
+    const ImageF preview = RenderPreview(mesh, camera, cam_from_world, textures);
+    WritePng((objects_dir / (name + "_preview.png")).string(), EncodeSrgb8(preview));
+
+    const MeshTopology topo = AnalyzeTopology(mesh);
+    const Vec3d size = mesh.Bounds().sizes();
+    const bool closed = topo.num_boundary_edges == 0 && topo.num_nonmanifold_edges == 0;
+    std::printf("%-14s %9zu %9zu %6.3f x %5.3f x %5.3f %10.4f %8s %s\n", name.c_str(),
+                mesh.num_triangles(), mesh.num_vertices(), size.x(), size.y(), size.z(),
+                mesh.SurfaceArea(), closed ? "yes" : "no",
+                fmt::format("{}", fmt::join(mesh.material_names, ", ")).c_str());
+    LogDebug("{}: generated, exported and previewed in {:.3f} s", name, timer.ElapsedSeconds());
+  }
+  std::fflush(stdout);
+  LogInfo("wrote {}/<object>.ply, .obj and _preview.png", objects_dir.string());
+  return 0;
+}
+
+}  // namespace shaderlamps

@@ -1,0 +1,56 @@
+// The `shaderlamps` command line: one binary, one subcommand per job. Bad input is reported
+// as one line "error: <file>[:line | : at /json/path]: <what was expected>" with exit code 1.
+#include <cstdio>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "shaderlamps/cli/commands.h"
+#include "shaderlamps/core/check.h"
+#include "shaderlamps/core/error.h"
+#include "shaderlamps/core/logging.h"
+
+int main(int argc, char** argv) {
+  using namespace shaderlamps;
+  CLI::App app{"shaderlamps: projectors as shader lamps (Raskar et al. 2001)", "shaderlamps"};
+  app.require_subcommand(1);
+  bool verbose = false, quiet = false;
+  app.add_flag("-v,--verbose", verbose, "Print debug messages");
+  app.add_flag("-q,--quiet", quiet, "Print only warnings and errors, no progress");
+
+  InspectOptions inspect;
+  std::string up_axis = "z";
+  CLI::App* inspect_cmd = app.add_subcommand("inspect", "Validate and summarise a mesh or a project.json");
+  inspect_cmd->add_option("path", inspect.path, "Mesh file (OBJ, PLY, STL, glTF, ...) or project .json")->required();
+  inspect_cmd->add_flag("--json", inspect.json, "Print the summary as JSON");
+  inspect_cmd->add_option("--unit-scale", inspect.import.unit_scale, "Scale applied to mesh coordinates (0.001 for mm)");
+  inspect_cmd->add_option("--up-axis", up_axis, "The file's up axis")->check(CLI::IsMember({"z", "y"}));
+
+  DemoOptions demo;
+  CLI::App* demo_cmd = app.add_subcommand("demo", "Run the main job on the built-in objects");
+  demo_cmd->add_option("--out", demo.out_dir, "Output directory")->capture_default_str();
+  demo_cmd->add_flag("--quick", demo.quick, "Reduced resolutions");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  SetLogLevel(quiet ? LogLevel::kWarning : verbose ? LogLevel::kDebug : LogLevel::kInfo);
+  inspect.import.up_axis = up_axis == "y" ? UpAxis::kY : UpAxis::kZ;
+
+  try {
+    if (*inspect_cmd) return RunInspect(inspect);
+    if (*demo_cmd) return RunDemo(demo);
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 1;
+  } catch (const CheckError& e) {
+    std::fprintf(stderr, "internal error (please report): %s\n", e.what());
+    return 3;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 2;
+  }
+  return 0;
+}

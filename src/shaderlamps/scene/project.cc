@@ -1,0 +1,454 @@
+#include "shaderlamps/scene/project.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include "shaderlamps/geometry/builtin_objects.h"
+#include "shaderlamps/image/procedural_texture.h"
+
+namespace shaderlamps {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+Vec3d ReadVec3(const JsonReader& reader, const std::string& key) {
+  const std::vector<double> v = reader.GetDoubleArray(key, 3);
+  return Vec3d(v[0], v[1], v[2]);
+}
+
+Vec3d ReadVec3(const JsonReader& reader, const std::string& key, const Vec3d& fallback) {
+  return reader.Has(key) ? ReadVec3(reader, key) : fallback;
+}
+
+nlohmann::json Vec3ToJson(const Vec3d& v) { return {v.x(), v.y(), v.z()}; }
+
+// A 4x4 row-major rigid transform.
+Rigid3d ReadRigid(const JsonReader& reader, const std::string& key) {
+  const JsonReader child = reader.Child(key);
+  const std::vector<double> v = child.AsDoubleArray(16);
+  Mat4d m;
+  for (int r = 0; r < 4; ++r) {
+    for (int c = 0; c < 4; ++c) m(r, c) = v[4 * r + c];
+  }
+  const auto rigid = Rigid3d::FromMatrix4(m, 1e-5);
+  if (!rigid) {
+    child.Fail("expected a rigid transform: 16 numbers, row-major, orthonormal rotation with "
+               "det +1 and last row 0 0 0 1");
+  }
+  return *rigid;
+}
+
+nlohmann::json RigidToJson(const Rigid3d& rigid) {
+  const Mat4d m = rigid.ToMatrix4();
+  nlohmann::json j = nlohmann::json::array();
+  for (int r = 0; r < 4; ++r) {
+    for (int c = 0; c < 4; ++c) j.push_back(m(r, c));
+  }
+  return j;
+}
+
+void ReadResolution(const JsonReader& reader, int* width, int* height) {
+  const JsonReader child = reader.Child("resolution");
+  child.ExpectArray();
+  if (child.size() != 2) child.Fail("expected [width, height]");
+  const int64_t w = child.At(0).AsInt(), h = child.At(1).AsInt();
+  if (w <= 0 || h <= 0 || w > 16384 || h > 16384) {
+    child.Fail(fmt::format("expected a resolution of 1..16384 pixels per side, found {}x{}", w, h));
+  }
+  *width = static_cast<int>(w);
+  *height = static_cast<int>(h);
+}
+
+double Positive(const JsonReader& reader, const std::string& key, double fallback) {
+  const double value = reader.GetDouble(key, fallback);
+  if (!(value > 0)) reader.Child(key).Fail(fmt::format("expected a number > 0, found {}", value));
+  return value;
+}
+
+std::string ResolveAgainst(const std::string& base_dir, const std::string& path) {
+  if (path.empty() || std::filesystem::path(path).is_absolute() || base_dir.empty()) return path;
+  return (std::filesystem::path(base_dir) / path).lexically_normal().string();
+}
+
+void ExpectFile(const JsonReader& reader, const std::string& key, const std::string& base_dir) {
+  const std::string path = ResolveAgainst(base_dir, reader.GetString(key));
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) {
+    reader.Child(key).Fail(fmt::format("file '{}' does not exist", path));
+  }
+}
+
+PhysicalObject ReadObject(const JsonReader& reader, const std::string& base_dir) {
+  reader.ExpectObject();
+  PhysicalObject object;
+  object.name = reader.GetString("name", "");
+  const bool has_builtin = reader.Has("builtin"), has_mesh = reader.Has("mesh");
+  if (has_builtin == has_mesh) reader.Fail("expected exactly one of \"builtin\" or \"mesh\"");
+  if (has_builtin) {
+    object.builtin = reader.GetString("builtin");
+    const auto names = BuiltinObjectNames();
+    if (std::find(names.begin(), names.end(), object.builtin) == names.end()) {
+      reader.Child("builtin").Fail(fmt::format("unknown built-in object '{}' (expected one of: {})",
+                                               object.builtin, fmt::join(names, ", ")));
+    }
+  } else {
+    object.mesh_file = reader.GetString("mesh");
+    ExpectFile(reader, "mesh", base_dir);
+  }
+  object.import.unit_scale = Positive(reader, "unit_scale", 1.0);
+  const std::string up = reader.GetString("up_axis", "z");
+  if (up != "z" && up != "y") reader.Child("up_axis").Fail("expected \"z\" or \"y\"");
+  object.import.up_axis = up == "y" ? UpAxis::kY : UpAxis::kZ;
+  if (reader.Has("world_from_object")) object.world_from_object = ReadRigid(reader, "world_from_object");
+  object.reflectance = reader.GetDouble("reflectance", 0.8);
+  if (!(object.reflectance > 0 && object.reflectance <= 1)) {
+    reader.Child("reflectance").Fail(fmt::format("expected a reflectance k_u in (0, 1], found {}", object.reflectance));
+  }
+  if (object.name.empty()) object.name = has_builtin ? object.builtin : std::filesystem::path(object.mesh_file).stem().string();
+  reader.Finish();
+  return object;
+}
+
+Vec3d NonNegativeColor(const JsonReader& reader, const std::string& key, const Vec3d& fallback) {
+  const Vec3d v = ReadVec3(reader, key, fallback);
+  if (v.minCoeff() < 0) reader.Child(key).Fail("expected non-negative values");
+  return v;
+}
+
+Material ReadMaterial(const JsonReader& reader, const std::string& base_dir) {
+  reader.ExpectObject();
+  Material material;
+  material.group = reader.GetString("group");
+  material.color = NonNegativeColor(reader, "color", material.color);
+  material.texture = reader.GetString("texture", "");
+  if (material.texture.rfind("builtin:", 0) == 0) {
+    const std::string name = material.texture.substr(8);
+    if (!MakeProceduralTexture(name, 8).has_value()) {
+      reader.Child("texture").Fail(fmt::format("unknown built-in texture '{}' (expected one of: {})",
+                                               name, fmt::join(ProceduralTextureNames(), ", ")));
+    }
+  } else if (!material.texture.empty()) {
+    ExpectFile(reader, "texture", base_dir);
+  }
+  material.specular = NonNegativeColor(reader, "specular", material.specular);
+  material.shininess = Positive(reader, "shininess", material.shininess);
+  reader.Finish();
+  return material;
+}
+
+VirtualLight ReadLight(const JsonReader& reader) {
+  reader.ExpectObject();
+  VirtualLight light;
+  const std::string type = reader.GetString("type");
+  if (type == "point") {
+    light.type = VirtualLight::Type::kPoint;
+    light.position = ReadVec3(reader, "position");
+  } else if (type == "directional") {
+    light.type = VirtualLight::Type::kDirectional;
+    light.direction = ReadVec3(reader, "direction");
+    if (!(light.direction.norm() > 0)) reader.Child("direction").Fail("expected a nonzero direction");
+    light.direction.normalize();
+  } else {
+    reader.Child("type").Fail(fmt::format("expected \"point\" or \"directional\", found \"{}\"", type));
+  }
+  light.intensity = NonNegativeColor(reader, "intensity", light.intensity);
+  light.shadows = reader.GetBool("shadows", true);
+  reader.Finish();
+  return light;
+}
+
+ProjectorResponse ReadResponse(const JsonReader& reader) {
+  reader.ExpectObject();
+  ProjectorResponse response;
+  response.gamma = Positive(reader, "gamma", response.gamma);
+  if (reader.Has("lut")) {
+    const JsonReader lut = reader.Child("lut");
+    lut.ExpectArray();
+    if (lut.size() < 2) lut.Fail("expected at least 2 rows of [r, g, b]");
+    for (size_t i = 0; i < lut.size(); ++i) {
+      const std::vector<double> row = lut.At(i).AsDoubleArray(3);
+      for (int c = 0; c < 3; ++c) {
+        if (row[c] < 0 || row[c] > 1) lut.At(i).Fail("expected emitted fractions in [0, 1]");
+        if (i > 0 && row[c] < response.lut.back()[c]) lut.At(i).Fail("expected a non-decreasing response");
+      }
+      response.lut.push_back({row[0], row[1], row[2]});
+    }
+  }
+  response.gain = ReadVec3(reader, "gain", response.gain);
+  if (!(response.gain.minCoeff() > 0)) reader.Child("gain").Fail("expected gains > 0");
+  response.black_level = reader.GetDouble("black_level", 0.0);
+  if (!(response.black_level >= 0 && response.black_level < 1)) {
+    reader.Child("black_level").Fail("expected a black level in [0, 1)");
+  }
+  response.max_intensity = Positive(reader, "max_intensity", response.max_intensity);
+  reader.Finish();
+  return response;
+}
+
+nlohmann::json ResponseToJson(const ProjectorResponse& response) {
+  nlohmann::json j;
+  j["gamma"] = response.gamma;
+  if (!response.lut.empty()) {
+    j["lut"] = nlohmann::json::array();
+    for (const auto& row : response.lut) j["lut"].push_back({row[0], row[1], row[2]});
+  }
+  j["gain"] = Vec3ToJson(response.gain);
+  j["black_level"] = response.black_level;
+  j["max_intensity"] = response.max_intensity;
+  return j;
+}
+
+Viewer ReadViewer(const JsonReader& reader) {
+  reader.ExpectObject();
+  Viewer viewer;
+  viewer.name = reader.GetString("name", "");
+  viewer.position = ReadVec3(reader, "position");
+  viewer.target = ReadVec3(reader, "target", viewer.target);
+  viewer.up = ReadVec3(reader, "up", viewer.up);
+  if (!((viewer.target - viewer.position).norm() > 0)) reader.Child("target").Fail("expected a target different from the position");
+  if (!(viewer.up.cross(viewer.target - viewer.position).norm() > 1e-9)) reader.Child("up").Fail("expected an up direction not parallel to the view direction");
+  viewer.fov_deg = reader.GetDouble("fov_deg", viewer.fov_deg);
+  if (!(viewer.fov_deg > 0 && viewer.fov_deg < 170)) reader.Child("fov_deg").Fail("expected a field of view in (0, 170) degrees");
+  if (reader.Has("resolution")) ReadResolution(reader, &viewer.width, &viewer.height);
+  reader.Finish();
+  return viewer;
+}
+
+}  // namespace
+
+PinholeCamera Viewer::Camera() const {
+  PinholeCamera camera;
+  camera.width = width;
+  camera.height = height;
+  camera.fy = camera.fx = 0.5 * height / std::tan(0.5 * fov_deg * kPi / 180.0);
+  camera.cx = 0.5 * width;
+  camera.cy = 0.5 * height;
+  return camera;
+}
+
+Rigid3d Viewer::CamFromWorld() const { return LookAt(position, target, up); }
+
+std::string Project::Resolve(const std::string& path) const { return ResolveAgainst(base_dir, path); }
+
+std::vector<std::string> BlendMethodNames() { return {"paper", "hard", "edge", "angle"}; }
+
+Projector ProjectorFromJson(const JsonReader& reader, const std::string& base_dir) {
+  reader.ExpectObject();
+  Projector projector;
+  projector.name = reader.GetString("name", "");
+  ReadResolution(reader, &projector.width, &projector.height);
+  if (auto intrinsics = reader.OptionalChild("intrinsics")) {
+    intrinsics->ExpectObject();
+    PinholeCamera camera;
+    camera.width = projector.width;
+    camera.height = projector.height;
+    camera.fx = Positive(*intrinsics, "fx", 0);
+    camera.fy = Positive(*intrinsics, "fy", 0);
+    camera.cx = intrinsics->GetDouble("cx");
+    camera.cy = intrinsics->GetDouble("cy");
+    camera.skew = intrinsics->GetDouble("skew", 0.0);
+    if (intrinsics->Has("distortion")) {
+      const std::vector<double> d = intrinsics->GetDoubleArray("distortion", 4);
+      camera.distortion = {d[0], d[1], d[2], d[3]};
+    }
+    intrinsics->Finish();
+    projector.intrinsics = camera;
+  }
+  const bool has_matrix = reader.Has("proj_from_world"), has_look_at = reader.Has("look_at");
+  if (has_matrix && has_look_at) reader.Fail("expected at most one of \"proj_from_world\" and \"look_at\"");
+  if (has_matrix) projector.proj_from_world = ReadRigid(reader, "proj_from_world");
+  if (has_look_at) {
+    const JsonReader look = reader.Child("look_at");
+    look.ExpectObject();
+    const Vec3d position = ReadVec3(look, "position"), target = ReadVec3(look, "target");
+    const Vec3d up = ReadVec3(look, "up", Vec3d::UnitZ());
+    if (!((target - position).norm() > 0) || !(up.cross(target - position).norm() > 1e-9)) {
+      look.Fail("expected distinct position and target, and an up not parallel to the view");
+    }
+    look.Finish();
+    projector.proj_from_world = LookAt(position, target, up);
+  }
+  if (reader.Has("fiducials")) {
+    projector.fiducials_file = reader.GetString("fiducials");
+    ExpectFile(reader, "fiducials", base_dir);
+  }
+  if (auto response = reader.OptionalChild("response")) projector.response = ReadResponse(*response);
+  if (reader.Has("report")) projector.report = reader.Child("report").json();
+  if (!projector.IsCalibrated() && projector.fiducials_file.empty()) {
+    reader.Fail("expected \"intrinsics\" with a pose (\"proj_from_world\" or \"look_at\"), or a \"fiducials\" file to calibrate from");
+  }
+  reader.Finish();
+  return projector;
+}
+
+nlohmann::json ProjectorToJson(const Projector& projector) {
+  nlohmann::json j;
+  if (!projector.name.empty()) j["name"] = projector.name;
+  j["resolution"] = {projector.width, projector.height};
+  if (projector.intrinsics) {
+    const PinholeCamera& c = *projector.intrinsics;
+    j["intrinsics"] = {{"fx", c.fx}, {"fy", c.fy}, {"cx", c.cx}, {"cy", c.cy}, {"skew", c.skew},
+                       {"distortion", {c.distortion.k1, c.distortion.k2, c.distortion.p1, c.distortion.p2}}};
+  }
+  if (projector.proj_from_world) j["proj_from_world"] = RigidToJson(*projector.proj_from_world);
+  if (!projector.fiducials_file.empty()) j["fiducials"] = projector.fiducials_file;
+  j["response"] = ResponseToJson(projector.response);
+  if (!projector.report.is_null()) j["report"] = projector.report;
+  return j;
+}
+
+Project ProjectFromJson(const nlohmann::json& json, const std::string& file, const std::string& base_dir) {
+  const JsonReader root(json, file);
+  root.ExpectObject();
+  Project project;
+  project.file = file;
+  project.base_dir = base_dir;
+  project.schema_version = static_cast<int>(root.GetInt("schema_version"));
+  if (project.schema_version != kProjectSchemaVersion) {
+    root.Child("schema_version").Fail(fmt::format("expected schema_version {}, found {}", kProjectSchemaVersion, project.schema_version));
+  }
+  project.name = root.GetString("name", std::filesystem::path(file).stem().string());
+  const JsonReader objects = root.Child("objects");
+  objects.ExpectArray();
+  if (objects.size() == 0) objects.Fail("expected at least one physical object");
+  for (size_t i = 0; i < objects.size(); ++i) project.objects.push_back(ReadObject(objects.At(i), base_dir));
+
+  if (auto appearance = root.OptionalChild("appearance")) {
+    appearance->ExpectObject();
+    project.appearance.ambient = NonNegativeColor(*appearance, "ambient", Vec3d::Zero());
+    if (auto materials = appearance->OptionalChild("materials")) {
+      materials->ExpectArray();
+      for (size_t i = 0; i < materials->size(); ++i) {
+        project.appearance.materials.push_back(ReadMaterial(materials->At(i), base_dir));
+      }
+    }
+    if (auto lights = appearance->OptionalChild("lights")) {
+      lights->ExpectArray();
+      for (size_t i = 0; i < lights->size(); ++i) project.appearance.lights.push_back(ReadLight(lights->At(i)));
+    }
+    appearance->Finish();
+  }
+  if (auto projectors = root.OptionalChild("projectors")) {
+    projectors->ExpectArray();
+    for (size_t i = 0; i < projectors->size(); ++i) {
+      Projector projector = ProjectorFromJson(projectors->At(i), base_dir);
+      if (projector.name.empty()) projector.name = fmt::format("projector{}", i);
+      project.projectors.push_back(std::move(projector));
+    }
+  }
+  if (auto viewers = root.OptionalChild("viewers")) {
+    viewers->ExpectArray();
+    for (size_t i = 0; i < viewers->size(); ++i) {
+      Viewer viewer = ReadViewer(viewers->At(i));
+      if (viewer.name.empty()) viewer.name = fmt::format("viewer{}", i);
+      project.viewers.push_back(viewer);
+    }
+  }
+  if (auto render = root.OptionalChild("render")) {
+    render->ExpectObject();
+    RenderOptions& r = project.render;
+    r.theta_max_deg = render->GetDouble("theta_max_deg", r.theta_max_deg);
+    if (!(r.theta_max_deg > 0 && r.theta_max_deg < 90)) render->Child("theta_max_deg").Fail("expected an angle in (0, 90) degrees");
+    if (render->Has("brightness")) {
+      const JsonReader b = render->Child("brightness");
+      if (b.IsString()) {
+        if (b.AsString() != "auto") b.Fail("expected \"auto\" or a number > 0");
+      } else {
+        r.brightness = Positive(*render, "brightness", 1.0);
+      }
+    }
+    r.clip_percentile = render->GetDouble("clip_percentile", r.clip_percentile);
+    if (!(r.clip_percentile > 50 && r.clip_percentile <= 100)) render->Child("clip_percentile").Fail("expected a percentile in (50, 100]");
+    const int64_t ss = render->GetInt("supersampling", r.supersampling);
+    if (ss < 1 || ss > 8) render->Child("supersampling").Fail("expected 1..8");
+    r.supersampling = static_cast<int>(ss);
+    render->Finish();
+  }
+  if (auto blend = root.OptionalChild("blend")) {
+    blend->ExpectObject();
+    BlendOptions& b = project.blend;
+    b.method = blend->GetString("method", b.method);
+    const auto names = BlendMethodNames();
+    if (std::find(names.begin(), names.end(), b.method) == names.end()) {
+      blend->Child("method").Fail(fmt::format("expected one of: {}", fmt::join(names, ", ")));
+    }
+    b.discontinuity_ratio = Positive(*blend, "discontinuity_ratio", b.discontinuity_ratio);
+    blend->Finish();
+  }
+  root.Finish();
+  return project;
+}
+
+Project ReadProject(const std::string& path) {
+  const nlohmann::json json = ReadJsonFile(path);
+  const std::string base_dir = std::filesystem::absolute(path).parent_path().string();
+  return ProjectFromJson(json, path, base_dir);
+}
+
+nlohmann::json ProjectToJson(const Project& project) {
+  nlohmann::json j;
+  j["schema_version"] = project.schema_version;
+  if (!project.name.empty()) j["name"] = project.name;
+  j["objects"] = nlohmann::json::array();
+  for (const PhysicalObject& o : project.objects) {
+    nlohmann::json jo;
+    jo["name"] = o.name;
+    if (!o.builtin.empty()) jo["builtin"] = o.builtin;
+    else jo["mesh"] = o.mesh_file;
+    jo["unit_scale"] = o.import.unit_scale;
+    jo["up_axis"] = o.import.up_axis == UpAxis::kY ? "y" : "z";
+    jo["world_from_object"] = RigidToJson(o.world_from_object);
+    jo["reflectance"] = o.reflectance;
+    j["objects"].push_back(jo);
+  }
+  nlohmann::json appearance;
+  appearance["ambient"] = Vec3ToJson(project.appearance.ambient);
+  appearance["materials"] = nlohmann::json::array();
+  for (const Material& m : project.appearance.materials) {
+    nlohmann::json jm = {{"group", m.group}, {"color", Vec3ToJson(m.color)},
+                         {"specular", Vec3ToJson(m.specular)}, {"shininess", m.shininess}};
+    if (!m.texture.empty()) jm["texture"] = m.texture;
+    appearance["materials"].push_back(jm);
+  }
+  appearance["lights"] = nlohmann::json::array();
+  for (const VirtualLight& l : project.appearance.lights) {
+    nlohmann::json jl;
+    if (l.type == VirtualLight::Type::kPoint) {
+      jl["type"] = "point";
+      jl["position"] = Vec3ToJson(l.position);
+    } else {
+      jl["type"] = "directional";
+      jl["direction"] = Vec3ToJson(l.direction);
+    }
+    jl["intensity"] = Vec3ToJson(l.intensity);
+    jl["shadows"] = l.shadows;
+    appearance["lights"].push_back(jl);
+  }
+  j["appearance"] = appearance;
+  j["projectors"] = nlohmann::json::array();
+  for (const Projector& p : project.projectors) j["projectors"].push_back(ProjectorToJson(p));
+  j["viewers"] = nlohmann::json::array();
+  for (const Viewer& v : project.viewers) {
+    j["viewers"].push_back({{"name", v.name}, {"position", Vec3ToJson(v.position)},
+                            {"target", Vec3ToJson(v.target)}, {"up", Vec3ToJson(v.up)},
+                            {"fov_deg", v.fov_deg}, {"resolution", {v.width, v.height}}});
+  }
+  nlohmann::json render = {{"theta_max_deg", project.render.theta_max_deg},
+                           {"clip_percentile", project.render.clip_percentile},
+                           {"supersampling", project.render.supersampling}};
+  if (project.render.brightness) render["brightness"] = *project.render.brightness;
+  else render["brightness"] = "auto";
+  j["render"] = render;
+  j["blend"] = {{"method", project.blend.method}, {"discontinuity_ratio", project.blend.discontinuity_ratio}};
+  return j;
+}
+
+void WriteProject(const std::string& path, const Project& project) {
+  WriteJsonFile(path, ProjectToJson(project));
+}
+
+}  // namespace shaderlamps

@@ -1,0 +1,138 @@
+// The project file (project.json, docs/file_formats.md): the physical objects, their virtual
+// appearance, the projectors, the viewers and the options of a shader-lamps installation.
+// Reading is strict: an unknown key, a wrong type or an impossible value is an InputError that
+// names the file, the JSON path and what was expected. Relative paths are relative to the
+// project file's directory. Units: metres, radians in code (degrees in the file where named
+// *_deg); frames as in docs/conventions.md.
+#pragma once
+
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "shaderlamps/core/json.h"
+#include "shaderlamps/geometry/mesh_io.h"
+#include "shaderlamps/geometry/pinhole_camera.h"
+#include "shaderlamps/geometry/rigid3.h"
+
+namespace shaderlamps {
+
+inline constexpr int kProjectSchemaVersion = 1;
+
+struct PhysicalObject {
+  std::string name;
+  std::string builtin;    // a BuiltinObjectNames() entry, or empty
+  std::string mesh_file;  // as written in the file; use Project::Resolve
+  MeshImportOptions import;
+  Rigid3d world_from_object;
+  double reflectance = 0.8;  // k_u in (0, 1]: white paint is about 0.8
+};
+
+struct Material {
+  std::string group;                    // material group name in the mesh
+  Vec3d color = Vec3d(0.8, 0.8, 0.8);   // linear RGB albedo (multiplies the texture)
+  std::string texture;                  // "builtin:<name>", an image path, or empty
+  Vec3d specular = Vec3d::Zero();       // linear RGB Blinn-Phong specular colour
+  double shininess = 32.0;              // Blinn-Phong exponent, > 0
+};
+
+struct VirtualLight {
+  enum class Type { kPoint, kDirectional };
+  Type type = Type::kPoint;
+  Vec3d position = Vec3d::Zero();      // point light, world
+  Vec3d direction = -Vec3d::UnitZ();   // directional light: direction the light travels, unit
+  Vec3d intensity = Vec3d::Ones();     // point: W/sr per channel; directional: W/m²
+  bool shadows = true;
+};
+
+struct Appearance {
+  std::vector<Material> materials;
+  std::vector<VirtualLight> lights;
+  Vec3d ambient = Vec3d::Zero();  // radiance added to every lit point, linear RGB
+};
+
+// How a projector turns a drive value d in [0, 1] into light, per channel c:
+//   emitted_c = black_level + (1 - black_level) * gain_c * response_c(d)
+// with response_c(d) = d^gamma, or the LUT (rows of emitted fraction at d = i / (rows - 1)).
+// max_intensity is the radiant intensity (W/sr) of a full-white pixel on the optical axis.
+struct ProjectorResponse {
+  double gamma = 2.2;
+  std::vector<std::array<double, 3>> lut;  // empty: use gamma
+  Vec3d gain = Vec3d::Ones();
+  double black_level = 0.0;  // fraction of full white emitted at d = 0, in [0, 1)
+  double max_intensity = 1.0;
+};
+
+struct Projector {
+  std::string name;
+  int width = 0, height = 0;
+  std::optional<PinholeCamera> intrinsics;  // carries width/height too
+  std::optional<Rigid3d> proj_from_world;
+  std::string fiducials_file;  // CSV of fiducial clicks, for calibration
+  ProjectorResponse response;
+  nlohmann::json report;  // calibration report, kept as written
+
+  bool IsCalibrated() const { return intrinsics.has_value() && proj_from_world.has_value(); }
+  Vec3d CentreInWorld() const { return proj_from_world->InverseOrigin(); }
+};
+
+struct Viewer {
+  std::string name;
+  Vec3d position = Vec3d::Zero();
+  Vec3d target = Vec3d::Zero();
+  Vec3d up = Vec3d::UnitZ();
+  double fov_deg = 40.0;  // vertical field of view
+  int width = 640, height = 480;
+
+  // Camera looking from position to target with square pixels and the principal point at
+  // the image centre.
+  PinholeCamera Camera() const;
+  Rigid3d CamFromWorld() const;
+};
+
+struct RenderOptions {
+  double theta_max_deg = 60.0;        // paper §4.2: surfaces more oblique than this are unlit
+  std::optional<double> brightness;   // global scale s; empty = automatic
+  double clip_percentile = 99.9;      // automatic s fits this percentile of required values
+  int supersampling = 1;
+};
+
+struct BlendOptions {
+  std::string method = "paper";      // paper | hard | edge | angle
+  double discontinuity_ratio = 0.05;  // neighbour distance / depth that marks a depth edge
+};
+
+struct Project {
+  int schema_version = kProjectSchemaVersion;
+  std::string name;
+  std::string file;      // where it was read from (empty if built in memory)
+  std::string base_dir;  // directory for relative paths
+  std::vector<PhysicalObject> objects;
+  Appearance appearance;
+  std::vector<Projector> projectors;
+  std::vector<Viewer> viewers;
+  RenderOptions render;
+  BlendOptions blend;
+
+  // A path from the file made absolute against base_dir.
+  std::string Resolve(const std::string& path) const;
+};
+
+Project ReadProject(const std::string& path);
+// `file` and `base_dir` are used for messages and relative paths.
+Project ProjectFromJson(const nlohmann::json& json, const std::string& file,
+                        const std::string& base_dir);
+nlohmann::json ProjectToJson(const Project& project);
+void WriteProject(const std::string& path, const Project& project);
+
+// The projector object, shared by project files and `shaderlamps calibrate` output.
+// Fails on missing fiducial files resolved against base_dir.
+Projector ProjectorFromJson(const JsonReader& reader, const std::string& base_dir);
+nlohmann::json ProjectorToJson(const Projector& projector);
+
+std::vector<std::string> BlendMethodNames();
+
+}  // namespace shaderlamps

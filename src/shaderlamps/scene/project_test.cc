@@ -1,0 +1,120 @@
+#include "shaderlamps/scene/project.h"
+
+#include <filesystem>
+#include <functional>
+
+#include <gtest/gtest.h>
+
+#include "shaderlamps/core/atomic_file.h"
+
+namespace shaderlamps {
+namespace {
+
+const std::string kExamples = std::string(SL_SOURCE_DIR) + "/examples/";
+
+std::string OutPath(const std::string& name) {
+  auto dir = std::filesystem::path(SL_TEST_OUTPUT_DIR) / "project";
+  std::filesystem::create_directories(dir);
+  return (dir / name).string();
+}
+
+TEST(ReadProject, ExamplesAreValid) {
+  const Project vase = ReadProject(kExamples + "vase_2proj.json");
+  EXPECT_EQ(vase.projectors.size(), 2u);
+  EXPECT_EQ(ReadProject(kExamples + "palace_3proj.json").projectors.size(), 3u);
+  EXPECT_EQ(ReadProject(kExamples + "wall_occluder_2proj.json").projectors.size(), 2u);
+  ASSERT_TRUE(vase.projectors[0].IsCalibrated());
+  EXPECT_NEAR(vase.projectors[0].CentreInWorld().x(), -0.75, 1e-12);
+  EXPECT_DOUBLE_EQ(vase.projectors[0].intrinsics->cy, 700);
+  EXPECT_EQ(vase.appearance.materials[0].texture, "builtin:glaze");
+}
+
+// JSON equality with numbers compared to 1e-12 (poses pass through a quaternion).
+bool NearlyEqual(const nlohmann::json& a, const nlohmann::json& b) {
+  if (a.is_number() && b.is_number()) return std::abs(a.get<double>() - b.get<double>()) < 1e-12;
+  if (a.type() != b.type() || a.size() != b.size()) return false;
+  if (a.is_object()) {
+    for (auto it = a.begin(); it != a.end(); ++it) {
+      if (!b.contains(it.key()) || !NearlyEqual(it.value(), b[it.key()])) return false;
+    }
+    return true;
+  }
+  if (a.is_array()) {
+    for (size_t i = 0; i < a.size(); ++i) {
+      if (!NearlyEqual(a[i], b[i])) return false;
+    }
+    return true;
+  }
+  return a == b;
+}
+
+TEST(WriteProject, RoundTrips) {
+  for (const char* name : {"vase_2proj.json", "palace_3proj.json", "wall_occluder_2proj.json"}) {
+    const Project project = ReadProject(kExamples + name);
+    const std::string path = OutPath(name);
+    WriteProject(path, project);
+    const Project again = ReadProject(path);
+    EXPECT_TRUE(NearlyEqual(ProjectToJson(again), ProjectToJson(project))) << name;
+  }
+}
+
+std::string ErrorFor(const std::string& json_text) {
+  try {
+    ProjectFromJson(nlohmann::json::parse(json_text), "p.json", "/tmp");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+constexpr const char* kProjector =
+    R"({"resolution": [1024, 768], "intrinsics": {"fx": 1000, "fy": 1000, "cx": 512, "cy": 700},
+        "look_at": {"position": [0, -2, 0], "target": [0, 0, 0]}})";
+
+std::string WithProjector(const std::string& projector) {
+  return R"({"schema_version": 1, "objects": [{"builtin": "vase"}], "projectors": [)" + projector + "]}";
+}
+
+TEST(ProjectFromJson, ImpossibleValuesNameThePath) {
+  EXPECT_EQ(ErrorFor(WithProjector(kProjector)), "no error");
+  EXPECT_EQ(ErrorFor(R"({"schema_version": 1, "objects": [{"builtin": "vase"}], "colour": 1})"),
+            "p.json: at /colour: unknown key (expected one of: appearance, blend, name, objects, "
+            "projectors, render, schema_version, viewers)");
+  EXPECT_EQ(ErrorFor(R"({"schema_version": 1, "objects": [{"builtin": "vase", "reflectance": 1.5}]})"),
+            "p.json: at /objects/0/reflectance: expected a reflectance k_u in (0, 1], found 1.5");
+  EXPECT_EQ(ErrorFor(R"({"schema_version": 1, "objects": [{"builtin": "teapot"}]})"),
+            "p.json: at /objects/0/builtin: unknown built-in object 'teapot' (expected one of: "
+            "vase, palace, wall_occluder)");
+  EXPECT_EQ(ErrorFor(R"({"schema_version": 1, "objects": [{"mesh": "nope.stl"}]})"),
+            "p.json: at /objects/0/mesh: file '/tmp/nope.stl' does not exist");
+  EXPECT_EQ(ErrorFor(R"({"schema_version": 2, "objects": []})"),
+            "p.json: at /schema_version: expected schema_version 1, found 2");
+  std::string p = kProjector;
+  EXPECT_EQ(ErrorFor(WithProjector(std::string(p).replace(p.find("\"fx\": 1000"), 10, "\"fx\": 0"))),
+            "p.json: at /projectors/0/intrinsics/fx: expected a number > 0, found 0");
+  EXPECT_EQ(ErrorFor(WithProjector(std::string(p).replace(p.find("[1024, 768]"), 11, "[0, 768]"))),
+            "p.json: at /projectors/0/resolution: expected a resolution of 1..16384 pixels per "
+            "side, found 0x768");
+  EXPECT_EQ(ErrorFor(WithProjector(std::string(p).replace(p.find("\"cx\": 512"), 9, "\"cx\": \"a\""))),
+            "p.json: at /projectors/0/intrinsics/cx: expected a number, found a string");
+  EXPECT_EQ(ErrorFor(WithProjector(R"({"resolution": [1024, 768]})")),
+            "p.json: at /projectors/0: expected \"intrinsics\" with a pose (\"proj_from_world\" or "
+            "\"look_at\"), or a \"fiducials\" file to calibrate from");
+}
+
+TEST(ReadProject, BrokenFilesGiveOneClearLine) {
+  const std::string dir = std::string(SL_SOURCE_DIR) + "/tests/data/broken/";
+  for (const char* name : {"empty.json", "truncated.json", "nan.json", "wrong_type.json"}) {
+    try {
+      ReadProject(dir + name);
+      ADD_FAILURE() << name;
+    } catch (const InputError& e) {
+      const std::string what = e.what();
+      EXPECT_EQ(what.rfind(dir + name, 0), 0u) << what;
+      EXPECT_EQ(what.find('\n'), std::string::npos) << what;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace shaderlamps
