@@ -50,6 +50,12 @@ nlohmann::json ParseJson(const std::string& text, const std::string& file) {
     if (colon != std::string::npos) what = what.substr(colon + 2);
     throw LineError(file, line,
                     fmt::format("column {}: invalid JSON: {}", offset - line_start + 1, what));
+  } catch (const nlohmann::json::exception& e) {
+    // Found by fuzzing: a number too large for a double is out_of_range, not parse_error.
+    std::string what = e.what();
+    const size_t bracket = what.find("] ");
+    if (bracket != std::string::npos) what = what.substr(bracket + 2);
+    throw FileError(file, "invalid JSON: " + what);
   }
 }
 

@@ -21,6 +21,12 @@ TEST(ParseJson, SyntaxErrorNamesLine) {
   EXPECT_EQ(message.rfind("p.json:3: column", 0), 0u) << message;
 }
 
+TEST(ParseJson, NumberOverflowIsAnInputError) {
+  // Regression from scripts/fuzz: nlohmann reports this as out_of_range, not parse_error.
+  const std::string message = ErrorOf([] { ParseJson(R"({"a": 1111111111111111111E11111111111111111111})", "p.json"); });
+  EXPECT_EQ(message.rfind("p.json: invalid JSON: number overflow", 0), 0u) << message;
+}
+
 TEST(JsonReader, ReadsValuesAndRejectsUnknownKeys) {
   const nlohmann::json j = nlohmann::json::parse(R"({"a": 1.5, "b": [1, 2, 3], "c": {"d": "x"}, "e": 2})");
   JsonReader reader(j, "f.json");

@@ -1,11 +1,14 @@
 #include "shaderlamps/geometry/mesh_io.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <unordered_map>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <memory>
 
 #include <assimp/Exporter.hpp>
@@ -68,6 +71,65 @@ void WeldIdenticalVertices(TriangleMesh* mesh) {
   mesh->uvs = std::move(welded.uvs);
 }
 
+// Found by fuzzing: Assimp allocates what a PLY or OFF header declares before reading any
+// data, so a few bytes claiming 4e9 vertices exhaust memory. Refuse counts that the file
+// cannot possibly hold: at least one byte per element in ASCII, and the fixed size of the
+// element's scalar properties in binary PLY.
+void CheckDeclaredCounts(const std::string& path, const std::string& ext, uintmax_t file_size) {
+  if (ext != ".ply" && ext != ".off") return;
+  std::ifstream in(path, std::ios::binary);
+  std::string header;
+  header.resize(std::min<uintmax_t>(file_size, 64 * 1024));
+  in.read(header.data(), static_cast<std::streamsize>(header.size()));
+  header.resize(static_cast<size_t>(in.gcount()));
+  std::istringstream lines(header);
+  std::string line;
+  double minimum_bytes = 0;
+  if (ext == ".off") {
+    std::getline(lines, line);  // "OFF"
+    double vertices = 0, faces = 0;
+    if (lines >> vertices >> faces) minimum_bytes = 6 * vertices + 8 * faces;
+  } else {
+    bool binary = false;
+    double count = 0, element_bytes = 0;
+    auto close_element = [&] { minimum_bytes += count * std::max(element_bytes, binary ? 1.0 : 2.0); };
+    while (std::getline(lines, line)) {
+      std::istringstream words(line);
+      std::string keyword;
+      words >> keyword;
+      if (keyword == "format") {
+        std::string format;
+        words >> format;
+        binary = format != "ascii";
+      } else if (keyword == "element") {
+        close_element();
+        std::string name;
+        count = 0;
+        element_bytes = 0;
+        words >> name >> count;
+      } else if (keyword == "property" && binary) {
+        std::string type;
+        words >> type;
+        static const std::pair<const char*, int> kSizes[] = {
+            {"char", 1}, {"uchar", 1}, {"int8", 1}, {"uint8", 1}, {"short", 2}, {"ushort", 2},
+            {"int16", 2}, {"uint16", 2}, {"int", 4}, {"uint", 4}, {"int32", 4}, {"uint32", 4},
+            {"float", 4}, {"float32", 4}, {"double", 8}, {"float64", 8}, {"list", 1}};
+        for (const auto& [name, size] : kSizes) {
+          if (type == name) element_bytes += size;
+        }
+      } else if (keyword == "end_header") {
+        break;
+      }
+    }
+    close_element();
+  }
+  if (minimum_bytes > double(file_size)) {
+    throw FileError(path, fmt::format("its header declares elements needing at least {:.0f} bytes, "
+                                      "but the file has {} bytes (truncated or absurd counts)",
+                                      minimum_bytes, file_size));
+  }
+}
+
 }  // namespace
 
 TriangleMesh ImportMesh(const std::string& path, const MeshImportOptions& options) {
@@ -77,7 +139,9 @@ TriangleMesh ImportMesh(const std::string& path, const MeshImportOptions& option
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) throw FileError(path, "cannot open: no such file");
   if (std::filesystem::is_directory(path, ec)) throw FileError(path, "is a directory, expected a mesh file");
-  if (std::filesystem::file_size(path, ec) == 0) throw FileError(path, "is empty, expected a mesh");
+  const uintmax_t file_size = std::filesystem::file_size(path, ec);
+  if (file_size == 0) throw FileError(path, "is empty, expected a mesh");
+  CheckDeclaredCounts(path, Extension(path), file_size);
 
   Assimp::Importer importer;
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);

@@ -104,7 +104,7 @@ TEST(ProjectFromJson, ImpossibleValuesNameThePath) {
 
 TEST(ReadProject, BrokenFilesGiveOneClearLine) {
   const std::string dir = std::string(SL_SOURCE_DIR) + "/tests/data/broken/";
-  for (const char* name : {"empty.json", "truncated.json", "nan.json", "wrong_type.json"}) {
+  for (const char* name : {"empty.json", "truncated.json", "nan.json", "wrong_type.json", "number_overflow.json"}) {
     try {
       ReadProject(dir + name);
       ADD_FAILURE() << name;
