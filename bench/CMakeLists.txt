@@ -7,3 +7,4 @@ function(sl_add_benchmark name)
 endfunction()
 
 sl_add_benchmark(geometry_bench shaderlamps_geometry)
+sl_add_benchmark(calibration_bench shaderlamps_calibration)

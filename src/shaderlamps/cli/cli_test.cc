@@ -8,7 +8,10 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "shaderlamps/calibration/synthetic.h"
 #include "shaderlamps/core/atomic_file.h"
+#include "shaderlamps/core/json.h"
+#include "shaderlamps/scene/project.h"
 
 namespace {
 
@@ -97,6 +100,61 @@ TEST(Demo, QuickWritesObjectsPreviewsAndStatistics) {
       EXPECT_TRUE(std::filesystem::exists(out + "/objects/" + name + suffix)) << name << suffix;
     }
   }
+}
+
+std::string CliDir() { return std::string(SL_TEST_OUTPUT_DIR) + "/cli"; }
+
+TEST(Calibrate, WritesAProjectorThatTheProjectFileAccepts) {
+  shaderlamps::SyntheticRigOptions options;
+  options.pixel_noise_px = 0.5;
+  options.outlier_fraction = 0.05;  // one mis-click in 20
+  const shaderlamps::SyntheticRig rig = shaderlamps::MakeSyntheticRig(options);
+  const std::string points = CliDir() + "/clicks.csv";
+  shaderlamps::WriteFiducialsCsv(points, rig.fiducials);
+  const std::string out = CliDir() + "/left.json";
+  const Result r = RunBinary("calibrate --points " + points + " --resolution 1024x768 -o " + out);
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("1 fiducial(s) rejected as mis-clicks: f01"), std::string::npos) << r.out;
+  const nlohmann::json j = shaderlamps::ReadJsonFile(out);
+  EXPECT_EQ(j["resolution"], nlohmann::json({1024, 768}));
+  EXPECT_EQ(j["proj_from_world"].size(), 16u);
+  EXPECT_LT(j["report"]["rms_px"].get<double>(), 0.8);
+  EXPECT_EQ(j["report"]["num_inliers"], 19);
+  // Lens shift is recovered within the uncertainty the report states.
+  EXPECT_NEAR(j["intrinsics"]["cy"].get<double>(), 700, 4 * j["report"]["stddev"]["cy"].get<double>());
+  // The project file takes the same object.
+  const nlohmann::json project = {{"schema_version", 1}, {"objects", {{{"builtin", "vase"}}}}, {"projectors", {j}}};
+  const shaderlamps::Project parsed = shaderlamps::ProjectFromJson(project, "p.json", CliDir());
+  ASSERT_TRUE(parsed.projectors[0].IsCalibrated());
+  EXPECT_LT((parsed.projectors[0].CentreInWorld() - rig.proj_from_world.InverseOrigin()).norm(), 0.15);
+}
+
+TEST(Calibrate, CoplanarClicksFailWithTheReasonThenWorkWithKnownIntrinsics) {
+  shaderlamps::SyntheticRigOptions options;
+  options.object = "wall_occluder";
+  options.coplanar = true;
+  options.offset = shaderlamps::Vec3d(0.3, -1.5, 0.3);
+  options.pixel_noise_px = 0.3;
+  const shaderlamps::SyntheticRig rig = shaderlamps::MakeSyntheticRig(options);
+  const std::string points = CliDir() + "/wall_clicks.csv";
+  shaderlamps::WriteFiducialsCsv(points, rig.fiducials);
+  const Result refused = RunBinary("calibrate --points " + points + " -o " + CliDir() + "/wall.json");
+  EXPECT_EQ(refused.exit_code, 1);
+  EXPECT_EQ(refused.err.rfind("error: " + points + ": calibration failed: no solution, because the 3D points lie (nearly) on a plane", 0), 0u) << refused.err;
+  const std::string k = CliDir() + "/k.json";
+  shaderlamps::WriteJsonFile(k, {{"fx", 1800}, {"fy", 1800}, {"cx", 512}, {"cy", 700}});
+  const Result solved = RunBinary("calibrate --points " + points + " --intrinsics " + k + " -o " + CliDir() + "/wall.json");
+  EXPECT_EQ(solved.exit_code, 0) << solved.out << solved.err;
+  EXPECT_NE(solved.out.find("pose only"), std::string::npos);
+}
+
+TEST(Calibrate, BadInputIsOneLine) {
+  const Result resolution = RunBinary("calibrate --points x.csv --resolution 1024by768 -o y.json");
+  EXPECT_EQ(resolution.exit_code, 1);
+  EXPECT_EQ(resolution.err, "error: --resolution: '1024by768' is not WIDTHxHEIGHT (e.g. 1024x768)\n");
+  const Result nan = RunBinary("calibrate --points " + kBroken + "nan.csv -o y.json");
+  EXPECT_EQ(nan.exit_code, 1);
+  EXPECT_EQ(nan.err, "error: " + kBroken + "nan.csv:2: column 'z' is 'nan', expected a finite number\n");
 }
 
 TEST(Cli, UnknownSubcommandIsAnError) {

@@ -19,7 +19,22 @@ struct DemoOptions {
   bool quick = false;
 };
 
+struct CalibrateCommandOptions {
+  std::string points_file;
+  std::string resolution = "1024x768";
+  std::string intrinsics_file;  // pose only when set
+  std::string output_file;
+  bool fix_skew = false;
+  bool fix_aspect_ratio = false;
+  bool fix_principal_point = false;
+  bool distortion = false;
+  bool no_ransac = false;
+  double threshold_px = 6.0;
+  std::string name;
+};
+
 int RunInspect(const InspectOptions& options);
+int RunCalibrate(const CalibrateCommandOptions& options);
 int RunDemo(const DemoOptions& options);
 
 }  // namespace shaderlamps

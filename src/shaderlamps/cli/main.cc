@@ -26,6 +26,20 @@ int main(int argc, char** argv) {
   inspect_cmd->add_option("--unit-scale", inspect.import.unit_scale, "Scale applied to mesh coordinates (0.001 for mm)");
   inspect_cmd->add_option("--up-axis", up_axis, "The file's up axis")->check(CLI::IsMember({"z", "y"}));
 
+  CalibrateCommandOptions calibrate;
+  CLI::App* calibrate_cmd = app.add_subcommand("calibrate", "Calibrate a projector from fiducial clicks");
+  calibrate_cmd->add_option("--points", calibrate.points_file, "Fiducials CSV (id,x,y,z,u,v[,weight])")->required();
+  calibrate_cmd->add_option("--resolution", calibrate.resolution, "Projector resolution WIDTHxHEIGHT")->capture_default_str();
+  calibrate_cmd->add_option("--intrinsics", calibrate.intrinsics_file, "Known intrinsics (JSON): estimate the pose only");
+  calibrate_cmd->add_flag("--fix-skew", calibrate.fix_skew, "Keep skew at 0");
+  calibrate_cmd->add_flag("--fix-aspect", calibrate.fix_aspect_ratio, "Square pixels (fy = fx)");
+  calibrate_cmd->add_flag("--fix-principal-point", calibrate.fix_principal_point, "Do not refine cx, cy");
+  calibrate_cmd->add_flag("--distortion", calibrate.distortion, "Estimate radial distortion k1, k2");
+  calibrate_cmd->add_flag("--no-ransac", calibrate.no_ransac, "Use every fiducial in the linear estimate");
+  calibrate_cmd->add_option("--threshold", calibrate.threshold_px, "Outlier threshold in pixels")->capture_default_str();
+  calibrate_cmd->add_option("--name", calibrate.name, "Projector name (default: output file stem)");
+  calibrate_cmd->add_option("-o,--output", calibrate.output_file, "Projector JSON to write")->required();
+
   DemoOptions demo;
   CLI::App* demo_cmd = app.add_subcommand("demo", "Run the main job on the built-in objects");
   demo_cmd->add_option("--out", demo.out_dir, "Output directory")->capture_default_str();
@@ -41,6 +55,7 @@ int main(int argc, char** argv) {
 
   try {
     if (*inspect_cmd) return RunInspect(inspect);
+    if (*calibrate_cmd) return RunCalibrate(calibrate);
     if (*demo_cmd) return RunDemo(demo);
   } catch (const InputError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());

@@ -236,27 +236,31 @@ std::string Project::Resolve(const std::string& path) const { return ResolveAgai
 
 std::vector<std::string> BlendMethodNames() { return {"paper", "hard", "edge", "angle"}; }
 
+PinholeCamera IntrinsicsFromJson(const JsonReader& reader, int width, int height) {
+  reader.ExpectObject();
+  PinholeCamera camera;
+  camera.width = width;
+  camera.height = height;
+  camera.fx = Positive(reader, "fx", 0);
+  camera.fy = Positive(reader, "fy", 0);
+  camera.cx = reader.GetDouble("cx");
+  camera.cy = reader.GetDouble("cy");
+  camera.skew = reader.GetDouble("skew", 0.0);
+  if (reader.Has("distortion")) {
+    const std::vector<double> d = reader.GetDoubleArray("distortion", 4);
+    camera.distortion = {d[0], d[1], d[2], d[3]};
+  }
+  reader.Finish();
+  return camera;
+}
+
 Projector ProjectorFromJson(const JsonReader& reader, const std::string& base_dir) {
   reader.ExpectObject();
   Projector projector;
   projector.name = reader.GetString("name", "");
   ReadResolution(reader, &projector.width, &projector.height);
   if (auto intrinsics = reader.OptionalChild("intrinsics")) {
-    intrinsics->ExpectObject();
-    PinholeCamera camera;
-    camera.width = projector.width;
-    camera.height = projector.height;
-    camera.fx = Positive(*intrinsics, "fx", 0);
-    camera.fy = Positive(*intrinsics, "fy", 0);
-    camera.cx = intrinsics->GetDouble("cx");
-    camera.cy = intrinsics->GetDouble("cy");
-    camera.skew = intrinsics->GetDouble("skew", 0.0);
-    if (intrinsics->Has("distortion")) {
-      const std::vector<double> d = intrinsics->GetDoubleArray("distortion", 4);
-      camera.distortion = {d[0], d[1], d[2], d[3]};
-    }
-    intrinsics->Finish();
-    projector.intrinsics = camera;
+    projector.intrinsics = IntrinsicsFromJson(*intrinsics, projector.width, projector.height);
   }
   const bool has_matrix = reader.Has("proj_from_world"), has_look_at = reader.Has("look_at");
   if (has_matrix && has_look_at) reader.Fail("expected at most one of \"proj_from_world\" and \"look_at\"");

@@ -133,6 +133,9 @@ void WriteProject(const std::string& path, const Project& project);
 Projector ProjectorFromJson(const JsonReader& reader, const std::string& base_dir);
 nlohmann::json ProjectorToJson(const Projector& projector);
 
+// The "intrinsics" object: fx, fy (> 0), cx, cy, optional skew and distortion [k1, k2, p1, p2].
+PinholeCamera IntrinsicsFromJson(const JsonReader& reader, int width, int height);
+
 std::vector<std::string> BlendMethodNames();
 
 }  // namespace shaderlamps
