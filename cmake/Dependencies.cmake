@@ -19,3 +19,16 @@ endif()
 if(SL_BUILD_BENCH)
   find_package(benchmark REQUIRED)
 endif()
+
+# OpenCV is test-only (calibration/opencv_comparison_test.cc compares against
+# cv::calibrateCamera and cv::solvePnP). Debian's libopencv-calib3d-dev ships no CMake
+# config (that comes with the much larger libopencv-dev), so the two libraries are found
+# directly.
+if(SL_BUILD_TESTS)
+  find_path(SL_OPENCV_INCLUDE_DIR opencv2/calib3d.hpp PATH_SUFFIXES opencv4 REQUIRED)
+  find_library(SL_OPENCV_CORE_LIBRARY opencv_core REQUIRED)
+  find_library(SL_OPENCV_CALIB3D_LIBRARY opencv_calib3d REQUIRED)
+  add_library(sl_opencv_calib3d INTERFACE)
+  target_include_directories(sl_opencv_calib3d SYSTEM INTERFACE ${SL_OPENCV_INCLUDE_DIR})
+  target_link_libraries(sl_opencv_calib3d INTERFACE ${SL_OPENCV_CALIB3D_LIBRARY} ${SL_OPENCV_CORE_LIBRARY})
+endif()
