@@ -113,10 +113,16 @@ struct BlendEvaluator::Impl {
     if (!view.in_image || view.cos_theta < cos_max) return false;
     const Coverage& cq = *projectors[q].coverage;
     const double tolerance = Tolerance(q, view);
-    // The pixel whose square holds the projection decides; only where that pixel misses the
-    // object (at a silhouette) do its bilinear neighbours vote.
+    // The pixel whose square holds the projection decides: on the same surface, visible;
+    // something nearer, in shadow. Where that pixel sees something farther or nothing, the
+    // point lies at the edge of what q sees (a silhouette, the wall's corner) and the bilinear
+    // neighbours vote, so a coverage edge does not make spurious single-projector pixels.
     const size_t nearest = cq.Index(static_cast<int>(view.pixel.x()), static_cast<int>(view.pixel.y()));
-    if (cq.Hit(nearest)) return std::abs(double(cq.depth[nearest]) - view.depth) <= tolerance;
+    if (cq.Hit(nearest)) {
+      const double difference = double(cq.depth[nearest]) - view.depth;
+      if (std::abs(difference) <= tolerance) return true;
+      if (difference < 0) return false;
+    }
     bool visible = false;
     ForBilinearNeighbours(cq.width, cq.height, view.pixel, [&](size_t j, double) {
       if (cq.Hit(j) && std::abs(double(cq.depth[j]) - view.depth) <= tolerance) visible = true;

@@ -64,14 +64,6 @@ std::unique_ptr<Scene> MakeScene(const std::string& object, int count, double sp
   return scene;
 }
 
-// The physical normal at a hit, as coverage defines it (interpolated vertex normals).
-Vec3d SmoothNormal(const Scene& scene, const RayHit& hit) {
-  const Vec3i& tri = scene.mesh.triangles[hit.triangle];
-  const Vec3f n = (1 - hit.u - hit.v) * scene.mesh.normals[tri[0]] + hit.u * scene.mesh.normals[tri[1]] +
-                  hit.v * scene.mesh.normals[tri[2]];
-  return n.cast<double>().normalized();
-}
-
 // Independent of the shadow-buffer test: projector q lights x if x is inside q's image,
 // faces q within 60 degrees, and a ray cast from q's centre towards x first meets the
 // surface no closer than x minus the same slope-scaled tolerance (1.5 pixel footprints).
@@ -149,7 +141,7 @@ SumCheck CheckWeightsSumToOne(const Scene& scene, const BlendResult& result, con
       const RayHit hit = scene.caster.Intersect(ray);
       if (!hit.hit) continue;
       const Vec3d x = (ray.origin + hit.t * ray.direction).cast<double>();
-      const Vec3d normal = SmoothNormal(scene, hit);
+      const Vec3d normal = hit.normal.cast<double>();
       uint32_t ray_cast_mask = 0;
       bool near_edge = false;
       for (size_t q = 0; q < num; ++q) {

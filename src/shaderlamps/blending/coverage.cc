@@ -45,15 +45,7 @@ Coverage ComputeCoverageRayCast(const RayCaster& scene, const PinholeCamera& cam
       const Vec3d point = (1.0 - hit.u - hit.v) * mesh.positions[tri[0]].cast<double>() +
                           double(hit.u) * mesh.positions[tri[1]].cast<double>() +
                           double(hit.v) * mesh.positions[tri[2]].cast<double>();
-      // The physical normal: interpolated vertex normals where the mesh has them (smooth
-      // across facets of a curved surface, sharp at its creases), else the face normal.
-      Vec3d normal = hit.geometric_normal.cast<double>();
-      if (mesh.has_normals()) {
-        const Vec3d smooth = ((1.0 - hit.u - hit.v) * mesh.normals[tri[0]].cast<double>() +
-                              double(hit.u) * mesh.normals[tri[1]].cast<double>() +
-                              double(hit.v) * mesh.normals[tri[2]].cast<double>());
-        if (smooth.norm() > 1e-6 && smooth.dot(normal) > 0) normal = smooth.normalized();
-      }
+      const Vec3d normal = hit.normal.cast<double>();  // the physical normal
       const Vec3d to_projector = (centre - point).normalized();
       double cos_theta = normal.dot(to_projector);
       coverage.point_in_world[i] = point.cast<float>();

@@ -1,7 +1,7 @@
 sl_add_module(
   NAME cli
-  SOURCES calibrate_command.cc demo_command.cc inspect_command.cc
-  DEPS shaderlamps_calibration shaderlamps_scene shaderlamps_geometry shaderlamps_image shaderlamps_core
+  SOURCES blend_command.cc calibrate_command.cc demo_command.cc inspect_command.cc
+  DEPS shaderlamps_pipeline shaderlamps_calibration shaderlamps_scene shaderlamps_geometry shaderlamps_image shaderlamps_core
 )
 
 add_executable(shaderlamps main.cc)

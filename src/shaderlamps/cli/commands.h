@@ -2,6 +2,7 @@
 // InputError for bad input (main() prints it as one line and exits 1).
 #pragma once
 
+#include <optional>
 #include <string>
 
 #include "shaderlamps/geometry/mesh_io.h"
@@ -33,7 +34,15 @@ struct CalibrateCommandOptions {
   std::string name;
 };
 
+struct BlendCommandOptions {
+  std::string project_file;
+  std::string method = "paper";
+  std::string out_dir = "out/blend";
+  std::optional<double> scanline_z;
+};
+
 int RunInspect(const InspectOptions& options);
+int RunBlend(const BlendCommandOptions& options);
 int RunCalibrate(const CalibrateCommandOptions& options);
 int RunDemo(const DemoOptions& options);
 

@@ -40,6 +40,13 @@ int main(int argc, char** argv) {
   calibrate_cmd->add_option("--name", calibrate.name, "Projector name (default: output file stem)");
   calibrate_cmd->add_option("-o,--output", calibrate.output_file, "Projector JSON to write")->required();
 
+  BlendCommandOptions blend;
+  CLI::App* blend_cmd = app.add_subcommand("blend", "Blend weights for every projector of a project");
+  blend_cmd->add_option("project", blend.project_file, "Project .json")->required();
+  blend_cmd->add_option("--method", blend.method, "paper | hard | edge | angle")->capture_default_str();
+  blend_cmd->add_option("--out", blend.out_dir, "Output directory")->capture_default_str();
+  blend_cmd->add_option("--scanline-z", blend.scanline_z, "Height (m) of the method-comparison scanline");
+
   DemoOptions demo;
   CLI::App* demo_cmd = app.add_subcommand("demo", "Run the main job on the built-in objects");
   demo_cmd->add_option("--out", demo.out_dir, "Output directory")->capture_default_str();
@@ -56,6 +63,7 @@ int main(int argc, char** argv) {
   try {
     if (*inspect_cmd) return RunInspect(inspect);
     if (*calibrate_cmd) return RunCalibrate(calibrate);
+    if (*blend_cmd) return RunBlend(blend);
     if (*demo_cmd) return RunDemo(demo);
   } catch (const InputError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());

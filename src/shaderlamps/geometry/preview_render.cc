@@ -69,10 +69,7 @@ ImageF RenderPreview(const TriangleMesh& mesh, const PinholeCamera& camera,
       if (hit.hit) {
         const Vec3i& tri = mesh.triangles[hit.triangle];
         const float w0 = 1 - hit.u - hit.v;
-        Vec3f normal = hit.geometric_normal;
-        if (mesh.has_normals()) {
-          normal = (w0 * mesh.normals[tri[0]] + hit.u * mesh.normals[tri[1]] + hit.v * mesh.normals[tri[2]]).normalized();
-        }
+        Vec3f normal = hit.normal;
         if (normal.dot(ray.direction) > 0) normal = -normal;
         Vec3f base(0.75f, 0.75f, 0.75f);
         const ImageF* texture = texture_of_material[mesh.material_ids[hit.triangle]];

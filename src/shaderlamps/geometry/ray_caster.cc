@@ -98,7 +98,16 @@ RayHit RayCaster::Intersect(const Ray& ray) const {
   hit.triangle = static_cast<int>(rayhit.hit.primID);
   hit.u = rayhit.hit.u;
   hit.v = rayhit.hit.v;
-  hit.geometric_normal = impl_->meshes[hit.mesh_id].FaceNormal(hit.triangle);
+  const TriangleMesh& mesh = impl_->meshes[hit.mesh_id];
+  hit.geometric_normal = mesh.FaceNormal(hit.triangle);
+  hit.normal = hit.geometric_normal;
+  if (mesh.has_normals()) {
+    const Vec3i& tri = mesh.triangles[hit.triangle];
+    const Vec3f smooth = (1 - hit.u - hit.v) * mesh.normals[tri[0]] + hit.u * mesh.normals[tri[1]] +
+                         hit.v * mesh.normals[tri[2]];
+    // A vertex normal that disagrees with its face (a folded or repaired mesh) is not used.
+    if (smooth.norm() > 1e-6f && smooth.dot(hit.geometric_normal) > 0) hit.normal = smooth.normalized();
+  }
   return hit;
 }
 

@@ -27,6 +27,9 @@ struct RayHit {
   int triangle = -1;
   float u = 0, v = 0;
   Vec3f geometric_normal = Vec3f::Zero();  // unit, (p1 - p0) x (p2 - p0) of the triangle
+  // Unit surface normal: the mesh's vertex normals interpolated at (u, v) where it has them
+  // (smooth across the facets of a curved surface, sharp at creases), else geometric_normal.
+  Vec3f normal = Vec3f::Zero();
 };
 
 class RayCaster {

@@ -1,0 +1,53 @@
+#include "shaderlamps/pipeline/physical_scene.h"
+
+#include <fmt/format.h>
+
+#include "shaderlamps/core/error.h"
+#include "shaderlamps/geometry/builtin_objects.h"
+#include "shaderlamps/geometry/mesh_repair.h"
+
+namespace shaderlamps {
+
+PhysicalScene BuildPhysicalScene(const Project& project) {
+  PhysicalScene scene;
+  scene.caster = std::make_unique<RayCaster>();
+  for (const PhysicalObject& object : project.objects) {
+    TriangleMesh mesh;
+    if (!object.builtin.empty()) {
+      mesh = *MakeBuiltinObject(object.builtin);
+    } else {
+      mesh = ImportMesh(project.Resolve(object.mesh_file), object.import);
+      RepairMesh(&mesh);
+    }
+    mesh.Transform(object.world_from_object);
+    scene.bounds.extend(mesh.Bounds());
+    scene.caster->AddMesh(mesh);
+    scene.reflectance.push_back(object.reflectance);
+    scene.meshes.push_back(std::move(mesh));
+  }
+  scene.caster->Commit();
+  return scene;
+}
+
+namespace {
+const Projector& Calibrated(const Project& project, const Projector& p) {
+  if (!p.IsCalibrated()) {
+    throw FileError(project.file, fmt::format("projector '{}' has no intrinsics and pose yet: run `shaderlamps calibrate` on its fiducials", p.name));
+  }
+  return p;
+}
+}  // namespace
+
+std::vector<PinholeCamera> ProjectorCameras(const Project& project) {
+  std::vector<PinholeCamera> cameras;
+  for (const Projector& p : project.projectors) cameras.push_back(*Calibrated(project, p).intrinsics);
+  return cameras;
+}
+
+std::vector<Rigid3d> ProjectorPoses(const Project& project) {
+  std::vector<Rigid3d> poses;
+  for (const Projector& p : project.projectors) poses.push_back(*Calibrated(project, p).proj_from_world);
+  return poses;
+}
+
+}  // namespace shaderlamps

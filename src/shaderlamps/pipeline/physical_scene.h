@@ -1,0 +1,30 @@
+// The physical side of a project as geometry: every object's mesh (built-in or imported,
+// repaired, placed by world_from_object) in one RayCaster, and each projector as a camera
+// and pose. Shared by the jobs (blend, and later render, simulate, evaluate).
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "shaderlamps/geometry/ray_caster.h"
+#include "shaderlamps/scene/project.h"
+
+namespace shaderlamps {
+
+struct PhysicalScene {
+  std::vector<TriangleMesh> meshes;  // in the world frame; index = RayCaster mesh id
+  std::vector<double> reflectance;   // k_u per mesh
+  std::unique_ptr<RayCaster> caster;
+  Box3d bounds;
+};
+
+// Loads and places every object. Throws InputError for unreadable meshes.
+PhysicalScene BuildPhysicalScene(const Project& project);
+
+// The cameras and poses of the project's calibrated projectors; InputError naming the
+// projector if one is not calibrated yet.
+std::vector<PinholeCamera> ProjectorCameras(const Project& project);
+std::vector<Rigid3d> ProjectorPoses(const Project& project);
+
+}  // namespace shaderlamps
