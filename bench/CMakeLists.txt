@@ -8,3 +8,4 @@ endfunction()
 
 sl_add_benchmark(geometry_bench shaderlamps_geometry)
 sl_add_benchmark(calibration_bench shaderlamps_calibration)
+sl_add_benchmark(blending_bench shaderlamps_blending)

@@ -43,18 +43,40 @@ struct View {
   double cos_theta = 0;
 };
 
-View ViewFrom(const BlendProjector& q, const Vec3d& point, const Vec3d& normal) {
-  View view;
-  const Vec3d in_proj = q.proj_from_world * point;
-  if (!(in_proj.z() > 0)) return view;
-  const auto pixel = q.camera.Project(in_proj);
-  if (!pixel || !q.camera.InImage(*pixel)) return view;
-  view.in_image = true;
-  view.pixel = *pixel;
-  view.depth = in_proj.z();
-  view.cos_theta = normal.dot((q.proj_from_world.InverseOrigin() - point).normalized());
-  return view;
-}
+// A projector's camera and pose unpacked for the inner loops (no quaternions, no optionals).
+struct FastProjector {
+  Mat3d rotation;
+  Vec3d translation, centre;
+  const PinholeCamera* camera = nullptr;
+  bool distorted = false;
+  double width = 0, height = 0;
+
+  explicit FastProjector(const BlendProjector& p)
+      : rotation(p.proj_from_world.RotationMatrix()),
+        translation(p.proj_from_world.translation),
+        centre(p.proj_from_world.InverseOrigin()),
+        camera(&p.camera),
+        distorted(!p.camera.distortion.IsZero()),
+        width(p.camera.width),
+        height(p.camera.height) {}
+
+  View ViewOf(const Vec3d& point, const Vec3d& normal) const {
+    View view;
+    const Vec3d in_proj = rotation * point + translation;
+    if (!(in_proj.z() > 0)) return view;
+    if (distorted) {
+      view.pixel = *camera->Project(in_proj);
+    } else {
+      const double x = in_proj.x() / in_proj.z(), y = in_proj.y() / in_proj.z();
+      view.pixel = Vec2d(camera->fx * x + camera->skew * y + camera->cx, camera->fy * y + camera->cy);
+    }
+    if (!(view.pixel.x() >= 0 && view.pixel.y() >= 0 && view.pixel.x() < width && view.pixel.y() < height)) return view;
+    view.in_image = true;
+    view.depth = in_proj.z();
+    view.cos_theta = normal.dot((centre - point).normalized());
+    return view;
+  }
+};
 
 }  // namespace
 
@@ -102,13 +124,14 @@ std::optional<float> SampleBilinear(const ImageF& image, const std::vector<uint8
 // Everything the weight function needs, shared by the per-pixel images and by WeightsAt().
 struct BlendEvaluator::Impl {
   std::vector<BlendProjector> projectors;
+  std::vector<FastProjector> fast;
   BlendWeightOptions options;
   double cos_max = 0.5;
   std::vector<ImageF> distance;  // paper only
 
   // The shadow-buffer test: does q light `point` (normal `normal`)?
   bool Lights(size_t q, const Vec3d& point, const Vec3d& normal, View* view_out) const {
-    const View view = ViewFrom(projectors[q], point, normal);
+    const View view = fast[q].ViewOf(point, normal);
     if (view_out) *view_out = view;
     if (!view.in_image || view.cos_theta < cos_max) return false;
     const Coverage& cq = *projectors[q].coverage;
@@ -133,6 +156,8 @@ struct BlendEvaluator::Impl {
   double Tolerance(size_t q, const View& view) const {
     return options.visibility_tolerance_px * view.depth / projectors[q].camera.fx / std::max(view.cos_theta, 0.1);
   }
+
+  void WeightsAt(const Vec3d& point, const Vec3d& normal, uint32_t known_mask, double* weights) const;
 
   // d_q at the point: bilinear over q's lit pixels on the same surface (exact at q's pixel
   // centres).
@@ -163,19 +188,27 @@ uint32_t BlendEvaluator::LitBy(const Vec3d& point, const Vec3d& normal) const {
   return mask;
 }
 
-std::vector<double> BlendEvaluator::WeightsAt(const Vec3d& point, const Vec3d& normal) const {
-  const size_t num = impl_->projectors.size();
-  std::vector<double> weights(num, 0.0);
-  std::vector<View> views(num);
+// The weight of every projector at a point, into weights[0 .. num). `known_mask`, if not 0,
+// is the set of projectors that light the point (computed already by the caller).
+void BlendEvaluator::Impl::WeightsAt(const Vec3d& point, const Vec3d& normal, uint32_t known_mask,
+                                     double* weights) const {
+  const size_t num = projectors.size();
+  View views[32];
   uint32_t mask = 0;
   for (size_t q = 0; q < num; ++q) {
-    if (impl_->Lights(q, point, normal, &views[q])) mask |= 1u << q;
+    weights[q] = 0;
+    if (known_mask != 0) {
+      if (known_mask & (1u << q)) views[q] = fast[q].ViewOf(point, normal);
+    } else if (Lights(q, point, normal, &views[q])) {
+      mask |= 1u << q;
+    }
   }
+  if (known_mask != 0) mask = known_mask;
   const int count = std::popcount(mask);
-  if (count == 0) return weights;
+  if (count == 0) return;
   if (count == 1) {
     weights[std::countr_zero(mask)] = 1.0;
-    return weights;
+    return;
   }
   double total = 0;
   double best_score = -1;
@@ -183,11 +216,10 @@ std::vector<double> BlendEvaluator::WeightsAt(const Vec3d& point, const Vec3d& n
   for (size_t q = 0; q < num; ++q) {
     if (!(mask & (1u << q))) continue;
     const View& view = views[q];
-    const PinholeCamera& camera = impl_->projectors[q].camera;
     double term = 0;
-    switch (impl_->options.method) {
+    switch (options.method) {
       case BlendMethod::kPaper:
-        term = 1.0 / std::max(impl_->DistanceAt(q, view), 1e-3);
+        term = 1.0 / std::max(DistanceAt(q, view), 1e-3);
         break;
       case BlendMethod::kHard: {
         const double score = view.cos_theta / (view.depth * view.depth);
@@ -198,7 +230,7 @@ std::vector<double> BlendEvaluator::WeightsAt(const Vec3d& point, const Vec3d& n
         break;
       }
       case BlendMethod::kEdge:
-        term = std::max(0.0, std::min({view.pixel.x(), camera.width - view.pixel.x(), view.pixel.y(), camera.height - view.pixel.y()}));
+        term = std::max(0.0, std::min({view.pixel.x(), fast[q].width - view.pixel.x(), view.pixel.y(), fast[q].height - view.pixel.y()}));
         break;
       case BlendMethod::kAngle:
         term = std::max(0.0, view.cos_theta);
@@ -207,14 +239,18 @@ std::vector<double> BlendEvaluator::WeightsAt(const Vec3d& point, const Vec3d& n
     weights[q] = term;
     total += term;
   }
-  if (impl_->options.method == BlendMethod::kHard) {
-    std::fill(weights.begin(), weights.end(), 0.0);
-    weights[best] = 1.0;
-  } else {
-    for (size_t q = 0; q < num; ++q) {
-      if (mask & (1u << q)) weights[q] = total > 0 ? weights[q] / total : 1.0 / count;
-    }
+  if (options.method == BlendMethod::kHard) {
+    for (size_t q = 0; q < num; ++q) weights[q] = q == best ? 1.0 : 0.0;
+    return;
   }
+  for (size_t q = 0; q < num; ++q) {
+    if (mask & (1u << q)) weights[q] = total > 0 ? weights[q] / total : 1.0 / count;
+  }
+}
+
+std::vector<double> BlendEvaluator::WeightsAt(const Vec3d& point, const Vec3d& normal) const {
+  std::vector<double> weights(impl_->projectors.size(), 0.0);
+  impl_->WeightsAt(point, normal, 0, weights.data());
   return weights;
 }
 
@@ -231,6 +267,7 @@ BlendResult ComputeBlendWeights(const std::vector<BlendProjector>& projectors,
   }
   auto impl = std::make_unique<BlendEvaluator::Impl>();
   impl->projectors = projectors;
+  for (const BlendProjector& p : impl->projectors) impl->fast.emplace_back(p);  // points into impl
   impl->options = options;
   impl->cos_max = std::cos(options.theta_max_deg * M_PI / 180.0);
   BlendEvaluator evaluator(std::move(impl));
@@ -238,6 +275,7 @@ BlendResult ComputeBlendWeights(const std::vector<BlendProjector>& projectors,
   BlendResult result;
   result.projectors.resize(num);
   std::vector<std::vector<uint8_t>> blocked_right(num), blocked_down(num);
+  std::vector<std::vector<uint32_t>> lit_by(num);  // projectors lighting each pixel's point
 
   // Step 1: cross-projector visibility, overlap counts and depth discontinuities.
   for (size_t p = 0; p < num; ++p) {
@@ -249,10 +287,17 @@ BlendResult ComputeBlendWeights(const std::vector<BlendProjector>& projectors,
     out.discontinuity = Image<uint8_t>(w, h, 1, 0);
     blocked_right[p].assign(n, 0);
     blocked_down[p].assign(n, 0);
+    lit_by[p].assign(n, 0);
     ParallelFor(n, options.num_threads, [&](size_t begin, size_t end) {
       for (size_t i = begin; i < end; ++i) {
         if (!c.lit[i]) continue;
-        const uint32_t mask = evaluator.LitBy(c.point_in_world[i].cast<double>(), c.normal_in_world[i].cast<double>()) | (1u << p);
+        // p lights its own lit pixels; only the others need the shadow-buffer test.
+        const Vec3d point = c.point_in_world[i].cast<double>(), normal = c.normal_in_world[i].cast<double>();
+        uint32_t mask = 1u << p;
+        for (size_t q = 0; q < num; ++q) {
+          if (q != p && evaluator.impl_->Lights(q, point, normal, nullptr)) mask |= 1u << q;
+        }
+        lit_by[p][i] = mask;
         out.overlap_count.values()[i] = static_cast<uint8_t>(std::popcount(mask));
       }
     });
@@ -307,8 +352,9 @@ BlendResult ComputeBlendWeights(const std::vector<BlendProjector>& projectors,
           out.weight.values()[i] = 1.f;
           continue;
         }
-        const std::vector<double> weights =
-            evaluator.WeightsAt(c.point_in_world[i].cast<double>(), c.normal_in_world[i].cast<double>());
+        double weights[32];
+        evaluator.impl_->WeightsAt(c.point_in_world[i].cast<double>(), c.normal_in_world[i].cast<double>(),
+                                   lit_by[p][i], weights);
         out.weight.values()[i] = static_cast<float>(weights[p]);
       }
     });

@@ -1,5 +1,6 @@
 #include "shaderlamps/blending/distance_field.h"
 
+#include <cstddef>
 #include <limits>
 
 #include "shaderlamps/core/check.h"
@@ -26,26 +27,29 @@ std::vector<float> ComputeObstacleDistance(int width, int height, const std::vec
       ++pending;
     }
   }
-  // Whether the axial step from i to its neighbour (dx, dy) is open.
-  auto axial_open = [&](int x, int y, int dx, int dy) {
-    const int nx = x + dx, ny = y + dy;
-    if (nx < 0 || ny < 0 || nx >= width || ny >= height) return false;
-    const size_t i = size_t(y) * width + x, j = size_t(ny) * width + nx;
-    if (!region[j]) return false;
-    if (dx == 1) return !blocked_right[i];
-    if (dx == -1) return !blocked_right[j];
-    if (dy == 1) return !blocked_down[i];
-    return !blocked_down[j];
-  };
-  std::vector<uint8_t> done(n, 0);
+  // Open axial steps of every pixel: bit 0 right, 1 left, 2 down, 3 up (the neighbour is in
+  // the region and the step is not blocked).
+  std::vector<uint8_t> open(n, 0);
+  for (int y = 0; y < height; ++y) {
+    for (int x = 0; x < width; ++x) {
+      const size_t i = size_t(y) * width + x;
+      if (!region[i]) continue;
+      uint8_t bits = 0;
+      if (x + 1 < width && region[i + 1] && !blocked_right[i]) bits |= 1;
+      if (x > 0 && region[i - 1] && !blocked_right[i - 1]) bits |= 2;
+      if (y + 1 < height && region[i + width] && !blocked_down[i]) bits |= 4;
+      if (y > 0 && region[i - width] && !blocked_down[i - width]) bits |= 8;
+      open[i] = bits;
+    }
+  }
+  const ptrdiff_t w = width;
   for (uint32_t current = 0; pending > 0; ++current) {
     std::vector<uint32_t>& bucket = buckets[current % (kDiagonal + 1)];
     for (size_t k = 0; k < bucket.size(); ++k) {
       const uint32_t i = bucket[k];
       --pending;
-      if (done[i] || distance[i] != current) continue;
-      done[i] = 1;
-      const int x = static_cast<int>(i % width), y = static_cast<int>(i / width);
+      // Stale entries (the pixel was reached more cheaply since) are skipped.
+      if (distance[i] != current) continue;
       auto relax = [&](size_t j, uint32_t cost) {
         const uint32_t d = current + cost;
         if (d < distance[j]) {
@@ -54,22 +58,16 @@ std::vector<float> ComputeObstacleDistance(int width, int height, const std::vec
           ++pending;
         }
       };
-      const bool right = axial_open(x, y, 1, 0), left = axial_open(x, y, -1, 0);
-      const bool down = axial_open(x, y, 0, 1), up = axial_open(x, y, 0, -1);
-      if (right) relax(i + 1, kAxial);
-      if (left) relax(i - 1, kAxial);
-      if (down) relax(i + width, kAxial);
-      if (up) relax(i - width, kAxial);
+      const uint8_t bits = open[i];
+      if (bits & 1) relax(i + 1, kAxial);
+      if (bits & 2) relax(i - 1, kAxial);
+      if (bits & 4) relax(i + w, kAxial);
+      if (bits & 8) relax(i - w, kAxial);
       // Diagonals: both L-shaped detours open (a diagonal never slips through a corner).
-      auto diagonal = [&](int dx, int dy, bool first_x, bool first_y) {
-        if (!first_x || !first_y) return;
-        if (!axial_open(x + dx, y, 0, dy) || !axial_open(x, y + dy, dx, 0)) return;
-        relax(size_t(y + dy) * width + (x + dx), kDiagonal);
-      };
-      diagonal(1, 1, right, down);
-      diagonal(-1, 1, left, down);
-      diagonal(1, -1, right, up);
-      diagonal(-1, -1, left, up);
+      if ((bits & 5) == 5 && (open[i + 1] & 4) && (open[i + w] & 1)) relax(i + w + 1, kDiagonal);
+      if ((bits & 6) == 6 && (open[i - 1] & 4) && (open[i + w] & 2)) relax(i + w - 1, kDiagonal);
+      if ((bits & 9) == 9 && (open[i + 1] & 8) && (open[i - w] & 1)) relax(i - w + 1, kDiagonal);
+      if ((bits & 10) == 10 && (open[i - 1] & 8) && (open[i - w] & 2)) relax(i - w - 1, kDiagonal);
     }
     bucket.clear();
   }

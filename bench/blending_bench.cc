@@ -1,0 +1,69 @@
+// Blend weights with coverage given (the paper's method): 2 and 4 projectors around the wall
+// with an occluder, at 1024x768 and 1920x1080, on 1 and 2 threads. Reported per projector
+// (divide the time by the projector count). Issue target: at most 50 ms per 1920x1080 projector on one core.
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+
+#include "shaderlamps/blending/blend.h"
+#include "shaderlamps/blending/distance_field.h"
+#include "shaderlamps/geometry/builtin_objects.h"
+
+namespace shaderlamps {
+namespace {
+
+struct Rig {
+  RayCaster caster;
+  std::vector<PinholeCamera> cameras;
+  std::vector<Rigid3d> poses;
+  std::vector<Coverage> coverages;
+  std::vector<BlendProjector> projectors;
+};
+
+std::unique_ptr<Rig> MakeRig(int count, int width, int height) {
+  auto rig = std::make_unique<Rig>();
+  rig->caster.AddMesh(MakeWallOccluder());
+  rig->caster.Commit();
+  for (int p = 0; p < count; ++p) {
+    const double x = count == 1 ? 0.0 : -0.8 + 1.6 * p / (count - 1);
+    PinholeCamera camera;
+    camera.width = width;
+    camera.height = height;
+    camera.fx = camera.fy = 1.37 * width;
+    camera.cx = 0.5 * width;
+    camera.cy = 0.78 * height;
+    rig->cameras.push_back(camera);
+    rig->poses.push_back(LookAt(Vec3d(x, -2.0, 0.5), Vec3d(0, 0, 0.2), Vec3d::UnitZ()));
+  }
+  for (int p = 0; p < count; ++p) rig->coverages.push_back(ComputeCoverageRayCast(rig->caster, rig->cameras[p], rig->poses[p]));
+  for (int p = 0; p < count; ++p) rig->projectors.push_back({rig->cameras[p], rig->poses[p], &rig->coverages[p]});
+  return rig;
+}
+
+void BM_PaperWeights(benchmark::State& state) {
+  const int count = static_cast<int>(state.range(0));
+  const int width = static_cast<int>(state.range(1)), height = width == 1920 ? 1080 : 768;
+  const auto rig = MakeRig(count, width, height);
+  BlendWeightOptions options;
+  options.num_threads = static_cast<int>(state.range(2));
+  for (auto _ : state) benchmark::DoNotOptimize(ComputeBlendWeights(rig->projectors, options));
+  state.counters["projectors"] = count;
+}
+BENCHMARK(BM_PaperWeights)
+    ->ArgNames({"projectors", "width", "threads"})
+    ->ArgsProduct({{2, 4}, {1024, 1920}, {1, 2}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+void BM_DistanceField1080p(benchmark::State& state) {
+  const auto rig = MakeRig(2, 1920, 1080);
+  const BlendResult result = ComputeBlendWeights(rig->projectors, {});
+  const Coverage& c = rig->coverages[0];
+  std::vector<uint8_t> source(c.lit.size()), none(c.lit.size(), 0);
+  for (size_t i = 0; i < source.size(); ++i) source[i] = c.lit[i] && result.projectors[0].overlap_count.values()[i] == 1;
+  for (auto _ : state) benchmark::DoNotOptimize(ComputeObstacleDistance(1920, 1080, source, c.lit, none, none));
+}
+BENCHMARK(BM_DistanceField1080p)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace shaderlamps
