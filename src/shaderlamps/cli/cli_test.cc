@@ -1,5 +1,6 @@
 // End-to-end tests of the `shaderlamps` binary: exit codes, messages and files.
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <filesystem>
@@ -24,7 +25,9 @@ struct Result {
 Result RunBinary(const std::string& args) {
   const std::string dir = std::string(SL_TEST_OUTPUT_DIR) + "/cli";
   std::filesystem::create_directories(dir);
-  const std::string err_path = dir + "/stderr.txt";
+  // ctest runs tests in parallel processes: each run gets its own stderr file.
+  static int counter = 0;
+  const std::string err_path = dir + "/stderr_" + std::to_string(::getpid()) + "_" + std::to_string(counter++) + ".txt";
   const std::string command = std::string(SL_BINARY) + " " + args + " 2>" + err_path;
   Result result;
   FILE* pipe = popen(command.c_str(), "r");
@@ -34,6 +37,7 @@ Result RunBinary(const std::string& args) {
   const int status = pclose(pipe);
   result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   result.err = shaderlamps::ReadFileToString(err_path);
+  std::filesystem::remove(err_path);
   return result;
 }
 

@@ -9,8 +9,10 @@
 namespace shaderlamps {
 namespace {
 
+// One directory per test: ctest runs them in parallel processes.
 std::filesystem::path TestDir() {
-  auto dir = std::filesystem::path(SL_TEST_OUTPUT_DIR) / "atomic_file";
+  auto dir = std::filesystem::path(SL_TEST_OUTPUT_DIR) / "atomic_file" /
+             ::testing::UnitTest::GetInstance()->current_test_info()->name();
   std::filesystem::create_directories(dir);
   return dir;
 }
