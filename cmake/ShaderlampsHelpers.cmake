@@ -1,6 +1,11 @@
 # Helpers that give every module the same shape: one library, its tests beside it.
 
 set(SL_WARNINGS -Wall -Wextra -Wpedantic -Wno-unused-parameter)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  # GCC 12 reports maybe-uninitialized inside Eigen's inlined SSE code (JacobiSVD singular
+  # values, fixed-size products): false positives that -Werror would turn into failures.
+  list(APPEND SL_WARNINGS -Wno-maybe-uninitialized)
+endif()
 if(SL_WERROR)
   list(APPEND SL_WARNINGS -Werror)
 endif()
