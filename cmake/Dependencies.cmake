@@ -12,6 +12,7 @@ find_package(PNG REQUIRED)
 find_package(OpenEXR 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(PkgConfig REQUIRED)
+pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)
 
 if(SL_BUILD_TESTS)
   find_package(GTest REQUIRED)

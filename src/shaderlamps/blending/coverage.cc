@@ -24,6 +24,8 @@ Coverage ComputeCoverageRayCast(const RayCaster& scene, const PinholeCamera& cam
   coverage.depth.assign(n, std::numeric_limits<float>::infinity());
   coverage.object_id.assign(n, -1);
   coverage.triangle.assign(n, -1);
+  coverage.material_id.assign(n, -1);
+  coverage.uv.assign(n, Vec2f::Zero());
   coverage.cos_theta.assign(n, 0.f);
   coverage.lit.assign(n, 0);
   const Rigid3d world_from_proj = proj_from_world.Inverse();
@@ -52,6 +54,10 @@ Coverage ComputeCoverageRayCast(const RayCaster& scene, const PinholeCamera& cam
       coverage.depth[i] = static_cast<float>((proj_rotation * point + proj_from_world.translation).z());
       coverage.object_id[i] = hit.mesh_id;
       coverage.triangle[i] = hit.triangle;
+      coverage.material_id[i] = mesh.material_ids[hit.triangle];
+      if (mesh.has_uvs()) {
+        coverage.uv[i] = (1 - hit.u - hit.v) * mesh.uvs[tri[0]] + hit.u * mesh.uvs[tri[1]] + hit.v * mesh.uvs[tri[2]];
+      }
       // A back face (open mesh seen from inside) is hit but not lit.
       coverage.normal_in_world[i] = normal.cast<float>();
       coverage.cos_theta[i] = static_cast<float>(cos_theta);

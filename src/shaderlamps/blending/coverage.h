@@ -22,6 +22,8 @@ struct Coverage {
   std::vector<float> depth;            // z in the projector frame, metres; +inf where no hit
   std::vector<int> object_id;          // RayCaster mesh id, -1 where no hit
   std::vector<int> triangle;           // triangle index, -1 where no hit
+  std::vector<int> material_id;        // material group of the triangle, -1 where no hit
+  std::vector<Vec2f> uv;               // texture coordinates at the point
   std::vector<float> cos_theta;        // n . (c_p - x) / |c_p - x|
   std::vector<uint8_t> lit;
 

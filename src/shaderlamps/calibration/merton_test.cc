@@ -5,6 +5,7 @@
 #include <fstream>
 #include <random>
 #include <sstream>
+#include <stdexcept>
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
@@ -19,7 +20,7 @@ const std::string kMerton = std::string(SL_SHARED_DATA_DIR) + "/merton/";
 
 std::vector<std::vector<double>> ReadNumbers(const std::string& path) {
   std::ifstream in(path);
-  EXPECT_TRUE(in.good()) << path;
+  if (!in.good()) throw std::runtime_error("cannot read " + path + " (shared/data beside the checkout)");
   std::vector<std::vector<double>> rows;
   std::string line;
   while (std::getline(in, line)) {

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <fstream>
 #include <sstream>
+#include <stdexcept>
 
 #include <gtest/gtest.h>
 #include <opencv2/calib3d.hpp>
@@ -133,6 +134,7 @@ TEST(AgainstOpenCv, CalibrateCameraOnMerton) {
   auto read = [](const std::string& path) {
     std::vector<std::vector<double>> rows;
     std::ifstream in(path);
+    if (!in.good()) throw std::runtime_error("cannot read " + path + " (shared/data beside the checkout)");
     std::string line;
     while (std::getline(in, line)) {
       std::istringstream words(line);

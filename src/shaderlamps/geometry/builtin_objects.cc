@@ -232,7 +232,7 @@ TriangleMesh MakePalace() {
     const Vec3d out(std::cos(angle), std::sin(angle), 0);
     const Vec3d along(-std::sin(angle), std::cos(angle), 0);
     const Vec3d facade = 0.17 * out + Vec3d(0, 0, 0.04);
-    AppendArch(&mesh, facade, along, out, 0.10, 0.04, 0.010, 0.006, "inlay", 24);
+    AppendArch(&mesh, facade, along, out, 0.09, 0.03, 0.010, 0.006, "inlay", 24);  // apex below the roof
     for (double offset : {-0.115, 0.115}) {
       AppendArch(&mesh, facade + offset * along, along, out, 0.05, 0.025, 0.006, 0.004, "inlay", 16);
     }

@@ -1,6 +1,6 @@
 sl_add_module(
   NAME shading
-  SOURCES shading.cc
-  DEPS shaderlamps_scene shaderlamps_geometry shaderlamps_core
+  SOURCES appearance.cc shading.cc
+  DEPS shaderlamps_scene shaderlamps_image shaderlamps_geometry shaderlamps_core
   TESTS shading_test.cc
 )

@@ -1,0 +1,55 @@
+// Move-only RAII owners of OpenGL objects (4.5 direct state access). Destructors never fail:
+// they delete the object if a context is current. Each wraps one GLuint name.
+#pragma once
+
+#include <utility>
+
+#include "shaderlamps/render/gl.h"
+
+namespace shaderlamps {
+
+template <void (*Create)(GLuint*), void (*Delete)(GLuint)>
+class GlObject {
+ public:
+  GlObject() { Create(&id_); }
+  ~GlObject() {
+    if (id_ != 0) Delete(id_);
+  }
+  GlObject(GlObject&& other) noexcept : id_(std::exchange(other.id_, 0)) {}
+  GlObject& operator=(GlObject&& other) noexcept {
+    if (this != &other) {
+      if (id_ != 0) Delete(id_);
+      id_ = std::exchange(other.id_, 0);
+    }
+    return *this;
+  }
+  GlObject(const GlObject&) = delete;
+  GlObject& operator=(const GlObject&) = delete;
+  GLuint id() const { return id_; }
+
+ private:
+  GLuint id_ = 0;
+};
+
+namespace gl_internal {
+inline void CreateBuffer(GLuint* id) { glCreateBuffers(1, id); }
+inline void DeleteBuffer(GLuint id) { glDeleteBuffers(1, &id); }
+inline void CreateVertexArray(GLuint* id) { glCreateVertexArrays(1, id); }
+inline void DeleteVertexArray(GLuint id) { glDeleteVertexArrays(1, &id); }
+inline void CreateFramebuffer(GLuint* id) { glCreateFramebuffers(1, id); }
+inline void DeleteFramebuffer(GLuint id) { glDeleteFramebuffers(1, &id); }
+inline void CreateTexture2D(GLuint* id) { glCreateTextures(GL_TEXTURE_2D, 1, id); }
+inline void DeleteTexture(GLuint id) { glDeleteTextures(1, &id); }
+inline void CreateRenderbuffer(GLuint* id) { glCreateRenderbuffers(1, id); }
+inline void DeleteRenderbuffer(GLuint id) { glDeleteRenderbuffers(1, &id); }
+inline void NoCreate(GLuint* id) { *id = 0; }
+inline void DeleteProgram(GLuint id) { glDeleteProgram(id); }
+}  // namespace gl_internal
+
+using GlBuffer = GlObject<gl_internal::CreateBuffer, gl_internal::DeleteBuffer>;
+using GlVertexArray = GlObject<gl_internal::CreateVertexArray, gl_internal::DeleteVertexArray>;
+using GlFramebuffer = GlObject<gl_internal::CreateFramebuffer, gl_internal::DeleteFramebuffer>;
+using GlTexture = GlObject<gl_internal::CreateTexture2D, gl_internal::DeleteTexture>;
+using GlRenderbuffer = GlObject<gl_internal::CreateRenderbuffer, gl_internal::DeleteRenderbuffer>;
+
+}  // namespace shaderlamps

@@ -1,0 +1,524 @@
+#include "shaderlamps/render/renderer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+
+#include "shaderlamps/core/check.h"
+#include "shaderlamps/render/gl.h"
+#include "shaderlamps/render/gl_objects.h"
+#include "shaderlamps/render/projector_view.h"
+#include "shaderlamps/render/shader.h"
+
+namespace shaderlamps {
+namespace {
+
+Eigen::Matrix4f ToFloat(const Mat4d& m) { return m.cast<float>(); }
+
+void SetMatrix(const GlProgram& program, const std::string& name, const Mat4d& m) {
+  const Eigen::Matrix4f f = ToFloat(m);
+  glProgramUniformMatrix4fv(program.id(), program.Location(name), 1, GL_FALSE, f.data());  // column-major
+}
+void SetVec3(const GlProgram& program, const std::string& name, const Vec3d& v) {
+  glProgramUniform3f(program.id(), program.Location(name), float(v.x()), float(v.y()), float(v.z()));
+}
+void SetFloat(const GlProgram& program, const std::string& name, double v) {
+  glProgramUniform1f(program.id(), program.Location(name), float(v));
+}
+void SetInt(const GlProgram& program, const std::string& name, int v) {
+  glProgramUniform1i(program.id(), program.Location(name), v);
+}
+
+// Uploads an image as a texture, bottom row first (GL's t = 0 is the image's bottom).
+GlTexture UploadTexture(const ImageF& image, GLenum internal_format, bool linear_filter, bool repeat) {
+  GlTexture texture;
+  const int channels = image.channels();
+  const GLenum format = channels == 1 ? GL_RED : channels == 2 ? GL_RG : channels == 3 ? GL_RGB : GL_RGBA;
+  glTextureStorage2D(texture.id(), 1, internal_format, image.width(), image.height());
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  for (int y = 0; y < image.height(); ++y) {
+    glTextureSubImage2D(texture.id(), 0, 0, image.height() - 1 - y, image.width(), 1, format, GL_FLOAT, image.row(y));
+  }
+  const GLint filter = linear_filter ? GL_LINEAR : GL_NEAREST;
+  glTextureParameteri(texture.id(), GL_TEXTURE_MIN_FILTER, filter);
+  glTextureParameteri(texture.id(), GL_TEXTURE_MAG_FILTER, filter);
+  const GLint wrap = repeat ? GL_REPEAT : GL_CLAMP_TO_EDGE;
+  glTextureParameteri(texture.id(), GL_TEXTURE_WRAP_S, wrap);
+  glTextureParameteri(texture.id(), GL_TEXTURE_WRAP_T, wrap);
+  return texture;
+}
+
+GlTexture MakeTarget(GLenum internal_format, int width, int height) {
+  GlTexture texture;
+  glTextureStorage2D(texture.id(), 1, internal_format, width, height);
+  glTextureParameteri(texture.id(), GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  glTextureParameteri(texture.id(), GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  glTextureParameteri(texture.id(), GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  glTextureParameteri(texture.id(), GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  return texture;
+}
+
+// Reads a texture back with row 0 = top: the one place images are flipped from GL's order.
+template <typename T>
+Image<T> ReadTexture(const GlTexture& texture, int width, int height, int channels, GLenum format, GLenum type) {
+  std::vector<T> bottom_up(size_t(width) * height * channels);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glGetTextureImage(texture.id(), 0, format, type, static_cast<GLsizei>(bottom_up.size() * sizeof(T)), bottom_up.data());
+  Image<T> image(width, height, channels);
+  const size_t row = size_t(width) * channels;
+  for (int y = 0; y < height; ++y) {
+    std::copy_n(bottom_up.data() + size_t(height - 1 - y) * row, row, image.row(y));
+  }
+  return image;
+}
+
+struct GpuGroup {
+  int material_id;
+  GLsizei first_index;
+  GLsizei count;
+  int first_triangle;
+};
+
+struct GpuMesh {
+  GlVertexArray vao;
+  GlBuffer vertices, indices;
+  std::vector<GpuGroup> groups;
+  std::vector<int> original_triangle;  // sorted index -> mesh triangle index
+  double reflectance = 0.8;
+};
+
+struct ShadowMap {
+  GlTexture depth;
+  Mat4d clip_from_world;
+  int size = 0;
+  double texel_world = 0;  // size of a texel on the scene (bounding sphere diameter / size)
+};
+
+}  // namespace
+
+struct ProjectorRenderer::Impl {
+  std::vector<GpuMesh> meshes;
+  std::vector<std::vector<const ResolvedMaterial*>> materials;
+  std::vector<std::vector<GlTexture>> textures;  // per mesh, per material (id 0 if none)
+  ResolvedAppearance appearance;
+  Box3d bounds;
+  GlProgram coverage{{"mesh.vert"}, {"shading.glsl", "coverage.frag"}};
+  GlProgram frame{{"mesh.vert"}, {"shading.glsl", "frame.frag"}};
+  GlProgram depth{{"mesh.vert"}, {"depth.frag"}};
+  GlProgram albedo{{"mesh.vert"}, {"albedo.frag"}};
+  GlProgram encode{{"fullscreen.vert"}, {"encode.frag"}};
+  GlVertexArray empty_vao;
+  std::vector<ShadowMap> shadow_maps;  // one per light (depth 0 if no shadows)
+
+  // Draws every group; `per_group(mesh, group)` sets the uniforms before each draw.
+  template <typename F>
+  void DrawAll(F&& per_group) {
+    for (size_t m = 0; m < meshes.size(); ++m) {
+      glBindVertexArray(meshes[m].vao.id());
+      for (const GpuGroup& g : meshes[m].groups) {
+        per_group(m, g);
+        glDrawElements(GL_TRIANGLES, g.count, GL_UNSIGNED_INT,
+                       reinterpret_cast<const void*>(static_cast<uintptr_t>(g.first_index) * sizeof(uint32_t)));
+      }
+    }
+    glBindVertexArray(0);
+  }
+
+  void BindMaterial(const GlProgram& program, size_t m, int material_id, GLuint unit) {
+    const ResolvedMaterial* material = materials[m][material_id];
+    SetVec3(program, "albedo", material->material.albedo);
+    SetVec3(program, "specular", material->material.specular);
+    SetFloat(program, "shininess", material->material.shininess);
+    const GLuint texture = textures[m][material_id].id();
+    const bool has_texture = material->texture != nullptr;
+    SetInt(program, "has_texture", has_texture ? 1 : 0);
+    SetInt(program, "albedo_texture", static_cast<int>(unit));
+    glBindTextureUnit(unit, has_texture ? texture : 0);
+  }
+};
+
+ProjectorRenderer::ProjectorRenderer(const std::vector<TriangleMesh>& meshes, const std::vector<double>& reflectance,
+                                     const ResolvedAppearance& appearance, const RendererOptions& options)
+    : impl_(std::make_unique<Impl>()) {
+  SL_CHECK_EQ(meshes.size(), reflectance.size());
+  SL_CHECK_EQ(meshes.size(), appearance.materials.size());
+  impl_->appearance = appearance;
+  for (size_t m = 0; m < meshes.size(); ++m) {
+    const TriangleMesh& mesh = meshes[m];
+    mesh.Validate();
+    impl_->bounds.extend(mesh.Bounds());
+    GpuMesh gpu;
+    gpu.reflectance = reflectance[m];
+    // Interleaved position, normal, uv.
+    std::vector<float> vertices;
+    vertices.reserve(mesh.num_vertices() * 8);
+    for (size_t v = 0; v < mesh.num_vertices(); ++v) {
+      const Vec3f& p = mesh.positions[v];
+      const Vec3f n = mesh.has_normals() ? mesh.normals[v] : Vec3f::UnitZ();
+      const Vec2f uv = mesh.has_uvs() ? mesh.uvs[v] : Vec2f::Zero();
+      vertices.insert(vertices.end(), {p.x(), p.y(), p.z(), n.x(), n.y(), n.z(), uv.x(), uv.y()});
+    }
+    // Triangles sorted by material group, one draw per group.
+    std::vector<int> order(mesh.num_triangles());
+    std::iota(order.begin(), order.end(), 0);
+    std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return mesh.material_ids[a] < mesh.material_ids[b]; });
+    std::vector<uint32_t> indices;
+    indices.reserve(order.size() * 3);
+    for (size_t k = 0; k < order.size(); ++k) {
+      const int t = order[k];
+      if (gpu.groups.empty() || gpu.groups.back().material_id != mesh.material_ids[t]) {
+        gpu.groups.push_back({mesh.material_ids[t], static_cast<GLsizei>(indices.size()), 0, static_cast<int>(k)});
+      }
+      for (int c = 0; c < 3; ++c) indices.push_back(static_cast<uint32_t>(mesh.triangles[t][c]));
+      gpu.groups.back().count += 3;
+    }
+    gpu.original_triangle = order;
+    glNamedBufferStorage(gpu.vertices.id(), static_cast<GLsizeiptr>(vertices.size() * sizeof(float)), vertices.data(), 0);
+    glNamedBufferStorage(gpu.indices.id(), static_cast<GLsizeiptr>(indices.size() * sizeof(uint32_t)), indices.data(), 0);
+    const GLuint vao = gpu.vao.id();
+    glVertexArrayVertexBuffer(vao, 0, gpu.vertices.id(), 0, 8 * sizeof(float));
+    glVertexArrayElementBuffer(vao, gpu.indices.id());
+    for (GLuint a = 0; a < 3; ++a) {
+      glEnableVertexArrayAttrib(vao, a);
+      glVertexArrayAttribFormat(vao, a, a == 2 ? 2 : 3, GL_FLOAT, GL_FALSE, a * 3 * sizeof(float));
+      glVertexArrayAttribBinding(vao, a, 0);
+    }
+    impl_->meshes.push_back(std::move(gpu));
+    std::vector<const ResolvedMaterial*> mesh_materials;
+    std::vector<GlTexture> mesh_textures;
+    for (const ResolvedMaterial& material : impl_->appearance.materials[m]) {
+      mesh_materials.push_back(&material);
+      mesh_textures.push_back(material.texture ? UploadTexture(*material.texture, GL_RGBA32F, true, true) : GlTexture());
+    }
+    impl_->materials.push_back(mesh_materials);
+    impl_->textures.push_back(std::move(mesh_textures));
+  }
+
+  // Shadow maps: a perspective view from a point light, an orthographic one along a
+  // directional light, each framing the scene's bounding sphere.
+  const Vec3d centre = impl_->bounds.center();
+  const double radius = 0.5 * impl_->bounds.sizes().norm();
+  glEnable(GL_DEPTH_TEST);
+  for (const VirtualLight& light : impl_->appearance.lights) {
+    ShadowMap map;
+    if (light.shadows) {
+      map.size = options.shadow_map_size;
+      Mat4d view, projection = Mat4d::Zero();
+      if (light.type == VirtualLight::Type::kPoint) {
+        const double distance = std::max((light.position - centre).norm(), radius * 1.01);
+        const Vec3d up = std::abs((centre - light.position).normalized().z()) > 0.99 ? Vec3d::UnitY() : Vec3d::UnitZ();
+        PinholeCamera camera;
+        camera.width = camera.height = map.size;
+        const double half_angle = std::asin(std::min(radius / distance, 0.999));
+        camera.fx = camera.fy = 0.5 * map.size / std::tan(half_angle);
+        camera.cx = camera.cy = 0.5 * map.size;
+        const GlCameraMatrices m = MakeGlCameraMatrices(camera, LookAt(light.position, centre, up),
+                                                        std::max(distance - radius, 1e-3), distance + radius);
+        map.clip_from_world = m.ClipFromWorld();
+      } else {
+        const Vec3d eye = centre - light.direction.normalized() * (2 * radius);
+        const Vec3d up = std::abs(light.direction.normalized().z()) > 0.99 ? Vec3d::UnitY() : Vec3d::UnitZ();
+        Mat4d flip = Mat4d::Identity();
+        flip(1, 1) = flip(2, 2) = -1;
+        view = flip * LookAt(eye, centre, up).ToMatrix4();
+        projection(0, 0) = projection(1, 1) = 1.0 / radius;
+        projection(2, 2) = -2.0 / (4 * radius);
+        projection(2, 3) = -1.0;  // z_e in [-4r, 0] -> [-1, 1]
+        projection(3, 3) = 1.0;
+        map.clip_from_world = projection * view;
+      }
+      map.texel_world = 2 * radius / map.size;
+      map.depth = GlTexture();
+      glTextureStorage2D(map.depth.id(), 1, GL_DEPTH_COMPONENT32F, map.size, map.size);
+      glTextureParameteri(map.depth.id(), GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+      glTextureParameteri(map.depth.id(), GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+      glTextureParameteri(map.depth.id(), GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+      glTextureParameteri(map.depth.id(), GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+      glTextureParameteri(map.depth.id(), GL_TEXTURE_COMPARE_MODE, GL_COMPARE_REF_TO_TEXTURE);
+      glTextureParameteri(map.depth.id(), GL_TEXTURE_COMPARE_FUNC, GL_LEQUAL);
+      GlFramebuffer framebuffer;
+      glNamedFramebufferTexture(framebuffer.id(), GL_DEPTH_ATTACHMENT, map.depth.id(), 0);
+      glNamedFramebufferDrawBuffer(framebuffer.id(), GL_NONE);
+      glBindFramebuffer(GL_FRAMEBUFFER, framebuffer.id());
+      glViewport(0, 0, map.size, map.size);
+      glClearDepth(1.0);
+      glClear(GL_DEPTH_BUFFER_BIT);
+      glEnable(GL_POLYGON_OFFSET_FILL);
+      glPolygonOffset(1.0f, 1.0f);  // a small slope-scaled bias; the normal offset does the rest
+      impl_->depth.Use();
+      SetMatrix(impl_->depth, "clip_from_world", map.clip_from_world);
+      impl_->DrawAll([](size_t, const GpuGroup&) {});
+      glDisable(GL_POLYGON_OFFSET_FILL);
+      glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    }
+    impl_->shadow_maps.push_back(std::move(map));
+  }
+  SL_CHECK_MSG(impl_->shadow_maps.size() <= 4, "at most 4 virtual lights are rendered, found {}", impl_->shadow_maps.size());
+}
+
+ProjectorRenderer::~ProjectorRenderer() = default;
+
+Coverage ProjectorRenderer::RenderCoverage(const PinholeCamera& camera, const Rigid3d& proj_from_world, double theta_max_deg) {
+  const int w = camera.width, h = camera.height;
+  double near = 0, far = 0;
+  DepthRangeForBounds(proj_from_world, impl_->bounds, &near, &far);
+  const GlCameraMatrices matrices = MakeGlCameraMatrices(camera, proj_from_world, near, far);
+  GlTexture point = MakeTarget(GL_RGBA32F, w, h), normal = MakeTarget(GL_RGBA32F, w, h);
+  GlTexture ids = MakeTarget(GL_RGBA32I, w, h), uv = MakeTarget(GL_RGBA32F, w, h);
+  GlRenderbuffer depth;
+  glNamedRenderbufferStorage(depth.id(), GL_DEPTH_COMPONENT32F, w, h);
+  GlFramebuffer framebuffer;
+  glNamedFramebufferTexture(framebuffer.id(), GL_COLOR_ATTACHMENT0, point.id(), 0);
+  glNamedFramebufferTexture(framebuffer.id(), GL_COLOR_ATTACHMENT1, normal.id(), 0);
+  glNamedFramebufferTexture(framebuffer.id(), GL_COLOR_ATTACHMENT2, ids.id(), 0);
+  glNamedFramebufferTexture(framebuffer.id(), GL_COLOR_ATTACHMENT3, uv.id(), 0);
+  glNamedFramebufferRenderbuffer(framebuffer.id(), GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth.id());
+  const GLenum buffers[4] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2, GL_COLOR_ATTACHMENT3};
+  glNamedFramebufferDrawBuffers(framebuffer.id(), 4, buffers);
+  SL_CHECK_EQ(glCheckNamedFramebufferStatus(framebuffer.id(), GL_FRAMEBUFFER), GLenum(GL_FRAMEBUFFER_COMPLETE));
+  const float no_point[4] = {0, 0, 0, std::numeric_limits<float>::infinity()};
+  const float zero[4] = {0, 0, 0, 0};
+  const GLint no_ids[4] = {-1, -1, -1, 0};
+  glClearNamedFramebufferfv(framebuffer.id(), GL_COLOR, 0, no_point);
+  glClearNamedFramebufferfv(framebuffer.id(), GL_COLOR, 1, zero);
+  glClearNamedFramebufferiv(framebuffer.id(), GL_COLOR, 2, no_ids);
+  glClearNamedFramebufferfv(framebuffer.id(), GL_COLOR, 3, zero);
+  const float one = 1.0f;
+  glClearNamedFramebufferfv(framebuffer.id(), GL_DEPTH, 0, &one);
+
+  glBindFramebuffer(GL_FRAMEBUFFER, framebuffer.id());
+  glViewport(0, 0, w, h);
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LESS);
+  const GlProgram& program = impl_->coverage;
+  program.Use();
+  SetMatrix(program, "clip_from_world", matrices.ClipFromWorld());
+  SetVec3(program, "projector_centre", proj_from_world.InverseOrigin());
+  const Mat34d rows = proj_from_world.ToMatrix3x4();
+  glProgramUniform4f(program.id(), program.Location("depth_row"), float(rows(2, 0)), float(rows(2, 1)), float(rows(2, 2)), float(rows(2, 3)));
+  SetFloat(program, "cos_theta_max", std::cos(theta_max_deg * M_PI / 180.0));
+  impl_->DrawAll([&](size_t m, const GpuGroup& g) {
+    SetInt(program, "object_id", static_cast<int>(m));
+    SetInt(program, "material_id", g.material_id);
+    SetInt(program, "triangle_base", g.first_triangle);
+  });
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+
+  const ImageF points = ReadTexture<float>(point, w, h, 4, GL_RGBA, GL_FLOAT);
+  const ImageF normals = ReadTexture<float>(normal, w, h, 4, GL_RGBA, GL_FLOAT);
+  const Image<int32_t> id_image = ReadTexture<int32_t>(ids, w, h, 4, GL_RGBA_INTEGER, GL_INT);
+  const ImageF uvs = ReadTexture<float>(uv, w, h, 4, GL_RGBA, GL_FLOAT);
+  Coverage coverage;
+  coverage.width = w;
+  coverage.height = h;
+  const size_t n = size_t(w) * h;
+  coverage.point_in_world.resize(n);
+  coverage.normal_in_world.resize(n);
+  coverage.depth.resize(n);
+  coverage.object_id.resize(n);
+  coverage.triangle.resize(n);
+  coverage.material_id.resize(n);
+  coverage.uv.resize(n);
+  coverage.cos_theta.resize(n);
+  coverage.lit.resize(n);
+  for (size_t i = 0; i < n; ++i) {
+    const float* p = points.data() + 4 * i;
+    const float* q = normals.data() + 4 * i;
+    const int32_t* d = id_image.data() + 4 * i;
+    coverage.object_id[i] = d[0];
+    coverage.point_in_world[i] = Vec3f(p[0], p[1], p[2]);
+    coverage.depth[i] = d[0] >= 0 ? p[3] : std::numeric_limits<float>::infinity();
+    coverage.normal_in_world[i] = Vec3f(q[0], q[1], q[2]);
+    coverage.cos_theta[i] = q[3];
+    coverage.triangle[i] = d[0] >= 0 ? impl_->meshes[d[0]].original_triangle[d[1]] : -1;
+    coverage.material_id[i] = d[2];
+    coverage.lit[i] = static_cast<uint8_t>(d[3]);
+    coverage.uv[i] = Vec2f(uvs.data()[4 * i], uvs.data()[4 * i + 1]);
+  }
+  return coverage;
+}
+
+ImageF ProjectorRenderer::RenderLinearFrame(const PinholeCamera& camera_in, const Rigid3d& proj_from_world,
+                                           const FrameOptions& options) {
+  const int k = std::max(1, options.supersampling);
+  PinholeCamera camera = camera_in;
+  camera.width *= k;
+  camera.height *= k;
+  camera.fx *= k;
+  camera.fy *= k;
+  camera.skew *= k;
+  camera.cx *= k;
+  camera.cy *= k;
+  const int w = camera.width, h = camera.height;
+  double near = 0, far = 0;
+  DepthRangeForBounds(proj_from_world, impl_->bounds, &near, &far);
+  const GlCameraMatrices matrices = MakeGlCameraMatrices(camera, proj_from_world, near, far);
+  GlTexture color = MakeTarget(GL_RGBA32F, w, h);
+  GlRenderbuffer depth;
+  glNamedRenderbufferStorage(depth.id(), GL_DEPTH_COMPONENT32F, w, h);
+  GlFramebuffer framebuffer;
+  glNamedFramebufferTexture(framebuffer.id(), GL_COLOR_ATTACHMENT0, color.id(), 0);
+  glNamedFramebufferRenderbuffer(framebuffer.id(), GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth.id());
+  const float zero[4] = {0, 0, 0, 0};
+  const float one = 1.0f;
+  glClearNamedFramebufferfv(framebuffer.id(), GL_COLOR, 0, zero);
+  glClearNamedFramebufferfv(framebuffer.id(), GL_DEPTH, 0, &one);
+
+  GlTexture weights;
+  const bool has_weights = options.weights != nullptr;
+  if (has_weights) {
+    SL_CHECK(options.weights->width() == camera_in.width && options.weights->height() == camera_in.height);
+    weights = UploadTexture(*options.weights, GL_R32F, false, false);
+  }
+  const GlProgram& program = impl_->frame;
+  program.Use();
+  SetMatrix(program, "clip_from_world", matrices.ClipFromWorld());
+  SetVec3(program, "viewer_position", options.viewer_position);
+  SetVec3(program, "ambient", impl_->appearance.ambient);
+  SetVec3(program, "projector_centre", proj_from_world.InverseOrigin());
+  SetFloat(program, "cos_theta_max", std::cos(options.theta_max_deg * M_PI / 180.0));
+  SetFloat(program, "max_intensity", options.response.max_intensity);
+  SetVec3(program, "gain", options.response.gain);
+  SetInt(program, "has_weights", has_weights ? 1 : 0);
+  SetInt(program, "weight_texture", 1);
+  SetInt(program, "supersampling", k);
+  glBindTextureUnit(1, has_weights ? weights.id() : 0);
+  const auto& lights = impl_->appearance.lights;
+  SetInt(program, "num_lights", static_cast<int>(lights.size()));
+  // Every shadow sampler gets its own unit (2..5) even when unused: a unit must not hold
+  // samplers of two types.
+  for (int i = 0; i < 4; ++i) SetInt(program, "light_shadow_map[" + std::to_string(i) + "]", 2 + i);
+  for (size_t i = 0; i < lights.size(); ++i) {
+    const std::string index = "[" + std::to_string(i) + "]";
+    SetInt(program, "light_is_point" + index, lights[i].type == VirtualLight::Type::kPoint ? 1 : 0);
+    SetVec3(program, "light_position" + index, lights[i].position);
+    SetVec3(program, "light_direction" + index, lights[i].direction);
+    SetVec3(program, "light_intensity" + index, lights[i].intensity);
+    const ShadowMap& map = impl_->shadow_maps[i];
+    SetInt(program, "light_has_shadow" + index, map.size > 0 ? 1 : 0);
+    SetMatrix(program, "light_clip_from_world" + index, map.size > 0 ? map.clip_from_world : Mat4d::Identity());
+    SetFloat(program, "shadow_texel" + index, map.size > 0 ? 1.0 / map.size : 0.0);
+    SetFloat(program, "shadow_normal_offset" + index, ShadowNormalOffset(i));
+    SetInt(program, "light_shadow_map" + index, static_cast<int>(2 + i));
+    glBindTextureUnit(static_cast<GLuint>(2 + i), map.size > 0 ? map.depth.id() : 0);
+  }
+  glBindFramebuffer(GL_FRAMEBUFFER, framebuffer.id());
+  glViewport(0, 0, w, h);
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LESS);
+  impl_->DrawAll([&](size_t m, const GpuGroup& g) {
+    SetFloat(program, "reflectance", impl_->meshes[m].reflectance);
+    impl_->BindMaterial(program, m, g.material_id, 0);
+  });
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  const ImageF rgba = ReadTexture<float>(color, w, h, 4, GL_RGBA, GL_FLOAT);
+  // Box filter k x k samples into one pixel.
+  ImageF linear(camera_in.width, camera_in.height, 3, 0.f);
+  const float norm = 1.0f / float(k * k);
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      for (int c = 0; c < 3; ++c) linear.at(x / k, y / k, c) += norm * rgba.at(x, y, c);
+    }
+  }
+  return linear;
+}
+
+Image16 ProjectorRenderer::EncodeFrame(const ImageF& linear, const PinholeCamera& camera, double brightness,
+                                       const ProjectorResponse& response) {
+  SL_CHECK(linear.width() == camera.width && linear.height() == camera.height && linear.channels() == 3);
+  const int w = camera.width, h = camera.height;
+  GlTexture source = UploadTexture(linear, GL_RGB32F, true, false);
+  GlTexture lut;
+  if (!response.lut.empty()) {
+    ImageF table(static_cast<int>(response.lut.size()), 1, 3);
+    for (size_t i = 0; i < response.lut.size(); ++i) {
+      for (int c = 0; c < 3; ++c) table.at(static_cast<int>(i), 0, c) = static_cast<float>(response.lut[i][c]);
+    }
+    lut = UploadTexture(table, GL_RGB32F, false, false);
+  }
+  GlTexture remap;
+  const bool distorted = !camera.distortion.IsZero();
+  if (distorted) {
+    // Each physical pixel shows what the ideal pinhole frame has where its ray goes.
+    ImageF map(w, h, 2);
+    PinholeCamera ideal = camera;
+    ideal.distortion = LensDistortion();
+    for (int y = 0; y < h; ++y) {
+      for (int x = 0; x < w; ++x) {
+        const Vec3d ray = camera.Unproject(Vec2d(x + 0.5, y + 0.5));
+        const Vec2d ideal_pixel = *ideal.Project(ray);
+        map.at(x, y, 0) = static_cast<float>(ideal_pixel.x());
+        map.at(x, y, 1) = static_cast<float>(h - ideal_pixel.y());  // GL window origin
+      }
+    }
+    remap = UploadTexture(map, GL_RG32F, false, false);
+  }
+  GlTexture target = MakeTarget(GL_RGBA16, w, h);
+  GlFramebuffer framebuffer;
+  glNamedFramebufferTexture(framebuffer.id(), GL_COLOR_ATTACHMENT0, target.id(), 0);
+  const GlProgram& program = impl_->encode;
+  program.Use();
+  SetInt(program, "linear_frame", 0);
+  SetFloat(program, "brightness", brightness);
+  SetFloat(program, "gamma", response.gamma);
+  SetFloat(program, "black_level", response.black_level);
+  SetInt(program, "lut_size", static_cast<int>(response.lut.size()));
+  SetInt(program, "lut", 1);
+  SetInt(program, "has_remap", distorted ? 1 : 0);
+  SetInt(program, "remap", 2);
+  glBindTextureUnit(0, source.id());
+  glBindTextureUnit(1, response.lut.empty() ? 0 : lut.id());
+  glBindTextureUnit(2, distorted ? remap.id() : 0);
+  glBindFramebuffer(GL_FRAMEBUFFER, framebuffer.id());
+  glViewport(0, 0, w, h);
+  glDisable(GL_DEPTH_TEST);
+  glBindVertexArray(impl_->empty_vao.id());
+  glDrawArrays(GL_TRIANGLES, 0, 3);
+  glBindVertexArray(0);
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  const Image16 rgba = ReadTexture<uint16_t>(target, w, h, 4, GL_RGBA, GL_UNSIGNED_SHORT);
+  Image16 frame(w, h, 3);
+  for (size_t i = 0; i < frame.num_pixels(); ++i) {
+    for (int c = 0; c < 3; ++c) frame.values()[3 * i + c] = rgba.values()[4 * i + c];
+  }
+  return frame;
+}
+
+double ProjectorRenderer::ShadowNormalOffset(size_t light) const {
+  const ShadowMap& map = impl_->shadow_maps.at(light);
+  return map.size > 0 ? 3.0 * map.texel_world : 0.0;
+}
+
+ImageF ProjectorRenderer::RenderAlbedo(const PinholeCamera& camera, const Rigid3d& proj_from_world) {
+  const int w = camera.width, h = camera.height;
+  double near = 0, far = 0;
+  DepthRangeForBounds(proj_from_world, impl_->bounds, &near, &far);
+  const GlCameraMatrices matrices = MakeGlCameraMatrices(camera, proj_from_world, near, far);
+  GlTexture color = MakeTarget(GL_RGBA32F, w, h);
+  GlRenderbuffer depth;
+  glNamedRenderbufferStorage(depth.id(), GL_DEPTH_COMPONENT32F, w, h);
+  GlFramebuffer framebuffer;
+  glNamedFramebufferTexture(framebuffer.id(), GL_COLOR_ATTACHMENT0, color.id(), 0);
+  glNamedFramebufferRenderbuffer(framebuffer.id(), GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth.id());
+  const float zero[4] = {0, 0, 0, 0};
+  const float one = 1.0f;
+  glClearNamedFramebufferfv(framebuffer.id(), GL_COLOR, 0, zero);
+  glClearNamedFramebufferfv(framebuffer.id(), GL_DEPTH, 0, &one);
+  const GlProgram& program = impl_->albedo;
+  program.Use();
+  SetMatrix(program, "clip_from_world", matrices.ClipFromWorld());
+  glBindFramebuffer(GL_FRAMEBUFFER, framebuffer.id());
+  glViewport(0, 0, w, h);
+  glEnable(GL_DEPTH_TEST);
+  impl_->DrawAll([&](size_t m, const GpuGroup& g) { impl_->BindMaterial(program, m, g.material_id, 0); });
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  const ImageF rgba = ReadTexture<float>(color, w, h, 4, GL_RGBA, GL_FLOAT);
+  ImageF out(w, h, 3);
+  for (size_t i = 0; i < out.num_pixels(); ++i) {
+    for (int c = 0; c < 3; ++c) out.values()[3 * i + c] = rgba.values()[4 * i + c];
+  }
+  return out;
+}
+
+}  // namespace shaderlamps

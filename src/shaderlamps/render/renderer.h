@@ -1,0 +1,65 @@
+// The projector renderer (paper §3-4): for one projector, a coverage pass (what each pixel
+// lights, as blending/ needs it) and the frame pass (virtual appearance with the viewer as the
+// shading view, virtual shadows from shadow maps with filtered edges, radiance adjustment,
+// blend weights), then an encoding pass (global brightness, the projector's response, lens
+// pre-distortion) to the 16-bit frame the projector shows. The formulas are shading/'s.
+//
+// Needs a current OpenGL 4.5 core context (HeadlessGlContext, or a window's) for its whole
+// life. Meshes are in the world frame; images come back with row 0 = top.
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "shaderlamps/blending/coverage.h"
+#include "shaderlamps/geometry/triangle_mesh.h"
+#include "shaderlamps/image/image.h"
+#include "shaderlamps/shading/appearance.h"
+
+namespace shaderlamps {
+
+struct FrameOptions {
+  Vec3d viewer_position = Vec3d::Zero();  // the shading view
+  double theta_max_deg = 60.0;
+  ProjectorResponse response;
+  const ImageF* weights = nullptr;  // 1 channel at the projector's resolution; null = all 1
+  int supersampling = 1;            // k x k samples per pixel, box-filtered
+};
+
+struct RendererOptions {
+  // Texels per side of each light's shadow map, which frames the scene's bounding sphere.
+  int shadow_map_size = 4096;
+};
+
+class ProjectorRenderer {
+ public:
+  // meshes[i] with reflectance[i]; appearance.materials[i] matches meshes[i]'s groups.
+  ProjectorRenderer(const std::vector<TriangleMesh>& meshes, const std::vector<double>& reflectance,
+                    const ResolvedAppearance& appearance, const RendererOptions& options = {});
+  ~ProjectorRenderer();
+  ProjectorRenderer(const ProjectorRenderer&) = delete;
+  ProjectorRenderer& operator=(const ProjectorRenderer&) = delete;
+
+  // The GL producer of Coverage (same fields as ComputeCoverageRayCast).
+  Coverage RenderCoverage(const PinholeCamera& camera, const Rigid3d& proj_from_world, double theta_max_deg);
+
+  // Unscaled linear values v (global brightness s = 1), 3 channels, 0 where unlit.
+  ImageF RenderLinearFrame(const PinholeCamera& camera, const Rigid3d& proj_from_world, const FrameOptions& options);
+
+  // Drive values: s * v through the response, pre-distorted for the camera's lens.
+  Image16 EncodeFrame(const ImageF& linear, const PinholeCamera& camera, double brightness,
+                      const ProjectorResponse& response);
+
+  // The world distance a shadow lookup moves a point along its normal for light `i` (0 for a
+  // light without shadows). CPU shadow tests that should agree with the renderer use the same.
+  double ShadowNormalOffset(size_t light) const;
+
+  // The bare textured render (albedo only), for the benchmark's baseline.
+  ImageF RenderAlbedo(const PinholeCamera& camera, const Rigid3d& proj_from_world);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace shaderlamps

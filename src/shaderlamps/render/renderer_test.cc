@@ -1,0 +1,238 @@
+#include "shaderlamps/render/renderer.h"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "shaderlamps/blending/coverage.h"
+#include "shaderlamps/geometry/builtin_objects.h"
+#include "shaderlamps/render/gl_context.h"
+#include "shaderlamps/render/shader.h"
+#include "shaderlamps/shading/shading.h"
+
+namespace shaderlamps {
+namespace {
+
+HeadlessGlContext& Context() {
+  static HeadlessGlContext context;
+  context.MakeCurrent();
+  return context;
+}
+
+struct TestScene {
+  Project project;
+  std::vector<TriangleMesh> meshes;
+  std::vector<double> reflectance;
+  ResolvedAppearance appearance;
+  RayCaster caster;
+  PinholeCamera camera;
+  Rigid3d proj_from_world;
+};
+
+// An example project with its first projector reduced to 160 x 120.
+std::unique_ptr<TestScene> LoadScene(const std::string& example) {
+  auto scene = std::make_unique<TestScene>();
+  scene->project = ReadProject(std::string(SL_SOURCE_DIR) + "/examples/" + example);
+  std::vector<std::vector<std::string>> groups;
+  for (const PhysicalObject& object : scene->project.objects) {
+    TriangleMesh mesh = *MakeBuiltinObject(object.builtin);
+    mesh.Transform(object.world_from_object);
+    groups.push_back(mesh.material_names);
+    scene->caster.AddMesh(mesh);
+    scene->meshes.push_back(std::move(mesh));
+    scene->reflectance.push_back(object.reflectance);
+  }
+  scene->caster.Commit();
+  scene->appearance = ResolveAppearance(scene->project, groups, 64);
+  const Projector& p = scene->project.projectors[0];
+  const double s = 160.0 / p.width;
+  scene->camera = *p.intrinsics;
+  scene->camera.width = 160;
+  scene->camera.height = 120;
+  scene->camera.fx *= s;
+  scene->camera.fy *= s;
+  scene->camera.cx *= s;
+  scene->camera.cy *= s;
+  scene->proj_from_world = *p.proj_from_world;
+  return scene;
+}
+
+TEST(ProjectorRenderer, CoveragePassAgreesWithTheCpuRayCaster) {
+  Context();
+  for (const char* example : {"vase_2proj.json", "palace_3proj.json", "wall_occluder_2proj.json"}) {
+    const auto scene = LoadScene(example);
+    ProjectorRenderer renderer(scene->meshes, scene->reflectance, scene->appearance);
+    const Coverage gl = renderer.RenderCoverage(scene->camera, scene->proj_from_world, 60.0);
+    const Coverage cpu = ComputeCoverageRayCast(scene->caster, scene->camera, scene->proj_from_world);
+    const double size = scene->meshes[0].Bounds().sizes().norm();
+    size_t agree = 0, both_hit = 0, close = 0, hits = 0;
+    for (size_t i = 0; i < gl.lit.size(); ++i) {
+      agree += gl.Hit(i) == cpu.Hit(i) && gl.lit[i] == cpu.lit[i];
+      hits += cpu.Hit(i);
+      if (gl.Hit(i) && cpu.Hit(i)) {
+        ++both_hit;
+        close += (gl.point_in_world[i] - cpu.point_in_world[i]).norm() < 1e-4 * size;
+      }
+    }
+    const double agreement = double(agree) / gl.lit.size();
+    const double closeness = double(close) / both_hit;
+    std::printf("%s: hit and lit agree on %.2f%% of pixels; points within 1e-4 of the scene size on %.2f%% of %zu hits\n",
+                example, 100 * agreement, 100 * closeness, both_hit);
+    EXPECT_GT(hits, 1000u) << example;
+    EXPECT_GE(agreement, 0.99) << example;
+    EXPECT_GE(closeness, 0.99) << example;
+  }
+}
+
+// The CPU reference of one lit coverage pixel: shading/ formulas with ray-cast shadows from
+// the point moved along its normal by the renderer's normal offset (the same shadow test).
+double ReferenceDrive(const TestScene& scene, const Coverage& c, size_t i, int channel, const Vec3d& viewer,
+                      const ProjectorResponse& response, double brightness, const ProjectorRenderer& renderer,
+                      Vec3d* linear_out) {
+  const Vec3d point = c.point_in_world[i].cast<double>(), normal = c.normal_in_world[i].cast<double>();
+  const ResolvedMaterial& material = scene.appearance.materials[c.object_id[i]][c.material_id[i]];
+  SurfaceMaterial surface = material.material;
+  surface.albedo = AlbedoAt(material, c.uv[i].cast<double>());
+  std::vector<LightAtPoint> lights;
+  for (size_t l = 0; l < scene.appearance.lights.size(); ++l) {
+    const VirtualLight& light = scene.appearance.lights[l];
+    double visibility = 1.0;
+    if (light.shadows) {
+      Ray ray;
+      ray.origin = (point + std::max(1e-4, renderer.ShadowNormalOffset(l)) * normal).cast<float>();
+      if (light.type == VirtualLight::Type::kPoint) {
+        ray.direction = (light.position - point).cast<float>();
+        ray.t_far = 1.0f;
+      } else {
+        ray.direction = (-light.direction).cast<float>();
+      }
+      visibility = scene.caster.Occluded(ray) ? 0.0 : 1.0;
+    }
+    lights.push_back(EvaluateLight(light, point, visibility));
+  }
+  const Vec3d radiance = ShadeVirtual(point, normal, viewer, surface, lights, scene.appearance.ambient);
+  const Vec3d intensity = RequiredIntensity(radiance, point, normal, scene.proj_from_world.InverseOrigin(),
+                                            scene.reflectance[c.object_id[i]], std::cos(60.0 * M_PI / 180.0));
+  const Vec3d linear = LinearValue(intensity, 1.0, brightness, response);
+  if (linear_out) *linear_out = linear;
+  return EncodeDrive(linear[channel], channel, response);
+}
+
+TEST(ProjectorRenderer, FramePassEqualsTheCpuReferenceAtTheCoveragePoints) {
+  Context();
+  for (const char* example : {"vase_2proj.json", "palace_3proj.json"}) {
+    const auto scene = LoadScene(example);
+    // Shadow maps fine enough that their texels are well below the palace's smallest relief
+    // (the 6 mm arches): 2048 agrees on 98.5 %, 4096 on 99.1 %, 8192 on 99.6 % of lit pixels.
+    RendererOptions renderer_options;
+    renderer_options.shadow_map_size = 8192;
+    ProjectorRenderer renderer(scene->meshes, scene->reflectance, scene->appearance, renderer_options);
+    const Coverage coverage = renderer.RenderCoverage(scene->camera, scene->proj_from_world, 60.0);
+    FrameOptions options;
+    options.viewer_position = scene->project.viewers[0].position;
+    options.response = scene->project.projectors[0].response;
+    const ImageF linear = renderer.RenderLinearFrame(scene->camera, scene->proj_from_world, options);
+    // s from the frame itself (the 99.9th percentile fits), as the render job does.
+    std::vector<double> values;
+    for (float v : linear.values()) values.push_back(v);
+    const double s = AutomaticBrightnessScale(values, 99.9);
+    const Image16 frame = renderer.EncodeFrame(linear, scene->camera, s, options.response);
+    size_t lit = 0, within = 0;
+    double worst = 0;
+    for (int y = 0; y < scene->camera.height; ++y) {
+      for (int x = 0; x < scene->camera.width; ++x) {
+        const size_t i = coverage.Index(x, y);
+        if (!coverage.lit[i]) continue;
+        ++lit;
+        bool ok = true;
+        for (int c = 0; c < 3; ++c) {
+          const double reference = ReferenceDrive(*scene, coverage, i, c, options.viewer_position, options.response, s, renderer, nullptr);
+          const double rendered = frame.at(x, y, c) / 65535.0;
+          worst = std::max(worst, std::abs(rendered - reference));
+          ok = ok && std::abs(rendered - reference) <= 1.0 / 255.0;
+        }
+        within += ok;
+      }
+    }
+    const double share = double(within) / lit;
+    std::printf("%s: %.2f%% of %zu lit pixels within 1/255 of the CPU reference (worst %.3f), s = %.4g\n",
+                example, 100 * share, lit, worst, s);
+    EXPECT_GT(lit, 1000u);
+    EXPECT_GE(share, 0.995) << example;
+  }
+}
+
+TEST(ProjectorRenderer, EncodingMatchesTheResponseForGammaAndLut) {
+  Context();
+  const auto scene = LoadScene("vase_2proj.json");
+  ProjectorRenderer renderer(scene->meshes, scene->reflectance, scene->appearance);
+  PinholeCamera camera = scene->camera;
+  ImageF ramp(camera.width, camera.height, 3);
+  for (int y = 0; y < ramp.height(); ++y) {
+    for (int x = 0; x < ramp.width(); ++x) {
+      for (int c = 0; c < 3; ++c) ramp.at(x, y, c) = float((x + 0.3 * c * y) / ramp.width());
+    }
+  }
+  ProjectorResponse gamma;
+  gamma.gamma = 2.4;
+  gamma.black_level = 0.02;
+  ProjectorResponse lut = gamma;
+  for (int i = 0; i <= 32; ++i) lut.lut.push_back({std::pow(i / 32.0, 2.0), std::pow(i / 32.0, 2.3), i / 32.0});
+  for (const ProjectorResponse& response : {gamma, lut}) {
+    const Image16 frame = renderer.EncodeFrame(ramp, camera, 0.9, response);
+    double worst = 0;
+    for (int y = 0; y < ramp.height(); ++y) {
+      for (int x = 0; x < ramp.width(); ++x) {
+        for (int c = 0; c < 3; ++c) {
+          const double expected = EncodeDrive(0.9 * ramp.at(x, y, c), c, response);
+          worst = std::max(worst, std::abs(frame.at(x, y, c) / 65535.0 - expected));
+        }
+      }
+    }
+    EXPECT_LT(worst, 2e-4) << (response.lut.empty() ? "gamma" : "lut");
+  }
+}
+
+TEST(ProjectorRenderer, LensDistortionIsPreDistortedSoPhysicalPixelsLandRight) {
+  Context();
+  const auto scene = LoadScene("vase_2proj.json");
+  ProjectorRenderer renderer(scene->meshes, scene->reflectance, scene->appearance);
+  PinholeCamera camera = scene->camera;
+  camera.distortion = {-0.2, 0.05, 0, 0};
+  // A frame whose value is its own ideal (pinhole) x coordinate: after pre-distortion, each
+  // physical pixel must show the ideal x where its distorted ray goes.
+  ImageF ideal_x(camera.width, camera.height, 3);
+  for (int y = 0; y < camera.height; ++y) {
+    for (int x = 0; x < camera.width; ++x) {
+      for (int c = 0; c < 3; ++c) ideal_x.at(x, y, c) = float((x + 0.5) / camera.width);
+    }
+  }
+  ProjectorResponse linear_response;
+  linear_response.gamma = 1.0;
+  const Image16 frame = renderer.EncodeFrame(ideal_x, camera, 1.0, linear_response);
+  PinholeCamera ideal = camera;
+  ideal.distortion = LensDistortion();
+  double worst = 0;
+  for (int y = 10; y < camera.height - 10; y += 7) {
+    for (int x = 10; x < camera.width - 10; x += 7) {
+      const Vec3d ray = camera.Unproject(Vec2d(x + 0.5, y + 0.5));
+      const double expected = ideal.Project(ray)->x() / camera.width;
+      if (expected < 0.02 || expected > 0.98) continue;
+      worst = std::max(worst, std::abs(frame.at(x, y, 0) / 65535.0 - expected));
+    }
+  }
+  EXPECT_LT(worst, 2e-3);
+}
+
+TEST(GlProgram, MissingShaderIsNamed) {
+  Context();
+  try {
+    GlProgram program({"mesh.vert"}, {"no_such.frag"});
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("no_such.frag"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace shaderlamps

@@ -1,0 +1,122 @@
+#include "shaderlamps/render/shader.h"
+
+#include <algorithm>
+#include <regex>
+#include <stdexcept>
+#include <utility>
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+namespace shaderlamps {
+namespace {
+
+const char* Find(const std::string& name) {
+  for (const ShaderSource& s : EmbeddedShaderSources()) {
+    if (name == s.name) return s.text;
+  }
+  throw std::runtime_error(fmt::format("shader '{}' is not embedded", name));
+}
+
+// Mesa and NVIDIA report "<string>:<line>(<column>)" or "<string>(<line>)"; map the source
+// string number back to its file.
+std::string NameLines(const std::string& log, const std::vector<std::string>& files) {
+  std::string out;
+  const std::regex location(R"((\d+)[:(](\d+)\)?)");
+  size_t start = 0;
+  while (start < log.size()) {
+    size_t end = log.find('\n', start);
+    if (end == std::string::npos) end = log.size();
+    std::string line = log.substr(start, end - start);
+    std::smatch m;
+    if (std::regex_search(line, m, location) && m.position(0) == 0) {
+      const size_t index = std::stoul(m[1]);
+      if (index < files.size()) line = fmt::format("{}:{}{}", files[index], m[2].str(), m.suffix().str());
+    }
+    if (!line.empty()) out += line + "\n";
+    start = end + 1;
+  }
+  return out;
+}
+
+GLuint Compile(GLenum stage, const std::vector<std::string>& files) {
+  std::vector<std::string> texts;
+  for (size_t i = 0; i < files.size(); ++i) {
+    // Every file after the first restarts line numbering, tagged with its string number.
+    std::string text = i > 0 ? fmt::format("#line 1 {}\n", i) : std::string();
+    text.append(Find(files[i]));
+    texts.push_back(std::move(text));
+  }
+  std::vector<const char*> pointers;
+  for (const std::string& t : texts) pointers.push_back(t.c_str());
+  const GLuint shader = glCreateShader(stage);
+  glShaderSource(shader, static_cast<GLsizei>(pointers.size()), pointers.data(), nullptr);
+  glCompileShader(shader);
+  GLint ok = 0;
+  glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
+  if (!ok) {
+    GLint length = 0;
+    glGetShaderiv(shader, GL_INFO_LOG_LENGTH, &length);
+    std::string log(std::max(length, 1), '\0');
+    glGetShaderInfoLog(shader, length, nullptr, log.data());
+    glDeleteShader(shader);
+    throw std::runtime_error("shader compile error:\n" + NameLines(log.c_str(), files));
+  }
+  return shader;
+}
+
+}  // namespace
+
+GlProgram::GlProgram(const std::vector<std::string>& vertex_files, const std::vector<std::string>& fragment_files) {
+  const GLuint vertex = Compile(GL_VERTEX_SHADER, vertex_files);
+  GLuint fragment = 0;
+  try {
+    fragment = Compile(GL_FRAGMENT_SHADER, fragment_files);
+  } catch (...) {
+    glDeleteShader(vertex);
+    throw;
+  }
+  id_ = glCreateProgram();
+  glAttachShader(id_, vertex);
+  glAttachShader(id_, fragment);
+  glLinkProgram(id_);
+  glDeleteShader(vertex);
+  glDeleteShader(fragment);
+  GLint ok = 0;
+  glGetProgramiv(id_, GL_LINK_STATUS, &ok);
+  if (!ok) {
+    GLint length = 0;
+    glGetProgramiv(id_, GL_INFO_LOG_LENGTH, &length);
+    std::string log(std::max(length, 1), '\0');
+    glGetProgramInfoLog(id_, length, nullptr, log.data());
+    glDeleteProgram(id_);
+    id_ = 0;
+    throw std::runtime_error(fmt::format("shader link error ({} + {}): {}", fmt::join(vertex_files, "+"),
+                                         fmt::join(fragment_files, "+"), log.c_str()));
+  }
+}
+
+GlProgram::~GlProgram() {
+  if (id_ != 0) glDeleteProgram(id_);
+}
+
+GlProgram::GlProgram(GlProgram&& other) noexcept : id_(std::exchange(other.id_, 0)), locations_(std::move(other.locations_)) {}
+
+GlProgram& GlProgram::operator=(GlProgram&& other) noexcept {
+  if (this != &other) {
+    if (id_ != 0) glDeleteProgram(id_);
+    id_ = std::exchange(other.id_, 0);
+    locations_ = std::move(other.locations_);
+  }
+  return *this;
+}
+
+GLint GlProgram::Location(const std::string& name) const {
+  auto it = locations_.find(name);
+  if (it != locations_.end()) return it->second;
+  const GLint location = glGetUniformLocation(id_, name.c_str());
+  locations_.emplace(name, location);
+  return location;
+}
+
+}  // namespace shaderlamps

@@ -1,0 +1,43 @@
+// GLSL programs from the shader files embedded at build time (render/shaders/*.vert, *.frag,
+// *.glsl; cmake/EmbedShaders.cmake). A stage may be several files concatenated (a shared
+// *.glsl first); compile and link errors name the shader file and line.
+#pragma once
+
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "shaderlamps/render/gl.h"
+
+namespace shaderlamps {
+
+struct ShaderSource {
+  const char* name;
+  const char* text;
+};
+
+// Every embedded shader file (generated source).
+const std::vector<ShaderSource>& EmbeddedShaderSources();
+
+class GlProgram {
+ public:
+  // Throws std::runtime_error "frame.frag:12: error: ..." on compile or link errors, or if a
+  // file is not embedded.
+  GlProgram(const std::vector<std::string>& vertex_files, const std::vector<std::string>& fragment_files);
+  ~GlProgram();
+  GlProgram(GlProgram&& other) noexcept;
+  GlProgram& operator=(GlProgram&& other) noexcept;
+  GlProgram(const GlProgram&) = delete;
+  GlProgram& operator=(const GlProgram&) = delete;
+
+  GLuint id() const { return id_; }
+  void Use() const { glUseProgram(id_); }
+  // -1 for uniforms the compiler removed (setting them is then a no-op, as in GL).
+  GLint Location(const std::string& name) const;
+
+ private:
+  GLuint id_ = 0;
+  mutable std::unordered_map<std::string, GLint> locations_;
+};
+
+}  // namespace shaderlamps

@@ -1,0 +1,3 @@
+#version 450 core
+// Shadow-map pass: depth only.
+void main() {}

@@ -1,0 +1,85 @@
+// Frame pass: virtual appearance (shading view = the viewer) x radiance adjustment x blend
+// weight, as the unscaled linear value v (global scale s = 1); encode.frag applies s and the
+// projector's response.
+in vec3 v_position;
+in vec3 v_normal;
+in vec2 v_uv;
+
+uniform vec3 albedo;
+uniform bool has_texture;
+uniform sampler2D albedo_texture;
+uniform vec3 specular;
+uniform float shininess;
+uniform float reflectance;
+uniform vec3 viewer_position;
+uniform vec3 ambient;
+
+const int kMaxLights = 4;
+uniform int num_lights;
+uniform int light_is_point[kMaxLights];
+uniform vec3 light_position[kMaxLights];
+uniform vec3 light_direction[kMaxLights];
+uniform vec3 light_intensity[kMaxLights];
+uniform int light_has_shadow[kMaxLights];
+uniform mat4 light_clip_from_world[kMaxLights];
+uniform sampler2DShadow light_shadow_map[kMaxLights];
+uniform float shadow_texel[kMaxLights];
+uniform float shadow_normal_offset[kMaxLights];  // world units, about 1.5 shadow texels
+
+uniform vec3 projector_centre;
+uniform float cos_theta_max;
+uniform float max_intensity;
+uniform vec3 gain;
+uniform bool has_weights;
+uniform int supersampling;
+uniform sampler2D weight_texture;
+
+layout(location = 0) out vec4 out_linear;
+
+// Percentage-closer filtering over 3 x 3 bilinear taps: soft, filtered shadow edges.
+// Normal-offset lookup: the point is moved along the normal by about a texel so that a
+// sloped surface does not shadow itself between the filter taps (acne).
+float ShadowVisibility(int i, vec3 point, vec3 normal) {
+  if (light_has_shadow[i] == 0) return 1.0;
+  vec4 clip = light_clip_from_world[i] * vec4(point + shadow_normal_offset[i] * normal, 1.0);
+  vec3 ndc = clip.xyz / clip.w;
+  vec3 coord = ndc * 0.5 + 0.5;
+  if (any(lessThan(coord, vec3(0.0))) || any(greaterThan(coord, vec3(1.0)))) return 1.0;
+  float sum = 0.0;
+  for (int dy = -1; dy <= 1; ++dy) {
+    for (int dx = -1; dx <= 1; ++dx) {
+      sum += texture(light_shadow_map[i], vec3(coord.xy + vec2(dx, dy) * shadow_texel[i], coord.z));
+    }
+  }
+  return sum / 9.0;
+}
+
+void main() {
+  vec3 n = normalize(v_normal);
+  if (!gl_FrontFacing) {
+    out_linear = vec4(0.0);
+    return;
+  }
+  vec3 base = albedo;
+  if (has_texture) base *= texture(albedo_texture, v_uv).rgb;
+  vec3 to_viewer = normalize(viewer_position - v_position);
+  vec3 radiance = ambient * base;
+  for (int i = 0; i < num_lights; ++i) {
+    vec3 direction;
+    vec3 irradiance;
+    if (light_is_point[i] != 0) {
+      vec3 to_light = light_position[i] - v_position;
+      float d2 = max(dot(to_light, to_light), 1e-12);
+      direction = to_light / sqrt(d2);
+      irradiance = light_intensity[i] / d2;
+    } else {
+      direction = -normalize(light_direction[i]);
+      irradiance = light_intensity[i];
+    }
+    radiance += ShadeLight(v_position, n, to_viewer, base, specular, shininess, direction, irradiance,
+                           ShadowVisibility(i, v_position, n));
+  }
+  vec3 intensity = RequiredIntensity(radiance, v_position, n, projector_centre, reflectance, cos_theta_max);
+  float weight = has_weights ? texelFetch(weight_texture, ivec2(gl_FragCoord.xy) / supersampling, 0).r : 1.0;
+  out_linear = vec4(weight / max_intensity * intensity / gain, 1.0);
+}

@@ -1,0 +1,42 @@
+// The virtual appearance of a project resolved for rendering: for each material group of
+// each physical object, its SurfaceMaterial and texture image (linear RGB; built-in
+// procedural textures or image files, sRGB-decoded). Shared by the GL renderer and the CPU
+// reference, so both shade with the same inputs.
+#pragma once
+
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "shaderlamps/image/image.h"
+#include "shaderlamps/scene/project.h"
+#include "shaderlamps/shading/shading.h"
+
+namespace shaderlamps {
+
+struct ResolvedMaterial {
+  std::string group;
+  SurfaceMaterial material;                 // albedo = the material's colour (texture multiplies it)
+  std::shared_ptr<const ImageF> texture;    // null: no texture
+};
+
+struct ResolvedAppearance {
+  // materials[object][material id of that object's mesh]
+  std::vector<std::vector<ResolvedMaterial>> materials;
+  Vec3d ambient = Vec3d::Zero();
+  std::vector<VirtualLight> lights;
+};
+
+// `group_names[object]` are the material groups of each object's mesh. Groups without an
+// entry in the project get the default material (albedo 0.8, no texture). Throws InputError
+// for unreadable texture files.
+ResolvedAppearance ResolveAppearance(const Project& project,
+                                     const std::vector<std::vector<std::string>>& group_names,
+                                     int builtin_texture_size = 256);
+
+// The albedo at a surface point: colour times the texture at uv (bilinear, repeating; v = 0
+// at the bottom row), as GL samples it with GL_LINEAR and GL_REPEAT.
+Vec3d AlbedoAt(const ResolvedMaterial& material, const Vec2d& uv);
+
+}  // namespace shaderlamps
