@@ -5,6 +5,8 @@
 #include <limits>
 #include <numeric>
 
+#include <fmt/format.h>
+
 #include "shaderlamps/core/check.h"
 #include "shaderlamps/render/gl.h"
 #include "shaderlamps/render/gl_objects.h"
@@ -388,9 +390,9 @@ ImageF ProjectorRenderer::RenderLinearFrame(const PinholeCamera& camera_in, cons
   SetInt(program, "num_lights", static_cast<int>(lights.size()));
   // Every shadow sampler gets its own unit (2..5) even when unused: a unit must not hold
   // samplers of two types.
-  for (int i = 0; i < 4; ++i) SetInt(program, "light_shadow_map[" + std::to_string(i) + "]", 2 + i);
+  for (int i = 0; i < 4; ++i) SetInt(program, fmt::format("light_shadow_map[{}]", i), 2 + i);
   for (size_t i = 0; i < lights.size(); ++i) {
-    const std::string index = "[" + std::to_string(i) + "]";
+    const std::string index = fmt::format("[{}]", i);
     SetInt(program, "light_is_point" + index, lights[i].type == VirtualLight::Type::kPoint ? 1 : 0);
     SetVec3(program, "light_position" + index, lights[i].position);
     SetVec3(program, "light_direction" + index, lights[i].direction);
