@@ -161,6 +161,20 @@ TEST(Calibrate, BadInputIsOneLine) {
   EXPECT_EQ(nan.err, "error: " + kBroken + "nan.csv:2: column 'z' is 'nan', expected a finite number\n");
 }
 
+TEST(Render, WritesFramesAndReportsBrightness) {
+  const std::string out = CliDir() + "/frames";
+  const Result r = RunBinary("render " + std::string(SL_SOURCE_DIR) + "/examples/wall_occluder_2proj.json --out " + out);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("global brightness s = "), std::string::npos) << r.out;
+  for (const char* name : {"left", "right"}) {
+    EXPECT_TRUE(std::filesystem::exists(out + "/frame_" + name + ".png"));
+    EXPECT_TRUE(std::filesystem::exists(out + "/linear_" + name + ".exr"));
+  }
+  const Result bad = RunBinary("render " + std::string(SL_SOURCE_DIR) + "/examples/wall_occluder_2proj.json --viewer 1,2 --out " + out);
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_EQ(bad.err, "error: --viewer: '1,2' is not x,y,z (metres)\n");
+}
+
 TEST(Cli, UnknownSubcommandIsAnError) {
   EXPECT_NE(RunBinary("frobnicate").exit_code, 0);
   EXPECT_NE(RunBinary("").exit_code, 0);

@@ -41,7 +41,15 @@ struct BlendCommandOptions {
   std::optional<double> scanline_z;
 };
 
+struct RenderCommandOptions {
+  std::string project_file;
+  std::string out_dir = "out/frames";
+  std::string viewer;  // "x,y,z", empty: the project's first viewer
+  std::optional<double> brightness;
+};
+
 int RunInspect(const InspectOptions& options);
+int RunRender(const RenderCommandOptions& options);
 int RunBlend(const BlendCommandOptions& options);
 int RunCalibrate(const CalibrateCommandOptions& options);
 int RunDemo(const DemoOptions& options);

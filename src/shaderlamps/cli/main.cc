@@ -47,6 +47,13 @@ int main(int argc, char** argv) {
   blend_cmd->add_option("--out", blend.out_dir, "Output directory")->capture_default_str();
   blend_cmd->add_option("--scanline-z", blend.scanline_z, "Height (m) of the method-comparison scanline");
 
+  RenderCommandOptions render;
+  CLI::App* render_cmd = app.add_subcommand("render", "Render every projector's frame (OpenGL)");
+  render_cmd->add_option("project", render.project_file, "Project .json")->required();
+  render_cmd->add_option("--out", render.out_dir, "Output directory")->capture_default_str();
+  render_cmd->add_option("--viewer", render.viewer, "Viewer position x,y,z (the shading view)");
+  render_cmd->add_option("--brightness", render.brightness, "Global brightness s (default: automatic)");
+
   DemoOptions demo;
   CLI::App* demo_cmd = app.add_subcommand("demo", "Run the main job on the built-in objects");
   demo_cmd->add_option("--out", demo.out_dir, "Output directory")->capture_default_str();
@@ -64,6 +71,7 @@ int main(int argc, char** argv) {
     if (*inspect_cmd) return RunInspect(inspect);
     if (*calibrate_cmd) return RunCalibrate(calibrate);
     if (*blend_cmd) return RunBlend(blend);
+    if (*render_cmd) return RunRender(render);
     if (*demo_cmd) return RunDemo(demo);
   } catch (const InputError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());

@@ -16,19 +16,7 @@ namespace {
 // The example project with its projectors reduced to 256 x 192 (same field of view).
 Project SmallExample(const std::string& name) {
   Project project = ReadProject(std::string(SL_SOURCE_DIR) + "/examples/" + name);
-  for (Projector& p : project.projectors) {
-    const double s = 256.0 / p.width;
-    p.width = 256;
-    p.height = static_cast<int>(std::lround(p.height * s));
-    PinholeCamera& c = *p.intrinsics;
-    c.width = p.width;
-    c.height = p.height;
-    c.fx *= s;
-    c.fy *= s;
-    c.cx *= s;
-    c.cy *= s;
-    c.skew *= s;
-  }
+  for (Projector& p : project.projectors) p.Resize(256);
   return project;
 }
 

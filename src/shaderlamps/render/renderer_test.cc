@@ -44,15 +44,9 @@ std::unique_ptr<TestScene> LoadScene(const std::string& example) {
   }
   scene->caster.Commit();
   scene->appearance = ResolveAppearance(scene->project, groups, 64);
-  const Projector& p = scene->project.projectors[0];
-  const double s = 160.0 / p.width;
+  Projector& p = scene->project.projectors[0];
+  p.Resize(160);
   scene->camera = *p.intrinsics;
-  scene->camera.width = 160;
-  scene->camera.height = 120;
-  scene->camera.fx *= s;
-  scene->camera.fy *= s;
-  scene->camera.cx *= s;
-  scene->camera.cy *= s;
   scene->proj_from_world = *p.proj_from_world;
   return scene;
 }

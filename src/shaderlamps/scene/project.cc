@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include "shaderlamps/core/check.h"
 #include "shaderlamps/geometry/builtin_objects.h"
 #include "shaderlamps/image/procedural_texture.h"
 
@@ -231,6 +232,23 @@ PinholeCamera Viewer::Camera() const {
 }
 
 Rigid3d Viewer::CamFromWorld() const { return LookAt(position, target, up); }
+
+void Projector::Resize(int new_width) {
+  SL_CHECK_GT(new_width, 0);
+  const double s = double(new_width) / width;
+  width = new_width;
+  height = std::max(1, static_cast<int>(std::lround(height * s)));
+  if (intrinsics) {
+    PinholeCamera& c = *intrinsics;
+    c.width = width;
+    c.height = height;
+    c.fx *= s;
+    c.fy *= s;
+    c.cx *= s;
+    c.cy *= s;
+    c.skew *= s;
+  }
+}
 
 std::string Project::Resolve(const std::string& path) const { return ResolveAgainst(base_dir, path); }
 

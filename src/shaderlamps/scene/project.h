@@ -76,6 +76,9 @@ struct Projector {
   nlohmann::json report;  // calibration report, kept as written
 
   bool IsCalibrated() const { return intrinsics.has_value() && proj_from_world.has_value(); }
+  // The same projector at `new_width` pixels wide (same field of view, aspect kept): for
+  // quick runs and small test frames.
+  void Resize(int new_width);
   Vec3d CentreInWorld() const { return proj_from_world->InverseOrigin(); }
 };
 

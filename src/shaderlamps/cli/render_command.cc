@@ -1,0 +1,45 @@
+#include <algorithm>
+#include <cstdio>
+#include <regex>
+
+#include <fmt/format.h>
+
+#include "shaderlamps/cli/commands.h"
+#include "shaderlamps/core/error.h"
+#include "shaderlamps/core/logging.h"
+#include "shaderlamps/pipeline/render_job.h"
+
+namespace shaderlamps {
+
+int RunRender(const RenderCommandOptions& options) {
+  RenderJobOptions job;
+  job.out_dir = options.out_dir;
+  job.brightness = options.brightness;
+  if (options.brightness && !(*options.brightness > 0)) throw InputError("--brightness", "expected a number > 0");
+  if (!options.viewer.empty()) {
+    const std::regex number(R"(\s*([-+0-9.eE]+)\s*,\s*([-+0-9.eE]+)\s*,\s*([-+0-9.eE]+)\s*)");
+    std::smatch m;
+    if (!std::regex_match(options.viewer, m, number)) {
+      throw InputError("--viewer", fmt::format("'{}' is not x,y,z (metres)", options.viewer));
+    }
+    try {
+      job.viewer_position = Vec3d(std::stod(m[1]), std::stod(m[2]), std::stod(m[3]));
+    } catch (const std::exception&) {
+      throw InputError("--viewer", fmt::format("'{}' is not x,y,z (metres)", options.viewer));
+    }
+  }
+  const Project project = ReadProject(options.project_file);
+  const RenderJobReport report = RunRenderJob(project, job);
+  std::printf("global brightness s = %.6g (%s)\n", report.brightness,
+              report.automatic_brightness ? fmt::format("automatic, {}th percentile fits", project.render.clip_percentile).c_str() : "set");
+  std::printf("%-16s %12s %16s\n", "projector", "lit pixels", "clipped pixels");
+  for (const ProjectorFrame& f : report.frames) {
+    std::printf("%-16s %12zu %9zu (%.2f%%)\n", f.name.c_str(), f.lit_pixels, f.clipped_pixels,
+                100.0 * f.clipped_pixels / std::max<size_t>(f.lit_pixels, 1));
+  }
+  LogInfo("wrote {}/frame_<projector>.png, linear_<projector>.exr, weight_<projector>.exr, render.json ({})",
+          options.out_dir, report.gl_description);
+  return 0;
+}
+
+}  // namespace shaderlamps

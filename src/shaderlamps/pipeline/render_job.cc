@@ -1,0 +1,124 @@
+#include "shaderlamps/pipeline/render_job.h"
+
+#include <filesystem>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "shaderlamps/core/error.h"
+#include "shaderlamps/core/json.h"
+#include "shaderlamps/core/progress.h"
+#include "shaderlamps/core/timer.h"
+#include "shaderlamps/image/image_io.h"
+#include "shaderlamps/pipeline/physical_scene.h"
+#include "shaderlamps/render/gl_context.h"
+#include "shaderlamps/render/renderer.h"
+#include "shaderlamps/shading/appearance.h"
+#include "shaderlamps/shading/shading.h"
+
+namespace shaderlamps {
+
+RenderJobReport RunRenderJob(const Project& project, const RenderJobOptions& options) {
+  if (project.projectors.empty()) throw FileError(project.file, "has no projectors to render");
+  Vec3d viewer;
+  if (options.viewer_position) {
+    viewer = *options.viewer_position;
+  } else if (!project.viewers.empty()) {
+    viewer = project.viewers[0].position;
+  } else {
+    throw FileError(project.file, "has no viewer: add one under \"viewers\" or pass --viewer x,y,z");
+  }
+  const PhysicalScene scene = BuildPhysicalScene(project);
+  const std::vector<PinholeCamera> cameras = ProjectorCameras(project);
+  const std::vector<Rigid3d> poses = ProjectorPoses(project);
+  std::vector<std::vector<std::string>> groups;
+  for (const TriangleMesh& mesh : scene.meshes) groups.push_back(mesh.material_names);
+  const ResolvedAppearance appearance = ResolveAppearance(project, groups);
+
+  RenderJobReport report;
+  HeadlessGlContext context;
+  report.gl_description = context.Description();
+  ProjectorRenderer renderer(scene.meshes, scene.reflectance, appearance);
+
+  // Step 1: coverage of every projector (GL).
+  Timer timer;
+  std::vector<Coverage> coverages;
+  for (size_t p = 0; p < cameras.size(); ++p) {
+    coverages.push_back(renderer.RenderCoverage(cameras[p], poses[p], project.render.theta_max_deg));
+  }
+  report.coverage_seconds = timer.ElapsedSeconds();
+
+  // Step 2: blend weights.
+  timer.Restart();
+  std::vector<BlendProjector> projectors;
+  for (size_t p = 0; p < cameras.size(); ++p) projectors.push_back({cameras[p], poses[p], &coverages[p]});
+  BlendWeightOptions blend;
+  blend.method = *BlendMethodFromName(project.blend.method);
+  blend.theta_max_deg = project.render.theta_max_deg;
+  blend.discontinuity_ratio = project.blend.discontinuity_ratio;
+  const BlendResult weights = ComputeBlendWeights(projectors, blend);
+  report.blend_seconds = timer.ElapsedSeconds();
+
+  // Step 3: unscaled linear frames, then one s for all projectors.
+  timer.Restart();
+  ProgressReporter progress("frames", static_cast<int64_t>(2 * cameras.size()));
+  std::vector<ImageF> unscaled;
+  std::vector<double> values;
+  for (size_t p = 0; p < cameras.size(); ++p) {
+    FrameOptions frame;
+    frame.viewer_position = viewer;
+    frame.theta_max_deg = project.render.theta_max_deg;
+    frame.response = project.projectors[p].response;
+    frame.weights = &weights.projectors[p].weight;
+    frame.supersampling = project.render.supersampling;
+    unscaled.push_back(renderer.RenderLinearFrame(cameras[p], poses[p], frame));
+    for (float v : unscaled.back().values()) {
+      if (v > 0) values.push_back(v);
+    }
+    progress.Advance();
+  }
+  const std::optional<double> fixed = options.brightness ? options.brightness : project.render.brightness;
+  report.automatic_brightness = !fixed.has_value();
+  report.brightness = fixed ? *fixed : AutomaticBrightnessScale(values, project.render.clip_percentile);
+
+  // Step 4: encode each frame through its projector's response.
+  for (size_t p = 0; p < cameras.size(); ++p) {
+    ProjectorFrame out;
+    out.name = project.projectors[p].name;
+    out.linear = unscaled[p];
+    for (float& v : out.linear.values()) v = static_cast<float>(v * report.brightness);
+    for (size_t i = 0; i < out.linear.num_pixels(); ++i) {
+      const float* px = out.linear.data() + 3 * i;
+      const bool lit = px[0] > 0 || px[1] > 0 || px[2] > 0;
+      out.lit_pixels += lit;
+      out.clipped_pixels += lit && (px[0] > 1 || px[1] > 1 || px[2] > 1);
+    }
+    out.frame = renderer.EncodeFrame(unscaled[p], cameras[p], report.brightness, project.projectors[p].response);
+    out.weight = weights.projectors[p].weight;
+    report.frames.push_back(std::move(out));
+    progress.Advance();
+  }
+  progress.Finish();
+  report.frame_seconds = timer.ElapsedSeconds();
+
+  if (options.write_files) {
+    const std::filesystem::path dir = options.out_dir;
+    std::error_code ec;
+    std::filesystem::create_directories(dir, ec);
+    if (ec) throw FileError(dir.string(), "cannot create directory: " + ec.message());
+    nlohmann::json summary = {{"brightness", report.brightness}, {"automatic_brightness", report.automatic_brightness},
+                              {"clip_percentile", project.render.clip_percentile}, {"gl", report.gl_description},
+                              {"coverage_seconds", report.coverage_seconds}, {"blend_seconds", report.blend_seconds},
+                              {"frame_seconds", report.frame_seconds}, {"viewer", {viewer.x(), viewer.y(), viewer.z()}}};
+    for (const ProjectorFrame& f : report.frames) {
+      WritePng((dir / ("frame_" + f.name + ".png")).string(), f.frame);
+      WriteExr((dir / ("linear_" + f.name + ".exr")).string(), f.linear);
+      WriteExr((dir / ("weight_" + f.name + ".exr")).string(), f.weight);
+      summary["projectors"][f.name] = {{"lit_pixels", f.lit_pixels}, {"clipped_pixels", f.clipped_pixels}};
+    }
+    WriteJsonFile((dir / "render.json").string(), summary);
+  }
+  return report;
+}
+
+}  // namespace shaderlamps

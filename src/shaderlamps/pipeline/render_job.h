@@ -1,0 +1,47 @@
+// `shaderlamps render`: every projector's frame for a project. Per projector the GL coverage
+// pass, then blend weights across projectors (the project's method), the frame pass with the
+// viewer as the shading view, one global brightness s for all projectors (automatic: the
+// clip percentile of the required linear values maps to 1; or the project's / the caller's),
+// and the encoding through each projector's response. Writes into out_dir:
+//   frame_<projector>.png   16-bit RGB drive values, what the projector shows
+//   linear_<projector>.exr  the linear values s * v (emitted fraction of full white)
+//   weight_<projector>.exr  the blend weights used
+//   render.json             s, clipped pixels per projector, times
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "shaderlamps/blending/blend.h"
+#include "shaderlamps/scene/project.h"
+
+namespace shaderlamps {
+
+struct RenderJobOptions {
+  std::string out_dir = "out/frames";
+  std::optional<Vec3d> viewer_position;  // default: the project's first viewer
+  std::optional<double> brightness;      // default: the project's, else automatic
+  bool write_files = true;
+};
+
+struct ProjectorFrame {
+  std::string name;
+  Image16 frame;          // drive values, row 0 = top
+  ImageF linear;          // s * v
+  ImageF weight;
+  size_t lit_pixels = 0;
+  size_t clipped_pixels = 0;  // some channel needed more than full white
+};
+
+struct RenderJobReport {
+  double brightness = 1.0;  // the global s used
+  bool automatic_brightness = true;
+  std::vector<ProjectorFrame> frames;
+  double coverage_seconds = 0, blend_seconds = 0, frame_seconds = 0;
+  std::string gl_description;
+};
+
+RenderJobReport RunRenderJob(const Project& project, const RenderJobOptions& options);
+
+}  // namespace shaderlamps

@@ -1,0 +1,94 @@
+// The render job end to end, against small golden frames (tests/golden/, 160 x 120, 8-bit
+// PNG of the drive values). On a mismatch the actual frame and a diff image are written to
+// build/test_output/golden/; scripts/promote-goldens copies reviewed actual frames over the
+// goldens.
+#include "shaderlamps/pipeline/render_job.h"
+
+#include <filesystem>
+
+#include <gtest/gtest.h>
+
+#include "shaderlamps/image/image_io.h"
+
+namespace shaderlamps {
+namespace {
+
+Project SmallExample(const std::string& name) {
+  Project project = ReadProject(std::string(SL_SOURCE_DIR) + "/examples/" + name);
+  for (Projector& p : project.projectors) p.Resize(160);
+  return project;
+}
+
+Image8 To8Bit(const Image16& frame) {
+  Image8 out(frame.width(), frame.height(), frame.channels());
+  for (size_t i = 0; i < out.values().size(); ++i) out.values()[i] = static_cast<uint8_t>((frame.values()[i] + 128) / 257);
+  return out;
+}
+
+// Compares with a tolerance: at most 2/255 off on 99.5 % of the values, mean below 0.5/255.
+void ExpectMatchesGolden(const Image8& actual, const std::string& name) {
+  const std::string golden_path = std::string(SL_SOURCE_DIR) + "/tests/golden/" + name + ".png";
+  const std::string out_dir = std::string(SL_TEST_OUTPUT_DIR) + "/golden";
+  std::filesystem::create_directories(out_dir);
+  const std::string actual_path = out_dir + "/" + name + ".png";
+  WritePng(actual_path, actual);
+  ASSERT_TRUE(std::filesystem::exists(golden_path))
+      << "no golden " << golden_path << "; review " << actual_path << " and run scripts/promote-goldens";
+  const Image8 golden = ReadPng8(golden_path);
+  ASSERT_TRUE(golden.SameShape(actual)) << name;
+  Image8 diff(actual.width(), actual.height(), actual.channels());
+  size_t off = 0;
+  double sum = 0;
+  for (size_t i = 0; i < actual.values().size(); ++i) {
+    const int d = std::abs(int(actual.values()[i]) - int(golden.values()[i]));
+    diff.values()[i] = static_cast<uint8_t>(std::min(255, 16 * d));
+    off += d > 2;
+    sum += d;
+  }
+  const double share_off = double(off) / actual.values().size(), mean = sum / actual.values().size();
+  if (share_off > 0.005 || mean > 0.5) {
+    WritePng(out_dir + "/" + name + "_diff.png", diff);
+    ADD_FAILURE() << name << ": " << 100 * share_off << "% of values more than 2/255 off, mean " << mean
+                  << "/255; actual " << actual_path << ", diff " << out_dir << "/" << name << "_diff.png";
+  }
+}
+
+TEST(RunRenderJob, VaseAndPalaceFramesMatchTheirGoldens) {
+  for (const char* example : {"vase_2proj", "palace_3proj"}) {
+    const Project project = SmallExample(std::string(example) + ".json");
+    RenderJobOptions options;
+    options.out_dir = std::string(SL_TEST_OUTPUT_DIR) + "/render_job/" + example;
+    const RenderJobReport report = RunRenderJob(project, options);
+    ASSERT_EQ(report.frames.size(), project.projectors.size());
+    EXPECT_TRUE(report.automatic_brightness);
+    EXPECT_GT(report.brightness, 0);
+    size_t lit = 0, clipped = 0;
+    for (const ProjectorFrame& frame : report.frames) {
+      lit += frame.lit_pixels;
+      clipped += frame.clipped_pixels;
+      EXPECT_GT(frame.lit_pixels, 500u);
+      EXPECT_TRUE(std::filesystem::exists(options.out_dir + "/frame_" + frame.name + ".png"));
+      EXPECT_TRUE(std::filesystem::exists(options.out_dir + "/linear_" + frame.name + ".exr"));
+      ExpectMatchesGolden(To8Bit(frame.frame), std::string(example) + "_" + frame.name);
+    }
+    // The automatic s clips only the 0.1 % of all lit values (3 per pixel) above the 99.9th
+    // percentile.
+    EXPECT_LE(clipped, 3 * lit / 1000 + 1) << example;
+    EXPECT_TRUE(std::filesystem::exists(options.out_dir + "/render.json"));
+  }
+}
+
+TEST(RunRenderJob, UserBrightnessIsUsedAndClippingCounted) {
+  Project project = SmallExample("vase_2proj.json");
+  RenderJobOptions options;
+  options.write_files = false;
+  const RenderJobReport automatic = RunRenderJob(project, options);
+  options.brightness = automatic.brightness * 20;
+  const RenderJobReport bright = RunRenderJob(project, options);
+  EXPECT_FALSE(bright.automatic_brightness);
+  EXPECT_DOUBLE_EQ(bright.brightness, automatic.brightness * 20);
+  EXPECT_GT(bright.frames[0].clipped_pixels, automatic.frames[0].clipped_pixels + bright.frames[0].lit_pixels / 10);
+}
+
+}  // namespace
+}  // namespace shaderlamps
