@@ -1,0 +1,69 @@
+// The palace (21k triangles) from a projector at 1024x768 and 1920x1080 on this machine's
+// OpenGL: the bare textured render (albedo only) against the full frame pass (shading with
+// the viewer as shading view, shadow-map lookups, radiance adjustment, blend weights) plus
+// the encoding pass (brightness, response). Both include reading the frame back, as the
+// pipeline does. Issue target: the full pass costs at most 1.3x the bare render.
+#include <benchmark/benchmark.h>
+
+#include "shaderlamps/geometry/builtin_objects.h"
+#include "shaderlamps/render/gl_context.h"
+#include "shaderlamps/render/renderer.h"
+#include "shaderlamps/scene/project.h"
+
+namespace shaderlamps {
+namespace {
+
+struct PalaceRig {
+  HeadlessGlContext context;
+  Project project;
+  std::vector<TriangleMesh> meshes;
+  std::unique_ptr<ProjectorRenderer> renderer;
+  PinholeCamera camera;
+  Rigid3d pose;
+  ImageF weights;
+};
+
+PalaceRig& Rig(int width) {
+  static std::unique_ptr<PalaceRig> rig;
+  static int current = 0;
+  if (!rig) {
+    rig = std::make_unique<PalaceRig>();
+    rig->project = ReadProject(SL_SOURCE_DIR "/examples/palace_3proj.json");
+    rig->meshes.push_back(MakePalace());
+    const ResolvedAppearance appearance = ResolveAppearance(rig->project, {rig->meshes[0].material_names});
+    rig->renderer = std::make_unique<ProjectorRenderer>(rig->meshes, std::vector<double>{0.8}, appearance);
+  }
+  if (current != width) {
+    Projector projector = rig->project.projectors[0];
+    projector.Resize(width);
+    rig->camera = *projector.intrinsics;
+    rig->pose = *projector.proj_from_world;
+    rig->weights = ImageF(rig->camera.width, rig->camera.height, 1, 0.5f);
+    current = width;
+  }
+  return *rig;
+}
+
+void BM_PalaceBareTexturedRender(benchmark::State& state) {
+  PalaceRig& rig = Rig(static_cast<int>(state.range(0)));
+  for (auto _ : state) benchmark::DoNotOptimize(rig.renderer->RenderAlbedo(rig.camera, rig.pose));
+  state.counters["fps"] = benchmark::Counter(1, benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK(BM_PalaceBareTexturedRender)->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_PalaceFullFramePass(benchmark::State& state) {
+  PalaceRig& rig = Rig(static_cast<int>(state.range(0)));
+  FrameOptions options;
+  options.viewer_position = rig.project.viewers[0].position;
+  options.response = rig.project.projectors[0].response;
+  options.weights = &rig.weights;
+  for (auto _ : state) {
+    const ImageF linear = rig.renderer->RenderLinearFrame(rig.camera, rig.pose, options);
+    benchmark::DoNotOptimize(rig.renderer->EncodeFrame(linear, rig.camera, 2.0, options.response));
+  }
+  state.counters["fps"] = benchmark::Counter(1, benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK(BM_PalaceFullFramePass)->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace
+}  // namespace shaderlamps
