@@ -5,6 +5,8 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   # GCC 12 reports maybe-uninitialized inside Eigen's inlined SSE code (JacobiSVD singular
   # values, fixed-size products): false positives that -Werror would turn into failures.
   list(APPEND SL_WARNINGS -Wno-maybe-uninitialized)
+  # GCC 12 also reports -Wrestrict inside libstdc++'s std::string code at -O3 (bug 105651).
+  list(APPEND SL_WARNINGS -Wno-restrict)
 endif()
 if(SL_WERROR)
   list(APPEND SL_WARNINGS -Werror)

@@ -401,6 +401,50 @@ Project ProjectFromJson(const nlohmann::json& json, const std::string& file, con
     b.discontinuity_ratio = Positive(*blend, "discontinuity_ratio", b.discontinuity_ratio);
     blend->Finish();
   }
+  if (auto reality = root.OptionalChild("reality")) {
+    reality->ExpectObject();
+    Reality& r = project.reality;
+    r.bounces = static_cast<int>(reality->GetInt("bounces", 0));
+    if (r.bounces < 0 || r.bounces > 8) reality->Child("bounces").Fail("expected 0..8 bounces");
+    r.samples = static_cast<int>(reality->GetInt("samples", 16));
+    if (r.samples < 1 || r.samples > 4096) reality->Child("samples").Fail("expected 1..4096 samples");
+    r.ambient = NonNegativeColor(*reality, "ambient", Vec3d::Zero());
+    r.exposure = Positive(*reality, "exposure", 1.0);
+    r.supersampling = static_cast<int>(reality->GetInt("supersampling", 1));
+    if (r.supersampling < 1 || r.supersampling > 8) reality->Child("supersampling").Fail("expected 1..8");
+    if (auto projectors = reality->OptionalChild("projectors")) {
+      projectors->ExpectArray();
+      for (size_t i = 0; i < projectors->size(); ++i) {
+        const JsonReader pr = projectors->At(i);
+        pr.ExpectObject();
+        TrueProjectorSettings t;
+        t.name = pr.GetString("name");
+        const Projector* estimated = nullptr;
+        for (const Projector& p : project.projectors) {
+          if (p.name == t.name) estimated = &p;
+        }
+        if (estimated == nullptr) pr.Child("name").Fail(fmt::format("no projector named '{}' in /projectors", t.name));
+        if (auto intrinsics = pr.OptionalChild("intrinsics")) t.intrinsics = IntrinsicsFromJson(*intrinsics, estimated->width, estimated->height);
+        t.position_offset = ReadVec3(pr, "position_offset", Vec3d::Zero());
+        t.rotation_offset_deg = ReadVec3(pr, "rotation_offset_deg", Vec3d::Zero());
+        if (pr.Has("gain")) {
+          t.gain = ReadVec3(pr, "gain");
+          if (!(t.gain->minCoeff() > 0)) pr.Child("gain").Fail("expected gains > 0");
+        }
+        if (pr.Has("gamma")) t.gamma = Positive(pr, "gamma", 2.2);
+        if (pr.Has("black_level")) {
+          t.black_level = pr.GetDouble("black_level");
+          if (!(*t.black_level >= 0 && *t.black_level < 1)) pr.Child("black_level").Fail("expected a black level in [0, 1)");
+        }
+        if (pr.Has("max_intensity")) t.max_intensity = Positive(pr, "max_intensity", 1.0);
+        t.vignetting = pr.GetDouble("vignetting", 0.0);
+        if (t.vignetting < 0) pr.Child("vignetting").Fail("expected vignetting >= 0");
+        pr.Finish();
+        r.projectors.push_back(t);
+      }
+    }
+    reality->Finish();
+  }
   root.Finish();
   return project;
 }
@@ -466,6 +510,25 @@ nlohmann::json ProjectToJson(const Project& project) {
   else render["brightness"] = "auto";
   j["render"] = render;
   j["blend"] = {{"method", project.blend.method}, {"discontinuity_ratio", project.blend.discontinuity_ratio}};
+  const Reality& r = project.reality;
+  nlohmann::json reality = {{"bounces", r.bounces}, {"samples", r.samples}, {"ambient", Vec3ToJson(r.ambient)},
+                            {"exposure", r.exposure}, {"supersampling", r.supersampling}};
+  reality["projectors"] = nlohmann::json::array();
+  for (const TrueProjectorSettings& t : r.projectors) {
+    nlohmann::json jt = {{"name", t.name}, {"position_offset", Vec3ToJson(t.position_offset)},
+                         {"rotation_offset_deg", Vec3ToJson(t.rotation_offset_deg)}, {"vignetting", t.vignetting}};
+    if (t.intrinsics) {
+      const PinholeCamera& c = *t.intrinsics;
+      jt["intrinsics"] = {{"fx", c.fx}, {"fy", c.fy}, {"cx", c.cx}, {"cy", c.cy}, {"skew", c.skew},
+                          {"distortion", {c.distortion.k1, c.distortion.k2, c.distortion.p1, c.distortion.p2}}};
+    }
+    if (t.gain) jt["gain"] = Vec3ToJson(*t.gain);
+    if (t.gamma) jt["gamma"] = *t.gamma;
+    if (t.black_level) jt["black_level"] = *t.black_level;
+    if (t.max_intensity) jt["max_intensity"] = *t.max_intensity;
+    reality["projectors"].push_back(jt);
+  }
+  j["reality"] = reality;
   return j;
 }
 

@@ -108,6 +108,27 @@ struct BlendOptions {
   double discontinuity_ratio = 0.05;  // neighbour distance / depth that marks a depth edge
 };
 
+// How reality differs from what the system estimated, for the digital twin (simulate/).
+// Everything defaults to "as estimated".
+struct TrueProjectorSettings {
+  std::string name;                         // a projector of the project
+  std::optional<PinholeCamera> intrinsics;  // the true ones (with distortion), else estimated
+  Vec3d position_offset = Vec3d::Zero();    // true centre minus estimated, world metres
+  Vec3d rotation_offset_deg = Vec3d::Zero();  // small rotation (x, y, z of the projector frame)
+  std::optional<Vec3d> gain;                // true per-channel gain
+  std::optional<double> gamma, black_level, max_intensity;
+  double vignetting = 0.0;                  // cos^k fall-off to the image corners
+};
+
+struct Reality {
+  std::vector<TrueProjectorSettings> projectors;
+  int bounces = 0;             // interreflection bounces
+  int samples = 16;            // Monte Carlo samples per viewer pixel
+  Vec3d ambient = Vec3d::Zero();  // room light, irradiance W/m²
+  double exposure = 1.0;       // viewer cameras
+  int supersampling = 1;       // viewer rays per pixel side
+};
+
 struct Project {
   int schema_version = kProjectSchemaVersion;
   std::string name;
@@ -119,6 +140,7 @@ struct Project {
   std::vector<Viewer> viewers;
   RenderOptions render;
   BlendOptions blend;
+  Reality reality;
 
   // A path from the file made absolute against base_dir.
   std::string Resolve(const std::string& path) const;

@@ -79,7 +79,7 @@ TEST(ProjectFromJson, ImpossibleValuesNameThePath) {
   EXPECT_EQ(ErrorFor(WithProjector(kProjector)), "no error");
   EXPECT_EQ(ErrorFor(R"({"schema_version": 1, "objects": [{"builtin": "vase"}], "colour": 1})"),
             "p.json: at /colour: unknown key (expected one of: appearance, blend, name, objects, "
-            "projectors, render, schema_version, viewers)");
+            "projectors, reality, render, schema_version, viewers)");
   EXPECT_EQ(ErrorFor(R"({"schema_version": 1, "objects": [{"builtin": "vase", "reflectance": 1.5}]})"),
             "p.json: at /objects/0/reflectance: expected a reflectance k_u in (0, 1], found 1.5");
   EXPECT_EQ(ErrorFor(R"({"schema_version": 1, "objects": [{"builtin": "teapot"}]})"),

@@ -1,0 +1,151 @@
+#include "shaderlamps/pipeline/simulate_job.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "shaderlamps/core/error.h"
+#include "shaderlamps/core/json.h"
+#include "shaderlamps/core/progress.h"
+#include "shaderlamps/core/timer.h"
+#include "shaderlamps/image/color.h"
+#include "shaderlamps/image/image_io.h"
+#include "shaderlamps/pipeline/physical_scene.h"
+#include "shaderlamps/shading/appearance.h"
+
+namespace shaderlamps {
+namespace {
+
+nlohmann::json MetricsJson(const ViewMetrics& m) {
+  auto finite = [](double v) { return std::isfinite(v) ? v : 999.0; };  // identical images: PSNR "infinite"
+  return {{"psnr_db", finite(m.psnr_db)}, {"ssim", m.ssim}, {"delta_e_mean", m.delta_e_mean},
+          {"delta_e_p95", m.delta_e_p95}, {"seam_score", m.seam_score}, {"coverage", m.coverage}};
+}
+
+// sRGB preview of a linear image scaled so that `white` is 1.
+Image8 Preview(const ImageF& image, double white) {
+  ImageF scaled = image;
+  for (float& v : scaled.values()) v = static_cast<float>(v / white);
+  return EncodeSrgb8(scaled);
+}
+
+}  // namespace
+
+std::vector<TrueProjector> MakeTrueProjectors(const Project& project) {
+  const std::vector<PinholeCamera> cameras = ProjectorCameras(project);
+  const std::vector<Rigid3d> poses = ProjectorPoses(project);
+  std::vector<TrueProjector> projectors;
+  for (size_t p = 0; p < cameras.size(); ++p) {
+    TrueProjector t;
+    t.name = project.projectors[p].name;
+    t.camera = cameras[p];
+    t.proj_from_world = poses[p];
+    t.response = project.projectors[p].response;
+    for (const TrueProjectorSettings& s : project.reality.projectors) {
+      if (s.name != t.name) continue;
+      if (s.intrinsics) t.camera = *s.intrinsics;
+      // Perturb the pose: rotate the projector frame, then move its centre.
+      const Vec3d r = s.rotation_offset_deg * (kPi / 180.0);
+      const Eigen::Quaterniond rotation = Eigen::AngleAxisd(r.z(), Vec3d::UnitZ()) *
+                                          Eigen::AngleAxisd(r.y(), Vec3d::UnitY()) *
+                                          Eigen::AngleAxisd(r.x(), Vec3d::UnitX());
+      const Vec3d centre = t.proj_from_world.InverseOrigin() + s.position_offset;
+      const Eigen::Quaterniond proj_from_world_rotation = rotation * t.proj_from_world.rotation;
+      t.proj_from_world = Rigid3d(proj_from_world_rotation, -(proj_from_world_rotation * centre));
+      if (s.gain) t.response.gain = *s.gain;
+      if (s.gamma) t.response.gamma = *s.gamma;
+      if (s.black_level) t.response.black_level = *s.black_level;
+      if (s.max_intensity) t.response.max_intensity = *s.max_intensity;
+      t.vignetting = s.vignetting;
+    }
+    projectors.push_back(t);
+  }
+  return projectors;
+}
+
+SimulateJobReport RunSimulateJob(const Project& project, const SimulateJobOptions& options) {
+  if (project.viewers.empty()) throw FileError(project.file, "has no viewers to simulate (add \"viewers\")");
+  const std::filesystem::path frames = options.frames_dir, out = options.out_dir;
+  SimulateJobReport report;
+  const std::string render_json = (frames / "render.json").string();
+  report.brightness = JsonReader(ReadJsonFile(render_json), render_json).GetDouble("brightness");
+
+  const PhysicalScene scene = BuildPhysicalScene(project);
+  std::vector<TrueProjector> projectors = MakeTrueProjectors(project);
+  std::vector<Image16> frame_images;
+  frame_images.reserve(projectors.size());
+  for (const TrueProjector& p : projectors) {
+    const std::string path = (frames / ("frame_" + p.name + ".png")).string();
+    frame_images.push_back(ReadPng16(path));
+    if (frame_images.back().width() != p.camera.width || frame_images.back().height() != p.camera.height) {
+      throw FileError(path, fmt::format("is {}x{}, expected the projector's {}x{}", frame_images.back().width(),
+                                        frame_images.back().height(), p.camera.width, p.camera.height));
+    }
+  }
+  for (size_t p = 0; p < projectors.size(); ++p) projectors[p].frame = &frame_images[p];
+  std::vector<std::vector<std::string>> groups;
+  for (const TriangleMesh& mesh : scene.meshes) groups.push_back(mesh.material_names);
+  const ResolvedAppearance appearance = ResolveAppearance(project, groups);
+
+  std::error_code ec;
+  std::filesystem::create_directories(out, ec);
+  if (ec) throw FileError(out.string(), "cannot create directory: " + ec.message());
+  const SimulationScene sim_scene{scene.caster.get(), scene.reflectance};
+  nlohmann::json summary;
+  ProgressReporter progress("simulate", static_cast<int64_t>(project.viewers.size()));
+  for (const Viewer& v : project.viewers) {
+    Timer timer;
+    SimulatedCamera viewer{v.Camera(), v.CamFromWorld(), project.reality.exposure};
+    SimulationOptions sim;
+    sim.bounces = project.reality.bounces;
+    sim.samples_per_pixel = project.reality.samples;
+    sim.ambient_irradiance = project.reality.ambient;
+    sim.supersampling = project.reality.supersampling;
+    sim.num_threads = options.num_threads;
+    const SimulationResult perceived = SimulatePerceived(sim_scene, projectors, viewer, sim);
+    TargetOptions target_options;
+    target_options.brightness = report.brightness;
+    target_options.supersampling = project.reality.supersampling;
+    target_options.num_threads = options.num_threads;
+    const ImageF target = RenderTarget(sim_scene, appearance, viewer, target_options);
+    ImageF delta_e_map, ratio_map;
+    ViewerSimulation result{v.name, CompareToTarget(perceived, target, &delta_e_map, &ratio_map), 0};
+    result.seconds = timer.ElapsedSeconds();
+    // Previews share the target's white (its 99th-percentile luminance over the object).
+    std::vector<double> luminance;
+    for (size_t i = 0; i < target.num_pixels(); ++i) {
+      if (perceived.object_mask.values()[i]) {
+        const float* t = target.data() + 3 * i;
+        luminance.push_back(0.2126 * t[0] + 0.7152 * t[1] + 0.0722 * t[2]);
+      }
+    }
+    double white = 1.0;
+    if (!luminance.empty()) {
+      const size_t k = static_cast<size_t>(0.99 * double(luminance.size() - 1));
+      std::nth_element(luminance.begin(), luminance.begin() + k, luminance.end());
+      white = std::max(luminance[k], 1e-12);
+    }
+    WriteExr((out / ("perceived_" + v.name + ".exr")).string(), perceived.image);
+    WriteExr((out / ("target_" + v.name + ".exr")).string(), target);
+    WritePng((out / ("perceived_" + v.name + ".png")).string(), Preview(perceived.image, white));
+    WritePng((out / ("target_" + v.name + ".png")).string(), Preview(target, white));
+    WritePng((out / ("delta_e_" + v.name + ".png")).string(), EncodeSrgb8(delta_e_map));
+    WritePng((out / ("ratio_" + v.name + ".png")).string(), EncodeSrgb8(ratio_map));
+    nlohmann::json jv = MetricsJson(result.metrics);
+    jv["seconds"] = result.seconds;
+    summary["viewers"][v.name] = jv;
+    report.viewers.push_back(result);
+    progress.Advance();
+  }
+  progress.Finish();
+  const nlohmann::json first = MetricsJson(report.viewers[0].metrics);  // outlives the loop's proxy
+  for (const auto& [key, value] : first.items()) summary[key] = value;
+  summary["brightness"] = report.brightness;
+  WriteJsonFile((out / "metrics.json").string(), summary);
+  return report;
+}
+
+}  // namespace shaderlamps

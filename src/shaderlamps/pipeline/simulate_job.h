@@ -1,0 +1,42 @@
+// `shaderlamps simulate`: the digital twin of a project. The true projectors (the project's
+// estimates changed by its "reality" section: true intrinsics, pose offsets, gains, curve,
+// black level, vignetting) show the frames in frames_dir (frame_<projector>.png from
+// `shaderlamps render`) onto the physical objects; every viewer's camera sees the result
+// (direct light, interreflection, ambient light), and the target is the virtual appearance
+// from the same viewer at the global brightness s of frames_dir/render.json. Writes, per
+// viewer, perceived_<viewer>.exr/.png, target_<viewer>.exr/.png, delta_e_<viewer>.png and
+// ratio_<viewer>.png, and metrics.json (the first viewer's figures at the top level,
+// every viewer's under "viewers").
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "shaderlamps/scene/project.h"
+#include "shaderlamps/simulate/view_metrics.h"
+
+namespace shaderlamps {
+
+struct SimulateJobOptions {
+  std::string frames_dir = "out/frames";
+  std::string out_dir = "out/sim";
+  int num_threads = 0;
+};
+
+struct ViewerSimulation {
+  std::string name;
+  ViewMetrics metrics;
+  double seconds = 0;
+};
+
+struct SimulateJobReport {
+  double brightness = 1.0;
+  std::vector<ViewerSimulation> viewers;
+};
+
+// The true projectors of a project (without frames): estimates changed by project.reality.
+std::vector<TrueProjector> MakeTrueProjectors(const Project& project);
+
+SimulateJobReport RunSimulateJob(const Project& project, const SimulateJobOptions& options);
+
+}  // namespace shaderlamps

@@ -1,0 +1,105 @@
+#include "shaderlamps/pipeline/simulate_job.h"
+
+#include <cmath>
+#include <filesystem>
+
+#include <gtest/gtest.h>
+
+#include "shaderlamps/core/json.h"
+#include "shaderlamps/image/image_io.h"
+#include "shaderlamps/pipeline/render_job.h"
+
+namespace shaderlamps {
+namespace {
+
+Project SmallExample(const std::string& name) {
+  Project project = ReadProject(std::string(SL_SOURCE_DIR) + "/examples/" + name);
+  for (Projector& p : project.projectors) p.Resize(256);
+  for (Viewer& v : project.viewers) {
+    v.width = 160;
+    v.height = 120;
+  }
+  return project;
+}
+
+ViewMetrics RenderAndSimulate(const Project& project, const std::string& name) {
+  RenderJobOptions render;
+  render.out_dir = std::string(SL_TEST_OUTPUT_DIR) + "/simulate_job/" + name + "/frames";
+  RunRenderJob(project, render);
+  SimulateJobOptions simulate;
+  simulate.frames_dir = render.out_dir;
+  simulate.out_dir = std::string(SL_TEST_OUTPUT_DIR) + "/simulate_job/" + name + "/sim";
+  const SimulateJobReport report = RunSimulateJob(project, simulate);
+  const nlohmann::json metrics = ReadJsonFile(simulate.out_dir + "/metrics.json");
+  for (const char* key : {"psnr_db", "ssim", "delta_e_mean", "delta_e_p95", "seam_score", "coverage"}) {
+    EXPECT_TRUE(metrics.contains(key)) << key;
+    EXPECT_TRUE(std::isfinite(metrics[key].get<double>())) << key;
+  }
+  for (const Viewer& v : project.viewers) {
+    for (const char* prefix : {"perceived_", "target_", "delta_e_", "ratio_"}) {
+      EXPECT_NO_THROW(ReadPng8(simulate.out_dir + "/" + prefix + v.name + ".png")) << prefix << v.name;
+    }
+  }
+  return report.viewers[0].metrics;
+}
+
+TEST(RunSimulateJob, WhenRealityMatchesTheEstimatesTheViewerSeesTheTarget) {
+  const Project project = SmallExample("vase_2proj.json");
+  const ViewMetrics m = RenderAndSimulate(project, "vase_exact");
+  std::printf("vase, reality = estimates: PSNR %.1f dB, SSIM %.3f, dE mean %.2f p95 %.2f, seam %.3f, coverage %.3f\n",
+              m.psnr_db, m.ssim, m.delta_e_mean, m.delta_e_p95, m.seam_score, m.coverage);
+  EXPECT_GT(m.psnr_db, 25.0);
+  EXPECT_LT(m.delta_e_mean, 3.0);
+  EXPECT_GT(m.coverage, 0.9);
+}
+
+TEST(RunSimulateJob, AGainMismatchShowsInTheMetrics) {
+  Project project = SmallExample("wall_occluder_2proj.json");
+  const ViewMetrics exact = RenderAndSimulate(project, "wall_exact");
+  TrueProjectorSettings mismatch;
+  mismatch.name = project.projectors[1].name;
+  mismatch.gain = Vec3d(1.1, 1.1, 1.1);
+  project.reality.projectors.push_back(mismatch);
+  const ViewMetrics off = RenderAndSimulate(project, "wall_mismatch");
+  std::printf("wall: exact PSNR %.2f dB dE %.3f; 10%% gain mismatch: PSNR %.2f dB dE %.3f\n", exact.psnr_db,
+              exact.delta_e_mean, off.psnr_db, off.delta_e_mean);
+  EXPECT_LT(off.psnr_db, exact.psnr_db);
+  EXPECT_GT(off.delta_e_mean, exact.delta_e_mean);
+}
+
+TEST(RunSimulateJob, InterreflectionAddsLight) {
+  Project project = SmallExample("wall_occluder_2proj.json");
+  RenderAndSimulate(project, "wall_direct");
+  project.reality.bounces = 1;
+  project.reality.samples = 4;
+  RenderAndSimulate(project, "wall_bounce");
+  const std::string base = std::string(SL_TEST_OUTPUT_DIR) + "/simulate_job/";
+  const ImageF direct = ReadExr(base + "wall_direct/sim/perceived_front.exr");
+  const ImageF bounce = ReadExr(base + "wall_bounce/sim/perceived_front.exr");
+  double sum_direct = 0, sum_bounce = 0;
+  for (size_t i = 0; i < direct.values().size(); ++i) {
+    sum_direct += direct.values()[i];
+    sum_bounce += bounce.values()[i];
+    EXPECT_GE(bounce.values()[i], direct.values()[i] * 0.999f);
+  }
+  // An open scene: most reflected light leaves, so the gain is small but strictly positive.
+  EXPECT_GT(sum_bounce, sum_direct * 1.0001);
+}
+
+TEST(MakeTrueProjectors, AppliesTheRealitySection) {
+  Project project = SmallExample("vase_2proj.json");
+  TrueProjectorSettings t;
+  t.name = "left";
+  t.position_offset = Vec3d(0.01, 0, 0);
+  t.gain = Vec3d(0.9, 1.0, 1.1);
+  t.black_level = 0.01;
+  project.reality.projectors.push_back(t);
+  const std::vector<TrueProjector> projectors = MakeTrueProjectors(project);
+  EXPECT_NEAR((projectors[0].proj_from_world.InverseOrigin() - project.projectors[0].CentreInWorld()).x(), 0.01, 1e-12);
+  EXPECT_EQ(projectors[0].response.gain, Vec3d(0.9, 1.0, 1.1));
+  EXPECT_EQ(projectors[0].response.black_level, 0.01);
+  EXPECT_EQ(projectors[1].response.gain, project.projectors[1].response.gain);
+}
+
+}  // namespace
+}  // namespace shaderlamps
