@@ -175,6 +175,20 @@ TEST(Render, WritesFramesAndReportsBrightness) {
   EXPECT_EQ(bad.err, "error: --viewer: '1,2' is not x,y,z (metres)\n");
 }
 
+TEST(Simulate, ReadsTheRenderedFramesAndWritesMetrics) {
+  const std::string frames = CliDir() + "/sim_frames", out = CliDir() + "/sim";
+  const std::string project = std::string(SL_SOURCE_DIR) + "/examples/vase_2proj.json";
+  ASSERT_EQ(RunBinary("render " + project + " --out " + frames).exit_code, 0);
+  const Result r = RunBinary("simulate " + project + " --frames " + frames + " --out " + out);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("front"), std::string::npos) << r.out;
+  const nlohmann::json metrics = shaderlamps::ReadJsonFile(out + "/metrics.json");
+  EXPECT_GT(metrics["psnr_db"].get<double>(), 25.0);
+  const Result missing = RunBinary("simulate " + project + " --frames /nonexistent --out " + out);
+  EXPECT_EQ(missing.exit_code, 1);
+  EXPECT_EQ(missing.err.rfind("error: /nonexistent/render.json: cannot open", 0), 0u) << missing.err;
+}
+
 TEST(Cli, UnknownSubcommandIsAnError) {
   EXPECT_NE(RunBinary("frobnicate").exit_code, 0);
   EXPECT_NE(RunBinary("").exit_code, 0);

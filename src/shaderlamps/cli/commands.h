@@ -48,7 +48,14 @@ struct RenderCommandOptions {
   std::optional<double> brightness;
 };
 
+struct SimulateCommandOptions {
+  std::string project_file;
+  std::string frames_dir = "out/frames";
+  std::string out_dir = "out/sim";
+};
+
 int RunInspect(const InspectOptions& options);
+int RunSimulate(const SimulateCommandOptions& options);
 int RunRender(const RenderCommandOptions& options);
 int RunBlend(const BlendCommandOptions& options);
 int RunCalibrate(const CalibrateCommandOptions& options);

@@ -54,6 +54,12 @@ int main(int argc, char** argv) {
   render_cmd->add_option("--viewer", render.viewer, "Viewer position x,y,z (the shading view)");
   render_cmd->add_option("--brightness", render.brightness, "Global brightness s (default: automatic)");
 
+  SimulateCommandOptions simulate;
+  CLI::App* simulate_cmd = app.add_subcommand("simulate", "The digital twin: what the viewers see, against the target");
+  simulate_cmd->add_option("project", simulate.project_file, "Project .json (its \"reality\" section is the true setup)")->required();
+  simulate_cmd->add_option("--frames", simulate.frames_dir, "Frames from `shaderlamps render`")->capture_default_str();
+  simulate_cmd->add_option("--out", simulate.out_dir, "Output directory")->capture_default_str();
+
   DemoOptions demo;
   CLI::App* demo_cmd = app.add_subcommand("demo", "Run the main job on the built-in objects");
   demo_cmd->add_option("--out", demo.out_dir, "Output directory")->capture_default_str();
@@ -72,6 +78,7 @@ int main(int argc, char** argv) {
     if (*calibrate_cmd) return RunCalibrate(calibrate);
     if (*blend_cmd) return RunBlend(blend);
     if (*render_cmd) return RunRender(render);
+    if (*simulate_cmd) return RunSimulate(simulate);
     if (*demo_cmd) return RunDemo(demo);
   } catch (const InputError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
