@@ -81,4 +81,40 @@ SyntheticRig MakeSyntheticRig(const SyntheticRigOptions& options) {
   return rig;
 }
 
+std::vector<Correspondence> MakeFiducialClicks(const RayCaster& scene, const PinholeCamera& camera,
+                                               const Rigid3d& proj_from_world, const ClickOptions& options) {
+  std::mt19937 rng(options.seed);
+  std::uniform_real_distribution<double> u01(0, 1);
+  std::normal_distribution<double> gauss(0, 1);
+  const Rigid3d world_from_proj = proj_from_world.Inverse();
+  const Vec3d eye = world_from_proj.translation;
+  std::vector<Correspondence> fiducials;
+  int attempts = 0;
+  while (static_cast<int>(fiducials.size()) < options.num_fiducials) {
+    SL_CHECK_MSG(++attempts < 200000, "the projector sees too little of the scene to place fiducials");
+    const Vec2d sample(u01(rng) * camera.width, u01(rng) * camera.height);
+    Ray ray;
+    ray.origin = eye.cast<float>();
+    ray.direction = (world_from_proj.rotation * camera.Unproject(sample)).normalized().cast<float>();
+    const RayHit hit = scene.Intersect(ray);
+    if (!hit.hit) continue;
+    const Vec3d point = (ray.origin + hit.t * ray.direction).cast<double>();
+    if (hit.geometric_normal.cast<double>().dot((eye - point).normalized()) < options.min_cos_theta) continue;
+    const auto pixel = camera.Project(proj_from_world * point);
+    if (!pixel || !camera.InImage(*pixel)) continue;
+    Correspondence c;
+    c.id = fmt::format("f{:02d}", fiducials.size() + 1);
+    c.point_in_world = point;
+    const double sigma = options.pixel_noise_px / std::sqrt(2.0);
+    c.pixel = *pixel + Vec2d(sigma * gauss(rng), sigma * gauss(rng));
+    fiducials.push_back(c);
+  }
+  for (int k = 0; k < options.num_misclicks && k < options.num_fiducials; ++k) {
+    const size_t i = (size_t(k) * 7 + 3) % fiducials.size();
+    const double angle = 2 * M_PI * u01(rng), magnitude = 20 + u01(rng) * 180;
+    fiducials[i].pixel += magnitude * Vec2d(std::cos(angle), std::sin(angle));
+  }
+  return fiducials;
+}
+
 }  // namespace shaderlamps

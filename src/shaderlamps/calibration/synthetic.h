@@ -8,6 +8,7 @@
 
 #include "shaderlamps/calibration/correspondence.h"
 #include "shaderlamps/geometry/pinhole_camera.h"
+#include "shaderlamps/geometry/ray_caster.h"
 #include "shaderlamps/geometry/rigid3.h"
 
 namespace shaderlamps {
@@ -40,5 +41,19 @@ struct SyntheticRig {
 
 // Precondition: the object is a built-in name and the projector sees enough of it.
 SyntheticRig MakeSyntheticRig(const SyntheticRigOptions& options);
+
+struct ClickOptions {
+  int num_fiducials = 20;
+  double pixel_noise_px = 0.5;  // RMS magnitude of the 2D click noise
+  int num_misclicks = 0;        // clicked 20-200 px off
+  double min_cos_theta = 0.35;
+  unsigned seed = 1;
+};
+
+// Fiducials a person would click for a given projector lighting `scene` (world frame):
+// points on the surface the projector sees well, their exact pixels plus click noise, and
+// some mis-clicks. Precondition: the projector sees enough of the scene.
+std::vector<Correspondence> MakeFiducialClicks(const RayCaster& scene, const PinholeCamera& camera,
+                                               const Rigid3d& proj_from_world, const ClickOptions& options);
 
 }  // namespace shaderlamps

@@ -54,7 +54,14 @@ struct SimulateCommandOptions {
   std::string out_dir = "out/sim";
 };
 
+struct EvaluateCommandOptions {
+  std::string project_file;
+  std::string out_dir = "out/evaluate";
+  bool quick = false;
+};
+
 int RunInspect(const InspectOptions& options);
+int RunEvaluate(const EvaluateCommandOptions& options);
 int RunSimulate(const SimulateCommandOptions& options);
 int RunRender(const RenderCommandOptions& options);
 int RunBlend(const BlendCommandOptions& options);

@@ -15,8 +15,27 @@
 #include "shaderlamps/image/color.h"
 #include "shaderlamps/image/image_io.h"
 #include "shaderlamps/image/procedural_texture.h"
+#include "shaderlamps/pipeline/demo_projects.h"
+#include "shaderlamps/pipeline/evaluate_job.h"
 
 namespace shaderlamps {
+
+void PrintEvaluation(const ProjectEvaluation& e) {
+  std::printf("\n%s\n", e.name.c_str());
+  for (const CalibrationSummary& c : e.calibration) {
+    std::printf("  calibration %-12s %zu/%zu inliers, RMS %.3f px, max %.3f px, centre %.1f mm from the truth\n",
+                c.projector.c_str(), c.num_inliers, c.num_points, c.rms_px, c.max_px, 1e3 * c.centre_error_m);
+  }
+  std::printf("  %-8s %-8s %8s %7s %8s %8s %8s %9s\n", "method", "viewer", "PSNR dB", "SSIM", "dE mean", "dE p95", "seam", "coverage");
+  for (const MethodEvaluation& m : e.methods) {
+    for (size_t v = 0; v < m.viewers.size(); ++v) {
+      const ViewMetrics& vm = m.viewers[v];
+      std::printf("  %-8s %-8s %8.2f %7.4f %8.3f %8.3f %8.4f %9.3f\n", BlendMethodName(m.method).c_str(), e.viewers[v].c_str(),
+                  vm.psnr_db, vm.ssim, vm.delta_e_mean, vm.delta_e_p95, vm.seam_score, vm.coverage);
+    }
+  }
+  std::fflush(stdout);
+}
 
 int RunDemo(const DemoOptions& options) {
   const std::filesystem::path out = options.out_dir;
@@ -55,6 +74,27 @@ int RunDemo(const DemoOptions& options) {
   }
   std::fflush(stdout);
   LogInfo("wrote {}/<object>.ply, .obj and _preview.png", objects_dir.string());
+
+  // The main job on the built-in projects: calibrate, blend, render, simulate, report.
+  Timer total;
+  DemoOptions2 demo;
+  demo.work_dir = out.string();
+  demo.interreflection_samples = options.quick ? 4 : 16;
+  std::vector<ProjectEvaluation> evaluations;
+  EvaluateOptions evaluate;
+  evaluate.out_dir = out.string();
+  if (options.quick) {
+    evaluate.projector_width = 256;
+    evaluate.viewer_width = 160;
+  }
+  for (Project& project : MakeDemoProjects(demo)) {
+    Timer timer;
+    evaluations.push_back(RunEvaluateJob(project, evaluate));
+    PrintEvaluation(evaluations.back());
+    LogInfo("{}: evaluated in {:.1f} s", project.name, timer.ElapsedSeconds());
+  }
+  WriteReport(out.string(), evaluations, "shaderlamps demo");
+  LogInfo("demo finished in {:.1f} s; open {}/index.html", total.ElapsedSeconds(), out.string());
   return 0;
 }
 

@@ -60,6 +60,12 @@ int main(int argc, char** argv) {
   simulate_cmd->add_option("--frames", simulate.frames_dir, "Frames from `shaderlamps render`")->capture_default_str();
   simulate_cmd->add_option("--out", simulate.out_dir, "Output directory")->capture_default_str();
 
+  EvaluateCommandOptions evaluate;
+  CLI::App* evaluate_cmd = app.add_subcommand("evaluate", "The whole pipeline with a report: calibrate, blend, render, simulate");
+  evaluate_cmd->add_option("project", evaluate.project_file, "Project .json")->required();
+  evaluate_cmd->add_option("--out", evaluate.out_dir, "Output directory (index.html, metrics.json)")->capture_default_str();
+  evaluate_cmd->add_flag("--quick", evaluate.quick, "Reduced resolutions");
+
   DemoOptions demo;
   CLI::App* demo_cmd = app.add_subcommand("demo", "Run the main job on the built-in objects");
   demo_cmd->add_option("--out", demo.out_dir, "Output directory")->capture_default_str();
@@ -79,6 +85,7 @@ int main(int argc, char** argv) {
     if (*blend_cmd) return RunBlend(blend);
     if (*render_cmd) return RunRender(render);
     if (*simulate_cmd) return RunSimulate(simulate);
+    if (*evaluate_cmd) return RunEvaluate(evaluate);
     if (*demo_cmd) return RunDemo(demo);
   } catch (const InputError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());

@@ -8,6 +8,7 @@
 
 #include "shaderlamps/blending/coverage.h"
 #include "shaderlamps/core/atomic_file.h"
+#include "shaderlamps/core/check.h"
 #include "shaderlamps/core/error.h"
 #include "shaderlamps/core/json.h"
 #include "shaderlamps/core/logging.h"
@@ -18,6 +19,52 @@
 #include "shaderlamps/pipeline/svg_plot.h"
 
 namespace shaderlamps {
+
+void WriteMethodScanline(const RayCaster& caster, const Box3d& bounds, const std::vector<std::string>& projector_names,
+                         const std::vector<BlendEvaluator>& evaluators, double z, int samples, const std::string& out_dir) {
+  SL_CHECK_EQ(evaluators.size(), 4u);
+  const std::filesystem::path out = out_dir;
+  const size_t num = projector_names.size();
+  std::vector<double> xs;
+  std::vector<std::vector<std::vector<double>>> weights(4, std::vector<std::vector<double>>(num));
+  std::string csv = "x,y";
+  for (BlendMethod method : AllBlendMethods()) {
+    for (const std::string& name : projector_names) csv += "," + BlendMethodName(method) + "_" + name;
+  }
+  csv += "\n";
+  for (int k = 0; k < samples; ++k) {
+    const double x = bounds.min().x() + (k + 0.5) / samples * bounds.sizes().x();
+    Ray ray;
+    ray.origin = Vec3f(float(x), float(bounds.min().y() - 1.0), float(z));
+    ray.direction = Vec3f::UnitY();
+    const RayHit hit = caster.Intersect(ray);
+    xs.push_back(x);
+    csv += fmt::format("{:.6f}", x) + (hit.hit ? fmt::format(",{:.6f}", ray.origin.y() + hit.t) : ",");
+    for (size_t m = 0; m < 4; ++m) {
+      std::vector<double> w(num, std::nan(""));
+      if (hit.hit) w = evaluators[m].WeightsAt((ray.origin + hit.t * ray.direction).cast<double>(), hit.normal.cast<double>());
+      for (size_t p = 0; p < num; ++p) {
+        weights[m][p].push_back(w[p]);
+        csv += std::isfinite(w[p]) ? fmt::format(",{:.6f}", w[p]) : ",";
+      }
+    }
+    csv += "\n";
+  }
+  WriteFileAtomically((out / "scanline.csv").string(), csv);
+  static const char* const kColors[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b"};
+  std::vector<PlotPanel> panels;
+  for (size_t m = 0; m < 4; ++m) {
+    PlotPanel panel;
+    panel.title = fmt::format("{} weights along z = {:.3f} m", BlendMethodName(AllBlendMethods()[m]), z);
+    panel.x_label = "x (m)";
+    panel.y_label = "weight";
+    panel.y_min = 0;
+    panel.y_max = 1.05;
+    for (size_t p = 0; p < num; ++p) panel.series.push_back({projector_names[p], xs, weights[m][p], kColors[p % 6], false});
+    panels.push_back(std::move(panel));
+  }
+  WriteFileAtomically((out / "scanline.svg").string(), RenderSvgPlot(panels));
+}
 
 BlendJobReport RunBlendJob(const Project& project, const BlendJobOptions& options) {
   const std::filesystem::path out = options.out_dir;
@@ -85,52 +132,10 @@ BlendJobReport RunBlendJob(const Project& project, const BlendJobOptions& option
   }
   progress.Finish();
 
-  // Step 3: the scanline across the front (rays along +y at height z).
-  const Box3d& bounds = scene.bounds;
-  report.scanline_z = options.scanline_z.value_or(bounds.min().z() + 0.2 * bounds.sizes().z());
-  std::vector<double> xs;
-  std::vector<std::vector<std::vector<double>>> weights(4, std::vector<std::vector<double>>(projectors.size()));
-  std::string csv = "x,y";
-  for (BlendMethod method : AllBlendMethods()) {
-    for (const std::string& name : report.projector_names) csv += "," + BlendMethodName(method) + "_" + name;
-  }
-  csv += "\n";
-  for (int k = 0; k < options.scanline_samples; ++k) {
-    const double x = bounds.min().x() + (k + 0.5) / options.scanline_samples * bounds.sizes().x();
-    Ray ray;
-    ray.origin = Vec3f(float(x), float(bounds.min().y() - 1.0), float(report.scanline_z));
-    ray.direction = Vec3f::UnitY();
-    const RayHit hit = scene.caster->Intersect(ray);
-    xs.push_back(x);
-    csv += fmt::format("{:.6f}", x) + (hit.hit ? fmt::format(",{:.6f}", ray.origin.y() + hit.t) : ",");
-    for (size_t m = 0; m < 4; ++m) {
-      std::vector<double> w(projectors.size(), std::nan(""));
-      if (hit.hit) {
-        w = evaluators[m].WeightsAt((ray.origin + hit.t * ray.direction).cast<double>(), hit.normal.cast<double>());
-      }
-      for (size_t p = 0; p < projectors.size(); ++p) {
-        weights[m][p].push_back(w[p]);
-        csv += std::isfinite(w[p]) ? fmt::format(",{:.6f}", w[p]) : ",";
-      }
-    }
-    csv += "\n";
-  }
-  WriteFileAtomically((out / "scanline.csv").string(), csv);
-  static const char* const kColors[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b"};
-  std::vector<PlotPanel> panels;
-  for (size_t m = 0; m < 4; ++m) {
-    PlotPanel panel;
-    panel.title = fmt::format("{} weights along z = {:.3f} m", BlendMethodName(AllBlendMethods()[m]), report.scanline_z);
-    panel.x_label = "x (m)";
-    panel.y_label = "weight";
-    panel.y_min = 0;
-    panel.y_max = 1.05;
-    for (size_t p = 0; p < projectors.size(); ++p) {
-      panel.series.push_back({report.projector_names[p], xs, weights[m][p], kColors[p % 6], false});
-    }
-    panels.push_back(std::move(panel));
-  }
-  WriteFileAtomically((out / "scanline.svg").string(), RenderSvgPlot(panels));
+  // Step 3: the scanline across the front.
+  report.scanline_z = options.scanline_z.value_or(scene.bounds.min().z() + 0.2 * scene.bounds.sizes().z());
+  WriteMethodScanline(*scene.caster, scene.bounds, report.projector_names, evaluators, report.scanline_z,
+                      options.scanline_samples, out.string());
 
   nlohmann::json summary;
   summary["coverage_seconds"] = report.coverage_seconds;

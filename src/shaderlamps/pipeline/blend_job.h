@@ -42,4 +42,10 @@ struct BlendJobReport {
 
 BlendJobReport RunBlendJob(const Project& project, const BlendJobOptions& options);
 
+// scanline.csv and scanline.svg in out_dir: the weights of the four methods (evaluators in
+// AllBlendMethods() order) along the line at height z across the front of `bounds`, sampled
+// by rays along +y.
+void WriteMethodScanline(const RayCaster& caster, const Box3d& bounds, const std::vector<std::string>& projector_names,
+                         const std::vector<BlendEvaluator>& evaluators, double z, int samples, const std::string& out_dir);
+
 }  // namespace shaderlamps

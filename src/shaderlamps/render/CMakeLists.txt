@@ -13,6 +13,7 @@ string(REPLACE ";" "|" SL_SHADER_LIST "${SL_SHADERS}")
 add_custom_command(
   OUTPUT ${SL_EMBEDDED_SHADERS}
   COMMAND ${CMAKE_COMMAND} -DOUTPUT=${SL_EMBEDDED_SHADERS} -DINPUTS=${SL_SHADER_LIST}
+          -DFUNCTION=EmbeddedShaderSources -DHEADER=shaderlamps/render/shader.h
           -P ${PROJECT_SOURCE_DIR}/cmake/EmbedShaders.cmake
   VERBATIM
   DEPENDS ${SL_SHADERS} ${PROJECT_SOURCE_DIR}/cmake/EmbedShaders.cmake

@@ -12,7 +12,7 @@ namespace shaderlamps {
 namespace {
 
 const char* Find(const std::string& name) {
-  for (const ShaderSource& s : EmbeddedShaderSources()) {
+  for (const EmbeddedFile& s : EmbeddedShaderSources()) {
     if (name == s.name) return s.text;
   }
   throw std::runtime_error(fmt::format("shader '{}' is not embedded", name));

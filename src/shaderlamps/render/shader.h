@@ -7,17 +7,13 @@
 #include <unordered_map>
 #include <vector>
 
+#include "shaderlamps/core/embedded_file.h"
 #include "shaderlamps/render/gl.h"
 
 namespace shaderlamps {
 
-struct ShaderSource {
-  const char* name;
-  const char* text;
-};
-
 // Every embedded shader file (generated source).
-const std::vector<ShaderSource>& EmbeddedShaderSources();
+const std::vector<EmbeddedFile>& EmbeddedShaderSources();
 
 class GlProgram {
  public:

@@ -6,6 +6,7 @@
 
 #include "shaderlamps/core/check.h"
 #include "shaderlamps/image/color.h"
+#include "shaderlamps/image/colormap.h"
 #include "shaderlamps/image/metrics.h"
 
 namespace shaderlamps {
@@ -20,13 +21,6 @@ double Percentile(std::vector<double> values, double p) {
   const size_t k = std::min(values.size() - 1, static_cast<size_t>(p / 100.0 * double(values.size() - 1) + 0.5));
   std::nth_element(values.begin(), values.begin() + k, values.end());
   return values[k];
-}
-
-// A perceptual ramp (dark blue -> teal -> yellow) for t in [0, 1].
-Vec3d Ramp(double t) {
-  t = std::clamp(t, 0.0, 1.0);
-  const Vec3d a(0.05, 0.05, 0.35), b(0.1, 0.6, 0.55), c(0.98, 0.9, 0.15);
-  return t < 0.5 ? a + (b - a) * (2 * t) : b + (c - b) * (2 * t - 1);
 }
 
 }  // namespace
@@ -111,7 +105,7 @@ ViewMetrics CompareToTarget(const SimulationResult& perceived, const ImageF& tar
     for (int y = 0; y < h; ++y) {
       for (int x = 0; x < w; ++x) {
         if (!mask.at(x, y)) continue;
-        const Vec3d c = Ramp(delta_e.at(x, y) / 10.0);
+        const auto c = RampColor(delta_e.at(x, y) / 10.0);
         for (int k = 0; k < 3; ++k) delta_e_heat_map->at(x, y, k) = static_cast<float>(SrgbToLinear(c[k]));
       }
     }

@@ -1,0 +1,224 @@
+#include "shaderlamps/pipeline/evaluate_job.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "shaderlamps/calibration/calibrate.h"
+#include "shaderlamps/core/error.h"
+#include "shaderlamps/core/json.h"
+#include "shaderlamps/core/logging.h"
+#include "shaderlamps/core/timer.h"
+#include "shaderlamps/image/color.h"
+#include "shaderlamps/image/colormap.h"
+#include "shaderlamps/image/image_io.h"
+#include "shaderlamps/pipeline/blend_job.h"
+#include "shaderlamps/pipeline/physical_scene.h"
+#include "shaderlamps/pipeline/simulate_job.h"
+#include "shaderlamps/render/gl_context.h"
+#include "shaderlamps/render/renderer.h"
+#include "shaderlamps/shading/appearance.h"
+
+namespace shaderlamps {
+namespace {
+
+Image8 To8Bit(const Image16& frame) {
+  Image8 out(frame.width(), frame.height(), frame.channels());
+  for (size_t i = 0; i < out.values().size(); ++i) out.values()[i] = static_cast<uint8_t>((frame.values()[i] + 128) / 257);
+  return out;
+}
+
+// The target's white: 99th-percentile luminance over the object pixels.
+double White(const ImageF& target, const Image8& mask) {
+  std::vector<double> luminance;
+  for (size_t i = 0; i < target.num_pixels(); ++i) {
+    if (!mask.values()[i]) continue;
+    const float* t = target.data() + 3 * i;
+    luminance.push_back(0.2126 * t[0] + 0.7152 * t[1] + 0.0722 * t[2]);
+  }
+  if (luminance.empty()) return 1.0;
+  const size_t k = static_cast<size_t>(0.99 * double(luminance.size() - 1));
+  std::nth_element(luminance.begin(), luminance.begin() + k, luminance.end());
+  return std::max(luminance[k], 1e-12);
+}
+
+Image8 Preview(const ImageF& image, double white) {
+  ImageF scaled = image;
+  for (float& v : scaled.values()) v = static_cast<float>(v / white);
+  return EncodeSrgb8(scaled);
+}
+
+}  // namespace
+
+ProjectEvaluation RunEvaluateJob(Project project, const EvaluateOptions& options) {
+  ProjectEvaluation evaluation;
+  evaluation.name = project.name;
+  evaluation.dir = project.name;
+  const std::filesystem::path dir = std::filesystem::path(options.out_dir) / project.name;
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw FileError(dir.string(), "cannot create directory: " + ec.message());
+  if (project.projectors.empty()) throw FileError(project.file, "has no projectors");
+  if (project.viewers.empty()) throw FileError(project.file, "has no viewers");
+
+  // Step 1: calibration. `truth` keeps the given poses (ground truth where fiducials exist),
+  // `project` receives the estimates.
+  Timer timer;
+  Project truth = project;
+  const PhysicalScene scene = BuildPhysicalScene(project);
+  for (size_t p = 0; p < project.projectors.size(); ++p) {
+    Projector& projector = project.projectors[p];
+    evaluation.projectors.push_back(projector.name);
+    if (projector.fiducials_file.empty()) continue;
+    const std::vector<Correspondence> clicks = ReadFiducialsCsv(project.Resolve(projector.fiducials_file));
+    // Projectors have square pixels and no skew; fixing both makes 20 clicks on a small
+    // object determine the rest (focal length, lens shift, pose) much better.
+    CalibrationOptions calibration;
+    calibration.fix_skew = true;
+    calibration.fix_aspect_ratio = true;
+    const CalibrationResult result = CalibrateProjector(clicks, projector.width, projector.height, calibration);
+    if (!result.report.success) {
+      throw FileError(projector.fiducials_file, "calibration failed: " + result.report.failure);
+    }
+    CalibrationSummary summary;
+    summary.projector = projector.name;
+    summary.num_points = result.report.num_points;
+    summary.num_inliers = result.report.num_inliers;
+    summary.rms_px = result.report.rms_px;
+    summary.max_px = result.report.max_px;
+    if (truth.projectors[p].IsCalibrated()) {
+      summary.centre_error_m = (result.proj_from_world->InverseOrigin() - truth.projectors[p].CentreInWorld()).norm();
+    } else {
+      truth.projectors[p].intrinsics = result.camera;
+      truth.projectors[p].proj_from_world = result.proj_from_world;
+    }
+    projector.intrinsics = result.camera;
+    projector.proj_from_world = result.proj_from_world;
+    projector.report = result.report.ToJson();
+    WriteJsonFile((dir / ("projector_" + projector.name + ".json")).string(), ProjectorToJson(projector));
+    evaluation.calibration.push_back(summary);
+  }
+  evaluation.calibration_seconds = timer.ElapsedSeconds();
+  for (Project* pr : {&project, &truth}) {
+    if (options.projector_width > 0) {
+      for (Projector& p : pr->projectors) p.Resize(options.projector_width);
+    }
+    if (options.viewer_width > 0) {
+      for (Viewer& v : pr->viewers) {
+        v.height = std::max(1, static_cast<int>(std::lround(v.height * double(options.viewer_width) / v.width)));
+        v.width = options.viewer_width;
+      }
+    }
+  }
+  for (const Viewer& v : project.viewers) evaluation.viewers.push_back(v.name);
+
+  // Step 2: coverage (GL) of the estimated projectors.
+  timer.Restart();
+  const std::vector<PinholeCamera> cameras = ProjectorCameras(project);
+  const std::vector<Rigid3d> poses = ProjectorPoses(project);
+  std::vector<std::vector<std::string>> groups;
+  for (const TriangleMesh& mesh : scene.meshes) groups.push_back(mesh.material_names);
+  const ResolvedAppearance appearance = ResolveAppearance(project, groups);
+  HeadlessGlContext context;
+  ProjectorRenderer renderer(scene.meshes, scene.reflectance, appearance);
+  std::vector<Coverage> coverages;
+  for (size_t p = 0; p < cameras.size(); ++p) {
+    coverages.push_back(renderer.RenderCoverage(cameras[p], poses[p], project.render.theta_max_deg));
+  }
+  std::vector<BlendProjector> blend_projectors;
+  for (size_t p = 0; p < cameras.size(); ++p) blend_projectors.push_back({cameras[p], poses[p], &coverages[p]});
+  evaluation.coverage_seconds = timer.ElapsedSeconds();
+
+  std::vector<TrueProjector> true_projectors = MakeTrueProjectors(truth);
+  const SimulationScene sim_scene{scene.caster.get(), scene.reflectance};
+  std::vector<BlendEvaluator> evaluators;
+
+  // Steps 3 and 4, per blending method.
+  for (BlendMethod method : AllBlendMethods()) {
+    MethodEvaluation m;
+    m.method = method;
+    timer.Restart();
+    BlendWeightOptions blend;
+    blend.method = method;
+    blend.theta_max_deg = project.render.theta_max_deg;
+    blend.discontinuity_ratio = project.blend.discontinuity_ratio;
+    blend.num_threads = options.num_threads;
+    BlendEvaluator evaluator;
+    const BlendResult weights = ComputeBlendWeights(blend_projectors, blend, &evaluator);
+    evaluators.push_back(std::move(evaluator));
+    m.blend_seconds = timer.ElapsedSeconds();
+    m.max_neighbour_change = weights.stats.max_neighbour_change;
+    const std::string method_name = BlendMethodName(method);
+    if (method == BlendMethod::kPaper) {
+      for (size_t p = 0; p < cameras.size(); ++p) {
+        WritePng((dir / ("weight_" + project.projectors[p].name + ".png")).string(),
+                 ColorMap(weights.projectors[p].weight, 0.0, 1.0));
+      }
+    }
+    for (size_t v = 0; v < project.viewers.size(); ++v) {
+      const Viewer& viewer = project.viewers[v];
+      // The frames for this viewer (the shading view), one brightness for all projectors.
+      timer.Restart();
+      std::vector<ImageF> linear;
+      std::vector<double> values;
+      for (size_t p = 0; p < cameras.size(); ++p) {
+        FrameOptions frame;
+        frame.viewer_position = viewer.position;
+        frame.theta_max_deg = project.render.theta_max_deg;
+        frame.response = project.projectors[p].response;
+        frame.weights = &weights.projectors[p].weight;
+        linear.push_back(renderer.RenderLinearFrame(cameras[p], poses[p], frame));
+        for (float value : linear.back().values()) {
+          if (value > 0) values.push_back(value);
+        }
+      }
+      const double s = project.render.brightness.value_or(AutomaticBrightnessScale(values, project.render.clip_percentile));
+      std::vector<Image16> frames;
+      for (size_t p = 0; p < cameras.size(); ++p) {
+        frames.push_back(renderer.EncodeFrame(linear[p], cameras[p], s, project.projectors[p].response));
+        if (method == BlendMethod::kPaper && v == 0) {
+          WritePng((dir / ("frame_" + project.projectors[p].name + ".png")).string(), To8Bit(frames.back()));
+        }
+      }
+      m.render_seconds += timer.ElapsedSeconds();
+
+      // The twin: the true projectors show these frames.
+      timer.Restart();
+      for (size_t p = 0; p < true_projectors.size(); ++p) true_projectors[p].frame = &frames[p];
+      const SimulatedCamera camera{viewer.Camera(), viewer.CamFromWorld(), project.reality.exposure};
+      SimulationOptions sim;
+      sim.bounces = project.reality.bounces;
+      sim.samples_per_pixel = project.reality.samples;
+      sim.ambient_irradiance = project.reality.ambient;
+      sim.supersampling = project.reality.supersampling;
+      sim.num_threads = options.num_threads;
+      const SimulationResult perceived = SimulatePerceived(sim_scene, true_projectors, camera, sim);
+      TargetOptions target_options;
+      target_options.brightness = s;
+      target_options.num_threads = options.num_threads;
+      target_options.supersampling = project.reality.supersampling;
+      const ImageF target = RenderTarget(sim_scene, appearance, camera, target_options);
+      ImageF delta_e, ratio;
+      m.viewers.push_back(CompareToTarget(perceived, target, &delta_e, &ratio));
+      const double white = White(target, perceived.object_mask);
+      WritePng((dir / fmt::format("perceived_{}_{}.png", method_name, viewer.name)).string(), Preview(perceived.image, white));
+      if (method == BlendMethod::kPaper) {
+        WritePng((dir / fmt::format("target_{}.png", viewer.name)).string(), Preview(target, white));
+        WritePng((dir / fmt::format("delta_e_{}.png", viewer.name)).string(), EncodeSrgb8(delta_e));
+        WritePng((dir / fmt::format("ratio_{}.png", viewer.name)).string(), EncodeSrgb8(ratio));
+      }
+      m.simulate_seconds += timer.ElapsedSeconds();
+    }
+    evaluation.methods.push_back(std::move(m));
+    LogInfo("{}: {} done", project.name, method_name);
+  }
+  evaluation.scanline_z = scene.bounds.min().z() + 0.2 * scene.bounds.sizes().z();
+  WriteMethodScanline(*scene.caster, scene.bounds, evaluation.projectors, evaluators, evaluation.scanline_z, 400,
+                      dir.string());
+  return evaluation;
+}
+
+}  // namespace shaderlamps
