@@ -12,7 +12,7 @@ set_target_properties(shaderlamps PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BI
 
 if(SL_BUILD_TESTS)
   add_executable(shaderlamps_cli_test cli_test.cc)
-  target_link_libraries(shaderlamps_cli_test PRIVATE shaderlamps_calibration shaderlamps_scene GTest::gtest GTest::gtest_main)
+  target_link_libraries(shaderlamps_cli_test PRIVATE shaderlamps_calibration shaderlamps_scene shaderlamps_image GTest::gtest GTest::gtest_main)
   target_compile_definitions(shaderlamps_cli_test PRIVATE
     SL_BINARY="$<TARGET_FILE:shaderlamps>" SL_SOURCE_DIR="${SL_SOURCE_DIR}"
     SL_SHARED_DATA_DIR="${SL_SHARED_DATA_DIR}" SL_TEST_OUTPUT_DIR="${CMAKE_BINARY_DIR}/test_output")

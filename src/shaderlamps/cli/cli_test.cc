@@ -4,7 +4,11 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <cmath>
+#include <cstdlib>
+#include <map>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -12,6 +16,7 @@
 #include "shaderlamps/calibration/synthetic.h"
 #include "shaderlamps/core/atomic_file.h"
 #include "shaderlamps/core/json.h"
+#include "shaderlamps/image/image_io.h"
 #include "shaderlamps/scene/project.h"
 
 namespace {
@@ -93,17 +98,86 @@ TEST(Inspect, EveryBrokenFileGivesOneLineAndExitOne) {
   EXPECT_EQ(missing.err, "error: /nonexistent/mesh.stl: cannot open: no such file\n");
 }
 
-TEST(Demo, QuickWritesObjectsPreviewsAndStatistics) {
+// Every src="..." in an HTML page.
+std::vector<std::string> ImageSources(const std::string& html) {
+  std::vector<std::string> sources;
+  for (size_t pos = html.find("<img src=\""); pos != std::string::npos; pos = html.find("<img src=\"", pos + 1)) {
+    const size_t start = pos + 10, end = html.find('"', start);
+    sources.push_back(html.substr(start, end - start));
+  }
+  return sources;
+}
+
+size_t Count(const std::string& text, const std::string& what) {
+  size_t n = 0;
+  for (size_t pos = text.find(what); pos != std::string::npos; pos = text.find(what, pos + 1)) ++n;
+  return n;
+}
+
+TEST(Demo, QuickWritesObjectsAndAReportWhoseImagesAllLoad) {
   const std::string out = std::string(SL_TEST_OUTPUT_DIR) + "/cli/demo";
   std::filesystem::remove_all(out);
   const Result r = RunBinary("demo --quick --out " + out);
   ASSERT_EQ(r.exit_code, 0) << r.err;
+  // Issue 2: the built-in objects, their files and statistics.
   for (const char* name : {"vase", "palace", "wall_occluder"}) {
     EXPECT_NE(r.out.find(name), std::string::npos) << r.out;
     for (const char* suffix : {".ply", ".obj", "_preview.png"}) {
       EXPECT_TRUE(std::filesystem::exists(out + "/objects/" + name + suffix)) << name << suffix;
     }
   }
+  // The report: every image it shows exists and decodes.
+  const std::string html = shaderlamps::ReadFileToString(out + "/index.html");
+  const std::vector<std::string> sources = ImageSources(html);
+  EXPECT_GT(sources.size(), 30u);
+  for (const std::string& src : sources) {
+    const std::string path = out + "/" + src;
+    ASSERT_TRUE(std::filesystem::exists(path)) << src;
+    if (src.ends_with(".png")) {
+      EXPECT_NO_THROW(shaderlamps::ReadPng8(path)) << src;
+    } else {
+      EXPECT_EQ(shaderlamps::ReadFileToString(path).rfind("<svg", 0), 0u) << src;
+    }
+  }
+  // Every metric is finite; the paper's blending has a lower seam score than hard on every
+  // scene, than edge on the wall, and is within 10 % of the best elsewhere; perceived
+  // matches target above a PSNR floor.
+  const nlohmann::json metrics = shaderlamps::ReadJsonFile(out + "/metrics.json");
+  ASSERT_EQ(metrics["scenes"].size(), 3u);
+  for (const auto& [scene, data] : metrics["scenes"].items()) {
+    std::map<std::string, double> seam;
+    for (const auto& [method, m] : data["methods"].items()) {
+      double sum = 0;
+      for (const auto& [viewer, v] : m["viewers"].items()) {
+        for (const auto& [key, value] : v.items()) {
+          EXPECT_TRUE(std::isfinite(value.get<double>())) << scene << " " << method << " " << viewer << " " << key;
+        }
+        sum += v["seam_score"].get<double>();
+      }
+      seam[method] = sum / m["viewers"].size();
+    }
+    double best = 1e300;
+    for (const auto& [method, value] : seam) best = std::min(best, value);
+    std::printf("%s: mean seam score paper %.4f hard %.4f edge %.4f angle %.4f\n", scene.c_str(), seam["paper"],
+                seam["hard"], seam["edge"], seam["angle"]);
+    EXPECT_LT(seam["paper"], seam["hard"]) << scene;
+    if (scene.rfind("wall_occluder", 0) == 0) {
+      EXPECT_LT(seam["paper"], seam["edge"]) << scene;
+    } else {
+      EXPECT_LE(seam["paper"], 1.1 * best) << scene;
+    }
+    const std::string first_viewer = data["methods"]["paper"]["viewers"].begin().key();
+    EXPECT_GT(data["methods"]["paper"]["viewers"][first_viewer]["psnr_db"].get<double>(), 12.0) << scene;
+  }
+  // Opened in headless Chromium, every image loads (each <img> marks itself in the DOM).
+  ASSERT_TRUE(std::filesystem::exists("/usr/bin/chromium")) << "scripts/install-deps installs chromium";
+  const std::string dom_path = out + "/dom.html";
+  const std::string command = "chromium --headless --no-sandbox --disable-gpu --allow-file-access-from-files "
+                              "--virtual-time-budget=10000 --dump-dom file://" + out + "/index.html > " + dom_path + " 2>/dev/null";
+  ASSERT_EQ(std::system(command.c_str()), 0);
+  const std::string dom = shaderlamps::ReadFileToString(dom_path);
+  EXPECT_EQ(Count(dom, "data-loaded=\"1\""), sources.size()) << dom.substr(0, 2000);
+  EXPECT_EQ(Count(dom, "data-failed"), 0u);
 }
 
 std::string CliDir() { return std::string(SL_TEST_OUTPUT_DIR) + "/cli"; }
