@@ -3,14 +3,12 @@
 // synthetic rigs and the real Merton College data. Test-only; OpenCV is not a dependency of
 // the library. Figures are printed for docs/performance.md.
 #include <cmath>
-#include <fstream>
-#include <sstream>
-#include <stdexcept>
 
 #include <gtest/gtest.h>
 #include <opencv2/calib3d.hpp>
 
 #include "shaderlamps/calibration/calibrate.h"
+#include "shaderlamps/calibration/merton_test_data.h"
 #include "shaderlamps/calibration/synthetic.h"
 
 namespace shaderlamps {
@@ -130,38 +128,8 @@ TEST(AgainstOpenCv, SolvePnpWithKnownIntrinsics) {
 }
 
 TEST(AgainstOpenCv, CalibrateCameraOnMerton) {
-  const std::string merton = std::string(SL_SHARED_DATA_DIR) + "/merton/";
-  auto read = [](const std::string& path) {
-    std::vector<std::vector<double>> rows;
-    std::ifstream in(path);
-    if (!in.good()) throw std::runtime_error("cannot read " + path + " (shared/data beside the checkout)");
-    std::string line;
-    while (std::getline(in, line)) {
-      std::istringstream words(line);
-      std::vector<double> row;
-      double v;
-      while (words >> v) row.push_back(v);
-      if (!row.empty()) rows.push_back(row);
-    }
-    return rows;
-  };
-  const auto points = read(merton + "3D/p3d");
   for (int view : {1, 2}) {
-    const auto corners = read(merton + (view == 1 ? "2D/001.corners" : "2D/002.corners"));
-    std::ifstream matches(merton + "2D/nview-corners");
-    std::vector<Correspondence> pairs;
-    std::string line;
-    for (size_t i = 0; std::getline(matches, line); ++i) {
-      std::istringstream words(line);
-      std::string entry;
-      for (int v = 1; v <= view; ++v) words >> entry;
-      if (entry == "*" || entry.empty()) continue;
-      const auto& corner = corners.at(std::stoul(entry));
-      Correspondence c;
-      c.point_in_world = Vec3d(points[i][0], points[i][1], points[i][2]);
-      c.pixel = Vec2d(corner[0] + 0.5, corner[1] + 0.5);
-      pairs.push_back(c);
-    }
+    const std::vector<Correspondence> pairs = merton_data::LoadView(view).pairs;
     CalibrationOptions same_model;
     same_model.fix_skew = true;
     same_model.inlier_threshold_px = 3.0;

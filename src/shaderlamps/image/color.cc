@@ -114,6 +114,15 @@ Image8 EncodeSrgb8(const ImageF& linear) {
   return out;
 }
 
+Image8 EncodeSrgb8(const ImageF& linear, double scale) {
+  ImageF scaled = linear;
+  const int channels = linear.channels();
+  for (size_t i = 0; i < scaled.values().size(); ++i) {
+    if (!IsAlphaChannel(channels, static_cast<int>(i % channels))) scaled.values()[i] = static_cast<float>(scaled.values()[i] * scale);
+  }
+  return EncodeSrgb8(scaled);
+}
+
 ImageF DecodeSrgb8(const Image8& encoded) {
   ImageF out(encoded.width(), encoded.height(), encoded.channels());
   const int channels = encoded.channels();

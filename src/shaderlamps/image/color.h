@@ -27,6 +27,8 @@ double DeltaE2000(const Lab& lab1, const Lab& lab2);
 // Image conversions. Encode: linear float (1-4 channels) -> sRGB 8-bit, with rounding and
 // clamping; alpha (channel 4, or 2 of gray+alpha) is stored linearly. Decode: the inverse.
 Image8 EncodeSrgb8(const ImageF& linear);
+// The same after scaling the colour channels by `scale` (a preview with a chosen white).
+Image8 EncodeSrgb8(const ImageF& linear, double scale);
 ImageF DecodeSrgb8(const Image8& encoded);
 
 }  // namespace shaderlamps

@@ -102,10 +102,7 @@ BlendJobReport RunBlendJob(const Project& project, const BlendJobOptions& option
   std::vector<BlendEvaluator> evaluators;
   ProgressReporter progress("weights", 4);
   for (BlendMethod method : AllBlendMethods()) {
-    BlendWeightOptions blend_options;
-    blend_options.method = method;
-    blend_options.theta_max_deg = project.render.theta_max_deg;
-    blend_options.discontinuity_ratio = project.blend.discontinuity_ratio;
+    BlendWeightOptions blend_options = BlendWeightOptionsFor(project, method);
     blend_options.num_threads = options.num_threads;
     BlendEvaluator evaluator;
     const BlendResult result = ComputeBlendWeights(projectors, blend_options, &evaluator);

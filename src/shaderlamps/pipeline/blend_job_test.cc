@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include "shaderlamps/pipeline/example_projects_for_tests.h"
+
 #include "shaderlamps/core/atomic_file.h"
 #include "shaderlamps/core/csv.h"
 #include "shaderlamps/image/image_io.h"
@@ -13,15 +15,8 @@
 namespace shaderlamps {
 namespace {
 
-// The example project with its projectors reduced to 256 x 192 (same field of view).
-Project SmallExample(const std::string& name) {
-  Project project = ReadProject(std::string(SL_SOURCE_DIR) + "/examples/" + name);
-  for (Projector& p : project.projectors) p.Resize(256);
-  return project;
-}
-
 TEST(RunBlendJob, WallWithOccluderWritesWeightsAndTheFigure6Scanline) {
-  const Project project = SmallExample("wall_occluder_2proj.json");
+  const Project project = SmallExample("wall_occluder_2proj.json", 256);
   BlendJobOptions options;
   options.out_dir = std::string(SL_TEST_OUTPUT_DIR) + "/blend_job/wall";
   options.scanline_z = 0.15;
@@ -78,7 +73,7 @@ TEST(RunBlendJob, WallWithOccluderWritesWeightsAndTheFigure6Scanline) {
 }
 
 TEST(RunBlendJob, UncalibratedProjectorIsAClearError) {
-  Project project = SmallExample("vase_2proj.json");
+  Project project = SmallExample("vase_2proj.json", 256);
   project.projectors[1].proj_from_world.reset();
   project.file = "vase_2proj.json";
   try {

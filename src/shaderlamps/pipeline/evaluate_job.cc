@@ -17,6 +17,7 @@
 #include "shaderlamps/image/image_io.h"
 #include "shaderlamps/pipeline/blend_job.h"
 #include "shaderlamps/pipeline/physical_scene.h"
+#include "shaderlamps/pipeline/render_job.h"
 #include "shaderlamps/pipeline/simulate_job.h"
 #include "shaderlamps/render/gl_context.h"
 #include "shaderlamps/render/renderer.h"
@@ -29,26 +30,6 @@ Image8 To8Bit(const Image16& frame) {
   Image8 out(frame.width(), frame.height(), frame.channels());
   for (size_t i = 0; i < out.values().size(); ++i) out.values()[i] = static_cast<uint8_t>((frame.values()[i] + 128) / 257);
   return out;
-}
-
-// The target's white: 99th-percentile luminance over the object pixels.
-double White(const ImageF& target, const Image8& mask) {
-  std::vector<double> luminance;
-  for (size_t i = 0; i < target.num_pixels(); ++i) {
-    if (!mask.values()[i]) continue;
-    const float* t = target.data() + 3 * i;
-    luminance.push_back(0.2126 * t[0] + 0.7152 * t[1] + 0.0722 * t[2]);
-  }
-  if (luminance.empty()) return 1.0;
-  const size_t k = static_cast<size_t>(0.99 * double(luminance.size() - 1));
-  std::nth_element(luminance.begin(), luminance.begin() + k, luminance.end());
-  return std::max(luminance[k], 1e-12);
-}
-
-Image8 Preview(const ImageF& image, double white) {
-  ImageF scaled = image;
-  for (float& v : scaled.values()) v = static_cast<float>(v / white);
-  return EncodeSrgb8(scaled);
 }
 
 }  // namespace
@@ -141,10 +122,7 @@ ProjectEvaluation RunEvaluateJob(Project project, const EvaluateOptions& options
     MethodEvaluation m;
     m.method = method;
     timer.Restart();
-    BlendWeightOptions blend;
-    blend.method = method;
-    blend.theta_max_deg = project.render.theta_max_deg;
-    blend.discontinuity_ratio = project.blend.discontinuity_ratio;
+    BlendWeightOptions blend = BlendWeightOptionsFor(project, method);
     blend.num_threads = options.num_threads;
     BlendEvaluator evaluator;
     const BlendResult weights = ComputeBlendWeights(blend_projectors, blend, &evaluator);
@@ -162,25 +140,13 @@ ProjectEvaluation RunEvaluateJob(Project project, const EvaluateOptions& options
       const Viewer& viewer = project.viewers[v];
       // The frames for this viewer (the shading view), one brightness for all projectors.
       timer.Restart();
-      std::vector<ImageF> linear;
-      std::vector<double> values;
-      for (size_t p = 0; p < cameras.size(); ++p) {
-        FrameOptions frame;
-        frame.viewer_position = viewer.position;
-        frame.theta_max_deg = project.render.theta_max_deg;
-        frame.response = project.projectors[p].response;
-        frame.weights = &weights.projectors[p].weight;
-        linear.push_back(renderer.RenderLinearFrame(cameras[p], poses[p], frame));
-        for (float value : linear.back().values()) {
-          if (value > 0) values.push_back(value);
-        }
-      }
-      const double s = project.render.brightness.value_or(AutomaticBrightnessScale(values, project.render.clip_percentile));
-      std::vector<Image16> frames;
-      for (size_t p = 0; p < cameras.size(); ++p) {
-        frames.push_back(renderer.EncodeFrame(linear[p], cameras[p], s, project.projectors[p].response));
-        if (method == BlendMethod::kPaper && v == 0) {
-          WritePng((dir / ("frame_" + project.projectors[p].name + ".png")).string(), To8Bit(frames.back()));
+      const ViewerFrames rendered = RenderViewerFrames(renderer, project, cameras, poses, weights, viewer.position,
+                                                       project.render.brightness);
+      const double s = rendered.brightness;
+      const std::vector<Image16>& frames = rendered.frames;
+      if (method == BlendMethod::kPaper && v == 0) {
+        for (size_t p = 0; p < cameras.size(); ++p) {
+          WritePng((dir / ("frame_" + project.projectors[p].name + ".png")).string(), To8Bit(frames[p]));
         }
       }
       m.render_seconds += timer.ElapsedSeconds();
@@ -203,10 +169,10 @@ ProjectEvaluation RunEvaluateJob(Project project, const EvaluateOptions& options
       const ImageF target = RenderTarget(sim_scene, appearance, camera, target_options);
       ImageF delta_e, ratio;
       m.viewers.push_back(CompareToTarget(perceived, target, &delta_e, &ratio));
-      const double white = White(target, perceived.object_mask);
-      WritePng((dir / fmt::format("perceived_{}_{}.png", method_name, viewer.name)).string(), Preview(perceived.image, white));
+      const double white = TargetWhite(target, perceived.object_mask);
+      WritePng((dir / fmt::format("perceived_{}_{}.png", method_name, viewer.name)).string(), EncodeSrgb8(perceived.image, 1.0 / white));
       if (method == BlendMethod::kPaper) {
-        WritePng((dir / fmt::format("target_{}.png", viewer.name)).string(), Preview(target, white));
+        WritePng((dir / fmt::format("target_{}.png", viewer.name)).string(), EncodeSrgb8(target, 1.0 / white));
         WritePng((dir / fmt::format("delta_e_{}.png", viewer.name)).string(), EncodeSrgb8(delta_e));
         WritePng((dir / fmt::format("ratio_{}.png", viewer.name)).string(), EncodeSrgb8(ratio));
       }

@@ -38,6 +38,14 @@ const Projector& Calibrated(const Project& project, const Projector& p) {
 }
 }  // namespace
 
+BlendWeightOptions BlendWeightOptionsFor(const Project& project, BlendMethod method) {
+  BlendWeightOptions options;
+  options.method = method;
+  options.theta_max_deg = project.render.theta_max_deg;
+  options.discontinuity_ratio = project.blend.discontinuity_ratio;
+  return options;
+}
+
 std::vector<PinholeCamera> ProjectorCameras(const Project& project) {
   std::vector<PinholeCamera> cameras;
   for (const Projector& p : project.projectors) cameras.push_back(*Calibrated(project, p).intrinsics);

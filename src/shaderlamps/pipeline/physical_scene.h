@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "shaderlamps/blending/blend.h"
 #include "shaderlamps/geometry/ray_caster.h"
 #include "shaderlamps/scene/project.h"
 
@@ -26,5 +27,8 @@ PhysicalScene BuildPhysicalScene(const Project& project);
 // projector if one is not calibrated yet.
 std::vector<PinholeCamera> ProjectorCameras(const Project& project);
 std::vector<Rigid3d> ProjectorPoses(const Project& project);
+
+// The blending options a project asks for, with the given method.
+BlendWeightOptions BlendWeightOptionsFor(const Project& project, BlendMethod method);
 
 }  // namespace shaderlamps

@@ -18,6 +18,35 @@
 
 namespace shaderlamps {
 
+ViewerFrames RenderViewerFrames(ProjectorRenderer& renderer, const Project& project,
+                                const std::vector<PinholeCamera>& cameras, const std::vector<Rigid3d>& poses,
+                                const BlendResult& weights, const Vec3d& viewer_position,
+                                std::optional<double> brightness) {
+  ViewerFrames out;
+  std::vector<ImageF> unscaled;
+  std::vector<double> values;
+  for (size_t p = 0; p < cameras.size(); ++p) {
+    FrameOptions frame;
+    frame.viewer_position = viewer_position;
+    frame.theta_max_deg = project.render.theta_max_deg;
+    frame.response = project.projectors[p].response;
+    frame.weights = &weights.projectors[p].weight;
+    frame.supersampling = project.render.supersampling;
+    unscaled.push_back(renderer.RenderLinearFrame(cameras[p], poses[p], frame));
+    for (float v : unscaled.back().values()) {
+      if (v > 0) values.push_back(v);
+    }
+  }
+  out.brightness = brightness ? *brightness : AutomaticBrightnessScale(values, project.render.clip_percentile);
+  for (size_t p = 0; p < cameras.size(); ++p) {
+    out.frames.push_back(renderer.EncodeFrame(unscaled[p], cameras[p], out.brightness, project.projectors[p].response));
+    ImageF linear = std::move(unscaled[p]);
+    for (float& v : linear.values()) v = static_cast<float>(v * out.brightness);
+    out.linear.push_back(std::move(linear));
+  }
+  return out;
+}
+
 RenderJobReport RunRenderJob(const Project& project, const RenderJobOptions& options) {
   if (project.projectors.empty()) throw FileError(project.file, "has no projectors to render");
   Vec3d viewer;
@@ -52,53 +81,29 @@ RenderJobReport RunRenderJob(const Project& project, const RenderJobOptions& opt
   timer.Restart();
   std::vector<BlendProjector> projectors;
   for (size_t p = 0; p < cameras.size(); ++p) projectors.push_back({cameras[p], poses[p], &coverages[p]});
-  BlendWeightOptions blend;
-  blend.method = *BlendMethodFromName(project.blend.method);
-  blend.theta_max_deg = project.render.theta_max_deg;
-  blend.discontinuity_ratio = project.blend.discontinuity_ratio;
-  const BlendResult weights = ComputeBlendWeights(projectors, blend);
+  const BlendResult weights = ComputeBlendWeights(projectors, BlendWeightOptionsFor(project, *BlendMethodFromName(project.blend.method)));
   report.blend_seconds = timer.ElapsedSeconds();
 
-  // Step 3: unscaled linear frames, then one s for all projectors.
+  // Steps 3 and 4: frames with one s for all projectors, encoded per projector.
   timer.Restart();
-  ProgressReporter progress("frames", static_cast<int64_t>(2 * cameras.size()));
-  std::vector<ImageF> unscaled;
-  std::vector<double> values;
-  for (size_t p = 0; p < cameras.size(); ++p) {
-    FrameOptions frame;
-    frame.viewer_position = viewer;
-    frame.theta_max_deg = project.render.theta_max_deg;
-    frame.response = project.projectors[p].response;
-    frame.weights = &weights.projectors[p].weight;
-    frame.supersampling = project.render.supersampling;
-    unscaled.push_back(renderer.RenderLinearFrame(cameras[p], poses[p], frame));
-    for (float v : unscaled.back().values()) {
-      if (v > 0) values.push_back(v);
-    }
-    progress.Advance();
-  }
   const std::optional<double> fixed = options.brightness ? options.brightness : project.render.brightness;
+  ViewerFrames frames = RenderViewerFrames(renderer, project, cameras, poses, weights, viewer, fixed);
   report.automatic_brightness = !fixed.has_value();
-  report.brightness = fixed ? *fixed : AutomaticBrightnessScale(values, project.render.clip_percentile);
-
-  // Step 4: encode each frame through its projector's response.
+  report.brightness = frames.brightness;
   for (size_t p = 0; p < cameras.size(); ++p) {
     ProjectorFrame out;
     out.name = project.projectors[p].name;
-    out.linear = unscaled[p];
-    for (float& v : out.linear.values()) v = static_cast<float>(v * report.brightness);
+    out.linear = std::move(frames.linear[p]);
     for (size_t i = 0; i < out.linear.num_pixels(); ++i) {
       const float* px = out.linear.data() + 3 * i;
       const bool lit = px[0] > 0 || px[1] > 0 || px[2] > 0;
       out.lit_pixels += lit;
       out.clipped_pixels += lit && (px[0] > 1 || px[1] > 1 || px[2] > 1);
     }
-    out.frame = renderer.EncodeFrame(unscaled[p], cameras[p], report.brightness, project.projectors[p].response);
+    out.frame = std::move(frames.frames[p]);
     out.weight = weights.projectors[p].weight;
     report.frames.push_back(std::move(out));
-    progress.Advance();
   }
-  progress.Finish();
   report.frame_seconds = timer.ElapsedSeconds();
 
   if (options.write_files) {

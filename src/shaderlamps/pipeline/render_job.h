@@ -44,4 +44,20 @@ struct RenderJobReport {
 
 RenderJobReport RunRenderJob(const Project& project, const RenderJobOptions& options);
 
+class ProjectorRenderer;
+
+struct ViewerFrames {
+  double brightness = 1.0;      // the global s used
+  std::vector<ImageF> linear;   // s * v per projector
+  std::vector<Image16> frames;  // drive values per projector
+};
+
+// Every projector's frame for one viewer position (the shading view), with one global
+// brightness s for all of them: `brightness` if given, else the project's clip percentile of
+// all projectors' linear values. Shared by the render and evaluate jobs.
+ViewerFrames RenderViewerFrames(ProjectorRenderer& renderer, const Project& project,
+                                const std::vector<PinholeCamera>& cameras, const std::vector<Rigid3d>& poses,
+                                const BlendResult& weights, const Vec3d& viewer_position,
+                                std::optional<double> brightness);
+
 }  // namespace shaderlamps

@@ -8,16 +8,12 @@
 
 #include <gtest/gtest.h>
 
+#include "shaderlamps/pipeline/example_projects_for_tests.h"
+
 #include "shaderlamps/image/image_io.h"
 
 namespace shaderlamps {
 namespace {
-
-Project SmallExample(const std::string& name) {
-  Project project = ReadProject(std::string(SL_SOURCE_DIR) + "/examples/" + name);
-  for (Projector& p : project.projectors) p.Resize(160);
-  return project;
-}
 
 Image8 To8Bit(const Image16& frame) {
   Image8 out(frame.width(), frame.height(), frame.channels());
@@ -55,7 +51,7 @@ void ExpectMatchesGolden(const Image8& actual, const std::string& name) {
 
 TEST(RunRenderJob, VaseAndPalaceFramesMatchTheirGoldens) {
   for (const char* example : {"vase_2proj", "palace_3proj"}) {
-    const Project project = SmallExample(std::string(example) + ".json");
+    const Project project = SmallExample(std::string(example) + ".json", 160);
     RenderJobOptions options;
     options.out_dir = std::string(SL_TEST_OUTPUT_DIR) + "/render_job/" + example;
     const RenderJobReport report = RunRenderJob(project, options);
@@ -79,7 +75,7 @@ TEST(RunRenderJob, VaseAndPalaceFramesMatchTheirGoldens) {
 }
 
 TEST(RunRenderJob, UserBrightnessIsUsedAndClippingCounted) {
-  Project project = SmallExample("vase_2proj.json");
+  Project project = SmallExample("vase_2proj.json", 160);
   RenderJobOptions options;
   options.write_files = false;
   const RenderJobReport automatic = RunRenderJob(project, options);

@@ -32,12 +32,6 @@ std::string Figure(const std::string& src, const std::string& caption) {
                      Escape(src), Escape(caption), Escape(caption));
 }
 
-nlohmann::json MetricsJson(const ViewMetrics& m) {
-  auto finite = [](double v) { return std::isfinite(v) ? v : 999.0; };
-  return {{"psnr_db", finite(m.psnr_db)}, {"ssim", m.ssim}, {"delta_e_mean", m.delta_e_mean},
-          {"delta_e_p95", m.delta_e_p95}, {"seam_score", m.seam_score}, {"coverage", m.coverage}};
-}
-
 }  // namespace
 
 void WriteReport(const std::string& out_dir, const std::vector<ProjectEvaluation>& evaluations, const std::string& title) {
@@ -104,7 +98,7 @@ Lower seam score and &Delta;E are better; higher PSNR and SSIM are better.</p>
                             "<td>{:.3f}</td><td>{:.2f}</td><td>{:.2f}</td><td>{:.2f}</td></tr>\n",
                             method, Escape(e.viewers[v]), vm.psnr_db, vm.ssim, vm.delta_e_mean, vm.delta_e_p95, vm.seam_score,
                             vm.coverage, m.blend_seconds, m.render_seconds, m.simulate_seconds);
-        jscene["methods"][method]["viewers"][e.viewers[v]] = MetricsJson(vm);
+        jscene["methods"][method]["viewers"][e.viewers[v]] = ViewMetricsToJson(vm);
       }
       jscene["methods"][method]["blend_seconds"] = m.blend_seconds;
       jscene["methods"][method]["render_seconds"] = m.render_seconds;

@@ -17,22 +17,6 @@
 #include "shaderlamps/shading/appearance.h"
 
 namespace shaderlamps {
-namespace {
-
-nlohmann::json MetricsJson(const ViewMetrics& m) {
-  auto finite = [](double v) { return std::isfinite(v) ? v : 999.0; };  // identical images: PSNR "infinite"
-  return {{"psnr_db", finite(m.psnr_db)}, {"ssim", m.ssim}, {"delta_e_mean", m.delta_e_mean},
-          {"delta_e_p95", m.delta_e_p95}, {"seam_score", m.seam_score}, {"coverage", m.coverage}};
-}
-
-// sRGB preview of a linear image scaled so that `white` is 1.
-Image8 Preview(const ImageF& image, double white) {
-  ImageF scaled = image;
-  for (float& v : scaled.values()) v = static_cast<float>(v / white);
-  return EncodeSrgb8(scaled);
-}
-
-}  // namespace
 
 std::vector<TrueProjector> MakeTrueProjectors(const Project& project) {
   const std::vector<PinholeCamera> cameras = ProjectorCameras(project);
@@ -114,34 +98,22 @@ SimulateJobReport RunSimulateJob(const Project& project, const SimulateJobOption
     ImageF delta_e_map, ratio_map;
     ViewerSimulation result{v.name, CompareToTarget(perceived, target, &delta_e_map, &ratio_map), 0};
     result.seconds = timer.ElapsedSeconds();
-    // Previews share the target's white (its 99th-percentile luminance over the object).
-    std::vector<double> luminance;
-    for (size_t i = 0; i < target.num_pixels(); ++i) {
-      if (perceived.object_mask.values()[i]) {
-        const float* t = target.data() + 3 * i;
-        luminance.push_back(0.2126 * t[0] + 0.7152 * t[1] + 0.0722 * t[2]);
-      }
-    }
-    double white = 1.0;
-    if (!luminance.empty()) {
-      const size_t k = static_cast<size_t>(0.99 * double(luminance.size() - 1));
-      std::nth_element(luminance.begin(), luminance.begin() + k, luminance.end());
-      white = std::max(luminance[k], 1e-12);
-    }
+    // Previews share the target's white, as the metrics do.
+    const double white = TargetWhite(target, perceived.object_mask);
     WriteExr((out / ("perceived_" + v.name + ".exr")).string(), perceived.image);
     WriteExr((out / ("target_" + v.name + ".exr")).string(), target);
-    WritePng((out / ("perceived_" + v.name + ".png")).string(), Preview(perceived.image, white));
-    WritePng((out / ("target_" + v.name + ".png")).string(), Preview(target, white));
+    WritePng((out / ("perceived_" + v.name + ".png")).string(), EncodeSrgb8(perceived.image, 1.0 / white));
+    WritePng((out / ("target_" + v.name + ".png")).string(), EncodeSrgb8(target, 1.0 / white));
     WritePng((out / ("delta_e_" + v.name + ".png")).string(), EncodeSrgb8(delta_e_map));
     WritePng((out / ("ratio_" + v.name + ".png")).string(), EncodeSrgb8(ratio_map));
-    nlohmann::json jv = MetricsJson(result.metrics);
+    nlohmann::json jv = ViewMetricsToJson(result.metrics);
     jv["seconds"] = result.seconds;
     summary["viewers"][v.name] = jv;
     report.viewers.push_back(result);
     progress.Advance();
   }
   progress.Finish();
-  const nlohmann::json first = MetricsJson(report.viewers[0].metrics);  // outlives the loop's proxy
+  const nlohmann::json first = ViewMetricsToJson(report.viewers[0].metrics);  // outlives the loop's proxy
   for (const auto& [key, value] : first.items()) summary[key] = value;
   summary["brightness"] = report.brightness;
   WriteJsonFile((out / "metrics.json").string(), summary);

@@ -5,22 +5,14 @@
 
 #include <gtest/gtest.h>
 
+#include "shaderlamps/pipeline/example_projects_for_tests.h"
+
 #include "shaderlamps/core/json.h"
 #include "shaderlamps/image/image_io.h"
 #include "shaderlamps/pipeline/render_job.h"
 
 namespace shaderlamps {
 namespace {
-
-Project SmallExample(const std::string& name) {
-  Project project = ReadProject(std::string(SL_SOURCE_DIR) + "/examples/" + name);
-  for (Projector& p : project.projectors) p.Resize(256);
-  for (Viewer& v : project.viewers) {
-    v.width = 160;
-    v.height = 120;
-  }
-  return project;
-}
 
 ViewMetrics RenderAndSimulate(const Project& project, const std::string& name) {
   RenderJobOptions render;
@@ -44,7 +36,7 @@ ViewMetrics RenderAndSimulate(const Project& project, const std::string& name) {
 }
 
 TEST(RunSimulateJob, WhenRealityMatchesTheEstimatesTheViewerSeesTheTarget) {
-  const Project project = SmallExample("vase_2proj.json");
+  const Project project = SmallExample("vase_2proj.json", 256, 160);
   const ViewMetrics m = RenderAndSimulate(project, "vase_exact");
   std::printf("vase, reality = estimates: PSNR %.1f dB, SSIM %.3f, dE mean %.2f p95 %.2f, seam %.3f, coverage %.3f\n",
               m.psnr_db, m.ssim, m.delta_e_mean, m.delta_e_p95, m.seam_score, m.coverage);
@@ -54,7 +46,7 @@ TEST(RunSimulateJob, WhenRealityMatchesTheEstimatesTheViewerSeesTheTarget) {
 }
 
 TEST(RunSimulateJob, AGainMismatchShowsInTheMetrics) {
-  Project project = SmallExample("wall_occluder_2proj.json");
+  Project project = SmallExample("wall_occluder_2proj.json", 256, 160);
   const ViewMetrics exact = RenderAndSimulate(project, "wall_exact");
   TrueProjectorSettings mismatch;
   mismatch.name = project.projectors[1].name;
@@ -68,7 +60,7 @@ TEST(RunSimulateJob, AGainMismatchShowsInTheMetrics) {
 }
 
 TEST(RunSimulateJob, InterreflectionAddsLight) {
-  Project project = SmallExample("wall_occluder_2proj.json");
+  Project project = SmallExample("wall_occluder_2proj.json", 256, 160);
   RenderAndSimulate(project, "wall_direct");
   project.reality.bounces = 1;
   project.reality.samples = 4;
@@ -87,7 +79,7 @@ TEST(RunSimulateJob, InterreflectionAddsLight) {
 }
 
 TEST(MakeTrueProjectors, AppliesTheRealitySection) {
-  Project project = SmallExample("vase_2proj.json");
+  Project project = SmallExample("vase_2proj.json", 256, 160);
   TrueProjectorSettings t;
   t.name = "left";
   t.position_offset = Vec3d(0.01, 0, 0);

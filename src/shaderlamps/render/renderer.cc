@@ -90,6 +90,22 @@ struct GpuMesh {
   double reflectance = 0.8;
 };
 
+// A float RGBA colour target with a depth buffer, cleared to zero and far.
+struct ColorTarget {
+  GlTexture color;
+  GlRenderbuffer depth;
+  GlFramebuffer framebuffer;
+  ColorTarget(int w, int h) : color(MakeTarget(GL_RGBA32F, w, h)) {
+    glNamedRenderbufferStorage(depth.id(), GL_DEPTH_COMPONENT32F, w, h);
+    glNamedFramebufferTexture(framebuffer.id(), GL_COLOR_ATTACHMENT0, color.id(), 0);
+    glNamedFramebufferRenderbuffer(framebuffer.id(), GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth.id());
+    const float zero[4] = {0, 0, 0, 0};
+    const float one = 1.0f;
+    glClearNamedFramebufferfv(framebuffer.id(), GL_COLOR, 0, zero);
+    glClearNamedFramebufferfv(framebuffer.id(), GL_DEPTH, 0, &one);
+  }
+};
+
 struct ShadowMap {
   GlTexture depth;
   Mat4d clip_from_world;
@@ -356,16 +372,7 @@ ImageF ProjectorRenderer::RenderLinearFrame(const PinholeCamera& camera_in, cons
   double near = 0, far = 0;
   DepthRangeForBounds(proj_from_world, impl_->bounds, &near, &far);
   const GlCameraMatrices matrices = MakeGlCameraMatrices(camera, proj_from_world, near, far);
-  GlTexture color = MakeTarget(GL_RGBA32F, w, h);
-  GlRenderbuffer depth;
-  glNamedRenderbufferStorage(depth.id(), GL_DEPTH_COMPONENT32F, w, h);
-  GlFramebuffer framebuffer;
-  glNamedFramebufferTexture(framebuffer.id(), GL_COLOR_ATTACHMENT0, color.id(), 0);
-  glNamedFramebufferRenderbuffer(framebuffer.id(), GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth.id());
-  const float zero[4] = {0, 0, 0, 0};
-  const float one = 1.0f;
-  glClearNamedFramebufferfv(framebuffer.id(), GL_COLOR, 0, zero);
-  glClearNamedFramebufferfv(framebuffer.id(), GL_DEPTH, 0, &one);
+  ColorTarget target(w, h);
 
   GlTexture weights;
   const bool has_weights = options.weights != nullptr;
@@ -405,7 +412,7 @@ ImageF ProjectorRenderer::RenderLinearFrame(const PinholeCamera& camera_in, cons
     SetInt(program, "light_shadow_map" + index, static_cast<int>(2 + i));
     glBindTextureUnit(static_cast<GLuint>(2 + i), map.size > 0 ? map.depth.id() : 0);
   }
-  glBindFramebuffer(GL_FRAMEBUFFER, framebuffer.id());
+  glBindFramebuffer(GL_FRAMEBUFFER, target.framebuffer.id());
   glViewport(0, 0, w, h);
   glEnable(GL_DEPTH_TEST);
   glDepthFunc(GL_LESS);
@@ -414,7 +421,7 @@ ImageF ProjectorRenderer::RenderLinearFrame(const PinholeCamera& camera_in, cons
     impl_->BindMaterial(program, m, g.material_id, 0);
   });
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
-  const ImageF rgba = ReadTexture<float>(color, w, h, 4, GL_RGBA, GL_FLOAT);
+  const ImageF rgba = ReadTexture<float>(target.color, w, h, 4, GL_RGBA, GL_FLOAT);
   // Box filter k x k samples into one pixel.
   ImageF linear(camera_in.width, camera_in.height, 3, 0.f);
   const float norm = 1.0f / float(k * k);
@@ -497,25 +504,16 @@ ImageF ProjectorRenderer::RenderAlbedo(const PinholeCamera& camera, const Rigid3
   double near = 0, far = 0;
   DepthRangeForBounds(proj_from_world, impl_->bounds, &near, &far);
   const GlCameraMatrices matrices = MakeGlCameraMatrices(camera, proj_from_world, near, far);
-  GlTexture color = MakeTarget(GL_RGBA32F, w, h);
-  GlRenderbuffer depth;
-  glNamedRenderbufferStorage(depth.id(), GL_DEPTH_COMPONENT32F, w, h);
-  GlFramebuffer framebuffer;
-  glNamedFramebufferTexture(framebuffer.id(), GL_COLOR_ATTACHMENT0, color.id(), 0);
-  glNamedFramebufferRenderbuffer(framebuffer.id(), GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth.id());
-  const float zero[4] = {0, 0, 0, 0};
-  const float one = 1.0f;
-  glClearNamedFramebufferfv(framebuffer.id(), GL_COLOR, 0, zero);
-  glClearNamedFramebufferfv(framebuffer.id(), GL_DEPTH, 0, &one);
+  ColorTarget target(w, h);
   const GlProgram& program = impl_->albedo;
   program.Use();
   SetMatrix(program, "clip_from_world", matrices.ClipFromWorld());
-  glBindFramebuffer(GL_FRAMEBUFFER, framebuffer.id());
+  glBindFramebuffer(GL_FRAMEBUFFER, target.framebuffer.id());
   glViewport(0, 0, w, h);
   glEnable(GL_DEPTH_TEST);
   impl_->DrawAll([&](size_t m, const GpuGroup& g) { impl_->BindMaterial(program, m, g.material_id, 0); });
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
-  const ImageF rgba = ReadTexture<float>(color, w, h, 4, GL_RGBA, GL_FLOAT);
+  const ImageF rgba = ReadTexture<float>(target.color, w, h, 4, GL_RGBA, GL_FLOAT);
   ImageF out(w, h, 3);
   for (size_t i = 0; i < out.num_pixels(); ++i) {
     for (int c = 0; c < 3; ++c) out.values()[3 * i + c] = rgba.values()[4 * i + c];

@@ -25,21 +25,31 @@ double Percentile(std::vector<double> values, double p) {
 
 }  // namespace
 
+double TargetWhite(const ImageF& target, const Image8& mask) {
+  std::vector<double> luminances;
+  for (int y = 0; y < target.height(); ++y) {
+    for (int x = 0; x < target.width(); ++x) {
+      if (mask.at(x, y)) luminances.push_back(Luminance(target, x, y));
+    }
+  }
+  return luminances.empty() ? 1.0 : std::max(Percentile(luminances, 99.0), 1e-12);
+}
+
+nlohmann::json ViewMetricsToJson(const ViewMetrics& m) {
+  return {{"psnr_db", std::isfinite(m.psnr_db) ? m.psnr_db : 999.0}, {"ssim", m.ssim},
+          {"delta_e_mean", m.delta_e_mean}, {"delta_e_p95", m.delta_e_p95},
+          {"seam_score", m.seam_score}, {"coverage", m.coverage}};
+}
+
 ViewMetrics CompareToTarget(const SimulationResult& perceived, const ImageF& target, ImageF* delta_e_heat_map,
                             ImageF* ratio_heat_map) {
   const ImageF& image = perceived.image;
   SL_CHECK(image.SameShape(target));
   const int w = image.width(), h = image.height();
   ViewMetrics m;
-  std::vector<double> luminances;
-  for (int y = 0; y < h; ++y) {
-    for (int x = 0; x < w; ++x) {
-      if (perceived.object_mask.at(x, y)) luminances.push_back(Luminance(target, x, y));
-    }
-  }
-  m.object_pixels = luminances.size();
+  for (uint8_t v : perceived.object_mask.values()) m.object_pixels += v != 0;
   if (m.object_pixels == 0) return m;
-  const double white = std::max(Percentile(luminances, 99.0), 1e-12);
+  const double white = TargetWhite(target, perceived.object_mask);
 
   ImageF a(w, h, 3), b(w, h, 3);
   for (size_t i = 0; i < a.values().size(); ++i) {

@@ -13,6 +13,8 @@
 
 #include <string>
 
+#include <nlohmann/json.hpp>
+
 #include "shaderlamps/image/image.h"
 #include "shaderlamps/simulate/simulator.h"
 
@@ -22,6 +24,13 @@ struct ViewMetrics {
   double psnr_db = 0, ssim = 0, delta_e_mean = 0, delta_e_p95 = 0, seam_score = 0, coverage = 0;
   size_t object_pixels = 0;
 };
+
+// The white W above: the 99th percentile of the target's luminance over the mask's pixels
+// (1 if the mask is empty).
+double TargetWhite(const ImageF& target, const Image8& mask);
+
+// The six figures as metrics.json writes them (an infinite PSNR, for identical images, as 999).
+nlohmann::json ViewMetricsToJson(const ViewMetrics& metrics);
 
 // Optionally fills colour-mapped heat maps (ΔE 0..10, and log2 of the ratio -1..1).
 ViewMetrics CompareToTarget(const SimulationResult& perceived, const ImageF& target, ImageF* delta_e_heat_map = nullptr,
