@@ -13,7 +13,7 @@ void BM_SimulatePalace640x480(benchmark::State& state) {
   RayCaster caster;
   caster.AddMesh(MakePalace());
   caster.Commit();
-  const SimulationScene scene{&caster, {0.8}};
+  const SimulationScene scene{&caster, {0.8}, {}};
   const Image16 frame(1024, 768, 3, 40000);
   std::vector<TrueProjector> projectors;
   for (double x : {-1.3, 1.4}) {

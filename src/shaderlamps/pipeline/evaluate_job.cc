@@ -114,7 +114,7 @@ ProjectEvaluation RunEvaluateJob(Project project, const EvaluateOptions& options
   evaluation.coverage_seconds = timer.ElapsedSeconds();
 
   std::vector<TrueProjector> true_projectors = MakeTrueProjectors(truth);
-  const SimulationScene sim_scene{scene.caster.get(), scene.reflectance};
+  const SimulationScene sim_scene = ToSimulationScene(scene);
   std::vector<BlendEvaluator> evaluators;
 
   // Steps 3 and 4, per blending method.

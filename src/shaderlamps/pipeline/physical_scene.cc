@@ -5,6 +5,7 @@
 #include "shaderlamps/core/error.h"
 #include "shaderlamps/geometry/builtin_objects.h"
 #include "shaderlamps/geometry/mesh_repair.h"
+#include "shaderlamps/shading/appearance.h"
 
 namespace shaderlamps {
 
@@ -23,10 +24,21 @@ PhysicalScene BuildPhysicalScene(const Project& project) {
     scene.bounds.extend(mesh.Bounds());
     scene.caster->AddMesh(mesh);
     scene.reflectance.push_back(object.reflectance);
+    std::shared_ptr<const ImageF> texture;
+    if (!object.reflectance_texture.empty()) {
+      Project one = project;
+      one.appearance.materials = {Material{"k_u", Vec3d::Ones(), object.reflectance_texture}};
+      texture = ResolveAppearance(one, {{"k_u"}}).materials[0][0].texture;
+    }
+    scene.reflectance_textures.push_back(texture);
     scene.meshes.push_back(std::move(mesh));
   }
   scene.caster->Commit();
   return scene;
+}
+
+SimulationScene ToSimulationScene(const PhysicalScene& scene) {
+  return SimulationScene{scene.caster.get(), scene.reflectance, scene.reflectance_textures};
 }
 
 namespace {

@@ -10,18 +10,23 @@
 #include "shaderlamps/blending/blend.h"
 #include "shaderlamps/geometry/ray_caster.h"
 #include "shaderlamps/scene/project.h"
+#include "shaderlamps/simulate/simulator.h"
 
 namespace shaderlamps {
 
 struct PhysicalScene {
   std::vector<TriangleMesh> meshes;  // in the world frame; index = RayCaster mesh id
   std::vector<double> reflectance;   // k_u per mesh
+  std::vector<std::shared_ptr<const ImageF>> reflectance_textures;  // the true k_u texture, or null
   std::unique_ptr<RayCaster> caster;
   Box3d bounds;
 };
 
-// Loads and places every object. Throws InputError for unreadable meshes.
+// Loads and places every object. Throws InputError for unreadable meshes or textures.
 PhysicalScene BuildPhysicalScene(const Project& project);
+
+// The scene as the digital twin sees it (true reflectance textures included).
+SimulationScene ToSimulationScene(const PhysicalScene& scene);
 
 // The cameras and poses of the project's calibrated projectors; InputError naming the
 // projector if one is not calibrated yet.

@@ -77,7 +77,7 @@ SimulateJobReport RunSimulateJob(const Project& project, const SimulateJobOption
   std::error_code ec;
   std::filesystem::create_directories(out, ec);
   if (ec) throw FileError(out.string(), "cannot create directory: " + ec.message());
-  const SimulationScene sim_scene{scene.caster.get(), scene.reflectance};
+  const SimulationScene sim_scene = ToSimulationScene(scene);
   nlohmann::json summary;
   ProgressReporter progress("simulate", static_cast<int64_t>(project.viewers.size()));
   for (const Viewer& v : project.viewers) {

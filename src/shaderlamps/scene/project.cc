@@ -109,6 +109,15 @@ PhysicalObject ReadObject(const JsonReader& reader, const std::string& base_dir)
   if (!(object.reflectance > 0 && object.reflectance <= 1)) {
     reader.Child("reflectance").Fail(fmt::format("expected a reflectance k_u in (0, 1], found {}", object.reflectance));
   }
+  object.reflectance_texture = reader.GetString("reflectance_texture", "");
+  if (object.reflectance_texture.rfind("builtin:", 0) == 0) {
+    if (!MakeProceduralTexture(object.reflectance_texture.substr(8), 8).has_value()) {
+      reader.Child("reflectance_texture").Fail(fmt::format("unknown built-in texture '{}' (expected one of: {})",
+                                                           object.reflectance_texture.substr(8), fmt::join(ProceduralTextureNames(), ", ")));
+    }
+  } else if (!object.reflectance_texture.empty()) {
+    ExpectFile(reader, "reflectance_texture", base_dir);
+  }
   if (object.name.empty()) object.name = has_builtin ? object.builtin : std::filesystem::path(object.mesh_file).stem().string();
   reader.Finish();
   return object;
@@ -469,6 +478,7 @@ nlohmann::json ProjectToJson(const Project& project) {
     jo["up_axis"] = o.import.up_axis == UpAxis::kY ? "y" : "z";
     jo["world_from_object"] = RigidToJson(o.world_from_object);
     jo["reflectance"] = o.reflectance;
+    if (!o.reflectance_texture.empty()) jo["reflectance_texture"] = o.reflectance_texture;
     j["objects"].push_back(jo);
   }
   nlohmann::json appearance;

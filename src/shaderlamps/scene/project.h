@@ -29,6 +29,9 @@ struct PhysicalObject {
   MeshImportOptions import;
   Rigid3d world_from_object;
   double reflectance = 0.8;  // k_u in (0, 1]: white paint is about 0.8
+  // The true reflectance as a texture (RGB, over the mesh's UVs), known to the digital twin
+  // only: the system itself shades with `reflectance`. "builtin:<name>", an image, or empty.
+  std::string reflectance_texture;
 };
 
 struct Material {

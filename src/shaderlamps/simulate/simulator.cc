@@ -61,6 +61,23 @@ Hit Trace(const RayCaster& caster, const Vec3d& origin, const Vec3d& direction) 
   return hit;
 }
 
+// k_u at a hit, per channel: the reflectance texture at the hit's UV (bilinear, repeating)
+// or the mesh's constant.
+Vec3d ReflectanceAt(const SimulationScene& scene, const Hit& hit) {
+  const double constant = scene.reflectance[hit.mesh];
+  if (size_t(hit.mesh) >= scene.reflectance_textures.size() || !scene.reflectance_textures[hit.mesh]) {
+    return Vec3d::Constant(constant);
+  }
+  const TriangleMesh& mesh = scene.caster->mesh(hit.mesh);
+  if (!mesh.has_uvs()) return Vec3d::Constant(constant);
+  const Vec3i& tri = mesh.triangles[hit.triangle];
+  const Vec2f uv = (1 - hit.u - hit.v) * mesh.uvs[tri[0]] + hit.u * mesh.uvs[tri[1]] + hit.v * mesh.uvs[tri[2]];
+  ResolvedMaterial texture;
+  texture.material.albedo = Vec3d::Ones();
+  texture.texture = scene.reflectance_textures[hit.mesh];
+  return AlbedoAt(texture, uv.cast<double>());
+}
+
 bool Occluded(const RayCaster& caster, const Vec3d& from, const Vec3d& normal, const Vec3d& to) {
   Ray ray;
   ray.origin = (from + double(kRayEpsilon) * normal).cast<float>();
@@ -117,7 +134,7 @@ Vec3d IndirectIrradiance(const SimulationScene& scene, const std::vector<TruePro
     if (!hit.hit) continue;
     const Vec3d e = DirectIrradiance(scene, projectors, hit.point, hit.normal, nullptr) + ambient_irradiance +
                     IndirectIrradiance(scene, projectors, hit.point, hit.normal, bounces - 1, 1, ambient_irradiance, rng_state);
-    indirect += scene.reflectance[hit.mesh] * e;
+    indirect += ReflectanceAt(scene, hit).cwiseProduct(e);
   }
   return indirect / samples;
 }
@@ -163,7 +180,7 @@ SimulationResult SimulatePerceived(const SimulationScene& scene, const std::vect
           const Vec3d e = DirectIrradiance(scene, projectors, hit.point, hit.normal, &lit) + options.ambient_irradiance +
                           IndirectIrradiance(scene, projectors, hit.point, hit.normal, options.bounces,
                                              options.samples_per_pixel, options.ambient_irradiance, &rng);
-          sum += scene.reflectance[hit.mesh] / kPi * e;
+          sum += ReflectanceAt(scene, hit).cwiseProduct(e) / kPi;
         }
       }
       const Vec3d radiance = viewer.exposure * sum / double(k * k);

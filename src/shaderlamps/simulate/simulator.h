@@ -17,6 +17,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -54,10 +55,12 @@ struct SimulationOptions {
 };
 
 // The physical scene as the simulator sees it: meshes in the world frame in one RayCaster
-// (mesh id i has reflectance[i]).
+// (mesh id i has reflectance[i], or per channel the texture reflectance_textures[i] at the
+// hit's UV where that is set).
 struct SimulationScene {
   const RayCaster* caster = nullptr;
   std::vector<double> reflectance;
+  std::vector<std::shared_ptr<const ImageF>> reflectance_textures;  // empty, or one per mesh (null: constant)
 };
 
 struct SimulationResult {

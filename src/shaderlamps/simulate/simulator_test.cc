@@ -1,6 +1,7 @@
 #include "shaderlamps/simulate/simulator.h"
 
 #include <cmath>
+#include <memory>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -74,7 +75,7 @@ TEST(SimulatePerceived, LambertianPlaneUnderOneProjectorMatchesTheClosedForm) {
   RayCaster caster;
   caster.AddMesh(Floor());
   caster.Commit();
-  const SimulationScene scene{&caster, {0.8}};
+  const SimulationScene scene{&caster, {0.8}, {}};
   const Image16 white(64, 48, 3, 65535);
   const std::vector<TrueProjector> projectors = {Overhead(Vec3d(0.2, 0.1, 1.2), &white, 10.0)};
   const SimulatedCamera viewer = ViewerAbove();
@@ -99,11 +100,52 @@ TEST(SimulatePerceived, LambertianPlaneUnderOneProjectorMatchesTheClosedForm) {
   EXPECT_GT(checked, 1000);
 }
 
+TEST(SimulatePerceived, AReflectanceTextureScalesTheReflectedLightPerChannel) {
+  // A 2 x 2 m quad at z = 0 with UVs over [0, 1]^2 and a texture whose left half reflects
+  // (0.8, 0.4, 0.2) and right half (0.2, 0.2, 0.2).
+  TriangleMesh quad;
+  quad.material_names = {"white"};
+  quad.positions = {{-1, -1, 0}, {1, -1, 0}, {1, 1, 0}, {-1, 1, 0}};
+  quad.uvs = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+  quad.triangles = {{0, 1, 2}, {0, 2, 3}};
+  quad.material_ids = {0, 0};
+  RayCaster caster;
+  caster.AddMesh(quad);
+  caster.Commit();
+  auto texture = std::make_shared<ImageF>(64, 64, 3);
+  for (int y = 0; y < 64; ++y) {
+    for (int x = 0; x < 64; ++x) {
+      const bool left = x < 32;
+      texture->at(x, y, 0) = left ? 0.8f : 0.2f;
+      texture->at(x, y, 1) = left ? 0.4f : 0.2f;
+      texture->at(x, y, 2) = 0.2f;
+    }
+  }
+  const SimulationScene textured{&caster, {0.5}, {texture}};
+  const SimulationScene constant{&caster, {0.5}, {}};
+  const Image16 white(64, 48, 3, 65535);
+  const std::vector<TrueProjector> projectors = {Overhead(Vec3d(0.0, 0.0, 1.2), &white, 10.0)};
+  const SimulatedCamera viewer = ViewerAbove();
+  const ImageF a = SimulatePerceived(textured, projectors, viewer, {}).image;
+  const ImageF b = SimulatePerceived(constant, projectors, viewer, {}).image;
+  int checked = 0;
+  for (int y = 0; y < 60; ++y) {
+    for (int x = 0; x < 80; ++x) {
+      const Vec3d p = FloorPoint(viewer, x, y);
+      if (b.at(x, y, 0) <= 0 || std::abs(p.x()) > 0.95 || std::abs(p.y()) > 0.95 || std::abs(p.x()) < 0.05) continue;
+      const double expected[3] = {p.x() < 0 ? 0.8 : 0.2, p.x() < 0 ? 0.4 : 0.2, 0.2};
+      for (int c = 0; c < 3; ++c) EXPECT_NEAR(a.at(x, y, c) / b.at(x, y, c), expected[c] / 0.5, 1e-5);
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 500);
+}
+
 TEST(SimulatePerceived, TwoOverlappingProjectorsAdd) {
   RayCaster caster;
   caster.AddMesh(Floor());
   caster.Commit();
-  const SimulationScene scene{&caster, {0.7}};
+  const SimulationScene scene{&caster, {0.7}, {}};
   Image16 frame_a(64, 48, 3, 40000), frame_b(64, 48, 3, 20000);
   for (int y = 0; y < 48; ++y) frame_b.at(5, y, 0) = 65535;  // some structure
   const TrueProjector a = Overhead(Vec3d(-0.3, 0.0, 1.2), &frame_a, 8.0);
@@ -123,7 +165,7 @@ TEST(SimulatePerceived, TheOccludersShadowIsWhereGeometryPutsIt) {
   const Vec3d lo(-0.1, -0.1, 0.3), hi(0.1, 0.1, 0.4);
   caster.AddMesh(Box(lo, hi));
   caster.Commit();
-  const SimulationScene scene{&caster, {0.8, 0.8}};
+  const SimulationScene scene{&caster, {0.8, 0.8}, {}};
   const Image16 white(64, 48, 3, 65535);
   const std::vector<TrueProjector> projectors = {Overhead(Vec3d(0.15, 0.05, 1.2), &white, 10.0)};
   const SimulatedCamera viewer = ViewerAbove();
@@ -175,7 +217,7 @@ TEST(IrradianceAt, ClosedWhiteRoomConvergesToTheGeometricSeries) {
   const Vec3d lo(-1, -1, 0), hi(1, 1, 1.5);
   caster.AddMesh(Box(lo, hi, /*inward=*/true));
   caster.Commit();
-  const SimulationScene scene{&caster, {rho}};
+  const SimulationScene scene{&caster, {rho}, {}};
   const Image16 white(64, 48, 3, 65535);
   TrueProjector p = Overhead(Vec3d(0.1, 0.2, 1.4), &white, 5.0);
   p.camera.fx = p.camera.fy = 12;  // wide: lights the floor and the walls' lower parts
@@ -217,7 +259,7 @@ TEST(CompareToTarget, IdenticalImagesArePerfectAndAScaledHalfIsASeam) {
   RayCaster caster;
   caster.AddMesh(Floor());
   caster.Commit();
-  const SimulationScene scene{&caster, {0.8}};
+  const SimulationScene scene{&caster, {0.8}, {}};
   const Image16 white(64, 48, 3, 65535);
   const std::vector<TrueProjector> projectors = {Overhead(Vec3d(0.0, 0.0, 1.2), &white, 10.0)};
   const SimulatedCamera viewer = ViewerAbove();
