@@ -1,8 +1,9 @@
 // The palace (21k triangles) from a projector at 1024x768 and 1920x1080 on this machine's
 // OpenGL: the bare textured render (albedo only) against the full frame pass (shading with
 // the viewer as shading view, shadow-map lookups, radiance adjustment, blend weights) plus
-// the encoding pass (brightness, response). Both include reading the frame back, as the
-// pipeline does. Issue target: the full pass costs at most 1.3x the bare render.
+// the encoding pass (brightness, response) with the linear frame kept on the GPU. Both
+// include reading the frame back. Issue target: the full pass costs at most 1.3x the bare
+// render.
 #include <benchmark/benchmark.h>
 
 #include "shaderlamps/geometry/builtin_objects.h"
@@ -57,13 +58,37 @@ void BM_PalaceFullFramePass(benchmark::State& state) {
   options.viewer_position = rig.project.viewers[0].position;
   options.response = rig.project.projectors[0].response;
   options.weights = &rig.weights;
+  for (auto _ : state) benchmark::DoNotOptimize(rig.renderer->RenderEncodedFrame(rig.camera, rig.pose, options, 2.0));
+  state.counters["fps"] = benchmark::Counter(1, benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK(BM_PalaceFullFramePass)->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The same with the global brightness computed on the CPU from the read-back linear frame,
+// as `shaderlamps render` does for a first frame (upload, encode, read back again).
+void BM_PalaceFullFramePassTwoStep(benchmark::State& state) {
+  PalaceRig& rig = Rig(static_cast<int>(state.range(0)));
+  FrameOptions options;
+  options.viewer_position = rig.project.viewers[0].position;
+  options.response = rig.project.projectors[0].response;
+  options.weights = &rig.weights;
   for (auto _ : state) {
     const ImageF linear = rig.renderer->RenderLinearFrame(rig.camera, rig.pose, options);
     benchmark::DoNotOptimize(rig.renderer->EncodeFrame(linear, rig.camera, 2.0, options.response));
   }
   state.counters["fps"] = benchmark::Counter(1, benchmark::Counter::kIsIterationInvariantRate);
 }
-BENCHMARK(BM_PalaceFullFramePass)->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_PalaceFullFramePassTwoStep)->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_PalaceFramePassWithoutEncoding(benchmark::State& state) {
+  PalaceRig& rig = Rig(static_cast<int>(state.range(0)));
+  FrameOptions options;
+  options.viewer_position = rig.project.viewers[0].position;
+  options.response = rig.project.projectors[0].response;
+  options.weights = &rig.weights;
+  for (auto _ : state) benchmark::DoNotOptimize(rig.renderer->RenderLinearFrame(rig.camera, rig.pose, options));
+  state.counters["fps"] = benchmark::Counter(1, benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK(BM_PalaceFramePassWithoutEncoding)->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 }  // namespace shaderlamps

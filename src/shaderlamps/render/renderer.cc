@@ -90,22 +90,6 @@ struct GpuMesh {
   double reflectance = 0.8;
 };
 
-// A float RGBA colour target with a depth buffer, cleared to zero and far.
-struct ColorTarget {
-  GlTexture color;
-  GlRenderbuffer depth;
-  GlFramebuffer framebuffer;
-  ColorTarget(int w, int h) : color(MakeTarget(GL_RGBA32F, w, h)) {
-    glNamedRenderbufferStorage(depth.id(), GL_DEPTH_COMPONENT32F, w, h);
-    glNamedFramebufferTexture(framebuffer.id(), GL_COLOR_ATTACHMENT0, color.id(), 0);
-    glNamedFramebufferRenderbuffer(framebuffer.id(), GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth.id());
-    const float zero[4] = {0, 0, 0, 0};
-    const float one = 1.0f;
-    glClearNamedFramebufferfv(framebuffer.id(), GL_COLOR, 0, zero);
-    glClearNamedFramebufferfv(framebuffer.id(), GL_DEPTH, 0, &one);
-  }
-};
-
 struct ShadowMap {
   GlTexture depth;
   Mat4d clip_from_world;
@@ -153,6 +137,22 @@ struct ProjectorRenderer::Impl {
     SetInt(program, "has_texture", has_texture ? 1 : 0);
     SetInt(program, "albedo_texture", static_cast<int>(unit));
     glBindTextureUnit(unit, has_texture ? texture : 0);
+  }
+};
+
+// A float RGBA colour target with a depth buffer, cleared to zero and far.
+struct ProjectorRenderer::ColorTarget {
+  GlTexture color;
+  GlRenderbuffer depth;
+  GlFramebuffer framebuffer;
+  ColorTarget(int w, int h) : color(MakeTarget(GL_RGBA32F, w, h)) {
+    glNamedRenderbufferStorage(depth.id(), GL_DEPTH_COMPONENT32F, w, h);
+    glNamedFramebufferTexture(framebuffer.id(), GL_COLOR_ATTACHMENT0, color.id(), 0);
+    glNamedFramebufferRenderbuffer(framebuffer.id(), GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth.id());
+    const float zero[4] = {0, 0, 0, 0};
+    const float one = 1.0f;
+    glClearNamedFramebufferfv(framebuffer.id(), GL_COLOR, 0, zero);
+    glClearNamedFramebufferfv(framebuffer.id(), GL_DEPTH, 0, &one);
   }
 };
 
@@ -357,9 +357,9 @@ Coverage ProjectorRenderer::RenderCoverage(const PinholeCamera& camera, const Ri
   return coverage;
 }
 
-ImageF ProjectorRenderer::RenderLinearFrame(const PinholeCamera& camera_in, const Rigid3d& proj_from_world,
-                                           const FrameOptions& options) {
-  const int k = std::max(1, options.supersampling);
+void ProjectorRenderer::DrawLinearFrame(const PinholeCamera& camera_in, const Rigid3d& proj_from_world,
+                                        const FrameOptions& options, int k, ColorTarget* target_out) {
+  ColorTarget& target = *target_out;
   PinholeCamera camera = camera_in;
   camera.width *= k;
   camera.height *= k;
@@ -372,7 +372,6 @@ ImageF ProjectorRenderer::RenderLinearFrame(const PinholeCamera& camera_in, cons
   double near = 0, far = 0;
   DepthRangeForBounds(proj_from_world, impl_->bounds, &near, &far);
   const GlCameraMatrices matrices = MakeGlCameraMatrices(camera, proj_from_world, near, far);
-  ColorTarget target(w, h);
 
   GlTexture weights;
   const bool has_weights = options.weights != nullptr;
@@ -421,6 +420,14 @@ ImageF ProjectorRenderer::RenderLinearFrame(const PinholeCamera& camera_in, cons
     impl_->BindMaterial(program, m, g.material_id, 0);
   });
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
+}
+
+ImageF ProjectorRenderer::RenderLinearFrame(const PinholeCamera& camera_in, const Rigid3d& proj_from_world,
+                                           const FrameOptions& options) {
+  const int k = std::max(1, options.supersampling);
+  const int w = camera_in.width * k, h = camera_in.height * k;
+  ColorTarget target(w, h);
+  DrawLinearFrame(camera_in, proj_from_world, options, k, &target);
   const ImageF rgba = ReadTexture<float>(target.color, w, h, 4, GL_RGBA, GL_FLOAT);
   // Box filter k x k samples into one pixel.
   ImageF linear(camera_in.width, camera_in.height, 3, 0.f);
@@ -433,11 +440,25 @@ ImageF ProjectorRenderer::RenderLinearFrame(const PinholeCamera& camera_in, cons
   return linear;
 }
 
+Image16 ProjectorRenderer::RenderEncodedFrame(const PinholeCamera& camera, const Rigid3d& proj_from_world,
+                                              const FrameOptions& options, double brightness) {
+  ColorTarget target(camera.width, camera.height);
+  DrawLinearFrame(camera, proj_from_world, options, 1, &target);
+  glTextureParameteri(target.color.id(), GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+  glTextureParameteri(target.color.id(), GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  return EncodeTexture(target.color.id(), camera, brightness, options.response);
+}
+
 Image16 ProjectorRenderer::EncodeFrame(const ImageF& linear, const PinholeCamera& camera, double brightness,
                                        const ProjectorResponse& response) {
   SL_CHECK(linear.width() == camera.width && linear.height() == camera.height && linear.channels() == 3);
-  const int w = camera.width, h = camera.height;
   GlTexture source = UploadTexture(linear, GL_RGB32F, true, false);
+  return EncodeTexture(source.id(), camera, brightness, response);
+}
+
+Image16 ProjectorRenderer::EncodeTexture(unsigned source_texture, const PinholeCamera& camera, double brightness,
+                                         const ProjectorResponse& response) {
+  const int w = camera.width, h = camera.height;
   GlTexture lut;
   if (!response.lut.empty()) {
     ImageF table(static_cast<int>(response.lut.size()), 1, 3);
@@ -476,7 +497,7 @@ Image16 ProjectorRenderer::EncodeFrame(const ImageF& linear, const PinholeCamera
   SetInt(program, "lut", 1);
   SetInt(program, "has_remap", distorted ? 1 : 0);
   SetInt(program, "remap", 2);
-  glBindTextureUnit(0, source.id());
+  glBindTextureUnit(0, source_texture);
   glBindTextureUnit(1, response.lut.empty() ? 0 : lut.id());
   glBindTextureUnit(2, distorted ? remap.id() : 0);
   glBindFramebuffer(GL_FRAMEBUFFER, framebuffer.id());

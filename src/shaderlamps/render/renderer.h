@@ -50,6 +50,12 @@ class ProjectorRenderer {
   Image16 EncodeFrame(const ImageF& linear, const PinholeCamera& camera, double brightness,
                       const ProjectorResponse& response);
 
+  // The frame pass and the encoding in one go, the linear frame staying on the GPU: for a
+  // known global brightness (set by the user, or kept from the previous frame as a live show
+  // does). Supersampling is not applied here. Equals EncodeFrame(RenderLinearFrame(...)).
+  Image16 RenderEncodedFrame(const PinholeCamera& camera, const Rigid3d& proj_from_world,
+                             const FrameOptions& options, double brightness);
+
   // The world distance a shadow lookup moves a point along its normal for light `i` (0 for a
   // light without shadows). CPU shadow tests that should agree with the renderer use the same.
   double ShadowNormalOffset(size_t light) const;
@@ -58,6 +64,14 @@ class ProjectorRenderer {
   ImageF RenderAlbedo(const PinholeCamera& camera, const Rigid3d& proj_from_world);
 
  private:
+  struct ColorTarget;  // a float colour texture with depth, renderer.cc
+  // Draws the frame pass into `target` at k x the camera's resolution.
+  void DrawLinearFrame(const PinholeCamera& camera, const Rigid3d& proj_from_world, const FrameOptions& options,
+                       int k, ColorTarget* target);
+  // The encoding pass reading the linear frame from a GL texture name.
+  Image16 EncodeTexture(unsigned source_texture, const PinholeCamera& camera, double brightness,
+                        const ProjectorResponse& response);
+
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

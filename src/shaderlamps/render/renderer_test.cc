@@ -218,6 +218,23 @@ TEST(ProjectorRenderer, LensDistortionIsPreDistortedSoPhysicalPixelsLandRight) {
   EXPECT_LT(worst, 2e-3);
 }
 
+TEST(ProjectorRenderer, EncodedFrameOnTheGpuEqualsTheTwoStepPath) {
+  Context();
+  const auto scene = LoadScene("palace_3proj.json");
+  ProjectorRenderer renderer(scene->meshes, scene->reflectance, scene->appearance);
+  FrameOptions options;
+  options.viewer_position = scene->project.viewers[0].position;
+  options.response = scene->project.projectors[0].response;
+  const Image16 two_step = renderer.EncodeFrame(renderer.RenderLinearFrame(scene->camera, scene->proj_from_world, options),
+                                                scene->camera, 1.7, options.response);
+  const Image16 one_step = renderer.RenderEncodedFrame(scene->camera, scene->proj_from_world, options, 1.7);
+  int worst = 0;
+  for (size_t i = 0; i < one_step.values().size(); ++i) {
+    worst = std::max(worst, std::abs(int(one_step.values()[i]) - int(two_step.values()[i])));
+  }
+  EXPECT_LE(worst, 2);  // of 65535: the float target vs the uploaded RGB32F copy
+}
+
 TEST(GlProgram, MissingShaderIsNamed) {
   Context();
   try {
