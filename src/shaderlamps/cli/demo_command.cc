@@ -77,7 +77,7 @@ int RunDemo(const DemoOptions& options) {
 
   // The main job on the built-in projects: calibrate, blend, render, simulate, report.
   Timer total;
-  DemoOptions2 demo;
+  DemoProjectOptions demo;
   demo.work_dir = out.string();
   demo.interreflection_samples = options.quick ? 4 : 16;
   std::vector<ProjectEvaluation> evaluations;

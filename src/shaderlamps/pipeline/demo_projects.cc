@@ -10,7 +10,7 @@
 
 namespace shaderlamps {
 
-std::vector<Project> MakeDemoProjects(const DemoOptions2& options) {
+std::vector<Project> MakeDemoProjects(const DemoProjectOptions& options) {
   std::vector<Project> projects;
   for (const char* name : {"vase_2proj.json", "palace_3proj.json", "wall_occluder_2proj.json"}) {
     const EmbeddedFile* file = nullptr;

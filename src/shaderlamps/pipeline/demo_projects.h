@@ -16,12 +16,12 @@ namespace shaderlamps {
 // examples/*.json as embedded files.
 const std::vector<EmbeddedFile>& EmbeddedExampleProjects();
 
-struct DemoOptions2 {
+struct DemoProjectOptions {
   std::string work_dir;     // fiducial CSVs are written to work_dir/<project>/
   int interreflection_samples = 16;
 };
 
 // "vase_2proj", "palace_3proj", "wall_occluder_2proj", ready for RunEvaluateJob.
-std::vector<Project> MakeDemoProjects(const DemoOptions2& options);
+std::vector<Project> MakeDemoProjects(const DemoProjectOptions& options);
 
 }  // namespace shaderlamps
