@@ -72,9 +72,9 @@ void WeldIdenticalVertices(TriangleMesh* mesh) {
 }
 
 // Found by fuzzing: Assimp allocates what a PLY or OFF header declares before reading any
-// data, so a few bytes claiming 4e9 vertices exhaust memory. Refuse counts that the file
-// cannot possibly hold: at least one byte per element in ASCII, and the fixed size of the
-// element's scalar properties in binary PLY.
+// data, so a few bytes claiming 4e9 vertices exhaust memory, and it hangs on a PLY header
+// without end_header. Refuse both: counts must fit the file (at least one byte per element
+// in ASCII, the fixed size of the element's scalar properties in binary PLY).
 void CheckDeclaredCounts(const std::string& path, const std::string& ext, uintmax_t file_size) {
   if (ext != ".ply" && ext != ".off") return;
   std::ifstream in(path, std::ios::binary);
@@ -90,6 +90,10 @@ void CheckDeclaredCounts(const std::string& path, const std::string& ext, uintma
     double vertices = 0, faces = 0;
     if (lines >> vertices >> faces) minimum_bytes = 6 * vertices + 8 * faces;
   } else {
+    // Found by fuzzing: Assimp's PLY reader does not return on a header without end_header.
+    if (header.find("end_header") == std::string::npos) {
+      throw FileError(path, "PLY header has no end_header line in its first 64 KiB");
+    }
     bool binary = false;
     double count = 0, element_bytes = 0;
     auto close_element = [&] { minimum_bytes += count * std::max(element_bytes, binary ? 1.0 : 2.0); };
