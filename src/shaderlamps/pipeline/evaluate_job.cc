@@ -11,6 +11,7 @@
 #include "shaderlamps/core/error.h"
 #include "shaderlamps/core/json.h"
 #include "shaderlamps/core/logging.h"
+#include "shaderlamps/core/progress.h"
 #include "shaderlamps/core/timer.h"
 #include "shaderlamps/image/color.h"
 #include "shaderlamps/image/colormap.h"
@@ -118,6 +119,8 @@ ProjectEvaluation RunEvaluateJob(Project project, const EvaluateOptions& options
   std::vector<BlendEvaluator> evaluators;
 
   // Steps 3 and 4, per blending method.
+  ProgressReporter progress(project.name + ": blend, render, simulate",
+                            static_cast<int64_t>(AllBlendMethods().size() * project.viewers.size()));
   for (BlendMethod method : AllBlendMethods()) {
     MethodEvaluation m;
     m.method = method;
@@ -177,10 +180,12 @@ ProjectEvaluation RunEvaluateJob(Project project, const EvaluateOptions& options
         WritePng((dir / fmt::format("ratio_{}.png", viewer.name)).string(), EncodeSrgb8(ratio));
       }
       m.simulate_seconds += timer.ElapsedSeconds();
+      progress.Advance();
     }
     evaluation.methods.push_back(std::move(m));
-    LogInfo("{}: {} done", project.name, method_name);
+    LogDebug("{}: {} done", project.name, method_name);
   }
+  progress.Finish();
   evaluation.scanline_z = scene.bounds.min().z() + 0.2 * scene.bounds.sizes().z();
   WriteMethodScanline(*scene.caster, scene.bounds, evaluation.projectors, evaluators, evaluation.scanline_z, 400,
                       dir.string());
