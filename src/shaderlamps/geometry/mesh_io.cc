@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <cstring>
 #include <unordered_map>
+#include <vector>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -71,66 +72,173 @@ void WeldIdenticalVertices(TriangleMesh* mesh) {
   mesh->uvs = std::move(welded.uvs);
 }
 
-// Found by fuzzing: Assimp allocates what a PLY or OFF header declares before reading any
-// data, so a few bytes claiming 4e9 vertices exhaust memory, and it hangs on a PLY header
-// without end_header. Refuse both: counts must fit the file (at least one byte per element
-// in ASCII, the fixed size of the element's scalar properties in binary PLY).
+// Found by fuzzing: Assimp trusts PLY and OFF headers. It allocates what they declare before
+// reading any data (a few bytes claiming 4e9 vertices exhaust memory), hangs on a PLY header
+// without end_header, and reads past the end of a binary PLY whose lists run out. So the
+// header is checked first, and a binary PLY's whole layout is walked (every element, every
+// list count) to make sure the file holds it.
+int PlyScalarSize(const std::string& type) {
+  static const std::pair<const char*, int> kSizes[] = {
+      {"char", 1}, {"uchar", 1}, {"int8", 1}, {"uint8", 1}, {"short", 2}, {"ushort", 2},
+      {"int16", 2}, {"uint16", 2}, {"int", 4}, {"uint", 4}, {"int32", 4}, {"uint32", 4},
+      {"float", 4}, {"float32", 4}, {"double", 8}, {"float64", 8}};
+  for (const auto& [name, size] : kSizes) {
+    if (type == name) return size;
+  }
+  return 0;
+}
+
+void CheckPly(const std::string& path, const std::string& text) {
+  if (text.rfind("ply", 0) != 0 && text.rfind("PLY", 0) != 0) throw FileError(path, "not a PLY file (wrong magic)");
+  const size_t header_end = text.find("end_header");
+  if (header_end == std::string::npos || header_end > 64 * 1024) {
+    throw FileError(path, "PLY header has no end_header line in its first 64 KiB");
+  }
+  struct Property {
+    int size = 0;        // scalar size, or the item size of a list
+    int count_size = 0;  // > 0 for a list: the size of its count
+  };
+  struct Element {
+    std::string name;
+    double count = 0;
+    std::vector<Property> properties;
+    std::vector<std::string> property_names;
+  };
+  std::vector<Element> elements;
+  std::string format;
+  std::istringstream lines(text.substr(0, header_end));
+  std::string line;
+  while (std::getline(lines, line)) {
+    std::istringstream words(line);
+    std::string keyword;
+    words >> keyword;
+    if (keyword == "format") {
+      words >> format;
+    } else if (keyword == "element") {
+      Element element;
+      words >> element.name >> element.count;
+      if (!(element.count >= 0)) throw FileError(path, fmt::format("PLY element '{}' has an invalid count", element.name));
+      elements.push_back(element);
+    } else if (keyword == "property") {
+      if (elements.empty()) throw FileError(path, "PLY property before any element");
+      std::string type;
+      words >> type;
+      Property property;
+      std::string name;
+      if (type == "list") {
+        std::string count_type, item_type;
+        words >> count_type >> item_type >> name;
+        property.count_size = PlyScalarSize(count_type);
+        property.size = PlyScalarSize(item_type);
+        if (property.count_size == 0 || property.size == 0) throw FileError(path, "PLY list property with an unknown type");
+      } else {
+        words >> name;
+        property.size = PlyScalarSize(type);
+        if (property.size == 0) throw FileError(path, fmt::format("PLY property of unknown type '{}'", type));
+      }
+      elements.back().properties.push_back(property);
+      elements.back().property_names.push_back(name);
+    }
+  }
+  if (format != "ascii" && format != "binary_little_endian" && format != "binary_big_endian") {
+    throw FileError(path, fmt::format("PLY format '{}', expected ascii, binary_little_endian or binary_big_endian", format));
+  }
+  bool has_vertices = false;
+  for (const Element& e : elements) {
+    if (e.count > 0 && e.properties.empty()) {
+      throw FileError(path, fmt::format("PLY element '{}' has {:.0f} entries but no properties", e.name, e.count));
+    }
+    if (e.name != "vertex") continue;
+    for (const char* axis : {"x", "y", "z"}) {
+      if (std::find(e.property_names.begin(), e.property_names.end(), axis) == e.property_names.end()) {
+        throw FileError(path, fmt::format("PLY vertex element has no property '{}'", axis));
+      }
+    }
+    has_vertices = has_vertices || e.count > 0;
+  }
+  if (!has_vertices) throw FileError(path, "PLY file declares no vertices");
+  size_t offset = text.find('\n', header_end);
+  offset = offset == std::string::npos ? text.size() : offset + 1;
+  if (format == "ascii") {
+    // At least one byte per element in ASCII.
+    double declared = 0;
+    for (const Element& e : elements) declared += e.count;
+    if (declared > double(text.size() - offset)) {
+      throw FileError(path, fmt::format("its header declares {:.0f} elements but only {} bytes follow", declared,
+                                        text.size() - offset));
+    }
+    return;
+  }
+  const bool big_endian = format == "binary_big_endian";
+  auto read_count = [&](int size) -> uint64_t {
+    uint64_t value = 0;
+    for (int b = 0; b < size; ++b) {
+      const uint8_t byte = static_cast<uint8_t>(text[offset + b]);
+      value |= uint64_t(byte) << (8 * (big_endian ? size - 1 - b : b));
+    }
+    return value;
+  };
+  for (const Element& e : elements) {
+    double fixed = 0;
+    bool has_list = false;
+    for (const Property& p : e.properties) {
+      if (p.count_size > 0) has_list = true;
+      else fixed += p.size;
+    }
+    if (!has_list) {
+      const double bytes = e.count * fixed;
+      if (bytes > double(text.size() - offset)) {
+        throw FileError(path, fmt::format("binary PLY element '{}' needs {:.0f} bytes, {} remain (truncated or absurd count)",
+                                          e.name, bytes, text.size() - offset));
+      }
+      offset += static_cast<size_t>(bytes);
+      continue;
+    }
+    for (uint64_t i = 0; i < static_cast<uint64_t>(e.count); ++i) {
+      for (const Property& p : e.properties) {
+        const size_t need = p.count_size > 0 ? p.count_size : p.size;
+        if (offset + need > text.size()) {
+          throw FileError(path, fmt::format("binary PLY ends inside element '{}' {} (truncated)", e.name, i));
+        }
+        if (p.count_size == 0) {
+          offset += p.size;
+          continue;
+        }
+        const uint64_t n = read_count(p.count_size);
+        offset += p.count_size;
+        if (double(n) * p.size > double(text.size() - offset)) {
+          throw FileError(path, fmt::format("binary PLY list in element '{}' {} runs past the end of the file", e.name, i));
+        }
+        offset += static_cast<size_t>(n * p.size);
+      }
+    }
+  }
+}
+
 void CheckDeclaredCounts(const std::string& path, const std::string& ext, uintmax_t file_size) {
   if (ext != ".ply" && ext != ".off") return;
+  if (ext == ".ply") {
+    // Binary PLY layouts are walked in full; files in the gigabytes are not (Assimp's own
+    // limits apply there).
+    if (file_size > (uintmax_t(1) << 31)) return;
+    CheckPly(path, ReadFileToString(path));
+    return;
+  }
   std::ifstream in(path, std::ios::binary);
-  std::string header;
-  header.resize(std::min<uintmax_t>(file_size, 64 * 1024));
+  std::string header(std::min<uintmax_t>(file_size, 64 * 1024), '\0');
   in.read(header.data(), static_cast<std::streamsize>(header.size()));
   header.resize(static_cast<size_t>(in.gcount()));
   std::istringstream lines(header);
   std::string line;
-  double minimum_bytes = 0;
-  if (ext == ".off") {
-    std::getline(lines, line);  // "OFF"
-    double vertices = 0, faces = 0;
-    if (lines >> vertices >> faces) minimum_bytes = 6 * vertices + 8 * faces;
-  } else {
-    // Found by fuzzing: Assimp's PLY reader does not return on a header without end_header.
-    if (header.find("end_header") == std::string::npos) {
-      throw FileError(path, "PLY header has no end_header line in its first 64 KiB");
+  std::getline(lines, line);  // "OFF"
+  double vertices = 0, faces = 0;
+  if (lines >> vertices >> faces) {
+    const double minimum_bytes = 6 * vertices + 8 * faces;
+    if (minimum_bytes > double(file_size)) {
+      throw FileError(path, fmt::format("its header declares elements needing at least {:.0f} bytes, "
+                                        "but the file has {} bytes (truncated or absurd counts)",
+                                        minimum_bytes, file_size));
     }
-    bool binary = false;
-    double count = 0, element_bytes = 0;
-    auto close_element = [&] { minimum_bytes += count * std::max(element_bytes, binary ? 1.0 : 2.0); };
-    while (std::getline(lines, line)) {
-      std::istringstream words(line);
-      std::string keyword;
-      words >> keyword;
-      if (keyword == "format") {
-        std::string format;
-        words >> format;
-        binary = format != "ascii";
-      } else if (keyword == "element") {
-        close_element();
-        std::string name;
-        count = 0;
-        element_bytes = 0;
-        words >> name >> count;
-      } else if (keyword == "property" && binary) {
-        std::string type;
-        words >> type;
-        static const std::pair<const char*, int> kSizes[] = {
-            {"char", 1}, {"uchar", 1}, {"int8", 1}, {"uint8", 1}, {"short", 2}, {"ushort", 2},
-            {"int16", 2}, {"uint16", 2}, {"int", 4}, {"uint", 4}, {"int32", 4}, {"uint32", 4},
-            {"float", 4}, {"float32", 4}, {"double", 8}, {"float64", 8}, {"list", 1}};
-        for (const auto& [name, size] : kSizes) {
-          if (type == name) element_bytes += size;
-        }
-      } else if (keyword == "end_header") {
-        break;
-      }
-    }
-    close_element();
-  }
-  if (minimum_bytes > double(file_size)) {
-    throw FileError(path, fmt::format("its header declares elements needing at least {:.0f} bytes, "
-                                      "but the file has {} bytes (truncated or absurd counts)",
-                                      minimum_bytes, file_size));
   }
 }
 
