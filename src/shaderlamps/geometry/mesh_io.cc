@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <cstring>
 #include <unordered_map>
 #include <vector>
@@ -105,7 +106,7 @@ void CheckPly(const std::string& path, const std::string& text) {
     std::vector<std::string> property_names;
   };
   std::vector<Element> elements;
-  std::string format;
+  std::string format, version;
   std::istringstream lines(text.substr(0, header_end));
   std::string line;
   while (std::getline(lines, line)) {
@@ -113,7 +114,7 @@ void CheckPly(const std::string& path, const std::string& text) {
     std::string keyword;
     words >> keyword;
     if (keyword == "format") {
-      words >> format;
+      words >> format >> version;
     } else if (keyword == "element") {
       Element element;
       words >> element.name >> element.count;
@@ -140,6 +141,7 @@ void CheckPly(const std::string& path, const std::string& text) {
       elements.back().property_names.push_back(name);
     }
   }
+  if (version != "1.0") throw FileError(path, fmt::format("PLY format version '{}', expected 1.0", version));
   if (format != "ascii" && format != "binary_little_endian" && format != "binary_big_endian") {
     throw FileError(path, fmt::format("PLY format '{}', expected ascii, binary_little_endian or binary_big_endian", format));
   }
@@ -160,12 +162,36 @@ void CheckPly(const std::string& path, const std::string& text) {
   size_t offset = text.find('\n', header_end);
   offset = offset == std::string::npos ? text.size() : offset + 1;
   if (format == "ascii") {
-    // At least one byte per element in ASCII.
-    double declared = 0;
-    for (const Element& e : elements) declared += e.count;
-    if (declared > double(text.size() - offset)) {
-      throw FileError(path, fmt::format("its header declares {:.0f} elements but only {} bytes follow", declared,
-                                        text.size() - offset));
+    // Walk the data: every scalar one number, every list a count and that many numbers.
+    std::istringstream data(text.substr(offset));
+    std::string token;
+    auto next_number = [&](const std::string& element, uint64_t index) {
+      if (!(data >> token)) {
+        throw FileError(path, fmt::format("ASCII PLY ends inside element '{}' {} (truncated)", element, index));
+      }
+      char* end = nullptr;
+      const double value = std::strtod(token.c_str(), &end);
+      if (end != token.c_str() + token.size()) {
+        throw FileError(path, fmt::format("ASCII PLY element '{}' {}: '{}' is not a number", element, index, token));
+      }
+      return value;
+    };
+    for (const Element& e : elements) {
+      if (e.count > double(text.size() - offset)) {
+        throw FileError(path, fmt::format("its header declares {:.0f} '{}' elements but only {} bytes follow", e.count,
+                                          e.name, text.size() - offset));
+      }
+      for (uint64_t i = 0; i < static_cast<uint64_t>(e.count); ++i) {
+        for (const Property& p : e.properties) {
+          if (p.count_size == 0) {
+            next_number(e.name, i);
+            continue;
+          }
+          const double n = next_number(e.name, i);
+          if (!(n >= 0 && n <= 1e6)) throw FileError(path, fmt::format("ASCII PLY list of {} entries in '{}' {}", n, e.name, i));
+          for (int k = 0; k < static_cast<int>(n); ++k) next_number(e.name, i);
+        }
+      }
     }
     return;
   }

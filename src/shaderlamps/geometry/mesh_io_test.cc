@@ -49,6 +49,17 @@ TEST(ImportMesh, AppliesUnitScaleAndUpAxis) {
   EXPECT_NEAR(z_up.Bounds().max().y(), 0.0, 1e-6);
 }
 
+TEST(ImportMesh, ReadsAValidAsciiPlyThroughTheHeaderChecks) {
+  const std::string path = OutPath("ascii.ply");
+  WriteFileAtomically(path,
+                      "ply\nformat ascii 1.0\ncomment a unit quad\nelement vertex 4\nproperty float x\n"
+                      "property float y\nproperty float z\nelement face 1\nproperty list uchar int vertex_indices\n"
+                      "end_header\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3\n");
+  const TriangleMesh mesh = ImportMesh(path);
+  EXPECT_EQ(mesh.num_triangles(), 2u);
+  EXPECT_NEAR(mesh.SurfaceArea(), 1.0, 1e-6);
+}
+
 // Every file in the broken corpus gives an InputError that starts with its path.
 TEST(ImportMesh, BrokenCorpusGivesClearErrors) {
   const std::filesystem::path dir = std::filesystem::path(SL_SOURCE_DIR) / "tests/data/broken";
