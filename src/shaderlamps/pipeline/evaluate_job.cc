@@ -157,22 +157,14 @@ ProjectEvaluation RunEvaluateJob(Project project, const EvaluateOptions& options
       // The twin: the true projectors show these frames.
       timer.Restart();
       for (size_t p = 0; p < true_projectors.size(); ++p) true_projectors[p].frame = &frames[p];
-      const SimulatedCamera camera{viewer.Camera(), viewer.CamFromWorld(), project.reality.exposure};
-      SimulationOptions sim;
-      sim.bounces = project.reality.bounces;
-      sim.samples_per_pixel = project.reality.samples;
-      sim.ambient_irradiance = project.reality.ambient;
-      sim.supersampling = project.reality.supersampling;
-      sim.num_threads = options.num_threads;
-      const SimulationResult perceived = SimulatePerceived(sim_scene, true_projectors, camera, sim);
-      TargetOptions target_options;
-      target_options.brightness = s;
-      target_options.num_threads = options.num_threads;
-      target_options.supersampling = project.reality.supersampling;
-      const ImageF target = RenderTarget(sim_scene, appearance, camera, target_options);
-      ImageF delta_e, ratio;
-      m.viewers.push_back(CompareToTarget(perceived, target, &delta_e, &ratio));
-      const double white = TargetWhite(target, perceived.object_mask);
+      const ViewerComparison c = SimulateViewer(sim_scene, true_projectors, appearance, project, viewer, s,
+                                                options.num_threads);
+      m.viewers.push_back(c.metrics);
+      const ImageF& delta_e = c.delta_e_map;
+      const ImageF& ratio = c.ratio_map;
+      const SimulationResult& perceived = c.perceived;
+      const ImageF& target = c.target;
+      const double white = c.white;
       WritePng((dir / fmt::format("perceived_{}_{}.png", method_name, viewer.name)).string(), EncodeSrgb8(perceived.image, 1.0 / white));
       if (method == BlendMethod::kPaper) {
         WritePng((dir / fmt::format("target_{}.png", viewer.name)).string(), EncodeSrgb8(target, 1.0 / white));

@@ -18,6 +18,28 @@
 
 namespace shaderlamps {
 
+ViewerComparison SimulateViewer(const SimulationScene& scene, const std::vector<TrueProjector>& projectors,
+                                const ResolvedAppearance& appearance, const Project& project, const Viewer& viewer,
+                                double brightness, int num_threads) {
+  const SimulatedCamera camera{viewer.Camera(), viewer.CamFromWorld(), project.reality.exposure};
+  SimulationOptions sim;
+  sim.bounces = project.reality.bounces;
+  sim.samples_per_pixel = project.reality.samples;
+  sim.ambient_irradiance = project.reality.ambient;
+  sim.supersampling = project.reality.supersampling;
+  sim.num_threads = num_threads;
+  ViewerComparison out;
+  out.perceived = SimulatePerceived(scene, projectors, camera, sim);
+  TargetOptions target_options;
+  target_options.brightness = brightness;
+  target_options.supersampling = project.reality.supersampling;
+  target_options.num_threads = num_threads;
+  out.target = RenderTarget(scene, appearance, camera, target_options);
+  out.metrics = CompareToTarget(out.perceived, out.target, &out.delta_e_map, &out.ratio_map);
+  out.white = TargetWhite(out.target, out.perceived.object_mask);
+  return out;
+}
+
 std::vector<TrueProjector> MakeTrueProjectors(const Project& project) {
   const std::vector<PinholeCamera> cameras = ProjectorCameras(project);
   const std::vector<Rigid3d> poses = ProjectorPoses(project);
@@ -82,30 +104,18 @@ SimulateJobReport RunSimulateJob(const Project& project, const SimulateJobOption
   ProgressReporter progress("simulate", static_cast<int64_t>(project.viewers.size()));
   for (const Viewer& v : project.viewers) {
     Timer timer;
-    SimulatedCamera viewer{v.Camera(), v.CamFromWorld(), project.reality.exposure};
-    SimulationOptions sim;
-    sim.bounces = project.reality.bounces;
-    sim.samples_per_pixel = project.reality.samples;
-    sim.ambient_irradiance = project.reality.ambient;
-    sim.supersampling = project.reality.supersampling;
-    sim.num_threads = options.num_threads;
-    const SimulationResult perceived = SimulatePerceived(sim_scene, projectors, viewer, sim);
-    TargetOptions target_options;
-    target_options.brightness = report.brightness;
-    target_options.supersampling = project.reality.supersampling;
-    target_options.num_threads = options.num_threads;
-    const ImageF target = RenderTarget(sim_scene, appearance, viewer, target_options);
-    ImageF delta_e_map, ratio_map;
-    ViewerSimulation result{v.name, CompareToTarget(perceived, target, &delta_e_map, &ratio_map), 0};
-    result.seconds = timer.ElapsedSeconds();
-    // Previews share the target's white, as the metrics do.
-    const double white = TargetWhite(target, perceived.object_mask);
+    const ViewerComparison c = SimulateViewer(sim_scene, projectors, appearance, project, v, report.brightness,
+                                              options.num_threads);
+    ViewerSimulation result{v.name, c.metrics, timer.ElapsedSeconds()};
+    const SimulationResult& perceived = c.perceived;
+    const ImageF& target = c.target;
+    const double white = c.white;
     WriteExr((out / ("perceived_" + v.name + ".exr")).string(), perceived.image);
     WriteExr((out / ("target_" + v.name + ".exr")).string(), target);
     WritePng((out / ("perceived_" + v.name + ".png")).string(), EncodeSrgb8(perceived.image, 1.0 / white));
     WritePng((out / ("target_" + v.name + ".png")).string(), EncodeSrgb8(target, 1.0 / white));
-    WritePng((out / ("delta_e_" + v.name + ".png")).string(), EncodeSrgb8(delta_e_map));
-    WritePng((out / ("ratio_" + v.name + ".png")).string(), EncodeSrgb8(ratio_map));
+    WritePng((out / ("delta_e_" + v.name + ".png")).string(), EncodeSrgb8(c.delta_e_map));
+    WritePng((out / ("ratio_" + v.name + ".png")).string(), EncodeSrgb8(c.ratio_map));
     nlohmann::json jv = ViewMetricsToJson(result.metrics);
     jv["seconds"] = result.seconds;
     summary["viewers"][v.name] = jv;

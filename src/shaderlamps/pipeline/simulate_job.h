@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "shaderlamps/scene/project.h"
+#include "shaderlamps/shading/appearance.h"
 #include "shaderlamps/simulate/view_metrics.h"
 
 namespace shaderlamps {
@@ -33,6 +34,19 @@ struct SimulateJobReport {
   double brightness = 1.0;
   std::vector<ViewerSimulation> viewers;
 };
+
+// One viewer through the twin: perceived (the project's reality settings), target (at the
+// global brightness s) and their comparison, with the heat maps and the target's white.
+struct ViewerComparison {
+  SimulationResult perceived;
+  ImageF target;
+  ViewMetrics metrics;
+  ImageF delta_e_map, ratio_map;
+  double white = 1.0;
+};
+ViewerComparison SimulateViewer(const SimulationScene& scene, const std::vector<TrueProjector>& projectors,
+                                const ResolvedAppearance& appearance, const Project& project, const Viewer& viewer,
+                                double brightness, int num_threads);
 
 // The true projectors of a project (without frames): estimates changed by project.reality.
 std::vector<TrueProjector> MakeTrueProjectors(const Project& project);
