@@ -109,18 +109,6 @@ std::string BlendWeightOptions::Check() const {
   return "";
 }
 
-std::optional<float> SampleBilinear(const ImageF& image, const std::vector<uint8_t>& valid,
-                                    const Vec2d& pixel) {
-  double sum = 0, weight = 0;
-  const bool inside = ForBilinearNeighbours(image.width(), image.height(), pixel, [&](size_t i, double w) {
-    if (!valid[i]) return;
-    sum += w * image.values()[i];
-    weight += w;
-  });
-  if (!inside || weight <= 0) return std::nullopt;
-  return static_cast<float>(sum / weight);
-}
-
 // Everything the weight function needs, shared by the per-pixel images and by WeightsAt().
 struct BlendEvaluator::Impl {
   std::vector<BlendProjector> projectors;

@@ -104,12 +104,6 @@ BlendResult ComputeBlendWeights(const std::vector<BlendProjector>& projectors,
                                 const BlendWeightOptions& options = {},
                                 BlendEvaluator* evaluator = nullptr);
 
-// Bilinear lookup of a 1-channel image at a continuous pixel position (pixel centres at +0.5),
-// using only the neighbours with valid[i] != 0; std::nullopt outside the image or if no
-// neighbour is valid.
-std::optional<float> SampleBilinear(const ImageF& image, const std::vector<uint8_t>& valid,
-                                    const Vec2d& pixel);
-
 // Writes weight<i>.exr (float) and weight<i>.png (16 bit) for each projector into `dir`,
 // named after `names`.
 void WriteWeightImages(const std::string& dir, const std::vector<std::string>& names,
