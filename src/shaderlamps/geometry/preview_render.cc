@@ -5,27 +5,9 @@
 
 #include "shaderlamps/core/parallel.h"
 #include "shaderlamps/geometry/ray_caster.h"
+#include "shaderlamps/image/texture_sampling.h"
 
 namespace shaderlamps {
-
-Vec3f SampleTextureBilinear(const ImageF& texture, float u, float v) {
-  const int w = texture.width(), h = texture.height();
-  // Texel centres at (i + 0.5) / w; v = 0 is the bottom edge, row 0 is the top.
-  const float x = u * w - 0.5f, y = (1.0f - v) * h - 0.5f;
-  const float fx = std::floor(x), fy = std::floor(y);
-  const float tx = x - fx, ty = y - fy;
-  auto wrap = [](int i, int n) { return ((i % n) + n) % n; };
-  const int x0 = wrap(static_cast<int>(fx), w), x1 = wrap(static_cast<int>(fx) + 1, w);
-  const int y0 = wrap(static_cast<int>(fy), h), y1 = wrap(static_cast<int>(fy) + 1, h);
-  Vec3f result;
-  for (int c = 0; c < 3; ++c) {
-    const int cc = std::min(c, texture.channels() - 1);
-    const float top = texture.at(x0, y0, cc) * (1 - tx) + texture.at(x1, y0, cc) * tx;
-    const float bottom = texture.at(x0, y1, cc) * (1 - tx) + texture.at(x1, y1, cc) * tx;
-    result[c] = top * (1 - ty) + bottom * ty;
-  }
-  return result;
-}
 
 void FramePreviewCamera(const Box3d& bounds, int width, int height, PinholeCamera* camera,
                         Rigid3d* cam_from_world) {
@@ -75,7 +57,8 @@ ImageF RenderPreview(const TriangleMesh& mesh, const PinholeCamera& camera,
         const ImageF* texture = texture_of_material[mesh.material_ids[hit.triangle]];
         if (texture != nullptr && mesh.has_uvs()) {
           const Vec2f uv = w0 * mesh.uvs[tri[0]] + hit.u * mesh.uvs[tri[1]] + hit.v * mesh.uvs[tri[2]];
-          base = SampleTextureBilinear(*texture, uv.x(), uv.y());
+          const auto texel = SampleTextureBilinear(*texture, uv.x(), uv.y());
+          base = Vec3f(float(texel[0]), float(texel[1]), float(texel[2]));
         }
         const float lambert = std::max(0.f, normal.dot(key));
         const float head = std::max(0.f, -normal.dot(ray.direction));

@@ -26,9 +26,6 @@ ImageF RenderPreview(const TriangleMesh& mesh, const PinholeCamera& camera,
                      const std::map<std::string, ImageF>& textures = {},
                      const PreviewOptions& options = {});
 
-// Bilinear lookup with repeat wrapping; (u, v) in texture space with v = 0 at the bottom row.
-Vec3f SampleTextureBilinear(const ImageF& texture, float u, float v);
-
 // A camera that frames the whole bounding box from a three-quarter view.
 void FramePreviewCamera(const Box3d& bounds, int width, int height, PinholeCamera* camera,
                         Rigid3d* cam_from_world);

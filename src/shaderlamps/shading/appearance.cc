@@ -6,6 +6,7 @@
 #include "shaderlamps/image/color.h"
 #include "shaderlamps/image/image_io.h"
 #include "shaderlamps/image/procedural_texture.h"
+#include "shaderlamps/image/texture_sampling.h"
 
 namespace shaderlamps {
 
@@ -54,21 +55,8 @@ ResolvedAppearance ResolveAppearance(const Project& project,
 
 Vec3d AlbedoAt(const ResolvedMaterial& material, const Vec2d& uv) {
   if (!material.texture) return material.material.albedo;
-  const ImageF& t = *material.texture;
-  const int w = t.width(), h = t.height();
-  const double x = uv.x() * w - 0.5, y = (1.0 - uv.y()) * h - 0.5;
-  const double fx = std::floor(x), fy = std::floor(y);
-  const double tx = x - fx, ty = y - fy;
-  auto wrap = [](long i, int n) { return int(((i % n) + n) % n); };
-  const int x0 = wrap(long(fx), w), x1 = wrap(long(fx) + 1, w), y0 = wrap(long(fy), h), y1 = wrap(long(fy) + 1, h);
-  Vec3d texel;
-  for (int c = 0; c < 3; ++c) {
-    const int cc = std::min(c, t.channels() - 1);
-    const double top = t.at(x0, y0, cc) * (1 - tx) + t.at(x1, y0, cc) * tx;
-    const double bottom = t.at(x0, y1, cc) * (1 - tx) + t.at(x1, y1, cc) * tx;
-    texel[c] = top * (1 - ty) + bottom * ty;
-  }
-  return material.material.albedo.cwiseProduct(texel);
+  const auto texel = SampleTextureBilinear(*material.texture, uv.x(), uv.y());
+  return material.material.albedo.cwiseProduct(Vec3d(texel[0], texel[1], texel[2]));
 }
 
 }  // namespace shaderlamps

@@ -35,8 +35,8 @@ ResolvedAppearance ResolveAppearance(const Project& project,
                                      const std::vector<std::vector<std::string>>& group_names,
                                      int builtin_texture_size = 256);
 
-// The albedo at a surface point: colour times the texture at uv (bilinear, repeating; v = 0
-// at the bottom row), as GL samples it with GL_LINEAR and GL_REPEAT.
+// The albedo at a surface point: colour times the texture at uv (image/texture_sampling.h,
+// as GL samples it with GL_LINEAR and GL_REPEAT).
 Vec3d AlbedoAt(const ResolvedMaterial& material, const Vec2d& uv);
 
 }  // namespace shaderlamps
