@@ -70,12 +70,14 @@ RenderJobReport RunRenderJob(const Project& project, const RenderJobOptions& opt
   ProjectorRenderer renderer(scene.meshes, scene.reflectance, appearance);
 
   // Step 1: coverage of every projector (GL).
+  ProgressReporter progress("render: coverage, weights, frames", 3);
   Timer timer;
   std::vector<Coverage> coverages;
   for (size_t p = 0; p < cameras.size(); ++p) {
     coverages.push_back(renderer.RenderCoverage(cameras[p], poses[p], project.render.theta_max_deg));
   }
   report.coverage_seconds = timer.ElapsedSeconds();
+  progress.Advance();
 
   // Step 2: blend weights.
   timer.Restart();
@@ -83,6 +85,7 @@ RenderJobReport RunRenderJob(const Project& project, const RenderJobOptions& opt
   for (size_t p = 0; p < cameras.size(); ++p) projectors.push_back({cameras[p], poses[p], &coverages[p]});
   const BlendResult weights = ComputeBlendWeights(projectors, BlendWeightOptionsFor(project, *BlendMethodFromName(project.blend.method)));
   report.blend_seconds = timer.ElapsedSeconds();
+  progress.Advance();
 
   // Steps 3 and 4: frames with one s for all projectors, encoded per projector.
   timer.Restart();
@@ -105,6 +108,8 @@ RenderJobReport RunRenderJob(const Project& project, const RenderJobOptions& opt
     report.frames.push_back(std::move(out));
   }
   report.frame_seconds = timer.ElapsedSeconds();
+  progress.Advance();
+  progress.Finish();
 
   if (options.write_files) {
     const std::filesystem::path dir = options.out_dir;
