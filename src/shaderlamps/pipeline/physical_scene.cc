@@ -24,13 +24,8 @@ PhysicalScene BuildPhysicalScene(const Project& project) {
     scene.bounds.extend(mesh.Bounds());
     scene.caster->AddMesh(mesh);
     scene.reflectance.push_back(object.reflectance);
-    std::shared_ptr<const ImageF> texture;
-    if (!object.reflectance_texture.empty()) {
-      Project one = project;
-      one.appearance.materials = {Material{"k_u", Vec3d::Ones(), object.reflectance_texture}};
-      texture = ResolveAppearance(one, {{"k_u"}}).materials[0][0].texture;
-    }
-    scene.reflectance_textures.push_back(texture);
+    scene.reflectance_textures.push_back(
+        object.reflectance_texture.empty() ? nullptr : LoadTexture(project, object.reflectance_texture));
     scene.meshes.push_back(std::move(mesh));
   }
   scene.caster->Commit();

@@ -10,6 +10,15 @@
 
 namespace shaderlamps {
 
+std::shared_ptr<const ImageF> LoadTexture(const Project& project, const std::string& name, int builtin_size) {
+  if (name.rfind("builtin:", 0) == 0) {
+    return std::make_shared<ImageF>(*MakeProceduralTexture(name.substr(8), builtin_size));
+  }
+  const std::string path = project.Resolve(name);
+  if (path.size() > 4 && path.substr(path.size() - 4) == ".exr") return std::make_shared<ImageF>(ReadExr(path));
+  return std::make_shared<ImageF>(DecodeSrgb8(ReadPng8(path)));
+}
+
 ResolvedAppearance ResolveAppearance(const Project& project,
                                      const std::vector<std::vector<std::string>>& group_names,
                                      int builtin_texture_size) {
@@ -17,22 +26,10 @@ ResolvedAppearance ResolveAppearance(const Project& project,
   resolved.ambient = project.appearance.ambient;
   resolved.lights = project.appearance.lights;
   std::map<std::string, std::shared_ptr<const ImageF>> cache;
-  auto load = [&](const std::string& name) -> std::shared_ptr<const ImageF> {
+  auto load = [&](const std::string& name) {
     auto it = cache.find(name);
-    if (it != cache.end()) return it->second;
-    std::shared_ptr<const ImageF> image;
-    if (name.rfind("builtin:", 0) == 0) {
-      image = std::make_shared<ImageF>(*MakeProceduralTexture(name.substr(8), builtin_texture_size));
-    } else {
-      const std::string path = project.Resolve(name);
-      if (path.size() > 4 && path.substr(path.size() - 4) == ".exr") {
-        image = std::make_shared<ImageF>(ReadExr(path));
-      } else {
-        image = std::make_shared<ImageF>(DecodeSrgb8(ReadPng8(path)));
-      }
-    }
-    cache.emplace(name, image);
-    return image;
+    if (it == cache.end()) it = cache.emplace(name, LoadTexture(project, name, builtin_texture_size)).first;
+    return it->second;
   };
   for (const std::vector<std::string>& groups : group_names) {
     std::vector<ResolvedMaterial> materials;

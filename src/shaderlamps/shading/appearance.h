@@ -28,6 +28,11 @@ struct ResolvedAppearance {
   std::vector<VirtualLight> lights;
 };
 
+// A texture named as the project file names them: "builtin:<name>" (a procedural texture of
+// `builtin_size` texels) or an image path relative to the project (EXR is linear, PNG sRGB).
+// Throws InputError for unreadable files.
+std::shared_ptr<const ImageF> LoadTexture(const Project& project, const std::string& name, int builtin_size = 256);
+
 // `group_names[object]` are the material groups of each object's mesh. Groups without an
 // entry in the project get the default material (albedo 0.8, no texture). Throws InputError
 // for unreadable texture files.
