@@ -40,6 +40,7 @@ std::unique_ptr<Rig> MakeRig(int count, int width, int height) {
   return rig;
 }
 
+// One call as the `blend` command makes it: every buffer allocated afresh.
 void BM_PaperWeights(benchmark::State& state) {
   const int count = static_cast<int>(state.range(0));
   const int width = static_cast<int>(state.range(1)), height = width == 1920 ? 1080 : 768;
@@ -47,9 +48,45 @@ void BM_PaperWeights(benchmark::State& state) {
   BlendWeightOptions options;
   options.num_threads = static_cast<int>(state.range(2));
   for (auto _ : state) benchmark::DoNotOptimize(ComputeBlendWeights(rig->projectors, options));
-  state.counters["projectors"] = count;
+  state.counters["ms_per_projector"] = benchmark::Counter(count, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_PaperWeights)
+    ->ArgNames({"projectors", "width", "threads"})
+    ->ArgsProduct({{2, 4}, {1024, 1920}, {1, 2}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+// Repeated calls with one BlendWorkspace into the previous result, as a runtime re-blending
+// after a projector moved: no memory is allocated (or page-faulted) after the first call.
+void BM_PaperWeightsReused(benchmark::State& state) {
+  const int count = static_cast<int>(state.range(0));
+  const int width = static_cast<int>(state.range(1)), height = width == 1920 ? 1080 : 768;
+  const auto rig = MakeRig(count, width, height);
+  BlendWeightOptions options;
+  options.num_threads = static_cast<int>(state.range(2));
+  BlendWorkspace workspace;
+  BlendResult result;
+  ComputeBlendWeightsInto(rig->projectors, options, &result, nullptr, &workspace);
+  {
+    // How much of each framebuffer is lit, and lit with overlap (reported as fractions).
+    double lit = 0, overlap = 0;
+    for (const ProjectorBlend& b : result.projectors) {
+      for (uint8_t c : b.overlap_count.values()) {
+        lit += c > 0;
+        overlap += c > 1;
+      }
+    }
+    const double pixels = double(count) * width * height;
+    state.counters["lit"] = lit / pixels;
+    state.counters["overlap"] = overlap / pixels;
+  }
+  for (auto _ : state) {
+    ComputeBlendWeightsInto(rig->projectors, options, &result, nullptr, &workspace);
+    benchmark::DoNotOptimize(result.projectors[0].weight.data());
+  }
+  state.counters["ms_per_projector"] = benchmark::Counter(count, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_PaperWeightsReused)
     ->ArgNames({"projectors", "width", "threads"})
     ->ArgsProduct({{2, 4}, {1024, 1920}, {1, 2}})
     ->Unit(benchmark::kMillisecond)
@@ -59,9 +96,26 @@ void BM_DistanceField1080p(benchmark::State& state) {
   const auto rig = MakeRig(2, 1920, 1080);
   const BlendResult result = ComputeBlendWeights(rig->projectors, {});
   const Coverage& c = rig->coverages[0];
-  std::vector<uint8_t> source(c.lit.size()), none(c.lit.size(), 0);
+  std::vector<uint8_t> source(c.lit.size());
   for (size_t i = 0; i < source.size(); ++i) source[i] = c.lit[i] && result.projectors[0].overlap_count.values()[i] == 1;
-  for (auto _ : state) benchmark::DoNotOptimize(ComputeObstacleDistance(1920, 1080, source, c.lit, none, none));
+  std::vector<uint8_t> cells(c.lit.size());
+  for (size_t i = 0; i < cells.size(); ++i) cells[i] = source[i] ? kSourceCell : 0;
+  for (int y = 0; y < 1080; ++y) {
+    for (int x = 0; x < 1920; ++x) {
+      const size_t i = size_t(y) * 1920 + x;
+      if (!c.lit[i]) continue;
+      if (x + 1 < 1920 && c.lit[i + 1]) cells[i] |= kStepRight;
+      if (x > 0 && c.lit[i - 1]) cells[i] |= kStepLeft;
+      if (y + 1 < 1080 && c.lit[i + 1920]) cells[i] |= kStepDown;
+      if (y > 0 && c.lit[i - 1920]) cells[i] |= kStepUp;
+    }
+  }
+  std::vector<float> distance(cells.size());
+  ObstacleDistanceWorkspace workspace;
+  for (auto _ : state) {
+    ComputeObstacleDistance(1920, 1080, cells.data(), distance.data(), &workspace);
+    benchmark::DoNotOptimize(distance.data());
+  }
 }
 BENCHMARK(BM_DistanceField1080p)->Unit(benchmark::kMillisecond);
 

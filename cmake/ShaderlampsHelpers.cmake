@@ -12,8 +12,12 @@ if(SL_WERROR)
   list(APPEND SL_WARNINGS -Werror)
 endif()
 
+# Math functions need not set errno (nothing reads it): sqrt and friends then stay inline
+# instructions and loops over them vectorise. IEEE semantics are unchanged.
+set(SL_CODEGEN -fno-math-errno)
+
 function(sl_apply_common_options target)
-  target_compile_options(${target} PRIVATE ${SL_WARNINGS})
+  target_compile_options(${target} PRIVATE ${SL_WARNINGS} ${SL_CODEGEN})
   if(SL_ASAN)
     target_compile_options(${target} PRIVATE -fsanitize=address,undefined -fno-omit-frame-pointer)
     target_link_options(${target} PRIVATE -fsanitize=address,undefined)

@@ -5,6 +5,7 @@
 #include <bit>
 #include <filesystem>
 #include <memory>
+#include <cstdio>
 
 #include <fmt/format.h>
 
@@ -19,64 +20,148 @@ namespace shaderlamps {
 namespace {
 
 // Bilinear weights of the four pixels around a continuous position (centres at +0.5);
-// f(index, weight) is called for each neighbour inside the image.
+// f(index, weight) is called for each neighbour inside the image. The position must be
+// inside the image.
 template <typename F>
-bool ForBilinearNeighbours(int width, int height, const Vec2d& pixel, F&& f) {
-  const double x = pixel.x() - 0.5, y = pixel.y() - 0.5;
-  if (!(pixel.x() >= 0 && pixel.y() >= 0 && pixel.x() < width && pixel.y() < height)) return false;
-  const int x0 = static_cast<int>(std::floor(x)), y0 = static_cast<int>(std::floor(y));
-  const double tx = x - x0, ty = y - y0;
-  for (int k = 0; k < 4; ++k) {
-    const int xi = x0 + (k & 1), yi = y0 + (k >> 1);
-    if (xi < 0 || yi < 0 || xi >= width || yi >= height) continue;
-    const double w = ((k & 1) ? tx : 1 - tx) * ((k >> 1) ? ty : 1 - ty);
-    f(size_t(yi) * width + xi, w);
-  }
-  return true;
+inline void ForBilinearNeighbours(int width, int height, float px, float py, F&& f) {
+  const float x = px - 0.5f, y = py - 0.5f;
+  const float fx0 = std::floor(x), fy0 = std::floor(y);
+  const int x0 = static_cast<int>(fx0), y0 = static_cast<int>(fy0);
+  const float tx = x - fx0, ty = y - fy0;
+  const bool left = x0 >= 0, right = x0 + 1 < width, top = y0 >= 0, bottom = y0 + 1 < height;
+  const size_t row0 = size_t(y0) * width, row1 = row0 + width;
+  if (top && left) f(row0 + x0, (1 - tx) * (1 - ty));
+  if (top && right) f(row0 + x0 + 1, tx * (1 - ty));
+  if (bottom && left) f(row1 + x0, (1 - tx) * ty);
+  if (bottom && right) f(row1 + x0 + 1, tx * ty);
 }
 
 // What projector q sees of a world point: its pixel, depth and cos theta there.
 struct View {
-  bool in_image = false;
-  Vec2d pixel = Vec2d::Zero();
-  double depth = 0;
-  double cos_theta = 0;
+  float px, py;
+  float depth;
+  float cos_theta;
 };
 
-// A projector's camera and pose unpacked for the inner loops (no quaternions, no optionals).
+// A projector's camera, pose and coverage unpacked for the inner loops, in float like the
+// coverage data (no quaternions, no optionals).
 struct FastProjector {
-  Mat3d rotation;
-  Vec3d translation, centre;
-  const PinholeCamera* camera = nullptr;
-  bool distorted = false;
-  double width = 0, height = 0;
+  float r[9];       // proj_from_world rotation, row-major
+  float t[3];       // proj_from_world translation
+  float centre[3];  // projector centre in the world
+  float fx, fy, skew, cx, cy;
+  float width, height;
+  int w, h;
+  const PinholeCamera* camera;     // for lens distortion
+  const Rigid3d* proj_from_world;  // likewise
+  bool distorted;
+  float tolerance_scale;  // visibility_tolerance_px / fx
+  const float* depth;
+  const uint8_t* lit;
+  const float* distance = nullptr;  // paper only, set once computed
 
-  explicit FastProjector(const BlendProjector& p)
-      : rotation(p.proj_from_world.RotationMatrix()),
-        translation(p.proj_from_world.translation),
-        centre(p.proj_from_world.InverseOrigin()),
-        camera(&p.camera),
-        distorted(!p.camera.distortion.IsZero()),
-        width(p.camera.width),
-        height(p.camera.height) {}
-
-  View ViewOf(const Vec3d& point, const Vec3d& normal) const {
-    View view;
-    const Vec3d in_proj = rotation * point + translation;
-    if (!(in_proj.z() > 0)) return view;
-    if (distorted) {
-      view.pixel = *camera->Project(in_proj);
-    } else {
-      const double x = in_proj.x() / in_proj.z(), y = in_proj.y() / in_proj.z();
-      view.pixel = Vec2d(camera->fx * x + camera->skew * y + camera->cx, camera->fy * y + camera->cy);
+  FastProjector(const BlendProjector& p, double visibility_tolerance_px)
+      : camera(&p.camera), proj_from_world(&p.proj_from_world), distorted(!p.camera.distortion.IsZero()) {
+    const Mat3d rotation = p.proj_from_world.RotationMatrix();
+    const Vec3d c = p.proj_from_world.InverseOrigin();
+    for (int k = 0; k < 9; ++k) r[k] = float(rotation(k / 3, k % 3));
+    for (int k = 0; k < 3; ++k) {
+      t[k] = float(p.proj_from_world.translation[k]);
+      centre[k] = float(c[k]);
     }
-    if (!(view.pixel.x() >= 0 && view.pixel.y() >= 0 && view.pixel.x() < width && view.pixel.y() < height)) return view;
-    view.in_image = true;
-    view.depth = in_proj.z();
-    view.cos_theta = normal.dot((centre - point).normalized());
-    return view;
+    fx = float(p.camera.fx);
+    fy = float(p.camera.fy);
+    skew = float(p.camera.skew);
+    cx = float(p.camera.cx);
+    cy = float(p.camera.cy);
+    w = p.camera.width;
+    h = p.camera.height;
+    width = float(w);
+    height = float(h);
+    tolerance_scale = float(visibility_tolerance_px / p.camera.fx);
+    depth = p.coverage->depth.data();
+    lit = p.coverage->lit.data();
+  }
+
+  // The view of world point x (normal n) without any test: the arithmetic shared by ViewOf
+  // and ComputeRowViews (branch-free, so that loops over it vectorise; results are
+  // meaningless where Valid() fails). Lens distortion is applied by the callers.
+  View Project(const float* x, const float* n) const {
+    const float X = r[0] * x[0] + r[1] * x[1] + r[2] * x[2] + t[0];
+    const float Y = r[3] * x[0] + r[4] * x[1] + r[5] * x[2] + t[1];
+    const float Z = r[6] * x[0] + r[7] * x[1] + r[8] * x[2] + t[2];
+    const float inv_z = 1.0f / Z, u = X * inv_z, v = Y * inv_z;
+    const float dx = centre[0] - x[0], dy = centre[1] - x[1], dz = centre[2] - x[2];
+    return View{fx * u + skew * v + cx, fy * v + cy, Z,
+                (n[0] * dx + n[1] * dy + n[2] * dz) / std::sqrt(dx * dx + dy * dy + dz * dz)};
+  }
+
+  // The pixel of a distorted projector (camera model in double); false if none.
+  bool DistortedPixel(const float* x, float* px, float* py) const {
+    const std::optional<Vec2d> pixel = camera->Project(*proj_from_world * Vec3d(x[0], x[1], x[2]));
+    if (!pixel) return false;
+    *px = float(pixel->x());
+    *py = float(pixel->y());
+    return true;
+  }
+
+  // In front of the projector and inside its image.
+  bool Valid(float px, float py, float depth) const {
+    return depth > 0 && px >= 0 && py >= 0 && px < width && py < height;
+  }
+
+  // False if the point is behind the projector or outside its image.
+  bool ViewOf(const Vec3f& x, const Vec3f& n, View* view) const {
+    *view = Project(x.data(), n.data());
+    if (distorted && !(view->depth > 0 && DistortedPixel(x.data(), &view->px, &view->py))) return false;
+    return Valid(view->px, view->py, view->depth);
+  }
+
+  // The shadow-buffer tolerance: visibility_tolerance_px pixel footprints at the point,
+  // slope-scaled by 1 / cos theta.
+  float Tolerance(const View& view) const { return tolerance_scale * view.depth / std::max(view.cos_theta, 0.1f); }
+
+  // The shadow-buffer test: does this projector light the point (given its view, within
+  // theta_max)?
+  bool Lights(const View& view, float tolerance) const {
+    // The pixel whose square holds the projection decides: on the same surface, visible;
+    // something nearer, in shadow. Where that pixel sees something farther or nothing
+    // (depth +inf), the point lies at the edge of what q sees (a silhouette, the wall's
+    // corner) and the bilinear neighbours vote, so a coverage edge does not make spurious
+    // single-projector pixels.
+    const float difference = depth[size_t(int(view.py)) * w + int(view.px)] - view.depth;
+    if (std::abs(difference) <= tolerance) return true;
+    if (difference < 0) return false;
+    bool visible = false;
+    ForBilinearNeighbours(w, h, view.px, view.py, [&](size_t j, float) {
+      visible |= std::abs(depth[j] - view.depth) <= tolerance;
+    });
+    return visible;
+  }
+
+  // d at the point: bilinear over the lit pixels on the same surface (exact at pixel
+  // centres).
+  float DistanceAt(const View& view, float tolerance) const {
+    float sum = 0, weight = 0;
+    ForBilinearNeighbours(w, h, view.px, view.py, [&](size_t j, float b) {
+      if (!lit[j] || !(std::abs(depth[j] - view.depth) <= tolerance)) return;
+      sum += b * distance[j];
+      weight += b;
+    });
+    return weight > 0 ? sum / weight : kUnreachableDistance;
   }
 };
+
+// Bit counts of projector masks (std::popcount is a library call on baseline x86-64).
+inline int CountProjectors(uint32_t mask) {
+  int count = 0;
+  for (; mask != 0; mask &= mask - 1) ++count;
+  return count;
+}
+inline bool SeveralProjectors(uint32_t mask) { return (mask & (mask - 1)) != 0; }
+
+// The paper's unnormalised weight 1/d (d >= 1e-3 px keeps it finite at a source's edge).
+inline double PaperTerm(float distance) { return 1.0 / std::max(double(distance), 1e-3); }
 
 }  // namespace
 
@@ -114,71 +199,21 @@ struct BlendEvaluator::Impl {
   std::vector<BlendProjector> projectors;
   std::vector<FastProjector> fast;
   BlendWeightOptions options;
-  double cos_max = 0.5;
-  std::vector<ImageF> distance;  // paper only
+  float cos_max = 0.5f;
+  std::vector<std::shared_ptr<const ImageF>> distance;  // paper only (kept alive here)
 
-  // The shadow-buffer test: does q light `point` (normal `normal`)?
-  bool Lights(size_t q, const Vec3d& point, const Vec3d& normal, View* view_out) const {
-    const View view = fast[q].ViewOf(point, normal);
-    if (view_out) *view_out = view;
-    if (!view.in_image || view.cos_theta < cos_max) return false;
-    const Coverage& cq = *projectors[q].coverage;
-    const double tolerance = Tolerance(q, view);
-    // The pixel whose square holds the projection decides: on the same surface, visible;
-    // something nearer, in shadow. Where that pixel sees something farther or nothing, the
-    // point lies at the edge of what q sees (a silhouette, the wall's corner) and the bilinear
-    // neighbours vote, so a coverage edge does not make spurious single-projector pixels.
-    const size_t nearest = cq.Index(static_cast<int>(view.pixel.x()), static_cast<int>(view.pixel.y()));
-    if (cq.Hit(nearest)) {
-      const double difference = double(cq.depth[nearest]) - view.depth;
-      if (std::abs(difference) <= tolerance) return true;
-      if (difference < 0) return false;
-    }
-    bool visible = false;
-    ForBilinearNeighbours(cq.width, cq.height, view.pixel, [&](size_t j, double) {
-      if (cq.Hit(j) && std::abs(double(cq.depth[j]) - view.depth) <= tolerance) visible = true;
-    });
-    return visible;
+  // Does q light the point? `view` receives q's view when it is in q's image.
+  bool Lights(size_t q, const Vec3f& point, const Vec3f& normal, View* view) const {
+    const FastProjector& f = fast[q];
+    return f.ViewOf(point, normal, view) && view->cos_theta >= cos_max && f.Lights(*view, f.Tolerance(*view));
   }
 
-  double Tolerance(size_t q, const View& view) const {
-    return options.visibility_tolerance_px * view.depth / projectors[q].camera.fx / std::max(view.cos_theta, 0.1);
-  }
-
-  void WeightsAt(const Vec3d& point, const Vec3d& normal, uint32_t known_mask, double* weights) const;
-
-  // d_q at the point: bilinear over q's lit pixels on the same surface (exact at q's pixel
-  // centres).
-  double DistanceAt(size_t q, const View& view) const {
-    const Coverage& cq = *projectors[q].coverage;
-    const double tolerance = Tolerance(q, view);
-    double sum = 0, weight = 0;
-    ForBilinearNeighbours(cq.width, cq.height, view.pixel, [&](size_t j, double w) {
-      if (!cq.lit[j] || std::abs(double(cq.depth[j]) - view.depth) > tolerance) return;
-      sum += w * distance[q].values()[j];
-      weight += w;
-    });
-    return weight > 0 ? sum / weight : double(kUnreachableDistance);
-  }
+  // The weight of every projector at a point, into weights[0 .. num). `known_mask`, if not
+  // 0, is the set of projectors that light the point (computed already by the caller).
+  void WeightsAt(const Vec3f& point, const Vec3f& normal, uint32_t known_mask, double* weights) const;
 };
 
-BlendEvaluator::BlendEvaluator(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
-BlendEvaluator::BlendEvaluator() = default;
-BlendEvaluator::~BlendEvaluator() = default;
-BlendEvaluator::BlendEvaluator(BlendEvaluator&&) noexcept = default;
-BlendEvaluator& BlendEvaluator::operator=(BlendEvaluator&&) noexcept = default;
-
-uint32_t BlendEvaluator::LitBy(const Vec3d& point, const Vec3d& normal) const {
-  uint32_t mask = 0;
-  for (size_t q = 0; q < impl_->projectors.size(); ++q) {
-    if (impl_->Lights(q, point, normal, nullptr)) mask |= 1u << q;
-  }
-  return mask;
-}
-
-// The weight of every projector at a point, into weights[0 .. num). `known_mask`, if not 0,
-// is the set of projectors that light the point (computed already by the caller).
-void BlendEvaluator::Impl::WeightsAt(const Vec3d& point, const Vec3d& normal, uint32_t known_mask,
+void BlendEvaluator::Impl::WeightsAt(const Vec3f& point, const Vec3f& normal, uint32_t known_mask,
                                      double* weights) const {
   const size_t num = projectors.size();
   View views[32];
@@ -186,13 +221,12 @@ void BlendEvaluator::Impl::WeightsAt(const Vec3d& point, const Vec3d& normal, ui
   for (size_t q = 0; q < num; ++q) {
     weights[q] = 0;
     if (known_mask != 0) {
-      if (known_mask & (1u << q)) views[q] = fast[q].ViewOf(point, normal);
+      if ((known_mask & (1u << q)) && fast[q].ViewOf(point, normal, &views[q])) mask |= 1u << q;
     } else if (Lights(q, point, normal, &views[q])) {
       mask |= 1u << q;
     }
   }
-  if (known_mask != 0) mask = known_mask;
-  const int count = std::popcount(mask);
+  const int count = CountProjectors(mask);
   if (count == 0) return;
   if (count == 1) {
     weights[std::countr_zero(mask)] = 1.0;
@@ -207,10 +241,10 @@ void BlendEvaluator::Impl::WeightsAt(const Vec3d& point, const Vec3d& normal, ui
     double term = 0;
     switch (options.method) {
       case BlendMethod::kPaper:
-        term = 1.0 / std::max(DistanceAt(q, view), 1e-3);
+        term = PaperTerm(fast[q].DistanceAt(view, fast[q].Tolerance(view)));
         break;
       case BlendMethod::kHard: {
-        const double score = view.cos_theta / (view.depth * view.depth);
+        const double score = double(view.cos_theta) / (double(view.depth) * view.depth);
         if (score > best_score) {
           best_score = score;
           best = q;
@@ -218,10 +252,10 @@ void BlendEvaluator::Impl::WeightsAt(const Vec3d& point, const Vec3d& normal, ui
         break;
       }
       case BlendMethod::kEdge:
-        term = std::max(0.0, std::min({view.pixel.x(), fast[q].width - view.pixel.x(), view.pixel.y(), fast[q].height - view.pixel.y()}));
+        term = std::max(0.0, double(std::min({view.px, fast[q].width - view.px, view.py, fast[q].height - view.py})));
         break;
       case BlendMethod::kAngle:
-        term = std::max(0.0, view.cos_theta);
+        term = std::max(0.0, double(view.cos_theta));
         break;
     }
     weights[q] = term;
@@ -236,146 +270,360 @@ void BlendEvaluator::Impl::WeightsAt(const Vec3d& point, const Vec3d& normal, ui
   }
 }
 
+BlendEvaluator::BlendEvaluator(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+BlendEvaluator::BlendEvaluator() = default;
+BlendEvaluator::~BlendEvaluator() = default;
+BlendEvaluator::BlendEvaluator(BlendEvaluator&&) noexcept = default;
+BlendEvaluator& BlendEvaluator::operator=(BlendEvaluator&&) noexcept = default;
+
+uint32_t BlendEvaluator::LitBy(const Vec3d& point, const Vec3d& normal) const {
+  const Vec3f x = point.cast<float>(), n = normal.cast<float>();
+  uint32_t mask = 0;
+  for (size_t q = 0; q < impl_->projectors.size(); ++q) {
+    View view;
+    if (impl_->Lights(q, x, n, &view)) mask |= 1u << q;
+  }
+  return mask;
+}
+
 std::vector<double> BlendEvaluator::WeightsAt(const Vec3d& point, const Vec3d& normal) const {
   std::vector<double> weights(impl_->projectors.size(), 0.0);
-  impl_->WeightsAt(point, normal, 0, weights.data());
+  impl_->WeightsAt(point.cast<float>(), normal.cast<float>(), 0, weights.data());
   return weights;
 }
 
-BlendResult ComputeBlendWeights(const std::vector<BlendProjector>& projectors,
-                                const BlendWeightOptions& options, BlendEvaluator* evaluator_out) {
+struct BlendWorkspace::Buffers {
+  struct PerProjector {
+    std::vector<uint32_t> lit_by;  // projectors lighting each pixel's point (0 where unlit)
+    std::vector<uint8_t> cells;    // the distance field's graph (ObstacleCell bits)
+    ObstacleDistanceWorkspace queues;
+  };
+  std::vector<PerProjector> projectors;
+};
+
+BlendWorkspace::BlendWorkspace() : buffers_(std::make_unique<Buffers>()) {}
+BlendWorkspace::~BlendWorkspace() = default;
+BlendWorkspace::BlendWorkspace(BlendWorkspace&&) noexcept = default;
+BlendWorkspace& BlendWorkspace::operator=(BlendWorkspace&&) noexcept = default;
+
+namespace {
+
+// FastProjector::Project and Tolerance over a run of points, into arrays. A separate
+// function so that the restrict qualifiers hold and the loop vectorises; `q` by value keeps
+// its members out of the stores' way.
+void ProjectRun(const FastProjector q, const float* __restrict x, const float* __restrict n, size_t count,
+                float* __restrict px, float* __restrict py, float* __restrict depth, float* __restrict cos_theta,
+                float* __restrict tolerance) {
+  for (size_t k = 0; k < count; ++k) {
+    const View view = q.Project(x + 3 * k, n + 3 * k);
+    px[k] = view.px;
+    py[k] = view.py;
+    depth[k] = view.depth;
+    cos_theta[k] = view.cos_theta;
+    tolerance[k] = q.Tolerance(view);
+  }
+}
+
+// The views in projector q of a run of coverage pixels, as arrays: the batched form of
+// FastProjector::ViewOf, whose arithmetic it shares. Entry k is meaningful only where
+// valid(k).
+struct RowViews {
+  std::vector<float> px, py, depth, cos_theta, tolerance;
+
+  void Compute(const FastProjector& q, const Vec3f* points, const Vec3f* normals, int count) {
+    if (int(px.size()) < count) {
+      for (auto* v : {&px, &py, &depth, &cos_theta, &tolerance}) v->resize(count);
+    }
+    ProjectRun(q, points->data(), normals->data(), size_t(count), px.data(), py.data(), depth.data(), cos_theta.data(),
+               tolerance.data());
+    const float* x = points->data();
+    float* out_px = px.data();
+    float* out_py = py.data();
+    const float* out_depth = depth.data();
+    if (q.distorted) {
+      for (int k = 0; k < count; ++k) {
+        if (!(out_depth[k] > 0 && q.DistortedPixel(x + 3 * k, out_px + k, out_py + k))) out_px[k] = -1;
+      }
+    }
+  }
+  bool Valid(const FastProjector& q, int k) const { return q.Valid(px[k], py[k], depth[k]); }
+  View ViewAt(int k) const { return View{px[k], py[k], depth[k], cos_theta[k]}; }
+};
+
+// The first and one-past-last index in [0, w) where pred holds ({0, 0} if nowhere).
+template <typename Pred>
+std::pair<int, int> Span(int w, Pred&& pred) {
+  int begin = 0, end = w;
+  while (begin < w && !pred(begin)) ++begin;
+  if (begin == w) return {0, 0};
+  while (!pred(end - 1)) --end;
+  return {begin, end};
+}
+
+// Step 1 for projector p: which projectors light each lit pixel's point (shadow-buffer test
+// in every other projector), its overlap count, the distance field's graph (steps between
+// lit neighbours on one surface; sources: lit by p alone) and the discontinuity image.
+void VisibilityAndGraph(const BlendEvaluator::Impl& f, size_t p, const BlendWeightOptions& options,
+                        BlendWorkspace::Buffers::PerProjector* buf, ProjectorBlend* out) {
+  const Coverage& c = *f.projectors[p].coverage;
+  const int w = c.width, h = c.height;
+  const size_t num = f.projectors.size();
+  const uint32_t own = 1u << p;
+  const float ratio_squared = static_cast<float>(options.discontinuity_ratio * options.discontinuity_ratio);
+  const uint8_t* lit = c.lit.data();
+  const int* object = c.object_id.data();
+  const float* depth = c.depth.data();
+  const Vec3f* point = c.point_in_world.data();
+  uint32_t* lit_by = buf->lit_by.data();
+  uint8_t* cells = buf->cells.data();
+  uint8_t* count = out->overlap_count.data();
+  uint8_t* discontinuity = out->discontinuity.data();
+  // Whether lit pixel a and its neighbour b lie on one surface: b lit, the same object, and
+  // surface points no further apart than discontinuity_ratio x their depth (else a depth
+  // discontinuity separates them). Symmetric in a and b, so the steps are too.
+  auto continuous = [&](size_t a, size_t b) {
+    if (!lit[b] || object[a] != object[b]) return false;
+    const float d = std::min(depth[a], depth[b]);
+    return (point[a] - point[b]).squaredNorm() <= ratio_squared * d * d;
+  };
+  ParallelFor(size_t(h), options.num_threads, [&](size_t row_begin, size_t row_end) {
+    std::vector<RowViews> views(num);
+    for (int y = int(row_begin); y < int(row_end); ++y) {
+      const size_t row = size_t(y) * w;
+      const auto [x_begin, x_end] = Span(w, [&](int x) { return lit[row + x] != 0; });
+      for (size_t q = 0; q < num; ++q) {
+        if (q != p) views[q].Compute(f.fast[q], &point[row + x_begin], &c.normal_in_world[row + x_begin], x_end - x_begin);
+      }
+      // Steps right and down are tested here; left and up are the neighbours' right and
+      // down, read back from this row and the previous one (tested again on a chunk's first
+      // row, whose previous row another thread writes).
+      const bool up_from_previous_row = y > int(row_begin);
+      for (int x = 0; x < w; ++x) {
+        const size_t i = row + x;
+        const bool has_right = x + 1 < w, has_left = x > 0, has_down = y + 1 < h, has_up = y > 0;
+        if (!lit[i]) {
+          lit_by[i] = 0;
+          cells[i] = 0;
+          count[i] = 0;
+          discontinuity[i] = (has_right && lit[i + 1]) || (has_left && lit[i - 1]) || (has_down && lit[i + w]) ||
+                             (has_up && lit[i - w]);
+          continue;
+        }
+        uint8_t steps = 0;
+        if (has_right && continuous(i, i + 1)) steps |= kStepRight;
+        if (has_down && continuous(i, i + w)) steps |= kStepDown;
+        if (has_left && (cells[i - 1] & kStepRight)) steps |= kStepLeft;
+        if (has_up && (up_from_previous_row ? (cells[i - w] & kStepDown) != 0 : continuous(i, i - w))) steps |= kStepUp;
+        const uint8_t inside = uint8_t((has_right ? kStepRight : 0) | (has_left ? kStepLeft : 0) | (has_down ? kStepDown : 0) |
+                                       (has_up ? kStepUp : 0));
+        discontinuity[i] = steps != inside;
+        // p lights its own lit pixels; only the others need the shadow-buffer test.
+        uint32_t mask = own;
+        const int k = x - x_begin;
+        for (size_t q = 0; q < num; ++q) {
+          if (q == p) continue;
+          const RowViews& v = views[q];
+          if (v.Valid(f.fast[q], k) && v.cos_theta[k] >= f.cos_max && f.fast[q].Lights(v.ViewAt(k), v.tolerance[k])) {
+            mask |= 1u << q;
+          }
+        }
+        lit_by[i] = mask;
+        count[i] = static_cast<uint8_t>(CountProjectors(mask));
+        cells[i] = steps | (mask == own ? kSourceCell : 0);
+      }
+    }
+  });
+}
+
+// Step 3 for projector p: each pixel's weight is the weight function at its surface point,
+// so the weights of the pixels that light one point come from one computation. For the
+// paper's method the pixel's own d_p is read directly (the function's bilinear lookup at
+// the pixel's own centre), the other projectors' through their views.
+void PixelWeights(const BlendEvaluator::Impl& f, size_t p, const BlendWorkspace::Buffers::PerProjector& buf,
+                  int num_threads, ImageF* weight_image) {
+  const Coverage& c = *f.projectors[p].coverage;
+  const int w = c.width, h = c.height;
+  const size_t num = f.projectors.size();
+  float* weight = weight_image->data();
+  const uint32_t* lit_by = buf.lit_by.data();
+  const float* own_distance = f.fast[p].distance;
+  ParallelFor(size_t(h), num_threads, [&](size_t row_begin, size_t row_end) {
+    std::vector<RowViews> views(num);
+    std::vector<double> total(w);
+    for (int y = int(row_begin); y < int(row_end); ++y) {
+      const size_t row = size_t(y) * w;
+      const uint32_t* mask = lit_by + row;
+      const auto [x_begin, x_end] = Span(w, [&](int x) { return SeveralProjectors(mask[x]); });
+      for (int x = 0; x < w; ++x) weight[row + x] = mask[x] == 0 ? 0.f : 1.f;
+      if (x_begin == x_end) continue;
+      if (f.options.method != BlendMethod::kPaper) {
+        for (int x = x_begin; x < x_end; ++x) {
+          if (!SeveralProjectors(mask[x])) continue;
+          double weights[32];
+          f.WeightsAt(c.point_in_world[row + x], c.normal_in_world[row + x], mask[x], weights);
+          weight[row + x] = static_cast<float>(weights[p]);
+        }
+        continue;
+      }
+      for (int x = x_begin; x < x_end; ++x) total[x] = PaperTerm(own_distance[row + x]);
+      for (size_t q = 0; q < num; ++q) {
+        if (q == p) continue;
+        const FastProjector& fq = f.fast[q];
+        const uint32_t bit = 1u << q;
+        // The run of pixels q lights in this row.
+        int q_begin = x_begin, q_end = x_end;
+        while (q_begin < q_end && !(mask[q_begin] & bit)) ++q_begin;
+        while (q_end > q_begin && !(mask[q_end - 1] & bit)) --q_end;
+        if (q_begin == q_end) continue;
+        RowViews& v = views[q];
+        v.Compute(fq, &c.point_in_world[row + q_begin], &c.normal_in_world[row + q_begin], q_end - q_begin);
+        for (int x = q_begin; x < q_end; ++x) {
+          const int k = x - q_begin;
+          if (!(mask[x] & bit) || !v.Valid(fq, k)) continue;
+          total[x] += PaperTerm(fq.DistanceAt(v.ViewAt(k), v.tolerance[k]));
+        }
+      }
+      for (int x = x_begin; x < x_end; ++x) {
+        if (SeveralProjectors(mask[x])) weight[row + x] = static_cast<float>(PaperTerm(own_distance[row + x]) / total[x]);
+      }
+    }
+  });
+}
+
+// Step 4: the largest weight change between 4-neighbour lit pixels that paths may cross
+// (an open step), over all projectors, and its 99th percentile over the pairs in or next to
+// an overlap, taken from a histogram of 2^16 bins over [0, 1] (the upper edge of the bin
+// that holds it: at most 2^-16 above the exact value). Pairs outside overlaps have weight 1
+// on both sides and change 0.
+void NeighbourChangeStats(const BlendResult& result, const std::vector<BlendWorkspace::Buffers::PerProjector>& buffers,
+                          BlendStats* stats) {
+  constexpr int kBins = 1 << 16;
+  std::vector<uint32_t> histogram(kBins, 0);
+  float max_change = 0;
+  size_t total = 0;
+  auto add = [&](float change) {
+    max_change = std::max(max_change, change);
+    ++histogram[std::min(kBins - 1, static_cast<int>(change * float(kBins)))];
+    ++total;
+  };
+  for (size_t p = 0; p < result.projectors.size(); ++p) {
+    const ProjectorBlend& b = result.projectors[p];
+    const int w = b.weight.width();
+    const float* weight = b.weight.data();
+    const uint8_t* count = b.overlap_count.data();
+    const uint8_t* cells = buffers[p].cells.data();
+    const size_t n = b.weight.num_pixels();
+    for (size_t i = 0; i < n; ++i) {
+      const uint8_t cell = cells[i];
+      if (!(cell & (kStepRight | kStepDown))) continue;
+      if ((cell & kStepRight) && (count[i] > 1 || count[i + 1] > 1)) add(std::abs(weight[i] - weight[i + 1]));
+      if ((cell & kStepDown) && (count[i] > 1 || count[i + w] > 1)) add(std::abs(weight[i] - weight[i + w]));
+    }
+  }
+  stats->max_neighbour_change = max_change;
+  stats->p99_neighbour_change = 0;
+  if (total == 0) return;
+  const size_t k = std::min(total - 1, size_t(0.99 * double(total)));
+  size_t below = 0;
+  int bin = 0;
+  while (below + histogram[bin] <= k) below += histogram[bin++];
+  stats->p99_neighbour_change = std::min<double>(max_change, double(bin + 1) / kBins);
+}
+
+}  // namespace
+
+namespace {
+
+// Gives `image` the shape width x height x 1, keeping its memory if it has that shape.
+template <typename T>
+void Reshape(int width, int height, Image<T>* image) {
+  if (image->width() != width || image->height() != height || image->channels() != 1) *image = Image<T>(width, height, 1);
+}
+
+}  // namespace
+
+BlendResult ComputeBlendWeights(const std::vector<BlendProjector>& projectors, const BlendWeightOptions& options,
+                                BlendEvaluator* evaluator, BlendWorkspace* workspace) {
+  BlendResult result;
+  ComputeBlendWeightsInto(projectors, options, &result, evaluator, workspace);
+  return result;
+}
+
+void ComputeBlendWeightsInto(const std::vector<BlendProjector>& projectors, const BlendWeightOptions& options,
+                             BlendResult* result, BlendEvaluator* evaluator_out, BlendWorkspace* workspace) {
   const std::string problem = options.Check();
   SL_CHECK_MSG(problem.empty(), "invalid BlendWeightOptions: {}", problem);
   SL_CHECK_LE(projectors.size(), 32u);
+  SL_CHECK(result != nullptr);
   Timer timer;
   const size_t num = projectors.size();
   for (const BlendProjector& p : projectors) {
     SL_CHECK(p.coverage != nullptr);
     SL_CHECK(p.coverage->width == p.camera.width && p.coverage->height == p.camera.height);
   }
+  BlendWorkspace local_workspace;
+  BlendWorkspace::Buffers& ws = *(workspace != nullptr ? workspace : &local_workspace)->buffers_;
+  ws.projectors.resize(num);
+
   auto impl = std::make_unique<BlendEvaluator::Impl>();
   impl->projectors = projectors;
-  for (const BlendProjector& p : impl->projectors) impl->fast.emplace_back(p);  // points into impl
+  for (const BlendProjector& p : impl->projectors) impl->fast.emplace_back(p, options.visibility_tolerance_px);
   impl->options = options;
-  impl->cos_max = std::cos(options.theta_max_deg * M_PI / 180.0);
-  BlendEvaluator evaluator(std::move(impl));
+  impl->cos_max = static_cast<float>(std::cos(options.theta_max_deg * M_PI / 180.0));
+  impl->distance.resize(num);
 
-  BlendResult result;
-  result.projectors.resize(num);
-  std::vector<std::vector<uint8_t>> blocked_right(num), blocked_down(num);
-  std::vector<std::vector<uint32_t>> lit_by(num);  // projectors lighting each pixel's point
+  result->projectors.resize(num);
+  result->stats = BlendStats();
 
-  // Step 1: cross-projector visibility, overlap counts and depth discontinuities.
+  // Step 1: cross-projector visibility, overlap counts, depth discontinuities.
   for (size_t p = 0; p < num; ++p) {
     const Coverage& c = *projectors[p].coverage;
-    const int w = c.width, h = c.height;
-    const size_t n = size_t(w) * h;
-    ProjectorBlend& out = result.projectors[p];
-    out.overlap_count = Image<uint8_t>(w, h, 1, 0);
-    out.discontinuity = Image<uint8_t>(w, h, 1, 0);
-    blocked_right[p].assign(n, 0);
-    blocked_down[p].assign(n, 0);
-    lit_by[p].assign(n, 0);
-    ParallelFor(n, options.num_threads, [&](size_t begin, size_t end) {
-      for (size_t i = begin; i < end; ++i) {
-        if (!c.lit[i]) continue;
-        // p lights its own lit pixels; only the others need the shadow-buffer test.
-        const Vec3d point = c.point_in_world[i].cast<double>(), normal = c.normal_in_world[i].cast<double>();
-        uint32_t mask = 1u << p;
-        for (size_t q = 0; q < num; ++q) {
-          if (q != p && evaluator.impl_->Lights(q, point, normal, nullptr)) mask |= 1u << q;
-        }
-        lit_by[p][i] = mask;
-        out.overlap_count.values()[i] = static_cast<uint8_t>(std::popcount(mask));
-      }
-    });
-    auto discontinuous = [&](size_t a, size_t b) {
-      if (!c.lit[a] || !c.lit[b]) return true;
-      if (c.object_id[a] != c.object_id[b]) return true;
-      const double jump = (c.point_in_world[a] - c.point_in_world[b]).norm();
-      return jump > options.discontinuity_ratio * std::min(c.depth[a], c.depth[b]);
-    };
-    for (int y = 0; y < h; ++y) {
-      for (int x = 0; x < w; ++x) {
-        const size_t i = size_t(y) * w + x;
-        if (x + 1 < w && discontinuous(i, i + 1)) {
-          blocked_right[p][i] = 1;
-          if (c.lit[i] || c.lit[i + 1]) out.discontinuity.values()[i] = out.discontinuity.values()[i + 1] = 1;
-        }
-        if (y + 1 < h && discontinuous(i, i + w)) {
-          blocked_down[p][i] = 1;
-          if (c.lit[i] || c.lit[i + w]) out.discontinuity.values()[i] = out.discontinuity.values()[i + w] = 1;
-        }
-      }
-    }
+    const size_t n = size_t(c.width) * c.height;
+    ProjectorBlend& out = result->projectors[p];
+    Reshape(c.width, c.height, &out.overlap_count);
+    Reshape(c.width, c.height, &out.discontinuity);
+    ws.projectors[p].lit_by.resize(n);
+    ws.projectors[p].cells.resize(n);
+    VisibilityAndGraph(*impl, p, options, &ws.projectors[p], &out);
   }
 
-  // Step 2 (paper): distance to the nearest count-1 pixel without crossing discontinuities.
-  evaluator.impl_->distance.resize(num);
+  // Step 2 (paper): distance to the nearest pixel lit by p alone, without crossing
+  // discontinuities.
+  for (size_t p = 0; p < num; ++p) {
+    std::shared_ptr<ImageF>& distance = result->projectors[p].distance;
+    if (options.method != BlendMethod::kPaper) {
+      distance.reset();
+      continue;
+    }
+    const Coverage& c = *projectors[p].coverage;
+    if (!(distance && distance.use_count() == 1 && distance->width() == c.width && distance->height() == c.height)) {
+      distance = std::make_shared<ImageF>(c.width, c.height, 1);
+    }
+    impl->fast[p].distance = distance->data();
+    impl->distance[p] = distance;
+  }
   if (options.method == BlendMethod::kPaper) {
     const int threads = std::min<int>(options.num_threads > 0 ? options.num_threads : DefaultThreadCount(), int(num));
     ParallelFor(num, threads, [&](size_t begin, size_t end) {
       for (size_t p = begin; p < end; ++p) {
         const Coverage& c = *projectors[p].coverage;
-        std::vector<uint8_t> source(c.lit.size(), 0);
-        for (size_t i = 0; i < source.size(); ++i) source[i] = c.lit[i] && result.projectors[p].overlap_count.values()[i] == 1;
-        ImageF distance(c.width, c.height, 1);
-        distance.values() = ComputeObstacleDistance(c.width, c.height, source, c.lit, blocked_right[p], blocked_down[p]);
-        evaluator.impl_->distance[p] = distance;
-        result.projectors[p].distance = std::move(distance);
+        ComputeObstacleDistance(c.width, c.height, ws.projectors[p].cells.data(), result->projectors[p].distance->data(),
+                                &ws.projectors[p].queues);
       }
     });
   }
 
-  // Step 3: each pixel's weight is the weight function at its surface point, so the weights
-  // of the pixels that light one point come from one computation.
+  // Step 3: the weights.
   for (size_t p = 0; p < num; ++p) {
     const Coverage& c = *projectors[p].coverage;
-    ProjectorBlend& out = result.projectors[p];
-    out.weight = ImageF(c.width, c.height, 1, 0.f);
-    ParallelFor(size_t(c.width) * c.height, options.num_threads, [&](size_t begin, size_t end) {
-      for (size_t i = begin; i < end; ++i) {
-        if (!c.lit[i]) continue;
-        if (out.overlap_count.values()[i] == 1) {
-          out.weight.values()[i] = 1.f;
-          continue;
-        }
-        double weights[32];
-        evaluator.impl_->WeightsAt(c.point_in_world[i].cast<double>(), c.normal_in_world[i].cast<double>(),
-                                   lit_by[p][i], weights);
-        out.weight.values()[i] = static_cast<float>(weights[p]);
-      }
-    });
+    Reshape(c.width, c.height, &result->projectors[p].weight);
+    PixelWeights(*impl, p, ws.projectors[p], options.num_threads, &result->projectors[p].weight);
   }
 
-  // Step 4: smoothness within each framebuffer, over neighbour pairs that paths may cross.
-  std::vector<float> changes;
-  for (size_t p = 0; p < num; ++p) {
-    const Coverage& c = *projectors[p].coverage;
-    const std::vector<float>& w = result.projectors[p].weight.values();
-    const std::vector<uint8_t>& count = result.projectors[p].overlap_count.values();
-    auto add = [&](size_t a, size_t b) {
-      const float change = std::abs(w[a] - w[b]);
-      result.stats.max_neighbour_change = std::max<double>(result.stats.max_neighbour_change, change);
-      if (count[a] > 1 || count[b] > 1) changes.push_back(change);
-    };
-    for (int y = 0; y < c.height; ++y) {
-      for (int x = 0; x < c.width; ++x) {
-        const size_t i = size_t(y) * c.width + x;
-        if (!c.lit[i]) continue;
-        if (x + 1 < c.width && !blocked_right[p][i]) add(i, i + 1);
-        if (y + 1 < c.height && !blocked_down[p][i]) add(i, i + c.width);
-      }
-    }
-  }
-  if (!changes.empty()) {
-    const size_t k = std::min(changes.size() - 1, size_t(0.99 * double(changes.size())));
-    std::nth_element(changes.begin(), changes.begin() + k, changes.end());
-    result.stats.p99_neighbour_change = changes[k];
-  }
-  result.stats.seconds = timer.ElapsedSeconds();
-  if (evaluator_out != nullptr) *evaluator_out = std::move(evaluator);
-  return result;
+  // Step 4: smoothness within each framebuffer.
+  NeighbourChangeStats(*result, ws.projectors, &result->stats);
+  result->stats.seconds = timer.ElapsedSeconds();
+  if (evaluator_out != nullptr) *evaluator_out = BlendEvaluator(std::move(impl));
 }
 
 void WriteWeightImages(const std::string& dir, const std::vector<std::string>& names,

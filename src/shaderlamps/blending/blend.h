@@ -52,7 +52,9 @@ struct BlendWeightOptions {
 struct ProjectorBlend {
   ImageF weight;                        // 1 channel, [0, 1], 0 where unlit
   Image<uint8_t> overlap_count;         // number of projectors lighting this pixel's point
-  ImageF distance;                      // paper: d_p in pixels (kUnreachableDistance if none)
+  // paper: d_p in pixels (kUnreachableDistance where no path leads to a pixel lit by p
+  // alone); null for the baselines. Shared with the BlendEvaluator, which reads it.
+  std::shared_ptr<ImageF> distance;
   Image<uint8_t> discontinuity;         // 1 where a depth discontinuity borders the pixel
 };
 
@@ -60,7 +62,7 @@ struct BlendStats {
   // Largest |w(a) - w(b)| between 4-neighbour lit pixels not separated by a discontinuity,
   // over all projectors.
   double max_neighbour_change = 0;
-  // Its 99th percentile over the pairs in or next to an overlap (count > 1). The maximum is
+  // Its 99th percentile (exact) over the pairs in or next to an overlap (count > 1). The maximum is
   // set where two single-projector regions meet across an overlap a pixel or two wide (the
   // minaret bases, the vase's rim): there every method must jump.
   double p99_neighbour_change = 0;
@@ -76,6 +78,9 @@ struct BlendResult {
 // shadow-buffer test against each projector's coverage depth, and theta_max) and the weight
 // of each. Every pixel of every weight image is this function at the pixel's surface point,
 // so the weights of the pixels that light one point come from one computation and sum to 1.
+class BlendWorkspace;
+struct BlendResult;
+
 class BlendEvaluator {
  public:
   BlendEvaluator();
@@ -92,17 +97,43 @@ class BlendEvaluator {
 
  private:
   explicit BlendEvaluator(std::unique_ptr<Impl> impl);
-  friend BlendResult ComputeBlendWeights(const std::vector<BlendProjector>&, const BlendWeightOptions&,
-                                         BlendEvaluator*);
+  friend void ComputeBlendWeightsInto(const std::vector<BlendProjector>&, const BlendWeightOptions&, BlendResult*,
+                                      BlendEvaluator*, BlendWorkspace*);
   std::unique_ptr<Impl> impl_;
+};
+
+// Scratch memory of ComputeBlendWeights (per-pixel projector masks, the distance field's
+// graph and queues). Passing the same workspace to repeated calls, as a runtime that
+// re-blends after a projector moved does, reuses its buffers instead of allocating and
+// page-faulting them again. Results do not depend on it. Not for concurrent calls.
+class BlendWorkspace {
+ public:
+  BlendWorkspace();
+  ~BlendWorkspace();
+  BlendWorkspace(BlendWorkspace&&) noexcept;
+  BlendWorkspace& operator=(BlendWorkspace&&) noexcept;
+
+  struct Buffers;
+
+ private:
+  friend void ComputeBlendWeightsInto(const std::vector<BlendProjector>&, const BlendWeightOptions&, BlendResult*,
+                                      BlendEvaluator*, BlendWorkspace*);
+  std::unique_ptr<Buffers> buffers_;
 };
 
 // Preconditions: every coverage has its camera's resolution; options.Check() is empty; at
 // most 32 projectors. If `evaluator` is given, it receives the weight function (valid while
-// the coverages live).
+// the coverages live). `workspace` may be null (a temporary one is used).
 BlendResult ComputeBlendWeights(const std::vector<BlendProjector>& projectors,
                                 const BlendWeightOptions& options = {},
-                                BlendEvaluator* evaluator = nullptr);
+                                BlendEvaluator* evaluator = nullptr, BlendWorkspace* workspace = nullptr);
+
+// The same into `result`, reusing the memory of its images where their sizes match (a
+// distance image only if no evaluator still shares it). A runtime that re-blends with the
+// previous result and one workspace allocates nothing.
+void ComputeBlendWeightsInto(const std::vector<BlendProjector>& projectors, const BlendWeightOptions& options,
+                             BlendResult* result, BlendEvaluator* evaluator = nullptr,
+                             BlendWorkspace* workspace = nullptr);
 
 // Writes weight<i>.exr (float) and weight<i>.png (16 bit) for each projector into `dir`,
 // named after `names`.

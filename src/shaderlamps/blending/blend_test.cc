@@ -232,15 +232,19 @@ TEST(ComputeBlendWeights, PropertiesHoldForEveryMethodOnBuiltInScenes) {
       EXPECT_LT(sum.worst, 1e-9) << label;
       EXPECT_GT(sum.checked, 40) << label;
       EXPECT_LE(sum.disagree, sum.checked / 50) << label << ": shadow buffer and ray cast disagree";
-      // Each pixel holds the weight function at its point (float precision).
+      // Each pixel holds the weight function at its point. The images read a pixel's own
+      // d_p directly, the function looks it up bilinearly at the point's projection, which
+      // the float point puts within ~1e-4 px of the pixel centre.
+      double worst_pixel = 0;
       for (size_t p = 0; p < scene->cameras.size(); ++p) {
         const Coverage& cov = scene->coverages[p];
         for (size_t i = 0; i < cov.lit.size(); i += 7) {
           if (!cov.lit[i]) continue;
           const auto w = evaluator.WeightsAt(cov.point_in_world[i].cast<double>(), cov.normal_in_world[i].cast<double>());
-          ASSERT_NEAR(result.projectors[p].weight.values()[i], w[p], 1e-6) << label;
+          worst_pixel = std::max(worst_pixel, std::abs(result.projectors[p].weight.values()[i] - w[p]));
         }
       }
+      EXPECT_LT(worst_pixel, 1e-4) << label;
       if (std::getenv("SL_DEBUG_BLEND")) {
         const std::string dir = std::string(SL_TEST_OUTPUT_DIR) + "/blend/" + c.object + std::to_string(c.count) + "_" + BlendMethodName(method);
         std::vector<std::string> names;
@@ -249,8 +253,9 @@ TEST(ComputeBlendWeights, PropertiesHoldForEveryMethodOnBuiltInScenes) {
       }
       // (d) smoothness within each framebuffer, reported per method.
       std::printf("%-22s neighbour change max %.4f p99 %.4f; sums: function %.1e, images resampled %.1e; "
-                  "%d points, %d near edges, %d visibility disagreements\n",
+                  "pixels vs function %.1e; %d points, %d near edges, %d visibility disagreements\n",
                   label.c_str(), result.stats.max_neighbour_change, result.stats.p99_neighbour_change, sum.worst, sum.worst_resampled,
+                  worst_pixel,
                   sum.checked, sum.skipped, sum.disagree);
       // The stated bound for the paper's method: p99 below 0.15 on the vase and the walls; on
       // the palace, whose minaret and chhatri bases put two projectors' shadows side by side

@@ -1,6 +1,10 @@
 #include "shaderlamps/blending/distance_field.h"
 
 #include <cmath>
+#include <functional>
+#include <queue>
+#include <random>
+#include <utility>
 
 #include <gtest/gtest.h>
 
@@ -72,6 +76,77 @@ TEST(ComputeObstacleDistance, DiagonalsDoNotSlipThroughCorners) {
   const std::vector<float> d = grid.Solve();
   // Pixel (1, 0) is right of (0,0), across a blocked step, and every other way is cut too.
   EXPECT_EQ(d[1], kUnreachableDistance);
+}
+
+// A second code path: Dijkstra with a binary heap on the same graph (8-neighbours, costs 5
+// and 7, a diagonal only where both L-shaped detours are open), on random obstacles and
+// regions with many sources, inner ones included.
+std::vector<float> ReferenceDijkstra(const Grid& g) {
+  const int w = g.w, h = g.h;
+  auto open = [&](int x0, int y0, int x1, int y1) {  // axial step between neighbours
+    if (x1 < 0 || y1 < 0 || x1 >= w || y1 >= h) return false;
+    const int a = y0 * w + x0, b = y1 * w + x1;
+    if (!g.region[a] || !g.region[b]) return false;
+    if (y0 == y1) return !g.right[std::min(a, b)];
+    return !g.down[std::min(a, b)];
+  };
+  std::vector<int> dist(w * h, -1);
+  using Entry = std::pair<int, int>;
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> heap;
+  for (int i = 0; i < w * h; ++i) {
+    if (g.source[i] && g.region[i]) heap.push({0, i});
+  }
+  while (!heap.empty()) {
+    const auto [d, i] = heap.top();
+    heap.pop();
+    if (dist[i] >= 0) continue;
+    dist[i] = d;
+    const int x = i % w, y = i / w;
+    for (int dy = -1; dy <= 1; ++dy) {
+      for (int dx = -1; dx <= 1; ++dx) {
+        if (dx == 0 && dy == 0) continue;
+        bool ok;
+        if (dx == 0 || dy == 0) {
+          ok = open(x, y, x + dx, y + dy);
+        } else {
+          ok = open(x, y, x + dx, y) && open(x + dx, y, x + dx, y + dy) && open(x, y, x, y + dy) && open(x, y + dy, x + dx, y + dy);
+        }
+        if (ok) heap.push({d + (dx == 0 || dy == 0 ? 5 : 7), (y + dy) * w + x + dx});
+      }
+    }
+  }
+  std::vector<float> out(w * h, kUnreachableDistance);
+  for (int i = 0; i < w * h; ++i) {
+    if (dist[i] >= 0) out[i] = dist[i] / 5.0f;
+  }
+  return out;
+}
+
+TEST(ComputeObstacleDistance, EqualsDijkstraOnRandomObstacles) {
+  std::mt19937 rng(11);
+  for (int trial = 0; trial < 20; ++trial) {
+    Grid grid(37 + trial, 23 + 2 * trial);
+    std::bernoulli_distribution wall(0.15 + 0.01 * trial), hole(0.05), source(trial % 2 ? 0.002 : 0.05);
+    std::uniform_int_distribution<int> blob(0, grid.w * grid.h - 1);
+    for (size_t i = 0; i < grid.source.size(); ++i) {
+      grid.right[i] = wall(rng);
+      grid.down[i] = wall(rng);
+      grid.region[i] = !hole(rng);
+      grid.source[i] = source(rng) && grid.region[i];
+    }
+    // A few blocks of sources, so that some sources are surrounded by sources.
+    for (int k = 0; k < 3; ++k) {
+      const int c = blob(rng);
+      for (int dy = 0; dy < 4; ++dy) {
+        for (int dx = 0; dx < 4; ++dx) {
+          const int x = c % grid.w + dx, y = c / grid.w + dy;
+          if (x < grid.w && y < grid.h && grid.region[y * grid.w + x]) grid.source[y * grid.w + x] = 1;
+        }
+      }
+    }
+    const std::vector<float> expected = ReferenceDijkstra(grid), actual = grid.Solve();
+    for (size_t i = 0; i < expected.size(); ++i) ASSERT_EQ(actual[i], expected[i]) << "trial " << trial << " pixel " << i;
+  }
 }
 
 }  // namespace
