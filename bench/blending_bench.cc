@@ -3,6 +3,7 @@
 // (divide the time by the projector count). Issue target: at most 50 ms per 1920x1080 projector on one core.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "shaderlamps/blending/blend.h"
@@ -54,6 +55,7 @@ BENCHMARK(BM_PaperWeights)
     ->ArgNames({"projectors", "width", "threads"})
     ->ArgsProduct({{2, 4}, {1024, 1920}, {1, 2}})
     ->Unit(benchmark::kMillisecond)
+    ->ComputeStatistics("min", [](const std::vector<double>& v) { return *std::min_element(v.begin(), v.end()); })
     ->UseRealTime();
 
 // Repeated calls with one BlendWorkspace into the previous result, as a runtime re-blending
@@ -90,6 +92,7 @@ BENCHMARK(BM_PaperWeightsReused)
     ->ArgNames({"projectors", "width", "threads"})
     ->ArgsProduct({{2, 4}, {1024, 1920}, {1, 2}})
     ->Unit(benchmark::kMillisecond)
+    ->ComputeStatistics("min", [](const std::vector<double>& v) { return *std::min_element(v.begin(), v.end()); })
     ->UseRealTime();
 
 void BM_DistanceField1080p(benchmark::State& state) {

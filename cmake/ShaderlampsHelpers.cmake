@@ -12,9 +12,10 @@ if(SL_WERROR)
   list(APPEND SL_WARNINGS -Werror)
 endif()
 
-# Math functions need not set errno (nothing reads it): sqrt and friends then stay inline
-# instructions and loops over them vectorise. IEEE semantics are unchanged.
-set(SL_CODEGEN -fno-math-errno)
+# Math functions need not set errno and floating-point operations need not keep exception
+# flags exact (nothing reads either): sqrt stays an instruction and loops with comparisons
+# and selects vectorise. Values are unchanged (no reassociation, no contraction).
+set(SL_CODEGEN -fno-math-errno -fno-trapping-math)
 
 function(sl_apply_common_options target)
   target_compile_options(${target} PRIVATE ${SL_WARNINGS} ${SL_CODEGEN})

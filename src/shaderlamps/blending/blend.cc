@@ -107,7 +107,7 @@ struct FastProjector {
 
   // In front of the projector and inside its image.
   bool Valid(float px, float py, float depth) const {
-    return depth > 0 && px >= 0 && py >= 0 && px < width && py < height;
+    return (depth > 0) & (px >= 0) & (py >= 0) & (px < width) & (py < height);  // branch-free
   }
 
   // False if the point is behind the projector or outside its image.
@@ -310,8 +310,14 @@ namespace {
 
 // FastProjector::Project and Tolerance over a run of points, into arrays. A separate
 // function so that the restrict qualifiers hold and the loop vectorises; `q` by value keeps
-// its members out of the stores' way.
-void ProjectRun(const FastProjector q, const float* __restrict x, const float* __restrict n, size_t count,
+// its members out of the stores' way. Baseline x86-64 (SSE2) cannot deinterleave the
+// points' x, y, z, so GCC also builds an AVX2 clone, picked at load time where the CPU has
+// it; both round every operation the same way (no FMA contraction in ISO C++ mode), so
+// they and the scalar ViewOf agree bit for bit.
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+__attribute__((target_clones("avx2", "default")))
+#endif
+void ProjectRun(const FastProjector q, float cos_max, const float* __restrict x, const float* __restrict n, size_t count,
                 float* __restrict px, float* __restrict py, float* __restrict depth, float* __restrict cos_theta,
                 float* __restrict tolerance) {
   for (size_t k = 0; k < count; ++k) {
@@ -320,33 +326,35 @@ void ProjectRun(const FastProjector q, const float* __restrict x, const float* _
     py[k] = view.py;
     depth[k] = view.depth;
     cos_theta[k] = view.cos_theta;
-    tolerance[k] = q.Tolerance(view);
+    const bool candidate = q.Valid(view.px, view.py, view.depth) & (view.cos_theta >= cos_max);
+    const float t = q.Tolerance(view);  // computed either way, so that the select has no branch
+    tolerance[k] = candidate ? t : -1.0f;
   }
 }
 
 // The views in projector q of a run of coverage pixels, as arrays: the batched form of
-// FastProjector::ViewOf, whose arithmetic it shares. Entry k is meaningful only where
-// valid(k).
+// FastProjector::ViewOf, whose arithmetic it shares. Entry k is a *candidate* (in q's
+// image, in front of q, within theta_max) exactly where tolerance[k] >= 0, which then holds
+// the shadow-buffer tolerance.
 struct RowViews {
   std::vector<float> px, py, depth, cos_theta, tolerance;
 
-  void Compute(const FastProjector& q, const Vec3f* points, const Vec3f* normals, int count) {
+  void Compute(const FastProjector& q, float cos_max, const Vec3f* points, const Vec3f* normals, int count) {
     if (int(px.size()) < count) {
       for (auto* v : {&px, &py, &depth, &cos_theta, &tolerance}) v->resize(count);
     }
-    ProjectRun(q, points->data(), normals->data(), size_t(count), px.data(), py.data(), depth.data(), cos_theta.data(),
-               tolerance.data());
-    const float* x = points->data();
-    float* out_px = px.data();
-    float* out_py = py.data();
-    const float* out_depth = depth.data();
+    ProjectRun(q, cos_max, points->data(), normals->data(), size_t(count), px.data(), py.data(), depth.data(),
+               cos_theta.data(), tolerance.data());
     if (q.distorted) {
+      const float* x = points->data();
       for (int k = 0; k < count; ++k) {
-        if (!(out_depth[k] > 0 && q.DistortedPixel(x + 3 * k, out_px + k, out_py + k))) out_px[k] = -1;
+        const bool candidate = depth[k] > 0 && q.DistortedPixel(x + 3 * k, &px[k], &py[k]) && q.Valid(px[k], py[k], depth[k]) &&
+                               cos_theta[k] >= cos_max;
+        tolerance[k] = candidate ? q.Tolerance(ViewAt(k)) : -1.0f;
       }
     }
   }
-  bool Valid(const FastProjector& q, int k) const { return q.Valid(px[k], py[k], depth[k]); }
+  bool Candidate(int k) const { return tolerance[k] >= 0; }
   View ViewAt(int k) const { return View{px[k], py[k], depth[k], cos_theta[k]}; }
 };
 
@@ -392,7 +400,7 @@ void VisibilityAndGraph(const BlendEvaluator::Impl& f, size_t p, const BlendWeig
       const size_t row = size_t(y) * w;
       const auto [x_begin, x_end] = Span(w, [&](int x) { return lit[row + x] != 0; });
       for (size_t q = 0; q < num; ++q) {
-        if (q != p) views[q].Compute(f.fast[q], &point[row + x_begin], &c.normal_in_world[row + x_begin], x_end - x_begin);
+        if (q != p) views[q].Compute(f.fast[q], f.cos_max, &point[row + x_begin], &c.normal_in_world[row + x_begin], x_end - x_begin);
       }
       // Steps right and down are tested here; left and up are the neighbours' right and
       // down, read back from this row and the previous one (tested again on a chunk's first
@@ -423,7 +431,7 @@ void VisibilityAndGraph(const BlendEvaluator::Impl& f, size_t p, const BlendWeig
         for (size_t q = 0; q < num; ++q) {
           if (q == p) continue;
           const RowViews& v = views[q];
-          if (v.Valid(f.fast[q], k) && v.cos_theta[k] >= f.cos_max && f.fast[q].Lights(v.ViewAt(k), v.tolerance[k])) {
+          if (v.Candidate(k) && f.fast[q].Lights(v.ViewAt(k), v.tolerance[k])) {
             mask |= 1u << q;
           }
         }
@@ -476,10 +484,11 @@ void PixelWeights(const BlendEvaluator::Impl& f, size_t p, const BlendWorkspace:
         while (q_end > q_begin && !(mask[q_end - 1] & bit)) --q_end;
         if (q_begin == q_end) continue;
         RowViews& v = views[q];
-        v.Compute(fq, &c.point_in_world[row + q_begin], &c.normal_in_world[row + q_begin], q_end - q_begin);
+        v.Compute(fq, f.cos_max, &c.point_in_world[row + q_begin], &c.normal_in_world[row + q_begin], q_end - q_begin);
         for (int x = q_begin; x < q_end; ++x) {
           const int k = x - q_begin;
-          if (!(mask[x] & bit) || !v.Valid(fq, k)) continue;
+          // The same arithmetic as in step 1, so q's bit implies a candidate view.
+          if (!(mask[x] & bit)) continue;
           total[x] += PaperTerm(fq.DistanceAt(v.ViewAt(k), v.tolerance[k]));
         }
       }
