@@ -406,7 +406,30 @@ void VisibilityAndGraph(const BlendEvaluator::Impl& f, size_t p, const BlendWeig
       // down, read back from this row and the previous one (tested again on a chunk's first
       // row, whose previous row another thread writes).
       const bool up_from_previous_row = y > int(row_begin);
-      for (int x = 0; x < w; ++x) {
+      // Outside the lit spans of this row and its neighbours, nothing is lit nor borders a
+      // lit pixel.
+      auto lit_span = [&](int yy) { return Span(w, [&](int x) { return lit[size_t(yy) * w + x] != 0; }); };
+      int lo = x_begin, hi = x_end;
+      for (int yy : {y - 1, y + 1}) {
+        if (yy < 0 || yy >= h) continue;
+        const auto [b, e] = lit_span(yy);
+        if (b < e) {
+          lo = lo < hi ? std::min(lo, b) : b;
+          hi = std::max(hi, e);
+        }
+      }
+      if (lo < hi) {
+        lo = std::max(0, lo - 1);
+        hi = std::min(w, hi + 1);
+      }
+      for (const auto& [b, e] : {std::pair<int, int>{0, lo}, std::pair<int, int>{hi, w}}) {
+        if (b >= e) continue;
+        std::fill(lit_by + row + b, lit_by + row + e, 0u);
+        std::fill(cells + row + b, cells + row + e, uint8_t(0));
+        std::fill(count + row + b, count + row + e, uint8_t(0));
+        std::fill(discontinuity + row + b, discontinuity + row + e, uint8_t(0));
+      }
+      for (int x = lo; x < hi; ++x) {
         const size_t i = row + x;
         const bool has_right = x + 1 < w, has_left = x > 0, has_down = y + 1 < h, has_up = y > 0;
         if (!lit[i]) {

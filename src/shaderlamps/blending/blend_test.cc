@@ -1,5 +1,6 @@
 #include "shaderlamps/blending/blend.h"
 
+#include <bit>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -279,6 +280,47 @@ TEST(ComputeBlendWeights, OnlyThePaperMethodIsSmoothAcrossTheOccludersShadows) {
       EXPECT_LT(result.stats.max_neighbour_change, 0.1);
     } else {
       EXPECT_GT(result.stats.max_neighbour_change, 0.4) << BlendMethodName(method);
+    }
+  }
+}
+
+TEST(ComputeBlendWeights, DiscontinuitiesAndOverlapCountsFollowTheirDefinitions) {
+  // A direct, pair-by-pair reading of the definitions: neighbours a, b are separated when
+  // either is unlit, they lie on different objects, or their points are further apart than
+  // discontinuity_ratio x the nearer depth; a pixel is marked when such a pair with a lit
+  // end touches it. The overlap count is the number of projectors whose bit the weight
+  // function's LitBy sets at the pixel's point (p itself always).
+  for (const Case& c : std::vector<Case>{{"palace", 3, 120}, {"wall_occluder", 2, 40}}) {
+    const auto scene = MakeScene(c.object, c.count, c.spread);
+    BlendWeightOptions options;
+    BlendEvaluator evaluator;
+    const BlendResult result = ComputeBlendWeights(scene->Projectors(), options, &evaluator);
+    for (size_t p = 0; p < scene->cameras.size(); ++p) {
+      const Coverage& cov = scene->coverages[p];
+      std::vector<uint8_t> expected(cov.lit.size(), 0);
+      auto separated = [&](size_t a, size_t b) {
+        if (!cov.lit[a] || !cov.lit[b] || cov.object_id[a] != cov.object_id[b]) return true;
+        return (cov.point_in_world[a] - cov.point_in_world[b]).norm() >
+               options.discontinuity_ratio * std::min(cov.depth[a], cov.depth[b]);
+      };
+      for (int y = 0; y < kHeight; ++y) {
+        for (int x = 0; x < kWidth; ++x) {
+          const size_t i = cov.Index(x, y);
+          for (const size_t j : {x + 1 < kWidth ? i + 1 : i, y + 1 < kHeight ? i + kWidth : i}) {
+            if (j != i && separated(i, j) && (cov.lit[i] || cov.lit[j])) expected[i] = expected[j] = 1;
+          }
+        }
+      }
+      size_t marked = 0;
+      for (size_t i = 0; i < expected.size(); ++i) {
+        ASSERT_EQ(result.projectors[p].discontinuity.values()[i], expected[i]) << c.object << " projector " << p << " pixel " << i;
+        marked += expected[i];
+        if (cov.lit[i] && i % 5 == 0) {
+          const uint32_t mask = evaluator.LitBy(cov.point_in_world[i].cast<double>(), cov.normal_in_world[i].cast<double>()) | (1u << p);
+          ASSERT_EQ(result.projectors[p].overlap_count.values()[i], std::popcount(mask)) << c.object << " pixel " << i;
+        }
+      }
+      EXPECT_GT(marked, 100u) << c.object;
     }
   }
 }
