@@ -6,6 +6,9 @@
 // render.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <vector>
+
 #include "shaderlamps/geometry/builtin_objects.h"
 #include "shaderlamps/render/gl_context.h"
 #include "shaderlamps/render/renderer.h"
@@ -13,6 +16,8 @@
 
 namespace shaderlamps {
 namespace {
+
+double Min(const std::vector<double>& v) { return *std::min_element(v.begin(), v.end()); }
 
 struct PalaceRig {
   HeadlessGlContext context;
@@ -50,7 +55,7 @@ void BM_PalaceBareTexturedRender(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(rig.renderer->RenderAlbedo(rig.camera, rig.pose));
   state.counters["fps"] = benchmark::Counter(1, benchmark::Counter::kIsIterationInvariantRate);
 }
-BENCHMARK(BM_PalaceBareTexturedRender)->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_PalaceBareTexturedRender)->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseRealTime()->ComputeStatistics("min", Min);
 
 void BM_PalaceFullFramePass(benchmark::State& state) {
   PalaceRig& rig = Rig(static_cast<int>(state.range(0)));
@@ -61,7 +66,7 @@ void BM_PalaceFullFramePass(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(rig.renderer->RenderEncodedFrame(rig.camera, rig.pose, options, 2.0));
   state.counters["fps"] = benchmark::Counter(1, benchmark::Counter::kIsIterationInvariantRate);
 }
-BENCHMARK(BM_PalaceFullFramePass)->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_PalaceFullFramePass)->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseRealTime()->ComputeStatistics("min", Min);
 
 // The same with the global brightness computed on the CPU from the read-back linear frame,
 // as `shaderlamps render` does for a first frame (upload, encode, read back again).
@@ -77,7 +82,7 @@ void BM_PalaceFullFramePassTwoStep(benchmark::State& state) {
   }
   state.counters["fps"] = benchmark::Counter(1, benchmark::Counter::kIsIterationInvariantRate);
 }
-BENCHMARK(BM_PalaceFullFramePassTwoStep)->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_PalaceFullFramePassTwoStep)->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseRealTime()->ComputeStatistics("min", Min);
 
 void BM_PalaceFramePassWithoutEncoding(benchmark::State& state) {
   PalaceRig& rig = Rig(static_cast<int>(state.range(0)));
@@ -88,7 +93,7 @@ void BM_PalaceFramePassWithoutEncoding(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(rig.renderer->RenderLinearFrame(rig.camera, rig.pose, options));
   state.counters["fps"] = benchmark::Counter(1, benchmark::Counter::kIsIterationInvariantRate);
 }
-BENCHMARK(BM_PalaceFramePassWithoutEncoding)->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_PalaceFramePassWithoutEncoding)->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseRealTime()->ComputeStatistics("min", Min);
 
 }  // namespace
 }  // namespace shaderlamps

@@ -18,12 +18,15 @@ namespace shaderlamps {
 struct LensDistortion {
   double k1 = 0, k2 = 0, p1 = 0, p2 = 0;
   bool IsZero() const { return k1 == 0 && k2 == 0 && p1 == 0 && p2 == 0; }
+  bool operator==(const LensDistortion&) const = default;
 };
 
 struct PinholeCamera {
   int width = 0, height = 0;  // pixels
   double fx = 1, fy = 1, skew = 0, cx = 0, cy = 0;
   LensDistortion distortion;
+
+  bool operator==(const PinholeCamera&) const = default;
 
   // K = [[fx, skew, cx], [0, fy, cy], [0, 0, 1]].
   Mat3d K() const;

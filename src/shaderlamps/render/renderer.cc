@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
+#include <optional>
+#include <utility>
 #include <numeric>
 
 #include <fmt/format.h>
@@ -32,16 +35,26 @@ void SetInt(const GlProgram& program, const std::string& name, int v) {
   glProgramUniform1i(program.id(), program.Location(name), v);
 }
 
-// Uploads an image as a texture, bottom row first (GL's t = 0 is the image's bottom).
-GlTexture UploadTexture(const ImageF& image, GLenum internal_format, bool linear_filter, bool repeat) {
-  GlTexture texture;
+// Sets the uniforms of response.glsl in `program`, the LUT on texture unit `unit`; the
+// returned texture holds the LUT (none for a gamma response) and must outlive the draw.
+GlTexture SetResponse(const GlProgram& program, const ProjectorResponse& response, GLuint unit);
+
+// Replaces the contents of a texture of the image's size, bottom row first (GL's t = 0 is
+// the image's bottom).
+void UploadInto(const ImageF& image, const GlTexture& texture) {
   const int channels = image.channels();
   const GLenum format = channels == 1 ? GL_RED : channels == 2 ? GL_RG : channels == 3 ? GL_RGB : GL_RGBA;
-  glTextureStorage2D(texture.id(), 1, internal_format, image.width(), image.height());
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
   for (int y = 0; y < image.height(); ++y) {
     glTextureSubImage2D(texture.id(), 0, 0, image.height() - 1 - y, image.width(), 1, format, GL_FLOAT, image.row(y));
   }
+}
+
+// Uploads an image as a new texture (see UploadInto).
+GlTexture UploadTexture(const ImageF& image, GLenum internal_format, bool linear_filter, bool repeat) {
+  GlTexture texture;
+  glTextureStorage2D(texture.id(), 1, internal_format, image.width(), image.height());
+  UploadInto(image, texture);
   const GLint filter = linear_filter ? GL_LINEAR : GL_NEAREST;
   glTextureParameteri(texture.id(), GL_TEXTURE_MIN_FILTER, filter);
   glTextureParameteri(texture.id(), GL_TEXTURE_MAG_FILTER, filter);
@@ -49,6 +62,23 @@ GlTexture UploadTexture(const ImageF& image, GLenum internal_format, bool linear
   glTextureParameteri(texture.id(), GL_TEXTURE_WRAP_S, wrap);
   glTextureParameteri(texture.id(), GL_TEXTURE_WRAP_T, wrap);
   return texture;
+}
+
+GlTexture SetResponse(const GlProgram& program, const ProjectorResponse& response, GLuint unit) {
+  GlTexture lut;
+  if (!response.lut.empty()) {
+    ImageF table(static_cast<int>(response.lut.size()), 1, 3);
+    for (size_t i = 0; i < response.lut.size(); ++i) {
+      for (int c = 0; c < 3; ++c) table.at(static_cast<int>(i), 0, c) = static_cast<float>(response.lut[i][c]);
+    }
+    lut = UploadTexture(table, GL_RGB32F, false, false);
+  }
+  SetFloat(program, "gamma", response.gamma);
+  SetFloat(program, "black_level", response.black_level);
+  SetInt(program, "lut_size", static_cast<int>(response.lut.size()));
+  SetInt(program, "lut", static_cast<int>(unit));
+  glBindTextureUnit(unit, response.lut.empty() ? 0 : lut.id());
+  return lut;
 }
 
 GlTexture MakeTarget(GLenum internal_format, int width, int height) {
@@ -61,17 +91,24 @@ GlTexture MakeTarget(GLenum internal_format, int width, int height) {
   return texture;
 }
 
-// Reads a texture back with row 0 = top: the one place images are flipped from GL's order.
+// Reads a texture back with row 0 = top into `image` (reshaped if needed, its memory reused
+// otherwise): the one place images are flipped from GL's order. `format` may hold fewer
+// channels than the texture (GL drops the rest).
+template <typename T>
+void ReadTextureInto(const GlTexture& texture, int width, int height, int channels, GLenum format, GLenum type,
+                     Image<T>* image) {
+  if (image->width() != width || image->height() != height || image->channels() != channels) {
+    *image = Image<T>(width, height, channels);
+  }
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glGetTextureImage(texture.id(), 0, format, type, static_cast<GLsizei>(image->values().size() * sizeof(T)), image->data());
+  for (int y = 0; y < height / 2; ++y) std::swap_ranges(image->row(y), image->row(y) + size_t(width) * channels, image->row(height - 1 - y));
+}
+
 template <typename T>
 Image<T> ReadTexture(const GlTexture& texture, int width, int height, int channels, GLenum format, GLenum type) {
-  std::vector<T> bottom_up(size_t(width) * height * channels);
-  glPixelStorei(GL_PACK_ALIGNMENT, 1);
-  glGetTextureImage(texture.id(), 0, format, type, static_cast<GLsizei>(bottom_up.size() * sizeof(T)), bottom_up.data());
-  Image<T> image(width, height, channels);
-  const size_t row = size_t(width) * channels;
-  for (int y = 0; y < height; ++y) {
-    std::copy_n(bottom_up.data() + size_t(height - 1 - y) * row, row, image.row(y));
-  }
+  Image<T> image;
+  ReadTextureInto(texture, width, height, channels, format, type, &image);
   return image;
 }
 
@@ -106,12 +143,42 @@ struct ProjectorRenderer::Impl {
   ResolvedAppearance appearance;
   Box3d bounds;
   GlProgram coverage{{"mesh.vert"}, {"shading.glsl", "coverage.frag"}};
-  GlProgram frame{{"mesh.vert"}, {"shading.glsl", "frame.frag"}};
+  GlProgram frame{{"mesh.vert"}, {"shading.glsl", "response.glsl", "frame.frag"}};
   GlProgram depth{{"mesh.vert"}, {"depth.frag"}};
   GlProgram albedo{{"mesh.vert"}, {"albedo.frag"}};
-  GlProgram encode{{"fullscreen.vert"}, {"encode.frag"}};
+  GlProgram encode{{"fullscreen.vert"}, {"shading.glsl", "response.glsl", "encode.frag"}};
   GlVertexArray empty_vao;
   std::vector<ShadowMap> shadow_maps;  // one per light (depth 0 if no shadows)
+
+  // GL objects kept from frame to frame (a live show renders the same projectors every
+  // frame; creating and freeing them per frame costs more than drawing on a CPU driver):
+  // colour targets and encoding targets by size, the weight texture (re-uploaded per frame,
+  // its storage kept) and the lens pre-distortion map of the last distorted camera.
+  std::map<std::pair<int, int>, std::unique_ptr<ProjectorRenderer::ColorTarget>> color_targets;
+  struct EncodeTarget {  // RGBA16 drive values, with depth for the single-pass frame
+    GlTexture color;
+    GlRenderbuffer depth;
+    GlFramebuffer framebuffer;
+  };
+  // The cached encoding target of this size (depth cleared to far).
+  EncodeTarget& EncodeTargetFor(int w, int h) {
+    auto [slot, created] = encode_targets.try_emplace({w, h});
+    EncodeTarget& target = slot->second;
+    if (created) {
+      target.color = MakeTarget(GL_RGBA16, w, h);
+      glNamedRenderbufferStorage(target.depth.id(), GL_DEPTH_COMPONENT32F, w, h);
+      glNamedFramebufferTexture(target.framebuffer.id(), GL_COLOR_ATTACHMENT0, target.color.id(), 0);
+      glNamedFramebufferRenderbuffer(target.framebuffer.id(), GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, target.depth.id());
+    }
+    const float one = 1.0f;
+    glClearNamedFramebufferfv(target.framebuffer.id(), GL_DEPTH, 0, &one);
+    return target;
+  }
+  std::map<std::pair<int, int>, EncodeTarget> encode_targets;
+  GlTexture weights;
+  int weights_width = 0, weights_height = 0;
+  GlTexture remap;
+  std::optional<PinholeCamera> remap_camera;
 
   // Draws every group; `per_group(mesh, group)` sets the uniforms before each draw.
   template <typename F>
@@ -140,7 +207,7 @@ struct ProjectorRenderer::Impl {
   }
 };
 
-// A float RGBA colour target with a depth buffer, cleared to zero and far.
+// A float RGBA colour target with a depth buffer.
 struct ProjectorRenderer::ColorTarget {
   GlTexture color;
   GlRenderbuffer depth;
@@ -149,12 +216,22 @@ struct ProjectorRenderer::ColorTarget {
     glNamedRenderbufferStorage(depth.id(), GL_DEPTH_COMPONENT32F, w, h);
     glNamedFramebufferTexture(framebuffer.id(), GL_COLOR_ATTACHMENT0, color.id(), 0);
     glNamedFramebufferRenderbuffer(framebuffer.id(), GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth.id());
+  }
+  // Colour to zero, depth to far.
+  void Clear() {
     const float zero[4] = {0, 0, 0, 0};
     const float one = 1.0f;
     glClearNamedFramebufferfv(framebuffer.id(), GL_COLOR, 0, zero);
     glClearNamedFramebufferfv(framebuffer.id(), GL_DEPTH, 0, &one);
   }
 };
+
+ProjectorRenderer::ColorTarget* ProjectorRenderer::ClearedColorTarget(int w, int h) {
+  auto& target = impl_->color_targets[{w, h}];
+  if (!target) target = std::make_unique<ColorTarget>(w, h);
+  target->Clear();
+  return target.get();
+}
 
 ProjectorRenderer::ProjectorRenderer(const std::vector<TriangleMesh>& meshes, const std::vector<double>& reflectance,
                                      const ResolvedAppearance& appearance, const RendererOptions& options)
@@ -358,8 +435,8 @@ Coverage ProjectorRenderer::RenderCoverage(const PinholeCamera& camera, const Ri
 }
 
 void ProjectorRenderer::DrawLinearFrame(const PinholeCamera& camera_in, const Rigid3d& proj_from_world,
-                                        const FrameOptions& options, int k, ColorTarget* target_out) {
-  ColorTarget& target = *target_out;
+                                        const FrameOptions& options, int k, unsigned framebuffer,
+                                        std::optional<double> encode_brightness) {
   PinholeCamera camera = camera_in;
   camera.width *= k;
   camera.height *= k;
@@ -373,12 +450,19 @@ void ProjectorRenderer::DrawLinearFrame(const PinholeCamera& camera_in, const Ri
   DepthRangeForBounds(proj_from_world, impl_->bounds, &near, &far);
   const GlCameraMatrices matrices = MakeGlCameraMatrices(camera, proj_from_world, near, far);
 
-  GlTexture weights;
   const bool has_weights = options.weights != nullptr;
   if (has_weights) {
-    SL_CHECK(options.weights->width() == camera_in.width && options.weights->height() == camera_in.height);
-    weights = UploadTexture(*options.weights, GL_R32F, false, false);
+    const ImageF& image = *options.weights;
+    SL_CHECK(image.width() == camera_in.width && image.height() == camera_in.height && image.channels() == 1);
+    if (impl_->weights_width != image.width() || impl_->weights_height != image.height()) {
+      impl_->weights = UploadTexture(image, GL_R32F, false, false);
+      impl_->weights_width = image.width();
+      impl_->weights_height = image.height();
+    } else {
+      UploadInto(image, impl_->weights);
+    }
   }
+  const GlTexture& weights = impl_->weights;
   const GlProgram& program = impl_->frame;
   program.Use();
   SetMatrix(program, "clip_from_world", matrices.ClipFromWorld());
@@ -392,6 +476,9 @@ void ProjectorRenderer::DrawLinearFrame(const PinholeCamera& camera_in, const Ri
   SetInt(program, "weight_texture", 1);
   SetInt(program, "supersampling", k);
   glBindTextureUnit(1, has_weights ? weights.id() : 0);
+  SetInt(program, "encode_output", encode_brightness ? 1 : 0);
+  SetFloat(program, "brightness", encode_brightness.value_or(1.0));
+  const GlTexture lut = SetResponse(program, options.response, 6);
   const auto& lights = impl_->appearance.lights;
   SetInt(program, "num_lights", static_cast<int>(lights.size()));
   // Every shadow sampler gets its own unit (2..5) even when unused: a unit must not hold
@@ -411,14 +498,26 @@ void ProjectorRenderer::DrawLinearFrame(const PinholeCamera& camera_in, const Ri
     SetInt(program, "light_shadow_map" + index, static_cast<int>(2 + i));
     glBindTextureUnit(static_cast<GLuint>(2 + i), map.size > 0 ? map.depth.id() : 0);
   }
-  glBindFramebuffer(GL_FRAMEBUFFER, target.framebuffer.id());
+  glBindFramebuffer(GL_FRAMEBUFFER, framebuffer);
   glViewport(0, 0, w, h);
   glEnable(GL_DEPTH_TEST);
+  // Depth pre-pass: the nearest surface's depth first, colour masked, so that the frame
+  // shader then runs once per pixel (depth equal) instead of once per overlapping fragment.
+  glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
   glDepthFunc(GL_LESS);
+  impl_->depth.Use();
+  SetMatrix(impl_->depth, "clip_from_world", matrices.ClipFromWorld());
+  impl_->DrawAll([](size_t, const GpuGroup&) {});
+  glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+  glDepthMask(GL_FALSE);
+  glDepthFunc(GL_EQUAL);
+  program.Use();
   impl_->DrawAll([&](size_t m, const GpuGroup& g) {
     SetFloat(program, "reflectance", impl_->meshes[m].reflectance);
     impl_->BindMaterial(program, m, g.material_id, 0);
   });
+  glDepthMask(GL_TRUE);
+  glDepthFunc(GL_LESS);
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
 }
 
@@ -426,11 +525,16 @@ ImageF ProjectorRenderer::RenderLinearFrame(const PinholeCamera& camera_in, cons
                                            const FrameOptions& options) {
   const int k = std::max(1, options.supersampling);
   const int w = camera_in.width * k, h = camera_in.height * k;
-  ColorTarget target(w, h);
-  DrawLinearFrame(camera_in, proj_from_world, options, k, &target);
-  const ImageF rgba = ReadTexture<float>(target.color, w, h, 4, GL_RGBA, GL_FLOAT);
+  ColorTarget* target = ClearedColorTarget(w, h);
+  DrawLinearFrame(camera_in, proj_from_world, options, k, target->framebuffer.id(), std::nullopt);
+  ImageF linear;
+  if (k == 1) {
+    ReadTextureInto<float>(target->color, w, h, 3, GL_RGB, GL_FLOAT, &linear);
+    return linear;
+  }
+  const ImageF rgba = ReadTexture<float>(target->color, w, h, 4, GL_RGBA, GL_FLOAT);
   // Box filter k x k samples into one pixel.
-  ImageF linear(camera_in.width, camera_in.height, 3, 0.f);
+  linear = ImageF(camera_in.width, camera_in.height, 3, 0.f);
   const float norm = 1.0f / float(k * k);
   for (int y = 0; y < h; ++y) {
     for (int x = 0; x < w; ++x) {
@@ -442,11 +546,24 @@ ImageF ProjectorRenderer::RenderLinearFrame(const PinholeCamera& camera_in, cons
 
 Image16 ProjectorRenderer::RenderEncodedFrame(const PinholeCamera& camera, const Rigid3d& proj_from_world,
                                               const FrameOptions& options, double brightness) {
-  ColorTarget target(camera.width, camera.height);
-  DrawLinearFrame(camera, proj_from_world, options, 1, &target);
-  glTextureParameteri(target.color.id(), GL_TEXTURE_MIN_FILTER, GL_LINEAR);
-  glTextureParameteri(target.color.id(), GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-  return EncodeTexture(target.color.id(), camera, brightness, options.response);
+  if (camera.distortion.IsZero()) {
+    // One pass: the frame shader encodes its own output.
+    Impl::EncodeTarget& target = impl_->EncodeTargetFor(camera.width, camera.height);
+    const float zero[4] = {0, 0, 0, 0};
+    glClearNamedFramebufferfv(target.framebuffer.id(), GL_COLOR, 0, zero);
+    DrawLinearFrame(camera, proj_from_world, options, 1, target.framebuffer.id(), brightness);
+    return ReadTexture<uint16_t>(target.color, camera.width, camera.height, 3, GL_RGB, GL_UNSIGNED_SHORT);
+  }
+  ColorTarget* target = ClearedColorTarget(camera.width, camera.height);
+  DrawLinearFrame(camera, proj_from_world, options, 1, target->framebuffer.id(), std::nullopt);
+  // The encoding samples the linear frame between texels where it pre-distorts for the
+  // lens, so with filtering; the cached target goes back to nearest for its other uses.
+  glTextureParameteri(target->color.id(), GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+  glTextureParameteri(target->color.id(), GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  Image16 frame = EncodeTexture(target->color.id(), camera, brightness, options.response);
+  glTextureParameteri(target->color.id(), GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  glTextureParameteri(target->color.id(), GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  return frame;
 }
 
 Image16 ProjectorRenderer::EncodeFrame(const ImageF& linear, const PinholeCamera& camera, double brightness,
@@ -459,17 +576,8 @@ Image16 ProjectorRenderer::EncodeFrame(const ImageF& linear, const PinholeCamera
 Image16 ProjectorRenderer::EncodeTexture(unsigned source_texture, const PinholeCamera& camera, double brightness,
                                          const ProjectorResponse& response) {
   const int w = camera.width, h = camera.height;
-  GlTexture lut;
-  if (!response.lut.empty()) {
-    ImageF table(static_cast<int>(response.lut.size()), 1, 3);
-    for (size_t i = 0; i < response.lut.size(); ++i) {
-      for (int c = 0; c < 3; ++c) table.at(static_cast<int>(i), 0, c) = static_cast<float>(response.lut[i][c]);
-    }
-    lut = UploadTexture(table, GL_RGB32F, false, false);
-  }
-  GlTexture remap;
   const bool distorted = !camera.distortion.IsZero();
-  if (distorted) {
+  if (distorted && impl_->remap_camera != camera) {
     // Each physical pixel shows what the ideal pinhole frame has where its ray goes.
     ImageF map(w, h, 2);
     PinholeCamera ideal = camera;
@@ -482,23 +590,21 @@ Image16 ProjectorRenderer::EncodeTexture(unsigned source_texture, const PinholeC
         map.at(x, y, 1) = static_cast<float>(h - ideal_pixel.y());  // GL window origin
       }
     }
-    remap = UploadTexture(map, GL_RG32F, false, false);
+    impl_->remap = UploadTexture(map, GL_RG32F, false, false);
+    impl_->remap_camera = camera;
   }
-  GlTexture target = MakeTarget(GL_RGBA16, w, h);
-  GlFramebuffer framebuffer;
-  glNamedFramebufferTexture(framebuffer.id(), GL_COLOR_ATTACHMENT0, target.id(), 0);
+  const GlTexture& remap = impl_->remap;
+  Impl::EncodeTarget& encode_target = impl_->EncodeTargetFor(w, h);
+  const GlTexture& target = encode_target.color;
+  const GlFramebuffer& framebuffer = encode_target.framebuffer;
   const GlProgram& program = impl_->encode;
   program.Use();
   SetInt(program, "linear_frame", 0);
   SetFloat(program, "brightness", brightness);
-  SetFloat(program, "gamma", response.gamma);
-  SetFloat(program, "black_level", response.black_level);
-  SetInt(program, "lut_size", static_cast<int>(response.lut.size()));
-  SetInt(program, "lut", 1);
+  const GlTexture lut = SetResponse(program, response, 1);
   SetInt(program, "has_remap", distorted ? 1 : 0);
   SetInt(program, "remap", 2);
   glBindTextureUnit(0, source_texture);
-  glBindTextureUnit(1, response.lut.empty() ? 0 : lut.id());
   glBindTextureUnit(2, distorted ? remap.id() : 0);
   glBindFramebuffer(GL_FRAMEBUFFER, framebuffer.id());
   glViewport(0, 0, w, h);
@@ -507,12 +613,7 @@ Image16 ProjectorRenderer::EncodeTexture(unsigned source_texture, const PinholeC
   glDrawArrays(GL_TRIANGLES, 0, 3);
   glBindVertexArray(0);
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
-  const Image16 rgba = ReadTexture<uint16_t>(target, w, h, 4, GL_RGBA, GL_UNSIGNED_SHORT);
-  Image16 frame(w, h, 3);
-  for (size_t i = 0; i < frame.num_pixels(); ++i) {
-    for (int c = 0; c < 3; ++c) frame.values()[3 * i + c] = rgba.values()[4 * i + c];
-  }
-  return frame;
+  return ReadTexture<uint16_t>(target, w, h, 3, GL_RGB, GL_UNSIGNED_SHORT);
 }
 
 double ProjectorRenderer::ShadowNormalOffset(size_t light) const {
@@ -525,21 +626,16 @@ ImageF ProjectorRenderer::RenderAlbedo(const PinholeCamera& camera, const Rigid3
   double near = 0, far = 0;
   DepthRangeForBounds(proj_from_world, impl_->bounds, &near, &far);
   const GlCameraMatrices matrices = MakeGlCameraMatrices(camera, proj_from_world, near, far);
-  ColorTarget target(w, h);
+  ColorTarget* target = ClearedColorTarget(w, h);
   const GlProgram& program = impl_->albedo;
   program.Use();
   SetMatrix(program, "clip_from_world", matrices.ClipFromWorld());
-  glBindFramebuffer(GL_FRAMEBUFFER, target.framebuffer.id());
+  glBindFramebuffer(GL_FRAMEBUFFER, target->framebuffer.id());
   glViewport(0, 0, w, h);
   glEnable(GL_DEPTH_TEST);
   impl_->DrawAll([&](size_t m, const GpuGroup& g) { impl_->BindMaterial(program, m, g.material_id, 0); });
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
-  const ImageF rgba = ReadTexture<float>(target.color, w, h, 4, GL_RGBA, GL_FLOAT);
-  ImageF out(w, h, 3);
-  for (size_t i = 0; i < out.num_pixels(); ++i) {
-    for (int c = 0; c < 3; ++c) out.values()[3 * i + c] = rgba.values()[4 * i + c];
-  }
-  return out;
+  return ReadTexture<float>(target->color, w, h, 3, GL_RGB, GL_FLOAT);
 }
 
 }  // namespace shaderlamps

@@ -9,6 +9,7 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "shaderlamps/blending/coverage.h"
@@ -52,7 +53,9 @@ class ProjectorRenderer {
 
   // The frame pass and the encoding in one go, the linear frame staying on the GPU: for a
   // known global brightness (set by the user, or kept from the previous frame as a live show
-  // does). Supersampling is not applied here. Equals EncodeFrame(RenderLinearFrame(...)).
+  // does). Without lens distortion the frame shader encodes its own output (one pass);
+  // with it, an encoding pass pre-distorts. Supersampling is not applied here. Equals
+  // EncodeFrame(RenderLinearFrame(...)).
   Image16 RenderEncodedFrame(const PinholeCamera& camera, const Rigid3d& proj_from_world,
                              const FrameOptions& options, double brightness);
 
@@ -65,9 +68,12 @@ class ProjectorRenderer {
 
  private:
   struct ColorTarget;  // a float colour texture with depth, renderer.cc
-  // Draws the frame pass into `target` at k x the camera's resolution.
+  // The cached colour target of this size, cleared.
+  ColorTarget* ClearedColorTarget(int w, int h);
+  // Draws the frame pass into `framebuffer` (colour and depth, cleared) at k x the camera's
+  // resolution: linear values, or drive values encoded with this brightness.
   void DrawLinearFrame(const PinholeCamera& camera, const Rigid3d& proj_from_world, const FrameOptions& options,
-                       int k, ColorTarget* target);
+                       int k, unsigned framebuffer, std::optional<double> encode_brightness);
   // The encoding pass reading the linear frame from a GL texture name.
   Image16 EncodeTexture(unsigned source_texture, const PinholeCamera& camera, double brightness,
                         const ProjectorResponse& response);

@@ -1,6 +1,7 @@
 // Frame pass: virtual appearance (shading view = the viewer) x radiance adjustment x blend
 // weight, as the unscaled linear value v (global scale s = 1); encode.frag applies s and the
-// projector's response.
+// projector's response, or this pass does (encode_output) when the lens needs no
+// pre-distortion. Built after shading.glsl and response.glsl.
 in vec3 v_position;
 in vec3 v_normal;
 in vec2 v_uv;
@@ -33,30 +34,38 @@ uniform vec3 gain;
 uniform bool has_weights;
 uniform int supersampling;
 uniform sampler2D weight_texture;
+uniform bool encode_output;  // write drive values Encode(s v) instead of v
+uniform float brightness;    // s, when encode_output
 
 layout(location = 0) out vec4 out_linear;
 
-// Percentage-closer filtering over 3 x 3 bilinear taps: soft, filtered shadow edges.
-// Normal-offset lookup: the point is moved along the normal by about a texel so that a
-// sloped surface does not shadow itself between the filter taps (acne).
+// Percentage-closer filtering: 2 x 2 hardware-bilinear comparison taps half a texel apart,
+// a tent filter over 3 x 3 texels (soft, filtered shadow edges at a quarter of the lookups
+// of a 3 x 3 tap kernel). Normal-offset lookup: the point is moved along the normal by a
+// few texels so that a sloped surface does not shadow itself between the taps (acne).
 float ShadowVisibility(int i, vec3 point, vec3 normal) {
   if (light_has_shadow[i] == 0) return 1.0;
   vec4 clip = light_clip_from_world[i] * vec4(point + shadow_normal_offset[i] * normal, 1.0);
   vec3 ndc = clip.xyz / clip.w;
   vec3 coord = ndc * 0.5 + 0.5;
   if (any(lessThan(coord, vec3(0.0))) || any(greaterThan(coord, vec3(1.0)))) return 1.0;
-  float sum = 0.0;
-  for (int dy = -1; dy <= 1; ++dy) {
-    for (int dx = -1; dx <= 1; ++dx) {
-      sum += texture(light_shadow_map[i], vec3(coord.xy + vec2(dx, dy) * shadow_texel[i], coord.z));
-    }
-  }
-  return sum / 9.0;
+  float h = 0.5 * shadow_texel[i];
+  return 0.25 * (texture(light_shadow_map[i], vec3(coord.xy + vec2(-h, -h), coord.z)) +
+                 texture(light_shadow_map[i], vec3(coord.xy + vec2(h, -h), coord.z)) +
+                 texture(light_shadow_map[i], vec3(coord.xy + vec2(-h, h), coord.z)) +
+                 texture(light_shadow_map[i], vec3(coord.xy + vec2(h, h), coord.z)));
 }
 
 void main() {
-  vec3 n = normalize(v_normal);
+  // Early outs first, cheapest first (a CPU driver shades every fragment): back faces,
+  // blend weight 0 (another projector lights the point) and theta_p beyond theta_max give 0.
   if (!gl_FrontFacing) {
+    out_linear = vec4(0.0);
+    return;
+  }
+  float weight = has_weights ? texelFetch(weight_texture, ivec2(gl_FragCoord.xy) / supersampling, 0).r : 1.0;
+  vec3 n = normalize(v_normal);
+  if (weight <= 0.0 || CosTheta(v_position, n, projector_centre) < cos_theta_max) {
     out_linear = vec4(0.0);
     return;
   }
@@ -76,10 +85,17 @@ void main() {
       direction = -normalize(light_direction[i]);
       irradiance = light_intensity[i];
     }
+    // A surface facing away from the light gets nothing from it: no shadow lookup needed.
+    if (dot(n, direction) <= 0.0) continue;
     radiance += ShadeLight(v_position, n, to_viewer, base, specular, shininess, direction, irradiance,
                            ShadowVisibility(i, v_position, n));
   }
   vec3 intensity = RequiredIntensity(radiance, v_position, n, projector_centre, reflectance, cos_theta_max);
-  float weight = has_weights ? texelFetch(weight_texture, ivec2(gl_FragCoord.xy) / supersampling, 0).r : 1.0;
-  out_linear = vec4(weight / max_intensity * intensity / gain, 1.0);
+  vec3 v = weight / max_intensity * intensity / gain;
+  if (encode_output) {
+    v *= brightness;
+    out_linear = vec4(Encode(v.r, 0), Encode(v.g, 1), Encode(v.b, 2), 1.0);
+  } else {
+    out_linear = vec4(v, 1.0);
+  }
 }

@@ -1,0 +1,22 @@
+// The projector's response, as shading/EncodeDrive: linear value (after the global
+// brightness s) to drive value, through a gamma or a per-channel LUT, black level aware.
+// Used by the encoding pass and by the frame pass when it encodes in the same pass.
+uniform float gamma;
+uniform float black_level;
+uniform int lut_size;  // 0: gamma
+uniform sampler2D lut;  // lut_size x 1, RGB emitted fractions at drive i / (lut_size - 1)
+
+float Encode(float v, int c) {
+  float r = clamp((v - black_level) / (1.0 - black_level), 0.0, 1.0);
+  if (lut_size == 0) return pow(r, 1.0 / gamma);
+  float first = texelFetch(lut, ivec2(0, 0), 0)[c];
+  float last = texelFetch(lut, ivec2(lut_size - 1, 0), 0)[c];
+  if (r <= first) return 0.0;
+  if (r >= last) return 1.0;
+  int hi = 1;
+  while (hi < lut_size - 1 && texelFetch(lut, ivec2(hi, 0), 0)[c] < r) ++hi;
+  float r0 = texelFetch(lut, ivec2(hi - 1, 0), 0)[c];
+  float r1 = texelFetch(lut, ivec2(hi, 0), 0)[c];
+  float t = r1 > r0 ? (r - r0) / (r1 - r0) : 0.0;
+  return (float(hi - 1) + t) / float(lut_size - 1);
+}
