@@ -621,6 +621,10 @@ double ProjectorRenderer::ShadowNormalOffset(size_t light) const {
   return map.size > 0 ? 3.0 * map.texel_world : 0.0;
 }
 
+int ProjectorRenderer::ShadowMapSize(size_t light) const { return impl_->shadow_maps.at(light).size; }
+
+Mat4d ProjectorRenderer::ShadowClipFromWorld(size_t light) const { return impl_->shadow_maps.at(light).clip_from_world; }
+
 ImageF ProjectorRenderer::RenderAlbedo(const PinholeCamera& camera, const Rigid3d& proj_from_world) {
   const int w = camera.width, h = camera.height;
   double near = 0, far = 0;

@@ -62,6 +62,11 @@ class ProjectorRenderer {
   // The world distance a shadow lookup moves a point along its normal for light `i` (0 for a
   // light without shadows). CPU shadow tests that should agree with the renderer use the same.
   double ShadowNormalOffset(size_t light) const;
+  // Light `i`'s shadow map: texels per side (0 without shadows) and the clip transform it
+  // was rendered with (GL conventions: depth compared in window space [0, 1], GL_LEQUAL,
+  // filtered as frame.frag's ShadowVisibility says). For CPU references of the filter.
+  int ShadowMapSize(size_t light) const;
+  Mat4d ShadowClipFromWorld(size_t light) const;
 
   // The bare textured render (albedo only), for the benchmark's baseline.
   ImageF RenderAlbedo(const PinholeCamera& camera, const Rigid3d& proj_from_world);

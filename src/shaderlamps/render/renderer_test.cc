@@ -1,5 +1,6 @@
 #include "shaderlamps/render/renderer.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <gtest/gtest.h>
@@ -78,8 +79,50 @@ TEST(ProjectorRenderer, CoveragePassAgreesWithTheCpuRayCaster) {
   }
 }
 
-// The CPU reference of one lit coverage pixel: shading/ formulas with ray-cast shadows from
-// the point moved along its normal by the renderer's normal offset (the same shadow test).
+// An independent CPU version of the renderer's filtered shadow test (frame.frag's
+// ShadowVisibility): the light's depth map at a texel is the depth of the first surface a
+// ray through the texel centre meets (Embree, where GL rasterises), compared GL_LEQUAL with
+// the point's depth, moved along its normal by the renderer's offset; 2 x 2 taps half a
+// texel apart, each the bilinear blend of its four texels' comparisons (clamped to the
+// edge). The depth map's polygon offset is not modelled: the normal offset dominates.
+double ReferenceShadowVisibility(const TestScene& scene, const ProjectorRenderer& renderer, size_t light,
+                                 const Vec3d& point, const Vec3d& normal) {
+  const int size = renderer.ShadowMapSize(light);
+  const Mat4d clip_from_world = renderer.ShadowClipFromWorld(light);
+  const Mat4d world_from_clip = clip_from_world.inverse();
+  const Vec4d clip = clip_from_world * (point + renderer.ShadowNormalOffset(light) * normal).homogeneous();
+  const Vec3d coord = (clip.head<3>() / clip.w()) * 0.5 + Vec3d::Constant(0.5);
+  if ((coord.array() < 0.0).any() || (coord.array() > 1.0).any()) return 1.0;
+  auto texel_depth = [&](int tx, int ty) {
+    tx = std::clamp(tx, 0, size - 1);
+    ty = std::clamp(ty, 0, size - 1);
+    const double x = (tx + 0.5) / size * 2 - 1, y = (ty + 0.5) / size * 2 - 1;
+    const Vec4d a = world_from_clip * Vec4d(x, y, -1, 1), b = world_from_clip * Vec4d(x, y, 1, 1);
+    const Vec3d from = a.head<3>() / a.w(), to = b.head<3>() / b.w();
+    Ray ray;
+    ray.origin = from.cast<float>();
+    ray.direction = (to - from).cast<float>();
+    ray.t_far = 1.0f;
+    const RayHit hit = scene.caster.Intersect(ray);
+    if (!hit.hit) return 1.0;  // cleared to far
+    const Vec4d h = clip_from_world * (from + double(hit.t) * (to - from)).homogeneous();
+    return h.z() / h.w() * 0.5 + 0.5;
+  };
+  double sum = 0;
+  for (const Vec2d& offset : {Vec2d(-0.5, -0.5), Vec2d(0.5, -0.5), Vec2d(-0.5, 0.5), Vec2d(0.5, 0.5)}) {
+    const Vec2d t = coord.head<2>() * size + offset - Vec2d(0.5, 0.5);
+    const int x0 = int(std::floor(t.x())), y0 = int(std::floor(t.y()));
+    const double fx = t.x() - x0, fy = t.y() - y0;
+    for (int k = 0; k < 4; ++k) {
+      const int dx = k & 1, dy = k >> 1;
+      const double weight = (dx ? fx : 1 - fx) * (dy ? fy : 1 - fy);
+      if (weight > 0) sum += weight * (coord.z() <= texel_depth(x0 + dx, y0 + dy) ? 1.0 : 0.0);
+    }
+  }
+  return sum / 4;
+}
+
+// The CPU reference of one lit coverage pixel: shading/ formulas with the CPU shadow filter.
 double ReferenceDrive(const TestScene& scene, const Coverage& c, size_t i, int channel, const Vec3d& viewer,
                       const ProjectorResponse& response, double brightness, const ProjectorRenderer& renderer,
                       Vec3d* linear_out) {
@@ -90,18 +133,7 @@ double ReferenceDrive(const TestScene& scene, const Coverage& c, size_t i, int c
   std::vector<LightAtPoint> lights;
   for (size_t l = 0; l < scene.appearance.lights.size(); ++l) {
     const VirtualLight& light = scene.appearance.lights[l];
-    double visibility = 1.0;
-    if (light.shadows) {
-      Ray ray;
-      ray.origin = (point + std::max(1e-4, renderer.ShadowNormalOffset(l)) * normal).cast<float>();
-      if (light.type == VirtualLight::Type::kPoint) {
-        ray.direction = (light.position - point).cast<float>();
-        ray.t_far = 1.0f;
-      } else {
-        ray.direction = (-light.direction).cast<float>();
-      }
-      visibility = scene.caster.Occluded(ray) ? 0.0 : 1.0;
-    }
+    const double visibility = light.shadows ? ReferenceShadowVisibility(scene, renderer, l, point, normal) : 1.0;
     lights.push_back(EvaluateLight(light, point, visibility));
   }
   const Vec3d radiance = ShadeVirtual(point, normal, viewer, surface, lights, scene.appearance.ambient);
@@ -116,11 +148,7 @@ TEST(ProjectorRenderer, FramePassEqualsTheCpuReferenceAtTheCoveragePoints) {
   Context();
   for (const char* example : {"vase_2proj.json", "palace_3proj.json"}) {
     const auto scene = LoadScene(example);
-    // Shadow maps fine enough that their texels are well below the palace's smallest relief
-    // (the 6 mm arches): 2048 agrees on 98.5 %, 4096 on 99.1 %, 8192 on 99.6 % of lit pixels.
-    RendererOptions renderer_options;
-    renderer_options.shadow_map_size = 8192;
-    ProjectorRenderer renderer(scene->meshes, scene->reflectance, scene->appearance, renderer_options);
+    ProjectorRenderer renderer(scene->meshes, scene->reflectance, scene->appearance);
     const Coverage coverage = renderer.RenderCoverage(scene->camera, scene->proj_from_world, 60.0);
     FrameOptions options;
     options.viewer_position = scene->project.viewers[0].position;
