@@ -524,12 +524,12 @@ void PixelWeights(const BlendEvaluator::Impl& f, size_t p, const BlendWorkspace:
 
 // Step 4: the largest weight change between 4-neighbour lit pixels that paths may cross
 // (an open step), over all projectors, and its 99th percentile over the pairs in or next to
-// an overlap, taken from a histogram of 2^16 bins over [0, 1] (the upper edge of the bin
-// that holds it: at most 2^-16 above the exact value). Pairs outside overlaps have weight 1
-// on both sides and change 0.
+// an overlap, taken from a histogram of 2^12 bins over [0, 1] (the upper edge of the bin
+// that holds it: at most 2^-12 above the exact value; the table stays in L1). Pairs outside
+// overlaps have weight 1 on both sides and change 0.
 void NeighbourChangeStats(const BlendResult& result, const std::vector<BlendWorkspace::Buffers::PerProjector>& buffers,
                           BlendStats* stats) {
-  constexpr int kBins = 1 << 16;
+  constexpr int kBins = 1 << 12;
   std::vector<uint32_t> histogram(kBins, 0);
   float max_change = 0;
   size_t total = 0;

@@ -62,9 +62,10 @@ struct BlendStats {
   // Largest |w(a) - w(b)| between 4-neighbour lit pixels not separated by a discontinuity,
   // over all projectors.
   double max_neighbour_change = 0;
-  // Its 99th percentile (exact) over the pairs in or next to an overlap (count > 1). The maximum is
-  // set where two single-projector regions meet across an overlap a pixel or two wide (the
-  // minaret bases, the vase's rim): there every method must jump.
+  // Its 99th percentile over the pairs in or next to an overlap (count > 1), rounded up to a
+  // multiple of 2^-12. The maximum is set where two single-projector regions meet across an
+  // overlap a pixel or two wide (the minaret bases, the vase's rim): there every method must
+  // jump.
   double p99_neighbour_change = 0;
   double seconds = 0;
 };
