@@ -1,11 +1,11 @@
 #include "shaderlamps/blending/blend.h"
 
 #include <algorithm>
-#include <cmath>
 #include <bit>
+#include <cmath>
 #include <filesystem>
 #include <memory>
-#include <cstdio>
+#include <utility>
 
 #include <fmt/format.h>
 
@@ -84,8 +84,8 @@ struct FastProjector {
   }
 
   // The view of world point x (normal n) without any test: the arithmetic shared by ViewOf
-  // and ComputeRowViews (branch-free, so that loops over it vectorise; results are
-  // meaningless where Valid() fails). Lens distortion is applied by the callers.
+  // and ProjectRun (branch-free, so that loops over it vectorise; results are meaningless
+  // where Valid() fails). Lens distortion is applied by the callers.
   View Project(const float* x, const float* n) const {
     const float X = r[0] * x[0] + r[1] * x[1] + r[2] * x[2] + t[0];
     const float Y = r[3] * x[0] + r[4] * x[1] + r[5] * x[2] + t[1];
@@ -121,8 +121,8 @@ struct FastProjector {
   // slope-scaled by 1 / cos theta.
   float Tolerance(const View& view) const { return tolerance_scale * view.depth / std::max(view.cos_theta, 0.1f); }
 
-  // The shadow-buffer test: does this projector light the point (given its view, within
-  // theta_max)?
+  // The shadow-buffer test: does this projector light the point, given its view (in the
+  // image, within theta_max) and tolerance?
   bool Lights(const View& view, float tolerance) const {
     // The pixel whose square holds the projection decides: on the same surface, visible;
     // something nearer, in shadow. Where that pixel sees something farther or nothing
@@ -561,10 +561,6 @@ void NeighbourChangeStats(const BlendResult& result, const std::vector<BlendWork
   while (below + histogram[bin] <= k) below += histogram[bin++];
   stats->p99_neighbour_change = std::min<double>(max_change, double(bin + 1) / kBins);
 }
-
-}  // namespace
-
-namespace {
 
 // Gives `image` the shape width x height x 1, keeping its memory if it has that shape.
 template <typename T>

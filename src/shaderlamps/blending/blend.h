@@ -75,13 +75,12 @@ struct BlendResult {
   BlendStats stats;
 };
 
+class BlendWorkspace;
+
 // The blend weight as a function of a surface point: which projectors light it (the
 // shadow-buffer test against each projector's coverage depth, and theta_max) and the weight
 // of each. Every pixel of every weight image is this function at the pixel's surface point,
 // so the weights of the pixels that light one point come from one computation and sum to 1.
-class BlendWorkspace;
-struct BlendResult;
-
 class BlendEvaluator {
  public:
   BlendEvaluator();

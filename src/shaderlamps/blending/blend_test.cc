@@ -325,5 +325,46 @@ TEST(ComputeBlendWeights, DiscontinuitiesAndOverlapCountsFollowTheirDefinitions)
   }
 }
 
+TEST(ComputeBlendWeightsInto, ReusingResultAndWorkspaceGivesTheSameWeights) {
+  // One workspace and one result through scenes of different sizes and methods: every
+  // image equals a fresh computation's, and an evaluator kept from an earlier call still
+  // reads its own distance images (they are not overwritten in place).
+  const auto palace = MakeScene("palace", 3, 120);
+  const auto wall = MakeScene("wall_occluder", 2, 40);
+  BlendWorkspace workspace;
+  BlendResult reused;
+  BlendEvaluator kept;
+  ComputeBlendWeightsInto(palace->Projectors(), {}, &reused, &kept, &workspace);
+  const Coverage& probe = palace->coverages[0];
+  size_t probe_pixel = 0;
+  while (!(probe.lit[probe_pixel] && reused.projectors[0].overlap_count.values()[probe_pixel] > 1)) ++probe_pixel;
+  const std::vector<double> before = kept.WeightsAt(probe.point_in_world[probe_pixel].cast<double>(),
+                                                    probe.normal_in_world[probe_pixel].cast<double>());
+  for (int round = 0; round < 2; ++round) {
+    for (const Scene* scene : {wall.get(), palace.get()}) {
+      for (BlendMethod method : {BlendMethod::kPaper, BlendMethod::kAngle}) {
+        BlendWeightOptions options;
+        options.method = method;
+        ComputeBlendWeightsInto(scene->Projectors(), options, &reused, nullptr, &workspace);
+        const BlendResult fresh = ComputeBlendWeights(scene->Projectors(), options);
+        ASSERT_EQ(reused.projectors.size(), fresh.projectors.size());
+        for (size_t p = 0; p < fresh.projectors.size(); ++p) {
+          EXPECT_EQ(reused.projectors[p].weight.values(), fresh.projectors[p].weight.values()) << scene->name;
+          EXPECT_EQ(reused.projectors[p].overlap_count.values(), fresh.projectors[p].overlap_count.values());
+          EXPECT_EQ(reused.projectors[p].discontinuity.values(), fresh.projectors[p].discontinuity.values());
+          EXPECT_EQ(reused.projectors[p].distance == nullptr, method != BlendMethod::kPaper);
+          if (method == BlendMethod::kPaper) {
+            EXPECT_EQ(reused.projectors[p].distance->values(), fresh.projectors[p].distance->values());
+          }
+        }
+        EXPECT_EQ(reused.stats.max_neighbour_change, fresh.stats.max_neighbour_change);
+        EXPECT_EQ(reused.stats.p99_neighbour_change, fresh.stats.p99_neighbour_change);
+      }
+    }
+  }
+  EXPECT_EQ(kept.WeightsAt(probe.point_in_world[probe_pixel].cast<double>(), probe.normal_in_world[probe_pixel].cast<double>()),
+            before);
+}
+
 }  // namespace
 }  // namespace shaderlamps
