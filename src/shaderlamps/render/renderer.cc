@@ -4,9 +4,9 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <numeric>
 #include <optional>
 #include <utility>
-#include <numeric>
 
 #include <fmt/format.h>
 
@@ -35,10 +35,6 @@ void SetInt(const GlProgram& program, const std::string& name, int v) {
   glProgramUniform1i(program.id(), program.Location(name), v);
 }
 
-// Sets the uniforms of response.glsl in `program`, the LUT on texture unit `unit`; the
-// returned texture holds the LUT (none for a gamma response) and must outlive the draw.
-GlTexture SetResponse(const GlProgram& program, const ProjectorResponse& response, GLuint unit);
-
 // Replaces the contents of a texture of the image's size, bottom row first (GL's t = 0 is
 // the image's bottom).
 void UploadInto(const ImageF& image, const GlTexture& texture) {
@@ -64,6 +60,8 @@ GlTexture UploadTexture(const ImageF& image, GLenum internal_format, bool linear
   return texture;
 }
 
+// Sets the uniforms of response.glsl in `program`, the LUT on texture unit `unit`; the
+// returned texture holds the LUT (none for a gamma response) and must outlive the draw.
 GlTexture SetResponse(const GlProgram& program, const ProjectorResponse& response, GLuint unit) {
   GlTexture lut;
   if (!response.lut.empty()) {
@@ -527,14 +525,10 @@ ImageF ProjectorRenderer::RenderLinearFrame(const PinholeCamera& camera_in, cons
   const int w = camera_in.width * k, h = camera_in.height * k;
   ColorTarget* target = ClearedColorTarget(w, h);
   DrawLinearFrame(camera_in, proj_from_world, options, k, target->framebuffer.id(), std::nullopt);
-  ImageF linear;
-  if (k == 1) {
-    ReadTextureInto<float>(target->color, w, h, 3, GL_RGB, GL_FLOAT, &linear);
-    return linear;
-  }
+  if (k == 1) return ReadTexture<float>(target->color, w, h, 3, GL_RGB, GL_FLOAT);
   const ImageF rgba = ReadTexture<float>(target->color, w, h, 4, GL_RGBA, GL_FLOAT);
   // Box filter k x k samples into one pixel.
-  linear = ImageF(camera_in.width, camera_in.height, 3, 0.f);
+  ImageF linear(camera_in.width, camera_in.height, 3, 0.f);
   const float norm = 1.0f / float(k * k);
   for (int y = 0; y < h; ++y) {
     for (int x = 0; x < w; ++x) {
