@@ -184,6 +184,45 @@ TEST(ProjectorRenderer, FramePassEqualsTheCpuReferenceAtTheCoveragePoints) {
   }
 }
 
+TEST(ProjectorRenderer, SupersamplingIsTheBoxFilterOfAFinerFrame) {
+  // k x k supersampling equals rendering the projector at k times its resolution (intrinsics
+  // scaled) and averaging each k x k block on the CPU.
+  Context();
+  const auto scene = LoadScene("palace_3proj.json");
+  ProjectorRenderer renderer(scene->meshes, scene->reflectance, scene->appearance);
+  FrameOptions options;
+  options.viewer_position = scene->project.viewers[0].position;
+  options.response = scene->project.projectors[0].response;
+  constexpr int k = 2;
+  options.supersampling = k;
+  const ImageF supersampled = renderer.RenderLinearFrame(scene->camera, scene->proj_from_world, options);
+  PinholeCamera fine = scene->camera;
+  fine.width *= k;
+  fine.height *= k;
+  fine.fx *= k;
+  fine.fy *= k;
+  fine.skew *= k;
+  fine.cx *= k;
+  fine.cy *= k;
+  options.supersampling = 1;
+  const ImageF fine_frame = renderer.RenderLinearFrame(fine, scene->proj_from_world, options);
+  double worst = 0, peak = 0;
+  for (int y = 0; y < scene->camera.height; ++y) {
+    for (int x = 0; x < scene->camera.width; ++x) {
+      for (int c = 0; c < 3; ++c) {
+        double sum = 0;
+        for (int dy = 0; dy < k; ++dy) {
+          for (int dx = 0; dx < k; ++dx) sum += fine_frame.at(k * x + dx, k * y + dy, c);
+        }
+        worst = std::max(worst, std::abs(sum / (k * k) - supersampled.at(x, y, c)));
+        peak = std::max<double>(peak, supersampled.at(x, y, c));
+      }
+    }
+  }
+  EXPECT_GT(peak, 0.1);
+  EXPECT_LT(worst, 1e-5 * peak);
+}
+
 TEST(ProjectorRenderer, EncodingMatchesTheResponseForGammaAndLut) {
   Context();
   const auto scene = LoadScene("vase_2proj.json");
