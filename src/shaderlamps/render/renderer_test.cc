@@ -312,5 +312,29 @@ TEST(GlProgram, MissingShaderIsNamed) {
   }
 }
 
+TEST(GlProgram, CompileAndLinkErrorsNameTheFileAndLine) {
+  Context();
+  // A shared file first (with #version), then the broken one: its error is on its own line 3.
+  const std::vector<EmbeddedFile> sources = {
+      {"plain.vert", "#version 450 core\nvoid main() { gl_Position = vec4(0.0); }\n"},
+      {"prelude.glsl", "#version 450 core\nfloat Half(float x) { return 0.5 * x; }\n"},
+      {"broken.frag", "out vec4 colour;\nvoid main() {\n  colour = vec4(Half(no_such_value));\n}\n"},
+      {"needs_input.frag", "in vec3 v_never_written;\nout vec4 colour;\nvoid main() { colour = vec4(v_never_written, 1.0); }\n"},
+  };
+  try {
+    GlProgram program({"plain.vert"}, {"prelude.glsl", "broken.frag"}, sources);
+    FAIL() << "compiled a broken shader";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("broken.frag:3"), std::string::npos) << e.what();
+  }
+  try {
+    GlProgram program({"plain.vert"}, {"prelude.glsl", "needs_input.frag"}, sources);
+    FAIL() << "linked a fragment input no vertex shader writes";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("link error (plain.vert + prelude.glsl+needs_input.frag)"), std::string::npos)
+        << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace shaderlamps

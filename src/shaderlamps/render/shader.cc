@@ -11,15 +11,20 @@
 namespace shaderlamps {
 namespace {
 
-const char* Find(const std::string& name) {
-  for (const EmbeddedFile& s : EmbeddedShaderSources()) {
+const char* Find(const std::string& name, const std::vector<EmbeddedFile>& sources) {
+  for (const EmbeddedFile& s : sources) {
     if (name == s.name) return s.text;
   }
   throw std::runtime_error(fmt::format("shader '{}' is not embedded", name));
 }
 
-// Mesa and NVIDIA report "<string>:<line>(<column>)" or "<string>(<line>)"; map the source
-// string number back to its file.
+// File i > 0 of a stage starts with "#line <i * kLinesPerFile + 1> <i>", so that a log's
+// line number says the file whatever the driver does with the source-string number (Mesa
+// reports 0; others report i).
+constexpr int kLinesPerFile = 100000;
+
+// Mesa and NVIDIA report "<string>:<line>(<column>)" or "<string>(<line>)"; map them back to
+// "<file>:<line>".
 std::string NameLines(const std::string& log, const std::vector<std::string>& files) {
   std::string out;
   const std::regex location(R"((\d+)[:(](\d+)\)?)");
@@ -30,8 +35,9 @@ std::string NameLines(const std::string& log, const std::vector<std::string>& fi
     std::string line = log.substr(start, end - start);
     std::smatch m;
     if (std::regex_search(line, m, location) && m.position(0) == 0) {
-      const size_t index = std::stoul(m[1]);
-      if (index < files.size()) line = fmt::format("{}:{}{}", files[index], m[2].str(), m.suffix().str());
+      const size_t number = std::stoul(m[2]);
+      const size_t index = number >= size_t(kLinesPerFile) ? number / kLinesPerFile : std::stoul(m[1]);
+      if (index < files.size()) line = fmt::format("{}:{}{}", files[index], number % kLinesPerFile, m.suffix().str());
     }
     if (!line.empty()) out += line + "\n";
     start = end + 1;
@@ -39,12 +45,12 @@ std::string NameLines(const std::string& log, const std::vector<std::string>& fi
   return out;
 }
 
-GLuint Compile(GLenum stage, const std::vector<std::string>& files) {
+GLuint Compile(GLenum stage, const std::vector<std::string>& files, const std::vector<EmbeddedFile>& sources) {
   std::vector<std::string> texts;
   for (size_t i = 0; i < files.size(); ++i) {
-    // Every file after the first restarts line numbering, tagged with its string number.
-    std::string text = i > 0 ? fmt::format("#line 1 {}\n", i) : std::string();
-    text.append(Find(files[i]));
+    // Every file after the first numbers its lines from i * kLinesPerFile + 1.
+    std::string text = i > 0 ? fmt::format("#line {} {}\n", i * kLinesPerFile + 1, i) : std::string();
+    text.append(Find(files[i], sources));
     texts.push_back(std::move(text));
   }
   std::vector<const char*> pointers;
@@ -67,11 +73,12 @@ GLuint Compile(GLenum stage, const std::vector<std::string>& files) {
 
 }  // namespace
 
-GlProgram::GlProgram(const std::vector<std::string>& vertex_files, const std::vector<std::string>& fragment_files) {
-  const GLuint vertex = Compile(GL_VERTEX_SHADER, vertex_files);
+GlProgram::GlProgram(const std::vector<std::string>& vertex_files, const std::vector<std::string>& fragment_files,
+                     const std::vector<EmbeddedFile>& sources) {
+  const GLuint vertex = Compile(GL_VERTEX_SHADER, vertex_files, sources);
   GLuint fragment = 0;
   try {
-    fragment = Compile(GL_FRAGMENT_SHADER, fragment_files);
+    fragment = Compile(GL_FRAGMENT_SHADER, fragment_files, sources);
   } catch (...) {
     glDeleteShader(vertex);
     throw;

@@ -18,8 +18,9 @@ const std::vector<EmbeddedFile>& EmbeddedShaderSources();
 class GlProgram {
  public:
   // Throws std::runtime_error "frame.frag:12: error: ..." on compile or link errors, or if a
-  // file is not embedded.
-  GlProgram(const std::vector<std::string>& vertex_files, const std::vector<std::string>& fragment_files);
+  // file is not among `sources` (the embedded shader files unless a test passes others).
+  GlProgram(const std::vector<std::string>& vertex_files, const std::vector<std::string>& fragment_files,
+            const std::vector<EmbeddedFile>& sources = EmbeddedShaderSources());
   ~GlProgram();
   GlProgram(GlProgram&& other) noexcept;
   GlProgram& operator=(GlProgram&& other) noexcept;
