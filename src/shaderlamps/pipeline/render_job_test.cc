@@ -42,6 +42,7 @@ void ExpectMatchesGolden(const Image8& actual, const std::string& name) {
     sum += d;
   }
   const double share_off = double(off) / actual.values().size(), mean = sum / actual.values().size();
+  std::printf("%s: %.3f%% of values more than 2/255 off, mean %.3f/255\n", name.c_str(), 100 * share_off, mean);
   if (share_off > 0.005 || mean > 0.5) {
     WritePng(out_dir + "/" + name + "_diff.png", diff);
     ADD_FAILURE() << name << ": " << 100 * share_off << "% of values more than 2/255 off, mean " << mean
