@@ -37,7 +37,8 @@ struct Scene {
 };
 
 // `count` projectors on an arc in front of the object (kWidth x kHeight, lens shift upwards).
-std::unique_ptr<Scene> MakeScene(const std::string& object, int count, double spread_deg) {
+std::unique_ptr<Scene> MakeScene(const std::string& object, int count, double spread_deg,
+                                 const LensDistortion& distortion = {}) {
   auto scene = std::make_unique<Scene>();
   scene->name = object;
   scene->mesh = *MakeBuiltinObject(object);
@@ -55,6 +56,7 @@ std::unique_ptr<Scene> MakeScene(const std::string& object, int count, double sp
     camera.fx = camera.fy = 1.44 * kWidth;
     camera.cx = 0.5 * kWidth;
     camera.cy = 0.8 * kHeight;
+    camera.distortion = distortion;
     const Rigid3d look = LookAt(eye, centre, Vec3d::UnitZ());
     const Vec3d central_ray = camera.Unproject(Vec2d(0.5 * kWidth, 0.5 * kHeight)).normalized();
     const Rigid3d pitch(Eigen::Quaterniond::FromTwoVectors(central_ray, Vec3d::UnitZ()).conjugate(), Vec3d::Zero());
@@ -290,8 +292,16 @@ TEST(ComputeBlendWeights, DiscontinuitiesAndOverlapCountsFollowTheirDefinitions)
   // discontinuity_ratio x the nearer depth; a pixel is marked when such a pair with a lit
   // end touches it. The overlap count is the number of projectors whose bit the weight
   // function's LitBy sets at the pixel's point (p itself always).
-  for (const Case& c : std::vector<Case>{{"palace", 3, 120}, {"wall_occluder", 2, 40}}) {
-    const auto scene = MakeScene(c.object, c.count, c.spread);
+  // The wall once more with lens distortion: the batched views take the camera model's
+  // path there, the weight function its own.
+  struct DistortedCase {
+    Case c;
+    LensDistortion distortion;
+  };
+  for (const auto& [c, distortion] : std::vector<DistortedCase>{{{"palace", 3, 120}, {}},
+                                                                 {{"wall_occluder", 2, 40}, {}},
+                                                                 {{"wall_occluder", 2, 40}, {-0.15, 0.03, 0.001, -0.001}}}) {
+    const auto scene = MakeScene(c.object, c.count, c.spread, distortion);
     BlendWeightOptions options;
     BlendEvaluator evaluator;
     const BlendResult result = ComputeBlendWeights(scene->Projectors(), options, &evaluator);
@@ -318,6 +328,8 @@ TEST(ComputeBlendWeights, DiscontinuitiesAndOverlapCountsFollowTheirDefinitions)
         if (cov.lit[i] && i % 5 == 0) {
           const uint32_t mask = evaluator.LitBy(cov.point_in_world[i].cast<double>(), cov.normal_in_world[i].cast<double>()) | (1u << p);
           ASSERT_EQ(result.projectors[p].overlap_count.values()[i], std::popcount(mask)) << c.object << " pixel " << i;
+          const auto w = evaluator.WeightsAt(cov.point_in_world[i].cast<double>(), cov.normal_in_world[i].cast<double>());
+          ASSERT_NEAR(result.projectors[p].weight.values()[i], w[p], 1e-4) << c.object << " pixel " << i;
         }
       }
       EXPECT_GT(marked, 100u) << c.object;
