@@ -129,9 +129,17 @@ struct FastProjector {
     // (depth +inf), the point lies at the edge of what q sees (a silhouette, the wall's
     // corner) and the bilinear neighbours vote, so a coverage edge does not make spurious
     // single-projector pixels.
-    const float difference = depth[size_t(int(view.py)) * w + int(view.px)] - view.depth;
-    if (std::abs(difference) <= tolerance) return true;
-    if (difference < 0) return false;
+    const Decision decision = Decide(depth[NearestPixel(view)] - view.depth, tolerance);
+    return decision == kVisible || (decision == kVote && Vote(view, tolerance));
+  }
+
+  // The parts of Lights(), shared with the batched decisions of ProjectRun.
+  enum Decision : uint8_t { kHidden = 0, kVisible = 1, kVote = 2 };
+  size_t NearestPixel(const View& view) const { return size_t(int(view.py)) * w + int(view.px); }
+  static Decision Decide(float difference, float tolerance) {
+    return std::abs(difference) <= tolerance ? kVisible : difference < 0 ? kHidden : kVote;
+  }
+  bool Vote(const View& view, float tolerance) const {
     bool visible = false;
     ForBilinearNeighbours(w, h, view.px, view.py, [&](size_t j, float) {
       visible |= std::abs(depth[j] - view.depth) <= tolerance;
@@ -319,7 +327,7 @@ __attribute__((target_clones("avx2", "default")))
 #endif
 void ProjectRun(const FastProjector q, float cos_max, const float* __restrict x, const float* __restrict n, size_t count,
                 float* __restrict px, float* __restrict py, float* __restrict depth, float* __restrict cos_theta,
-                float* __restrict tolerance) {
+                float* __restrict tolerance, uint32_t* __restrict nearest, uint8_t* __restrict decision) {
   for (size_t k = 0; k < count; ++k) {
     const View view = q.Project(x + 3 * k, n + 3 * k);
     px[k] = view.px;
@@ -329,6 +337,13 @@ void ProjectRun(const FastProjector q, float cos_max, const float* __restrict x,
     const bool candidate = q.Valid(view.px, view.py, view.depth) & (view.cos_theta >= cos_max);
     const float t = q.Tolerance(view);  // computed either way, so that the select has no branch
     tolerance[k] = candidate ? t : -1.0f;
+    if (nearest != nullptr) nearest[k] = candidate ? static_cast<uint32_t>(q.NearestPixel(view)) : 0u;
+  }
+  if (decision == nullptr) return;
+  // The shadow-buffer decision at the nearest pixel, a gather (an AVX2 instruction).
+  for (size_t k = 0; k < count; ++k) {
+    const FastProjector::Decision d = FastProjector::Decide(q.depth[nearest[k]] - depth[k], tolerance[k]);
+    decision[k] = tolerance[k] >= 0 ? d : FastProjector::kHidden;
   }
 }
 
@@ -338,21 +353,36 @@ void ProjectRun(const FastProjector q, float cos_max, const float* __restrict x,
 // the shadow-buffer tolerance.
 struct RowViews {
   std::vector<float> px, py, depth, cos_theta, tolerance;
+  std::vector<uint32_t> nearest;
+  std::vector<uint8_t> decision;  // FastProjector::Decision, when computed
 
-  void Compute(const FastProjector& q, float cos_max, const Vec3f* points, const Vec3f* normals, int count) {
+  void Compute(const FastProjector& q, float cos_max, const Vec3f* points, const Vec3f* normals, int count,
+               bool with_decisions = false) {
     if (int(px.size()) < count) {
       for (auto* v : {&px, &py, &depth, &cos_theta, &tolerance}) v->resize(count);
+      nearest.resize(count);
+      decision.resize(count);
     }
     ProjectRun(q, cos_max, points->data(), normals->data(), size_t(count), px.data(), py.data(), depth.data(),
-               cos_theta.data(), tolerance.data());
+               cos_theta.data(), tolerance.data(), with_decisions ? nearest.data() : nullptr,
+               with_decisions && !q.distorted ? decision.data() : nullptr);
     if (q.distorted) {
       const float* x = points->data();
       for (int k = 0; k < count; ++k) {
         const bool candidate = depth[k] > 0 && q.DistortedPixel(x + 3 * k, &px[k], &py[k]) && q.Valid(px[k], py[k], depth[k]) &&
                                cos_theta[k] >= cos_max;
         tolerance[k] = candidate ? q.Tolerance(ViewAt(k)) : -1.0f;
+        if (with_decisions) {
+          decision[k] = candidate ? FastProjector::Decide(q.depth[q.NearestPixel(ViewAt(k))] - depth[k], tolerance[k])
+                                  : FastProjector::kHidden;
+        }
       }
     }
+  }
+  // q lights the point of entry k (the shadow-buffer test of FastProjector::Lights, from the
+  // decisions).
+  bool Lights(const FastProjector& q, int k) const {
+    return decision[k] == FastProjector::kVisible || (decision[k] == FastProjector::kVote && q.Vote(ViewAt(k), tolerance[k]));
   }
   bool Candidate(int k) const { return tolerance[k] >= 0; }
   View ViewAt(int k) const { return View{px[k], py[k], depth[k], cos_theta[k]}; }
@@ -400,7 +430,9 @@ void VisibilityAndGraph(const BlendEvaluator::Impl& f, size_t p, const BlendWeig
       const size_t row = size_t(y) * w;
       const auto [x_begin, x_end] = Span(w, [&](int x) { return lit[row + x] != 0; });
       for (size_t q = 0; q < num; ++q) {
-        if (q != p) views[q].Compute(f.fast[q], f.cos_max, &point[row + x_begin], &c.normal_in_world[row + x_begin], x_end - x_begin);
+        if (q != p) {
+          views[q].Compute(f.fast[q], f.cos_max, &point[row + x_begin], &c.normal_in_world[row + x_begin], x_end - x_begin, true);
+        }
       }
       // Steps right and down are tested here; left and up are the neighbours' right and
       // down, read back from this row and the previous one (tested again on a chunk's first
@@ -454,9 +486,7 @@ void VisibilityAndGraph(const BlendEvaluator::Impl& f, size_t p, const BlendWeig
         for (size_t q = 0; q < num; ++q) {
           if (q == p) continue;
           const RowViews& v = views[q];
-          if (v.Candidate(k) && f.fast[q].Lights(v.ViewAt(k), v.tolerance[k])) {
-            mask |= 1u << q;
-          }
+          if (v.Lights(f.fast[q], k)) mask |= 1u << q;
         }
         lit_by[i] = mask;
         count[i] = static_cast<uint8_t>(CountProjectors(mask));
