@@ -1,10 +1,13 @@
 // Blend weights with coverage given (the paper's method): 2 and 4 projectors around the wall
-// with an occluder, at 1024x768 and 1920x1080, on 1 and 2 threads. Reported per projector
-// (divide the time by the projector count). Issue target: at most 50 ms per 1920x1080 projector on one core.
+// with an occluder, at 1024x768 and 1920x1080, on 1 and 2 threads; one call as the `blend`
+// command makes it, and repeated calls into the previous result with one workspace. The
+// per_projector counter is the time divided by the projector count (in seconds). Issue
+// target: at most 50 ms per 1920x1080 projector on one core.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "shaderlamps/blending/blend.h"
 #include "shaderlamps/blending/distance_field.h"
@@ -12,6 +15,8 @@
 
 namespace shaderlamps {
 namespace {
+
+double Min(const std::vector<double>& v) { return *std::min_element(v.begin(), v.end()); }
 
 struct Rig {
   RayCaster caster;
@@ -49,13 +54,13 @@ void BM_PaperWeights(benchmark::State& state) {
   BlendWeightOptions options;
   options.num_threads = static_cast<int>(state.range(2));
   for (auto _ : state) benchmark::DoNotOptimize(ComputeBlendWeights(rig->projectors, options));
-  state.counters["ms_per_projector"] = benchmark::Counter(count, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["per_projector"] = benchmark::Counter(count, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_PaperWeights)
     ->ArgNames({"projectors", "width", "threads"})
     ->ArgsProduct({{2, 4}, {1024, 1920}, {1, 2}})
     ->Unit(benchmark::kMillisecond)
-    ->ComputeStatistics("min", [](const std::vector<double>& v) { return *std::min_element(v.begin(), v.end()); })
+    ->ComputeStatistics("min", Min)
     ->UseRealTime();
 
 // Repeated calls with one BlendWorkspace into the previous result, as a runtime re-blending
@@ -86,13 +91,13 @@ void BM_PaperWeightsReused(benchmark::State& state) {
     ComputeBlendWeightsInto(rig->projectors, options, &result, nullptr, &workspace);
     benchmark::DoNotOptimize(result.projectors[0].weight.data());
   }
-  state.counters["ms_per_projector"] = benchmark::Counter(count, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["per_projector"] = benchmark::Counter(count, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 BENCHMARK(BM_PaperWeightsReused)
     ->ArgNames({"projectors", "width", "threads"})
     ->ArgsProduct({{2, 4}, {1024, 1920}, {1, 2}})
     ->Unit(benchmark::kMillisecond)
-    ->ComputeStatistics("min", [](const std::vector<double>& v) { return *std::min_element(v.begin(), v.end()); })
+    ->ComputeStatistics("min", Min)
     ->UseRealTime();
 
 void BM_DistanceField1080p(benchmark::State& state) {
