@@ -62,6 +62,18 @@ std::optional<Vec2d> PinholeCamera::Project(const Vec3d& point_in_cam) const {
   return Vec2d(fx * d.x() + skew * d.y() + cx, fy * d.y() + cy);
 }
 
+PinholeCamera PinholeCamera::Scaled(double s, int new_width, int new_height) const {
+  PinholeCamera scaled = *this;
+  scaled.width = new_width;
+  scaled.height = new_height;
+  scaled.fx *= s;
+  scaled.fy *= s;
+  scaled.skew *= s;
+  scaled.cx *= s;
+  scaled.cy *= s;
+  return scaled;
+}
+
 Vec3d PinholeCamera::Unproject(const Vec2d& pixel) const {
   const double yd = (pixel.y() - cy) / fy;
   const double xd = (pixel.x() - cx - skew * yd) / fx;

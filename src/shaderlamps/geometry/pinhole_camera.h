@@ -30,6 +30,9 @@ struct PinholeCamera {
 
   // K = [[fx, skew, cx], [0, fy, cy], [0, 0, 1]].
   Mat3d K() const;
+  // The same camera for its image scaled by `s` (fx, fy, skew, cx, cy times s; the
+  // distortion, on normalised coordinates, unchanged), with the given size in pixels.
+  PinholeCamera Scaled(double s, int new_width, int new_height) const;
   // Preconditions: K upper triangular with K(2,2) != 0 (normalised internally).
   static PinholeCamera FromK(const Mat3d& K, int width, int height);
 

@@ -435,14 +435,7 @@ Coverage ProjectorRenderer::RenderCoverage(const PinholeCamera& camera, const Ri
 void ProjectorRenderer::DrawLinearFrame(const PinholeCamera& camera_in, const Rigid3d& proj_from_world,
                                         const FrameOptions& options, int k, unsigned framebuffer,
                                         std::optional<double> encode_brightness) {
-  PinholeCamera camera = camera_in;
-  camera.width *= k;
-  camera.height *= k;
-  camera.fx *= k;
-  camera.fy *= k;
-  camera.skew *= k;
-  camera.cx *= k;
-  camera.cy *= k;
+  const PinholeCamera camera = camera_in.Scaled(k, k * camera_in.width, k * camera_in.height);
   const int w = camera.width, h = camera.height;
   double near = 0, far = 0;
   DepthRangeForBounds(proj_from_world, impl_->bounds, &near, &far);

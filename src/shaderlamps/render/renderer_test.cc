@@ -196,14 +196,7 @@ TEST(ProjectorRenderer, SupersamplingIsTheBoxFilterOfAFinerFrame) {
   constexpr int k = 2;
   options.supersampling = k;
   const ImageF supersampled = renderer.RenderLinearFrame(scene->camera, scene->proj_from_world, options);
-  PinholeCamera fine = scene->camera;
-  fine.width *= k;
-  fine.height *= k;
-  fine.fx *= k;
-  fine.fy *= k;
-  fine.skew *= k;
-  fine.cx *= k;
-  fine.cy *= k;
+  const PinholeCamera fine = scene->camera.Scaled(k, k * scene->camera.width, k * scene->camera.height);
   options.supersampling = 1;
   const ImageF fine_frame = renderer.RenderLinearFrame(fine, scene->proj_from_world, options);
   double worst = 0, peak = 0;

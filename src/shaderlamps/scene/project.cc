@@ -247,16 +247,7 @@ void Projector::Resize(int new_width) {
   const double s = double(new_width) / width;
   width = new_width;
   height = std::max(1, static_cast<int>(std::lround(height * s)));
-  if (intrinsics) {
-    PinholeCamera& c = *intrinsics;
-    c.width = width;
-    c.height = height;
-    c.fx *= s;
-    c.fy *= s;
-    c.cx *= s;
-    c.cy *= s;
-    c.skew *= s;
-  }
+  if (intrinsics) intrinsics = intrinsics->Scaled(s, width, height);
 }
 
 std::string Project::Resolve(const std::string& path) const { return ResolveAgainst(base_dir, path); }
