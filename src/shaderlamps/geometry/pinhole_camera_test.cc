@@ -65,18 +65,11 @@ TEST(PinholeCamera, KRoundTrip) {
 
 TEST(PinholeCamera, ScaledProjectsToTheScaledPixel) {
   // Pixel coordinates scale with the image (origin at the top-left corner), distortion or not.
-  PinholeCamera camera;
-  camera.width = 320;
-  camera.height = 240;
-  camera.fx = 400;
-  camera.fy = 410;
-  camera.skew = 2;
-  camera.cx = 170;
-  camera.cy = 110;
+  PinholeCamera camera = ProjectorWithLensShift();
   camera.distortion = {-0.1, 0.02, 0.001, -0.002};
-  const PinholeCamera scaled = camera.Scaled(2.5, 800, 600);
-  EXPECT_EQ(scaled.width, 800);
-  EXPECT_EQ(scaled.height, 600);
+  const PinholeCamera scaled = camera.Scaled(2.5, 2560, 1920);
+  EXPECT_EQ(scaled.width, 2560);
+  EXPECT_EQ(scaled.height, 1920);
   for (const Vec3d& point : {Vec3d(0.1, -0.2, 1.5), Vec3d(-0.4, 0.3, 2.0), Vec3d(0, 0, 1)}) {
     EXPECT_LT((*scaled.Project(point) - 2.5 * *camera.Project(point)).norm(), 1e-9);
   }

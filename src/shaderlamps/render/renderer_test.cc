@@ -52,6 +52,15 @@ std::unique_ptr<TestScene> LoadScene(const std::string& example) {
   return scene;
 }
 
+// Frame options for the project's first viewer (the shading view) and first projector's
+// response.
+FrameOptions ViewerFrameOptions(const TestScene& scene) {
+  FrameOptions options;
+  options.viewer_position = scene.project.viewers[0].position;
+  options.response = scene.project.projectors[0].response;
+  return options;
+}
+
 TEST(ProjectorRenderer, CoveragePassAgreesWithTheCpuRayCaster) {
   Context();
   for (const char* example : {"vase_2proj.json", "palace_3proj.json", "wall_occluder_2proj.json"}) {
@@ -150,9 +159,7 @@ TEST(ProjectorRenderer, FramePassEqualsTheCpuReferenceAtTheCoveragePoints) {
     const auto scene = LoadScene(example);
     ProjectorRenderer renderer(scene->meshes, scene->reflectance, scene->appearance);
     const Coverage coverage = renderer.RenderCoverage(scene->camera, scene->proj_from_world, 60.0);
-    FrameOptions options;
-    options.viewer_position = scene->project.viewers[0].position;
-    options.response = scene->project.projectors[0].response;
+    const FrameOptions options = ViewerFrameOptions(*scene);
     const ImageF linear = renderer.RenderLinearFrame(scene->camera, scene->proj_from_world, options);
     // s from the frame itself (the 99.9th percentile fits), as the render job does.
     std::vector<double> values;
@@ -190,9 +197,7 @@ TEST(ProjectorRenderer, SupersamplingIsTheBoxFilterOfAFinerFrame) {
   Context();
   const auto scene = LoadScene("palace_3proj.json");
   ProjectorRenderer renderer(scene->meshes, scene->reflectance, scene->appearance);
-  FrameOptions options;
-  options.viewer_position = scene->project.viewers[0].position;
-  options.response = scene->project.projectors[0].response;
+  FrameOptions options = ViewerFrameOptions(*scene);
   constexpr int k = 2;
   options.supersampling = k;
   const ImageF supersampled = renderer.RenderLinearFrame(scene->camera, scene->proj_from_world, options);
@@ -282,9 +287,7 @@ TEST(ProjectorRenderer, EncodedFrameOnTheGpuEqualsTheTwoStepPath) {
   Context();
   const auto scene = LoadScene("palace_3proj.json");
   ProjectorRenderer renderer(scene->meshes, scene->reflectance, scene->appearance);
-  FrameOptions options;
-  options.viewer_position = scene->project.viewers[0].position;
-  options.response = scene->project.projectors[0].response;
+  FrameOptions options = ViewerFrameOptions(*scene);
   const Image16 two_step = renderer.EncodeFrame(renderer.RenderLinearFrame(scene->camera, scene->proj_from_world, options),
                                                 scene->camera, 1.7, options.response);
   const Image16 one_step = renderer.RenderEncodedFrame(scene->camera, scene->proj_from_world, options, 1.7);
