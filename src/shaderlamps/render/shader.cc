@@ -45,6 +45,17 @@ std::string NameLines(const std::string& log, const std::vector<std::string>& fi
   return out;
 }
 
+// The info log of a shader (glGetShaderiv, glGetShaderInfoLog) or a program
+// (glGetProgramiv, glGetProgramInfoLog), without its terminating NUL.
+template <typename GetIv, typename GetLog>
+std::string InfoLog(GLuint object, GetIv get_iv, GetLog get_log) {
+  GLint length = 0;
+  get_iv(object, GL_INFO_LOG_LENGTH, &length);
+  std::string log(std::max(length, 1), '\0');
+  get_log(object, length, nullptr, log.data());
+  return log.c_str();
+}
+
 GLuint Compile(GLenum stage, const std::vector<std::string>& files, const std::vector<EmbeddedFile>& sources) {
   std::vector<std::string> texts;
   for (size_t i = 0; i < files.size(); ++i) {
@@ -61,12 +72,9 @@ GLuint Compile(GLenum stage, const std::vector<std::string>& files, const std::v
   GLint ok = 0;
   glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
   if (!ok) {
-    GLint length = 0;
-    glGetShaderiv(shader, GL_INFO_LOG_LENGTH, &length);
-    std::string log(std::max(length, 1), '\0');
-    glGetShaderInfoLog(shader, length, nullptr, log.data());
+    const std::string log = InfoLog(shader, glGetShaderiv, glGetShaderInfoLog);
     glDeleteShader(shader);
-    throw std::runtime_error("shader compile error:\n" + NameLines(log.c_str(), files));
+    throw std::runtime_error("shader compile error:\n" + NameLines(log, files));
   }
   return shader;
 }
@@ -92,14 +100,11 @@ GlProgram::GlProgram(const std::vector<std::string>& vertex_files, const std::ve
   GLint ok = 0;
   glGetProgramiv(id_, GL_LINK_STATUS, &ok);
   if (!ok) {
-    GLint length = 0;
-    glGetProgramiv(id_, GL_INFO_LOG_LENGTH, &length);
-    std::string log(std::max(length, 1), '\0');
-    glGetProgramInfoLog(id_, length, nullptr, log.data());
+    const std::string log = InfoLog(id_, glGetProgramiv, glGetProgramInfoLog);
     glDeleteProgram(id_);
     id_ = 0;
     throw std::runtime_error(fmt::format("shader link error ({} + {}): {}", fmt::join(vertex_files, "+"),
-                                         fmt::join(fragment_files, "+"), log.c_str()));
+                                         fmt::join(fragment_files, "+"), log));
   }
 }
 
