@@ -510,7 +510,7 @@ void PixelWeights(const BlendEvaluator::Impl& f, size_t p, const BlendWorkspace:
   const float* own_distance = f.fast[p].distance;
   ParallelFor(size_t(h), num_threads, [&](size_t row_begin, size_t row_end) {
     std::vector<RowViews> views(num);
-    std::vector<double> total(w);
+    std::vector<double> own(w), total(w);
     for (int y = int(row_begin); y < int(row_end); ++y) {
       const size_t row = size_t(y) * w;
       const uint32_t* mask = lit_by + row;
@@ -526,7 +526,7 @@ void PixelWeights(const BlendEvaluator::Impl& f, size_t p, const BlendWorkspace:
         }
         continue;
       }
-      for (int x = x_begin; x < x_end; ++x) total[x] = PaperTerm(own_distance[row + x]);
+      for (int x = x_begin; x < x_end; ++x) total[x] = own[x] = PaperTerm(own_distance[row + x]);
       for (size_t q = 0; q < num; ++q) {
         if (q == p) continue;
         const FastProjector& fq = f.fast[q];
@@ -546,7 +546,7 @@ void PixelWeights(const BlendEvaluator::Impl& f, size_t p, const BlendWorkspace:
         }
       }
       for (int x = x_begin; x < x_end; ++x) {
-        if (SeveralProjectors(mask[x])) weight[row + x] = static_cast<float>(PaperTerm(own_distance[row + x]) / total[x]);
+        if (SeveralProjectors(mask[x])) weight[row + x] = static_cast<float>(own[x] / total[x]);
       }
     }
   });
