@@ -4,6 +4,7 @@
 #include <bit>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <memory>
 #include <utility>
 
@@ -58,7 +59,8 @@ struct FastProjector {
   float tolerance_scale;  // visibility_tolerance_px / fx
   const float* depth;
   const uint8_t* lit;
-  const float* distance = nullptr;  // paper only, set once computed
+  const float* lit_depth = nullptr;  // paper only: depth where lit, +inf elsewhere
+  const float* distance = nullptr;   // paper only, set once computed
 
   FastProjector(const BlendProjector& p, double visibility_tolerance_px)
       : camera(&p.camera), proj_from_world(&p.proj_from_world), distorted(!p.camera.distortion.IsZero()) {
@@ -148,14 +150,30 @@ struct FastProjector {
   }
 
   // d at the point: bilinear over the lit pixels on the same surface (exact at pixel
-  // centres).
-  float DistanceAt(const View& view, float tolerance) const {
-    float sum = 0, weight = 0;
-    ForBilinearNeighbours(w, h, view.px, view.py, [&](size_t j, float b) {
-      if (!lit[j] || !(std::abs(depth[j] - view.depth) <= tolerance)) return;
-      sum += b * distance[j];
-      weight += b;
-    });
+  // centres). (px, py) must lie in the image.
+  float DistanceAt(float px, float py, float point_depth, float tolerance) const {
+    return BilinearDistance(w, h, lit_depth, distance, px, py, point_depth, tolerance);
+  }
+  // The same, branch-free, so that PaperTermRun vectorises (gathers from lit_depth and
+  // distance): taps outside the image get weight 0 and a clamped index.
+  static float BilinearDistance(int w, int h, const float* lit_depth, const float* distance, float px, float py,
+                                float point_depth, float tolerance) {
+    const float x = px - 0.5f, y = py - 0.5f;
+    const float fx0 = std::floor(x), fy0 = std::floor(y);
+    const int x0 = static_cast<int>(fx0), y0 = static_cast<int>(fy0);
+    const float tx = x - fx0, ty = y - fy0;
+    const float b_left = x0 >= 0 ? 1 - tx : 0.f, b_right = x0 + 1 < w ? tx : 0.f;
+    const float b_top = y0 >= 0 ? 1 - ty : 0.f, b_bottom = y0 + 1 < h ? ty : 0.f;
+    const int left = std::max(x0, 0), right = std::min(x0 + 1, w - 1);
+    const int top = std::max(y0, 0) * w, bottom = std::min(y0 + 1, h - 1) * w;
+    // lit_depth is +inf where the pixel is not lit: the test fails there.
+    const float b00 = std::abs(lit_depth[top + left] - point_depth) <= tolerance ? b_left * b_top : 0.f;
+    const float b01 = std::abs(lit_depth[top + right] - point_depth) <= tolerance ? b_right * b_top : 0.f;
+    const float b10 = std::abs(lit_depth[bottom + left] - point_depth) <= tolerance ? b_left * b_bottom : 0.f;
+    const float b11 = std::abs(lit_depth[bottom + right] - point_depth) <= tolerance ? b_right * b_bottom : 0.f;
+    const float sum = b00 * distance[top + left] + b01 * distance[top + right] + b10 * distance[bottom + left] +
+                      b11 * distance[bottom + right];
+    const float weight = b00 + b01 + b10 + b11;
     return weight > 0 ? sum / weight : kUnreachableDistance;
   }
 };
@@ -169,7 +187,7 @@ inline int CountProjectors(uint32_t mask) {
 inline bool SeveralProjectors(uint32_t mask) { return (mask & (mask - 1)) != 0; }
 
 // The paper's unnormalised weight 1/d (d >= 1e-3 px keeps it finite at a source's edge).
-inline double PaperTerm(float distance) { return 1.0 / std::max(double(distance), 1e-3); }
+inline float PaperTerm(float distance) { return 1.0f / std::max(distance, 1e-3f); }
 
 }  // namespace
 
@@ -208,7 +226,9 @@ struct BlendEvaluator::Impl {
   std::vector<FastProjector> fast;
   BlendWeightOptions options;
   float cos_max = 0.5f;
-  std::vector<std::shared_ptr<const ImageF>> distance;  // paper only (kept alive here)
+  // Paper only, kept alive here: FastProjector::distance and lit_depth point into them.
+  std::vector<std::shared_ptr<const ImageF>> distance;
+  std::vector<std::shared_ptr<const std::vector<float>>> lit_depth;
 
   // Does q light the point? `view` receives q's view when it is in q's image.
   bool Lights(size_t q, const Vec3f& point, const Vec3f& normal, View* view) const {
@@ -249,7 +269,7 @@ void BlendEvaluator::Impl::WeightsAt(const Vec3f& point, const Vec3f& normal, ui
     double term = 0;
     switch (options.method) {
       case BlendMethod::kPaper:
-        term = PaperTerm(fast[q].DistanceAt(view, fast[q].Tolerance(view)));
+        term = PaperTerm(fast[q].DistanceAt(view.px, view.py, view.depth, fast[q].Tolerance(view)));
         break;
       case BlendMethod::kHard: {
         const double score = double(view.cos_theta) / (double(view.depth) * view.depth);
@@ -304,6 +324,9 @@ struct BlendWorkspace::Buffers {
   struct PerProjector {
     std::vector<uint32_t> lit_by;  // projectors lighting each pixel's point (0 where unlit)
     std::vector<uint8_t> cells;    // the distance field's graph (ObstacleCell bits)
+    // Paper only: the coverage depth where lit, +inf elsewhere (FastProjector::lit_depth),
+    // shared with an evaluator that outlives the call.
+    std::shared_ptr<std::vector<float>> lit_depth;
     ObstacleDistanceWorkspace queues;
   };
   std::vector<PerProjector> projectors;
@@ -344,6 +367,27 @@ void ProjectRun(const FastProjector q, float cos_max, const float* __restrict x,
   for (size_t k = 0; k < count; ++k) {
     const FastProjector::Decision d = FastProjector::Decide(q.depth[nearest[k]] - depth[k], tolerance[k]);
     decision[k] = tolerance[k] >= 0 ? d : FastProjector::kHidden;
+  }
+}
+
+// PaperTerm(q.DistanceAt(...)) over a run of views (RowViews' arrays) in a w x h projector
+// with q's lit_depth and distance, into term; entries that are not candidates (tolerance
+// < 0) get a meaningless value. The arrays are parameters so that the restrict qualifiers
+// hold: vectorised like ProjectRun, with gathers, and bit-identical to the scalar DistanceAt.
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+__attribute__((target_clones("avx2", "default")))
+#endif
+void PaperTermRun(int w, int h, const float* __restrict lit_depth, const float* __restrict distance,
+                  const float* __restrict px, const float* __restrict py, const float* __restrict depth,
+                  const float* __restrict tolerance, size_t count, float* __restrict term) {
+  // A non-candidate's (px, py) may lie anywhere (or be NaN): clamped into the image (a
+  // candidate's is unchanged), so that every gathered index is valid. A select on the
+  // tolerance instead would keep GCC 12 from vectorising the loop.
+  const float x_max = std::nextafter(float(w), 0.f), y_max = std::nextafter(float(h), 0.f);
+  for (size_t k = 0; k < count; ++k) {
+    const float x0 = px[k] > 0 ? px[k] : 0.f, y0 = py[k] > 0 ? py[k] : 0.f;  // NaN: 0
+    const float x = x0 < x_max ? x0 : x_max, y = y0 < y_max ? y0 : y_max;
+    term[k] = PaperTerm(FastProjector::BilinearDistance(w, h, lit_depth, distance, x, y, depth[k], tolerance[k]));
   }
 }
 
@@ -398,9 +442,69 @@ std::pair<int, int> Span(int w, Pred&& pred) {
   return {begin, end};
 }
 
+// Whether neighbouring pixels a + k and b + k (k < count) lie on one surface: both lit, the
+// same object, and surface points no further apart than sqrt(ratio_squared) x their smaller
+// depth (else a depth discontinuity separates them). Symmetric in a and b. The arrays are
+// the coverage's, offset to a and b; vectorised like ProjectRun.
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+__attribute__((target_clones("avx2", "default")))
+#endif
+void ContinuityRun(const uint8_t* __restrict lit_a, const uint8_t* __restrict lit_b, const int* __restrict object_a,
+                   const int* __restrict object_b, const float* __restrict depth_a, const float* __restrict depth_b,
+                   const float* __restrict point_a, const float* __restrict point_b, size_t count, float ratio_squared,
+                   uint8_t* __restrict continuous) {
+  for (size_t k = 0; k < count; ++k) {
+    const float dx = point_a[3 * k] - point_b[3 * k], dy = point_a[3 * k + 1] - point_b[3 * k + 1],
+                dz = point_a[3 * k + 2] - point_b[3 * k + 2];
+    const float d = depth_a[k] < depth_b[k] ? depth_a[k] : depth_b[k];
+    continuous[k] = (lit_a[k] != 0) & (lit_b[k] != 0) & (object_a[k] == object_b[k]) &
+                    (dx * dx + dy * dy + dz * dz <= ratio_squared * d * d);
+  }
+}
+
+// The per-pixel outputs of step 1 for row y, pixels [lo, hi), from the row passes: the
+// graph's cells, the discontinuity image, lit_by, overlap counts and (if not null)
+// lit_depth. right[x + 1] is the step right of pixel x; lit_row points at the row's lit
+// flags (the rows above and below are read only where they exist), lit_padded at a copy
+// with a 0 on either side (lit_padded[x + 1] = lit_row[x]), so that no load is conditional.
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+__attribute__((target_clones("avx2", "default")))
+#endif
+void AssembleRow(int w, int y, int h, int lo, int hi, uint32_t own, const uint8_t* __restrict lit_row,
+                 const uint8_t* __restrict lit_padded,
+                 const uint8_t* __restrict right, const uint8_t* __restrict down, const uint8_t* __restrict up,
+                 const uint32_t* __restrict lights, const uint8_t* __restrict lights_count,
+                 const float* __restrict depth_row, uint8_t* __restrict discontinuity, uint32_t* __restrict lit_by,
+                 uint8_t* __restrict count, uint8_t* __restrict cells, float* __restrict lit_depth) {
+  const bool has_up = y > 0, has_down = y + 1 < h;
+  const uint8_t vertical_inside = uint8_t((has_down ? kStepDown : 0) | (has_up ? kStepUp : 0));
+  const uint8_t* lit_above = has_up ? lit_row - w : lit_row;
+  const uint8_t* lit_below = has_down ? lit_row + w : lit_row;
+  const uint8_t above_mask = has_up ? 0xff : 0, below_mask = has_down ? 0xff : 0;
+  // Arithmetic instead of selects, so that GCC if-converts and vectorises the loop.
+  for (int x = lo; x < hi; ++x) {
+    const uint8_t is_lit = lit_row[x] != 0;
+    const uint8_t lit_mask = uint8_t(-is_lit);
+    const uint8_t steps = uint8_t((right[x + 1] != 0) * kStepRight | (right[x] != 0) * kStepLeft |
+                                  (down[x] != 0) * kStepDown | (up[x] != 0) * kStepUp);
+    const uint8_t inside = uint8_t(vertical_inside | (x + 1 < w) * kStepRight | (x > 0) * kStepLeft);
+    // An unlit pixel is a discontinuity where it borders a lit one.
+    const uint8_t borders_lit =
+        (lit_padded[x + 2] | lit_padded[x] | (lit_below[x] & below_mask) | (lit_above[x] & above_mask)) != 0;
+    discontinuity[x] = uint8_t((is_lit & (steps != inside)) | ((1 - is_lit) & borders_lit));
+    lit_by[x] = lights[x] & (0u - is_lit);
+    count[x] = lights_count[x] & lit_mask;
+    cells[x] = uint8_t((steps | (lights[x] == own) * kSourceCell) & lit_mask);
+  }
+  if (lit_depth == nullptr) return;
+  constexpr float kInfinity = std::numeric_limits<float>::infinity();
+  for (int x = lo; x < hi; ++x) lit_depth[x] = lit_row[x] ? depth_row[x] : kInfinity;
+}
+
 // Step 1 for projector p: which projectors light each lit pixel's point (shadow-buffer test
 // in every other projector), its overlap count, the distance field's graph (steps between
 // lit neighbours on one surface; sources: lit by p alone) and the discontinuity image.
+// Row by row, in passes over arrays that vectorise.
 void VisibilityAndGraph(const BlendEvaluator::Impl& f, size_t p, const BlendWeightOptions& options,
                         BlendWorkspace::Buffers::PerProjector* buf, ProjectorBlend* out) {
   const Coverage& c = *f.projectors[p].coverage;
@@ -409,38 +513,36 @@ void VisibilityAndGraph(const BlendEvaluator::Impl& f, size_t p, const BlendWeig
   const uint32_t own = 1u << p;
   const float ratio_squared = static_cast<float>(options.discontinuity_ratio * options.discontinuity_ratio);
   const uint8_t* lit = c.lit.data();
-  const int* object = c.object_id.data();
   const float* depth = c.depth.data();
-  const Vec3f* point = c.point_in_world.data();
   uint32_t* lit_by = buf->lit_by.data();
   uint8_t* cells = buf->cells.data();
   uint8_t* count = out->overlap_count.data();
   uint8_t* discontinuity = out->discontinuity.data();
-  // Whether lit pixel a and its neighbour b lie on one surface: b lit, the same object, and
-  // surface points no further apart than discontinuity_ratio x their depth (else a depth
-  // discontinuity separates them). Symmetric in a and b, so the steps are too.
-  auto continuous = [&](size_t a, size_t b) {
-    if (!lit[b] || object[a] != object[b]) return false;
-    const float d = std::min(depth[a], depth[b]);
-    return (point[a] - point[b]).squaredNorm() <= ratio_squared * d * d;
+  float* lit_depth = buf->lit_depth ? buf->lit_depth->data() : nullptr;
+  constexpr float kInfinity = std::numeric_limits<float>::infinity();
+  // continuous[x] for pixels (x, y) and (x + dx, y + dy), x in [begin, end).
+  auto continuity = [&](int y, int begin, int end, int dx, int dy, uint8_t* continuous) {
+    const size_t a = size_t(y) * w + begin, b = size_t(y + dy) * w + begin + dx;
+    ContinuityRun(lit + a, lit + b, c.object_id.data() + a, c.object_id.data() + b, depth + a, depth + b,
+                  c.point_in_world[a].data(), c.point_in_world[b].data(), size_t(end - begin), ratio_squared,
+                  continuous + begin);
   };
   ParallelFor(size_t(h), options.num_threads, [&](size_t row_begin, size_t row_end) {
     std::vector<RowViews> views(num);
+    // Per pixel of the row: whether the step right / down / up stays on one surface
+    // (right[x + 1] for pixel x, so that right[x] is the step left), the projectors lighting
+    // it and their count. Entries outside the current row's range may hold stale values;
+    // they are only read where the pixel is unlit, and masked.
+    std::vector<uint8_t> right(w + 1, 0), down(w, 0), up(w, 0), lights_count(w, 0);
+    std::vector<uint32_t> lights(w, 0);
+    std::vector<uint8_t> lit_padded(w + 2, 0);
     for (int y = int(row_begin); y < int(row_end); ++y) {
       const size_t row = size_t(y) * w;
-      const auto [x_begin, x_end] = Span(w, [&](int x) { return lit[row + x] != 0; });
-      for (size_t q = 0; q < num; ++q) {
-        if (q != p) {
-          views[q].Compute(f.fast[q], f.cos_max, &point[row + x_begin], &c.normal_in_world[row + x_begin], x_end - x_begin, true);
-        }
-      }
-      // Steps right and down are tested here; left and up are the neighbours' right and
-      // down, read back from this row and the previous one (tested again on a chunk's first
-      // row, whose previous row another thread writes).
-      const bool up_from_previous_row = y > int(row_begin);
-      // Outside the lit spans of this row and its neighbours, nothing is lit nor borders a
-      // lit pixel.
       auto lit_span = [&](int yy) { return Span(w, [&](int x) { return lit[size_t(yy) * w + x] != 0; }); };
+      const auto [x_begin, x_end] = lit_span(y);
+      // Outside the lit spans of this row and its neighbours, nothing is lit nor borders a
+      // lit pixel. (The next row's lit pixels lie inside this range, so `down` covers them
+      // when it becomes `up`.)
       int lo = x_begin, hi = x_end;
       for (int yy : {y - 1, y + 1}) {
         if (yy < 0 || yy >= h) continue;
@@ -460,38 +562,64 @@ void VisibilityAndGraph(const BlendEvaluator::Impl& f, size_t p, const BlendWeig
         std::fill(cells + row + b, cells + row + e, uint8_t(0));
         std::fill(count + row + b, count + row + e, uint8_t(0));
         std::fill(discontinuity + row + b, discontinuity + row + e, uint8_t(0));
+        if (lit_depth != nullptr) std::fill(lit_depth + row + b, lit_depth + row + e, kInfinity);
       }
-      for (int x = lo; x < hi; ++x) {
-        const size_t i = row + x;
-        const bool has_right = x + 1 < w, has_left = x > 0, has_down = y + 1 < h, has_up = y > 0;
-        if (!lit[i]) {
-          lit_by[i] = 0;
-          cells[i] = 0;
-          count[i] = 0;
-          discontinuity[i] = (has_right && lit[i + 1]) || (has_left && lit[i - 1]) || (has_down && lit[i + w]) ||
-                             (has_up && lit[i - w]);
-          continue;
+      if (lo == hi) continue;
+
+      // The projectors lighting each lit pixel's point: p itself, and the others whose
+      // shadow-buffer test passes.
+      std::fill(lights.begin() + x_begin, lights.begin() + x_end, own);
+      std::fill(lights_count.begin() + x_begin, lights_count.begin() + x_end, uint8_t(1));
+      for (size_t q = 0; q < num; ++q) {
+        if (q == p || x_begin == x_end) continue;
+        RowViews& v = views[q];
+        v.Compute(f.fast[q], f.cos_max, &c.point_in_world[row + x_begin], &c.normal_in_world[row + x_begin],
+                  x_end - x_begin, true);
+        const uint32_t bit = 1u << q;
+        const int run = x_end - x_begin;
+        uint8_t* decision = v.decision.data();
+        // Where the nearest pixel is inconclusive, its bilinear neighbours vote (rare).
+        for (int k = 0; k < run; ++k) {
+          if (decision[k] == FastProjector::kVote) {
+            decision[k] = v.Lights(f.fast[q], k) ? FastProjector::kVisible : FastProjector::kHidden;
+          }
         }
-        uint8_t steps = 0;
-        if (has_right && continuous(i, i + 1)) steps |= kStepRight;
-        if (has_down && continuous(i, i + w)) steps |= kStepDown;
-        if (has_left && (cells[i - 1] & kStepRight)) steps |= kStepLeft;
-        if (has_up && (up_from_previous_row ? (cells[i - w] & kStepDown) != 0 : continuous(i, i - w))) steps |= kStepUp;
-        const uint8_t inside = uint8_t((has_right ? kStepRight : 0) | (has_left ? kStepLeft : 0) | (has_down ? kStepDown : 0) |
-                                       (has_up ? kStepUp : 0));
-        discontinuity[i] = steps != inside;
-        // p lights its own lit pixels; only the others need the shadow-buffer test.
-        uint32_t mask = own;
-        const int k = x - x_begin;
-        for (size_t q = 0; q < num; ++q) {
-          if (q == p) continue;
-          const RowViews& v = views[q];
-          if (v.Lights(f.fast[q], k)) mask |= 1u << q;
+        uint32_t* mask = lights.data() + x_begin;
+        uint8_t* n = lights_count.data() + x_begin;
+        for (int k = 0; k < run; ++k) {
+          const bool visible = decision[k] == FastProjector::kVisible;
+          mask[k] |= visible ? bit : 0u;
+          n[k] += visible;
         }
-        lit_by[i] = mask;
-        count[i] = static_cast<uint8_t>(CountProjectors(mask));
-        cells[i] = steps | (mask == own ? kSourceCell : 0);
       }
+
+      // The graph's steps: right and down tested here; left is the step right of the pixel
+      // before, up the previous row's down (tested again on a chunk's first row, whose
+      // previous row another thread handles).
+      const int right_end = std::min(hi, w - 1);
+      if (lo < right_end) continuity(y, lo, right_end, 1, 0, right.data() + 1);
+      right[0] = 0;
+      if (hi == w) right[w] = 0;
+      if (y + 1 < h) {
+        continuity(y, lo, hi, 0, 1, down.data());
+      } else {
+        std::fill(down.begin() + lo, down.begin() + hi, uint8_t(0));
+      }
+      if (y == int(row_begin)) {
+        if (y > 0) {
+          continuity(y, lo, hi, 0, -1, up.data());
+        } else {
+          std::fill(up.begin() + lo, up.begin() + hi, uint8_t(0));
+        }
+      }
+
+      std::copy(lit + row + lo, lit + row + hi, lit_padded.begin() + lo + 1);
+      lit_padded[lo] = lo > 0 ? lit[row + lo - 1] : 0;
+      lit_padded[hi + 1] = hi < w ? lit[row + hi] : 0;
+      AssembleRow(w, y, h, lo, hi, own, lit + row, lit_padded.data(), right.data(), down.data(), up.data(), lights.data(),
+                  lights_count.data(), depth + row, discontinuity + row, lit_by + row, count + row, cells + row,
+                  lit_depth != nullptr ? lit_depth + row : nullptr);
+      std::swap(up, down);
     }
   });
 }
@@ -510,7 +638,7 @@ void PixelWeights(const BlendEvaluator::Impl& f, size_t p, const BlendWorkspace:
   const float* own_distance = f.fast[p].distance;
   ParallelFor(size_t(h), num_threads, [&](size_t row_begin, size_t row_end) {
     std::vector<RowViews> views(num);
-    std::vector<double> own(w), total(w);
+    std::vector<float> own(w), total(w), term(w);
     for (int y = int(row_begin); y < int(row_end); ++y) {
       const size_t row = size_t(y) * w;
       const uint32_t* mask = lit_by + row;
@@ -537,16 +665,14 @@ void PixelWeights(const BlendEvaluator::Impl& f, size_t p, const BlendWorkspace:
         while (q_end > q_begin && !(mask[q_end - 1] & bit)) --q_end;
         if (q_begin == q_end) continue;
         RowViews& v = views[q];
-        v.Compute(fq, f.cos_max, &c.point_in_world[row + q_begin], &c.normal_in_world[row + q_begin], q_end - q_begin);
-        for (int x = q_begin; x < q_end; ++x) {
-          const int k = x - q_begin;
-          // The same arithmetic as in step 1, so q's bit implies a candidate view.
-          if (!(mask[x] & bit)) continue;
-          total[x] += PaperTerm(fq.DistanceAt(v.ViewAt(k), v.tolerance[k]));
-        }
+        const int run = q_end - q_begin;
+        v.Compute(fq, f.cos_max, &c.point_in_world[row + q_begin], &c.normal_in_world[row + q_begin], run);
+        PaperTermRun(fq.w, fq.h, fq.lit_depth, fq.distance, v.px.data(), v.py.data(), v.depth.data(), v.tolerance.data(), size_t(run), term.data());
+        // The same arithmetic as in step 1, so q's bit implies a candidate view.
+        for (int x = q_begin; x < q_end; ++x) total[x] += (mask[x] & bit) ? term[x - q_begin] : 0.f;
       }
       for (int x = x_begin; x < x_end; ++x) {
-        if (SeveralProjectors(mask[x])) weight[row + x] = static_cast<float>(own[x] / total[x]);
+        if (SeveralProjectors(mask[x])) weight[row + x] = own[x] / total[x];
       }
     }
   });
@@ -629,24 +755,38 @@ void ComputeBlendWeightsInto(const std::vector<BlendProjector>& projectors, cons
   impl->options = options;
   impl->cos_max = static_cast<float>(std::cos(options.theta_max_deg * M_PI / 180.0));
   impl->distance.resize(num);
+  impl->lit_depth.resize(num);
 
   result->projectors.resize(num);
   result->stats = BlendStats();
 
+  BlendStats& stats = result->stats;
   // Step 1: cross-projector visibility, overlap counts, depth discontinuities.
+  Timer step_timer;
   for (size_t p = 0; p < num; ++p) {
     const Coverage& c = *projectors[p].coverage;
     const size_t n = size_t(c.width) * c.height;
     ProjectorBlend& out = result->projectors[p];
     Reshape(c.width, c.height, &out.overlap_count);
     Reshape(c.width, c.height, &out.discontinuity);
-    ws.projectors[p].lit_by.resize(n);
-    ws.projectors[p].cells.resize(n);
-    VisibilityAndGraph(*impl, p, options, &ws.projectors[p], &out);
+    BlendWorkspace::Buffers::PerProjector& buf = ws.projectors[p];
+    buf.lit_by.resize(n);
+    buf.cells.resize(n);
+    if (options.method == BlendMethod::kPaper) {
+      // A fresh array where a kept evaluator still reads the previous one.
+      if (!(buf.lit_depth && buf.lit_depth.use_count() == 1)) buf.lit_depth = std::make_shared<std::vector<float>>();
+      buf.lit_depth->resize(n);
+      impl->fast[p].lit_depth = buf.lit_depth->data();
+      impl->lit_depth[p] = buf.lit_depth;
+    }
+    VisibilityAndGraph(*impl, p, options, &buf, &out);
   }
+
+  stats.visibility_seconds = step_timer.ElapsedSeconds();
 
   // Step 2 (paper): distance to the nearest pixel lit by p alone, without crossing
   // discontinuities.
+  step_timer.Restart();
   for (size_t p = 0; p < num; ++p) {
     std::shared_ptr<ImageF>& distance = result->projectors[p].distance;
     if (options.method != BlendMethod::kPaper) {
@@ -671,16 +811,23 @@ void ComputeBlendWeightsInto(const std::vector<BlendProjector>& projectors, cons
     });
   }
 
+  stats.distance_seconds = step_timer.ElapsedSeconds();
+
   // Step 3: the weights.
+  step_timer.Restart();
   for (size_t p = 0; p < num; ++p) {
     const Coverage& c = *projectors[p].coverage;
     Reshape(c.width, c.height, &result->projectors[p].weight);
     PixelWeights(*impl, p, ws.projectors[p], options.num_threads, &result->projectors[p].weight);
   }
 
+  stats.weights_seconds = step_timer.ElapsedSeconds();
+
   // Step 4: smoothness within each framebuffer.
-  NeighbourChangeStats(*result, ws.projectors, &result->stats);
-  result->stats.seconds = timer.ElapsedSeconds();
+  step_timer.Restart();
+  NeighbourChangeStats(*result, ws.projectors, &stats);
+  stats.smoothness_seconds = step_timer.ElapsedSeconds();
+  stats.seconds = timer.ElapsedSeconds();
   if (evaluator_out != nullptr) *evaluator_out = BlendEvaluator(std::move(impl));
 }
 
