@@ -88,18 +88,16 @@ void BM_PaperWeightsReused(benchmark::State& state) {
     state.counters["lit"] = lit / pixels;
     state.counters["overlap"] = overlap / pixels;
   }
-  double visibility = 0, distance = 0, weights = 0, smoothness = 0;
+  double visibility = 0, distance = 0, weights = 0;
   for (auto _ : state) {
     ComputeBlendWeightsInto(rig->projectors, options, &result, nullptr, &workspace);
     benchmark::DoNotOptimize(result.projectors[0].weight.data());
     visibility += result.stats.visibility_seconds;
     distance += result.stats.distance_seconds;
     weights += result.stats.weights_seconds;
-    smoothness += result.stats.smoothness_seconds;
   }
   // The steps' share of an iteration, in seconds (BlendStats' step timers).
-  for (const auto& [name, seconds] : {std::pair{"visibility", visibility}, {"distance", distance}, {"weights", weights},
-                                      {"smoothness", smoothness}}) {
+  for (const auto& [name, seconds] : {std::pair{"visibility", visibility}, {"distance", distance}, {"weights", weights}}) {
     state.counters[name] = benchmark::Counter(seconds, benchmark::Counter::kAvgIterations);
   }
   state.counters["per_projector"] = benchmark::Counter(count, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <limits>
 #include <memory>
+#include <mutex>
 #include <utility>
 
 #include <fmt/format.h>
@@ -391,6 +392,24 @@ void PaperTermRun(int w, int h, const float* __restrict lit_depth, const float* 
   }
 }
 
+// PaperTermRun's terms straight from the points and normals of a run, for an undistorted
+// projector q: ProjectRun's view and tolerance and the bilinear lookup in one vectorised
+// loop, without the intermediate arrays; bit-identical to the two.
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+__attribute__((target_clones("avx2", "default")))
+#endif
+void ProjectedPaperTermRun(const FastProjector q, const float* __restrict x, const float* __restrict n, size_t count,
+                           const float* __restrict lit_depth, const float* __restrict distance, float* __restrict term) {
+  const float x_max = std::nextafter(q.width, 0.f), y_max = std::nextafter(q.height, 0.f);
+  for (size_t k = 0; k < count; ++k) {
+    const View view = q.Project(x + 3 * k, n + 3 * k);
+    const float tolerance = q.Tolerance(view);
+    const float px0 = view.px > 0 ? view.px : 0.f, py0 = view.py > 0 ? view.py : 0.f;  // as in PaperTermRun
+    const float px = px0 < x_max ? px0 : x_max, py = py0 < y_max ? py0 : y_max;
+    term[k] = PaperTerm(FastProjector::BilinearDistance(q.w, q.h, lit_depth, distance, px, py, view.depth, tolerance));
+  }
+}
+
 // The views in projector q of a run of coverage pixels, as arrays: the batched form of
 // FastProjector::ViewOf, whose arithmetic it shares. Entry k is a *candidate* (in q's
 // image, in front of q, within theta_max) exactly where tolerance[k] >= 0, which then holds
@@ -624,98 +643,147 @@ void VisibilityAndGraph(const BlendEvaluator::Impl& f, size_t p, const BlendWeig
   });
 }
 
+// The weight changes between 4-neighbour lit pixels that paths may cross (an open step) in
+// or next to an overlap (elsewhere both weights are 1): their maximum, and a histogram of
+// 2^12 bins over [0, 1] for the 99th percentile (the upper edge of the bin that holds it:
+// at most 2^-12 above the exact value; the table stays in L1).
+class ChangeHistogram {
+ public:
+  static constexpr int kBins = 1 << 12;
+  ChangeHistogram() : bins_(kBins, 0) {}
+
+  void Add(float change) {
+    max_ = std::max(max_, change);
+    ++bins_[std::min(kBins - 1, static_cast<int>(change * float(kBins)))];
+    ++total_;
+  }
+  void Merge(const ChangeHistogram& other) {
+    max_ = std::max(max_, other.max_);
+    for (int k = 0; k < kBins; ++k) bins_[k] += other.bins_[k];
+    total_ += other.total_;
+  }
+  // Pairs of pixels i and i + 1 for i in [row + begin, row + end) (step right), or i and
+  // i + w (step down), of one projector's images.
+  void AddPairs(const float* weight, const uint32_t* lit_by, const uint8_t* cells, size_t row, int begin, int end,
+                size_t offset, uint8_t step) {
+    for (size_t i = row + begin; i < row + size_t(end); ++i) {
+      if ((cells[i] & step) && (SeveralProjectors(lit_by[i]) || SeveralProjectors(lit_by[i + offset]))) {
+        Add(std::abs(weight[i] - weight[i + offset]));
+      }
+    }
+  }
+  void Finish(BlendStats* stats) const {
+    stats->max_neighbour_change = max_;
+    stats->p99_neighbour_change = 0;
+    if (total_ == 0) return;
+    const size_t k = std::min(total_ - 1, size_t(0.99 * double(total_)));
+    size_t below = 0;
+    int bin = 0;
+    while (below + bins_[bin] <= k) below += bins_[bin++];
+    stats->p99_neighbour_change = std::min<double>(max_, double(bin + 1) / kBins);
+  }
+
+ private:
+  std::vector<uint32_t> bins_;
+  float max_ = 0;
+  size_t total_ = 0;
+};
+
+// The span of pixels lit by several projectors in row y ({0, 0} if none).
+std::pair<int, int> OverlapSpan(const uint32_t* lit_by, int w, int y) {
+  const uint32_t* mask = lit_by + size_t(y) * w;
+  return Span(w, [&](int x) { return SeveralProjectors(mask[x]); });
+}
+
 // Step 3 for projector p: each pixel's weight is the weight function at its surface point,
 // so the weights of the pixels that light one point come from one computation. For the
 // paper's method the pixel's own d_p is read directly (the function's bilinear lookup at
-// the pixel's own centre), the other projectors' through their views.
+// the pixel's own centre), the other projectors' through their views. The neighbour
+// changes of the finished rows go into `changes` while they are in cache.
 void PixelWeights(const BlendEvaluator::Impl& f, size_t p, const BlendWorkspace::Buffers::PerProjector& buf,
-                  int num_threads, ImageF* weight_image) {
+                  int num_threads, ImageF* weight_image, ChangeHistogram* changes) {
   const Coverage& c = *f.projectors[p].coverage;
   const int w = c.width, h = c.height;
   const size_t num = f.projectors.size();
   float* weight = weight_image->data();
   const uint32_t* lit_by = buf.lit_by.data();
+  const uint8_t* cells = buf.cells.data();
   const float* own_distance = f.fast[p].distance;
+  std::mutex mutex;
+  std::vector<int> chunk_last_rows;  // their steps down are added after all rows are done
   ParallelFor(size_t(h), num_threads, [&](size_t row_begin, size_t row_end) {
     std::vector<RowViews> views(num);
     std::vector<float> own(w), total(w), term(w);
+    ChangeHistogram chunk_changes;
+    std::pair<int, int> previous_span{0, 0};
     for (int y = int(row_begin); y < int(row_end); ++y) {
       const size_t row = size_t(y) * w;
       const uint32_t* mask = lit_by + row;
-      const auto [x_begin, x_end] = Span(w, [&](int x) { return SeveralProjectors(mask[x]); });
+      const auto [x_begin, x_end] = OverlapSpan(lit_by, w, y);
       for (int x = 0; x < w; ++x) weight[row + x] = mask[x] == 0 ? 0.f : 1.f;
-      if (x_begin == x_end) continue;
-      if (f.options.method != BlendMethod::kPaper) {
+      if (x_begin < x_end && f.options.method != BlendMethod::kPaper) {
         for (int x = x_begin; x < x_end; ++x) {
           if (!SeveralProjectors(mask[x])) continue;
           double weights[32];
           f.WeightsAt(c.point_in_world[row + x], c.normal_in_world[row + x], mask[x], weights);
           weight[row + x] = static_cast<float>(weights[p]);
         }
-        continue;
+      } else if (x_begin < x_end) {
+        for (int x = x_begin; x < x_end; ++x) total[x] = own[x] = PaperTerm(own_distance[row + x]);
+        for (size_t q = 0; q < num; ++q) {
+          if (q == p) continue;
+          const FastProjector& fq = f.fast[q];
+          const uint32_t bit = 1u << q;
+          // The run of pixels q lights in this row.
+          int q_begin = x_begin, q_end = x_end;
+          while (q_begin < q_end && !(mask[q_begin] & bit)) ++q_begin;
+          while (q_end > q_begin && !(mask[q_end - 1] & bit)) --q_end;
+          if (q_begin == q_end) continue;
+          const int run = q_end - q_begin;
+          const Vec3f* points = &c.point_in_world[row + q_begin];
+          const Vec3f* normals = &c.normal_in_world[row + q_begin];
+          if (fq.distorted) {
+            RowViews& v = views[q];
+            v.Compute(fq, f.cos_max, points, normals, run);
+            PaperTermRun(fq.w, fq.h, fq.lit_depth, fq.distance, v.px.data(), v.py.data(), v.depth.data(),
+                         v.tolerance.data(), size_t(run), term.data());
+          } else {
+            ProjectedPaperTermRun(fq, points->data(), normals->data(), size_t(run), fq.lit_depth, fq.distance,
+                                  term.data());
+          }
+          // The same arithmetic as in step 1, so q's bit implies a candidate view.
+          for (int x = q_begin; x < q_end; ++x) total[x] += (mask[x] & bit) ? term[x - q_begin] : 0.f;
+        }
+        for (int x = x_begin; x < x_end; ++x) {
+          if (SeveralProjectors(mask[x])) weight[row + x] = own[x] / total[x];
+        }
       }
-      for (int x = x_begin; x < x_end; ++x) total[x] = own[x] = PaperTerm(own_distance[row + x]);
-      for (size_t q = 0; q < num; ++q) {
-        if (q == p) continue;
-        const FastProjector& fq = f.fast[q];
-        const uint32_t bit = 1u << q;
-        // The run of pixels q lights in this row.
-        int q_begin = x_begin, q_end = x_end;
-        while (q_begin < q_end && !(mask[q_begin] & bit)) ++q_begin;
-        while (q_end > q_begin && !(mask[q_end - 1] & bit)) --q_end;
-        if (q_begin == q_end) continue;
-        RowViews& v = views[q];
-        const int run = q_end - q_begin;
-        v.Compute(fq, f.cos_max, &c.point_in_world[row + q_begin], &c.normal_in_world[row + q_begin], run);
-        PaperTermRun(fq.w, fq.h, fq.lit_depth, fq.distance, v.px.data(), v.py.data(), v.depth.data(), v.tolerance.data(), size_t(run), term.data());
-        // The same arithmetic as in step 1, so q's bit implies a candidate view.
-        for (int x = q_begin; x < q_end; ++x) total[x] += (mask[x] & bit) ? term[x - q_begin] : 0.f;
+      // Steps right within this row, and down from the previous one, touching an overlap.
+      if (x_begin < x_end) {
+        chunk_changes.AddPairs(weight, lit_by, cells, row, std::max(0, x_begin - 1), std::min(x_end, w - 1), 1,
+                               kStepRight);
       }
-      for (int x = x_begin; x < x_end; ++x) {
-        if (SeveralProjectors(mask[x])) weight[row + x] = own[x] / total[x];
+      if (y > int(row_begin)) {
+        const auto [b, e] = previous_span.first < previous_span.second
+                                ? (x_begin < x_end ? std::pair{std::min(previous_span.first, x_begin),
+                                                               std::max(previous_span.second, x_end)}
+                                                   : previous_span)
+                                : std::pair{x_begin, x_end};
+        if (b < e) chunk_changes.AddPairs(weight, lit_by, cells, row - w, b, e, size_t(w), kStepDown);
       }
+      previous_span = {x_begin, x_end};
     }
+    std::lock_guard<std::mutex> lock(mutex);
+    changes->Merge(chunk_changes);
+    if (int(row_end) < h) chunk_last_rows.push_back(int(row_end) - 1);
   });
-}
-
-// Step 4: the largest weight change between 4-neighbour lit pixels that paths may cross
-// (an open step), over all projectors, and its 99th percentile over the pairs in or next to
-// an overlap, taken from a histogram of 2^12 bins over [0, 1] (the upper edge of the bin
-// that holds it: at most 2^-12 above the exact value; the table stays in L1). Pairs outside
-// overlaps have weight 1 on both sides and change 0.
-void NeighbourChangeStats(const BlendResult& result, const std::vector<BlendWorkspace::Buffers::PerProjector>& buffers,
-                          BlendStats* stats) {
-  constexpr int kBins = 1 << 12;
-  std::vector<uint32_t> histogram(kBins, 0);
-  float max_change = 0;
-  size_t total = 0;
-  auto add = [&](float change) {
-    max_change = std::max(max_change, change);
-    ++histogram[std::min(kBins - 1, static_cast<int>(change * float(kBins)))];
-    ++total;
-  };
-  for (size_t p = 0; p < result.projectors.size(); ++p) {
-    const ProjectorBlend& b = result.projectors[p];
-    const int w = b.weight.width();
-    const float* weight = b.weight.data();
-    const uint8_t* count = b.overlap_count.data();
-    const uint8_t* cells = buffers[p].cells.data();
-    const size_t n = b.weight.num_pixels();
-    for (size_t i = 0; i < n; ++i) {
-      const uint8_t cell = cells[i];
-      if (!(cell & (kStepRight | kStepDown))) continue;
-      if ((cell & kStepRight) && (count[i] > 1 || count[i + 1] > 1)) add(std::abs(weight[i] - weight[i + 1]));
-      if ((cell & kStepDown) && (count[i] > 1 || count[i + w] > 1)) add(std::abs(weight[i] - weight[i + w]));
-    }
+  for (const int y : chunk_last_rows) {
+    const auto [b0, e0] = OverlapSpan(lit_by, w, y);
+    const auto [b1, e1] = OverlapSpan(lit_by, w, y + 1);
+    const int b = b0 < e0 ? (b1 < e1 ? std::min(b0, b1) : b0) : b1;
+    const int e = b0 < e0 ? (b1 < e1 ? std::max(e0, e1) : e0) : e1;
+    if (b < e) changes->AddPairs(weight, lit_by, cells, size_t(y) * w, b, e, size_t(w), kStepDown);
   }
-  stats->max_neighbour_change = max_change;
-  stats->p99_neighbour_change = 0;
-  if (total == 0) return;
-  const size_t k = std::min(total - 1, size_t(0.99 * double(total)));
-  size_t below = 0;
-  int bin = 0;
-  while (below + histogram[bin] <= k) below += histogram[bin++];
-  stats->p99_neighbour_change = std::min<double>(max_change, double(bin + 1) / kBins);
 }
 
 // Gives `image` the shape width x height x 1, keeping its memory if it has that shape.
@@ -813,20 +881,16 @@ void ComputeBlendWeightsInto(const std::vector<BlendProjector>& projectors, cons
 
   stats.distance_seconds = step_timer.ElapsedSeconds();
 
-  // Step 3: the weights.
+  // Step 3: the weights, and their smoothness within each framebuffer.
   step_timer.Restart();
+  ChangeHistogram changes;
   for (size_t p = 0; p < num; ++p) {
     const Coverage& c = *projectors[p].coverage;
     Reshape(c.width, c.height, &result->projectors[p].weight);
-    PixelWeights(*impl, p, ws.projectors[p], options.num_threads, &result->projectors[p].weight);
+    PixelWeights(*impl, p, ws.projectors[p], options.num_threads, &result->projectors[p].weight, &changes);
   }
-
+  changes.Finish(&stats);
   stats.weights_seconds = step_timer.ElapsedSeconds();
-
-  // Step 4: smoothness within each framebuffer.
-  step_timer.Restart();
-  NeighbourChangeStats(*result, ws.projectors, &stats);
-  stats.smoothness_seconds = step_timer.ElapsedSeconds();
   stats.seconds = timer.ElapsedSeconds();
   if (evaluator_out != nullptr) *evaluator_out = BlendEvaluator(std::move(impl));
 }

@@ -69,12 +69,11 @@ struct BlendStats {
   double p99_neighbour_change = 0;
   // Wall-clock time of the whole computation and of its steps (they add up to about
   // `seconds`): cross-projector visibility with the discontinuity graph, the distance fields
-  // (paper only), the weight images, the smoothness figures above.
+  // (paper only), the weight images with the smoothness figures above.
   double seconds = 0;
   double visibility_seconds = 0;
   double distance_seconds = 0;
   double weights_seconds = 0;
-  double smoothness_seconds = 0;
 };
 
 struct BlendResult {
