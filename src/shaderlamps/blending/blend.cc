@@ -340,15 +340,20 @@ BlendWorkspace& BlendWorkspace::operator=(BlendWorkspace&&) noexcept = default;
 
 namespace {
 
-// FastProjector::Project and Tolerance over a run of points, into arrays. A separate
-// function so that the restrict qualifiers hold and the loop vectorises; `q` by value keeps
-// its members out of the stores' way. Baseline x86-64 (SSE2) cannot deinterleave the
-// points' x, y, z, so GCC also builds an AVX2 clone, picked at load time where the CPU has
-// it; both round every operation the same way (no FMA contraction in ISO C++ mode), so
-// they and the scalar ViewOf agree bit for bit.
+// The inner loops over a row's pixels are separate functions so that the restrict
+// qualifiers hold and GCC vectorises them. Baseline x86-64 (SSE2) cannot deinterleave the
+// points' x, y, z nor round down, so GCC also builds AVX-512 (x86-64-v4) and AVX2 clones of
+// each, the best the CPU has picked at load time; all round every operation the same way
+// (no FMA contraction in ISO C++ mode), so they and the scalar code agree bit for bit.
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
-__attribute__((target_clones("avx2", "default")))
+#define SL_VECTOR_CLONES __attribute__((target_clones("arch=x86-64-v4", "avx2", "default")))
+#else
+#define SL_VECTOR_CLONES
 #endif
+
+// FastProjector::Project and Tolerance over a run of points, into arrays; `q` by value
+// keeps its members out of the stores' way.
+SL_VECTOR_CLONES
 void ProjectRun(const FastProjector q, float cos_max, const float* __restrict x, const float* __restrict n, size_t count,
                 float* __restrict px, float* __restrict py, float* __restrict depth, float* __restrict cos_theta,
                 float* __restrict tolerance, uint32_t* __restrict nearest, uint8_t* __restrict decision) {
@@ -375,9 +380,7 @@ void ProjectRun(const FastProjector q, float cos_max, const float* __restrict x,
 // with q's lit_depth and distance, into term; entries that are not candidates (tolerance
 // < 0) get a meaningless value. The arrays are parameters so that the restrict qualifiers
 // hold: vectorised like ProjectRun, with gathers, and bit-identical to the scalar DistanceAt.
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
-__attribute__((target_clones("avx2", "default")))
-#endif
+SL_VECTOR_CLONES
 void PaperTermRun(int w, int h, const float* __restrict lit_depth, const float* __restrict distance,
                   const float* __restrict px, const float* __restrict py, const float* __restrict depth,
                   const float* __restrict tolerance, size_t count, float* __restrict term) {
@@ -395,9 +398,7 @@ void PaperTermRun(int w, int h, const float* __restrict lit_depth, const float* 
 // PaperTermRun's terms straight from the points and normals of a run, for an undistorted
 // projector q: ProjectRun's view and tolerance and the bilinear lookup in one vectorised
 // loop, without the intermediate arrays; bit-identical to the two.
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
-__attribute__((target_clones("avx2", "default")))
-#endif
+SL_VECTOR_CLONES
 void ProjectedPaperTermRun(const FastProjector q, const float* __restrict x, const float* __restrict n, size_t count,
                            const float* __restrict lit_depth, const float* __restrict distance, float* __restrict term) {
   const float x_max = std::nextafter(q.width, 0.f), y_max = std::nextafter(q.height, 0.f);
@@ -465,9 +466,7 @@ std::pair<int, int> Span(int w, Pred&& pred) {
 // same object, and surface points no further apart than sqrt(ratio_squared) x their smaller
 // depth (else a depth discontinuity separates them). Symmetric in a and b. The arrays are
 // the coverage's, offset to a and b; vectorised like ProjectRun.
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
-__attribute__((target_clones("avx2", "default")))
-#endif
+SL_VECTOR_CLONES
 void ContinuityRun(const uint8_t* __restrict lit_a, const uint8_t* __restrict lit_b, const int* __restrict object_a,
                    const int* __restrict object_b, const float* __restrict depth_a, const float* __restrict depth_b,
                    const float* __restrict point_a, const float* __restrict point_b, size_t count, float ratio_squared,
@@ -486,9 +485,7 @@ void ContinuityRun(const uint8_t* __restrict lit_a, const uint8_t* __restrict li
 // lit_depth. right[x + 1] is the step right of pixel x; lit_row points at the row's lit
 // flags (the rows above and below are read only where they exist), lit_padded at a copy
 // with a 0 on either side (lit_padded[x + 1] = lit_row[x]), so that no load is conditional.
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
-__attribute__((target_clones("avx2", "default")))
-#endif
+SL_VECTOR_CLONES
 void AssembleRow(int w, int y, int h, int lo, int hi, uint32_t own, const uint8_t* __restrict lit_row,
                  const uint8_t* __restrict lit_padded,
                  const uint8_t* __restrict right, const uint8_t* __restrict down, const uint8_t* __restrict up,

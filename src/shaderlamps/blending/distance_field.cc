@@ -21,13 +21,13 @@ void ComputeObstacleDistance(int width, int height, const uint8_t* cells, float*
   // to 2^24, far beyond 7 x the framebuffer's perimeter): a ring of kDiagonal + 1 buckets
   // holds every tentative cost in [current, current + kDiagonal].
   for (auto& bucket : ws.buckets) bucket.clear();
-  for (size_t i = 0; i < n; ++i) distance[i] = (cells[i] & kSourceCell) ? 0.f : kInfinity;
   // Only sources with a step to a non-source start the search: every other pixel is reached
   // first from one of those (a diagonal from an inner source costs more than the axial step
   // from the source beside it).
   size_t pending = 0;
   for (size_t i = 0; i < n; ++i) {
     const uint8_t c = cells[i];
+    distance[i] = (c & kSourceCell) ? 0.f : kInfinity;
     if (!(c & kSourceCell)) continue;
     if (((c & kStepRight) && !(cells[i + 1] & kSourceCell)) || ((c & kStepLeft) && !(cells[i - 1] & kSourceCell)) ||
         ((c & kStepDown) && !(cells[i + w] & kSourceCell)) || ((c & kStepUp) && !(cells[i - w] & kSourceCell))) {
