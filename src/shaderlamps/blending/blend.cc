@@ -59,7 +59,6 @@ struct FastProjector {
   bool distorted;
   float tolerance_scale;  // visibility_tolerance_px / fx
   const float* depth;
-  const uint8_t* lit;
   const float* lit_depth = nullptr;  // paper only: depth where lit, +inf elsewhere
   const float* distance = nullptr;   // paper only, set once computed
 
@@ -83,7 +82,6 @@ struct FastProjector {
     height = float(h);
     tolerance_scale = float(visibility_tolerance_px / p.camera.fx);
     depth = p.coverage->depth.data();
-    lit = p.coverage->lit.data();
   }
 
   // The view of world point x (normal n) without any test: the arithmetic shared by ViewOf
