@@ -47,29 +47,37 @@ std::unique_ptr<Rig> MakeRig(int count, int width, int height) {
   return rig;
 }
 
+// The rig of a benchmark's arguments: projectors, width (1024 or 1920, 4:3 or 16:9).
+std::unique_ptr<Rig> MakeRig(const benchmark::State& state) {
+  const int width = static_cast<int>(state.range(1));
+  return MakeRig(static_cast<int>(state.range(0)), width, width == 1920 ? 1080 : 768);
+}
+
+// 2 and 4 projectors at 1024x768 and 1920x1080 on 1 and 2 threads.
+void BlendArguments(benchmark::internal::Benchmark* b) {
+  b->ArgNames({"projectors", "width", "threads"})
+      ->ArgsProduct({{2, 4}, {1024, 1920}, {1, 2}})
+      ->Unit(benchmark::kMillisecond)
+      ->ComputeStatistics("min", Min)
+      ->UseRealTime();
+}
+
 // One call as the `blend` command makes it: every buffer allocated afresh.
 void BM_PaperWeights(benchmark::State& state) {
-  const int count = static_cast<int>(state.range(0));
-  const int width = static_cast<int>(state.range(1)), height = width == 1920 ? 1080 : 768;
-  const auto rig = MakeRig(count, width, height);
+  const auto rig = MakeRig(state);
+  const int count = int(rig->projectors.size());
   BlendWeightOptions options;
   options.num_threads = static_cast<int>(state.range(2));
   for (auto _ : state) benchmark::DoNotOptimize(ComputeBlendWeights(rig->projectors, options));
   state.counters["per_projector"] = benchmark::Counter(count, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
-BENCHMARK(BM_PaperWeights)
-    ->ArgNames({"projectors", "width", "threads"})
-    ->ArgsProduct({{2, 4}, {1024, 1920}, {1, 2}})
-    ->Unit(benchmark::kMillisecond)
-    ->ComputeStatistics("min", Min)
-    ->UseRealTime();
+BENCHMARK(BM_PaperWeights)->Apply(BlendArguments);
 
 // Repeated calls with one BlendWorkspace into the previous result, as a runtime re-blending
 // after a projector moved: no memory is allocated (or page-faulted) after the first call.
 void BM_PaperWeightsReused(benchmark::State& state) {
-  const int count = static_cast<int>(state.range(0));
-  const int width = static_cast<int>(state.range(1)), height = width == 1920 ? 1080 : 768;
-  const auto rig = MakeRig(count, width, height);
+  const auto rig = MakeRig(state);
+  const int count = int(rig->projectors.size());
   BlendWeightOptions options;
   options.num_threads = static_cast<int>(state.range(2));
   BlendWorkspace workspace;
@@ -84,7 +92,7 @@ void BM_PaperWeightsReused(benchmark::State& state) {
         overlap += c > 1;
       }
     }
-    const double pixels = double(count) * width * height;
+    const double pixels = double(count) * rig->cameras[0].width * rig->cameras[0].height;
     state.counters["lit"] = lit / pixels;
     state.counters["overlap"] = overlap / pixels;
   }
@@ -102,12 +110,7 @@ void BM_PaperWeightsReused(benchmark::State& state) {
   }
   state.counters["per_projector"] = benchmark::Counter(count, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
-BENCHMARK(BM_PaperWeightsReused)
-    ->ArgNames({"projectors", "width", "threads"})
-    ->ArgsProduct({{2, 4}, {1024, 1920}, {1, 2}})
-    ->Unit(benchmark::kMillisecond)
-    ->ComputeStatistics("min", Min)
-    ->UseRealTime();
+BENCHMARK(BM_PaperWeightsReused)->Apply(BlendArguments);
 
 void BM_DistanceField1080p(benchmark::State& state) {
   const auto rig = MakeRig(2, 1920, 1080);

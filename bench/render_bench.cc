@@ -50,6 +50,15 @@ PalaceRig& Rig(int width) {
   return *rig;
 }
 
+// The first viewer as the shading view, the projector's response, the rig's weights.
+FrameOptions FrameOptionsFor(const PalaceRig& rig) {
+  FrameOptions options;
+  options.viewer_position = rig.project.viewers[0].position;
+  options.response = rig.project.projectors[0].response;
+  options.weights = &rig.weights;
+  return options;
+}
+
 void BM_PalaceBareTexturedRender(benchmark::State& state) {
   PalaceRig& rig = Rig(static_cast<int>(state.range(0)));
   for (auto _ : state) benchmark::DoNotOptimize(rig.renderer->RenderAlbedo(rig.camera, rig.pose));
@@ -59,10 +68,7 @@ BENCHMARK(BM_PalaceBareTexturedRender)->Arg(1024)->Arg(1920)->Unit(benchmark::kM
 
 void BM_PalaceFullFramePass(benchmark::State& state) {
   PalaceRig& rig = Rig(static_cast<int>(state.range(0)));
-  FrameOptions options;
-  options.viewer_position = rig.project.viewers[0].position;
-  options.response = rig.project.projectors[0].response;
-  options.weights = &rig.weights;
+  const FrameOptions options = FrameOptionsFor(rig);
   for (auto _ : state) benchmark::DoNotOptimize(rig.renderer->RenderEncodedFrame(rig.camera, rig.pose, options, 2.0));
   state.counters["fps"] = benchmark::Counter(1, benchmark::Counter::kIsIterationInvariantRate);
 }
@@ -72,10 +78,7 @@ BENCHMARK(BM_PalaceFullFramePass)->Arg(1024)->Arg(1920)->Unit(benchmark::kMillis
 // as `shaderlamps render` does for a first frame (upload, encode, read back again).
 void BM_PalaceFullFramePassTwoStep(benchmark::State& state) {
   PalaceRig& rig = Rig(static_cast<int>(state.range(0)));
-  FrameOptions options;
-  options.viewer_position = rig.project.viewers[0].position;
-  options.response = rig.project.projectors[0].response;
-  options.weights = &rig.weights;
+  const FrameOptions options = FrameOptionsFor(rig);
   for (auto _ : state) {
     const ImageF linear = rig.renderer->RenderLinearFrame(rig.camera, rig.pose, options);
     benchmark::DoNotOptimize(rig.renderer->EncodeFrame(linear, rig.camera, 2.0, options.response));
@@ -86,10 +89,7 @@ BENCHMARK(BM_PalaceFullFramePassTwoStep)->Arg(1024)->Arg(1920)->Unit(benchmark::
 
 void BM_PalaceFramePassWithoutEncoding(benchmark::State& state) {
   PalaceRig& rig = Rig(static_cast<int>(state.range(0)));
-  FrameOptions options;
-  options.viewer_position = rig.project.viewers[0].position;
-  options.response = rig.project.projectors[0].response;
-  options.weights = &rig.weights;
+  const FrameOptions options = FrameOptionsFor(rig);
   for (auto _ : state) benchmark::DoNotOptimize(rig.renderer->RenderLinearFrame(rig.camera, rig.pose, options));
   state.counters["fps"] = benchmark::Counter(1, benchmark::Counter::kIsIterationInvariantRate);
 }

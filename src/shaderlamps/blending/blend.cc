@@ -374,6 +374,13 @@ void ProjectRun(const FastProjector q, float cos_max, const float* __restrict x,
   }
 }
 
+// A coordinate clamped into [0, max] (NaN to 0), as comparisons: a select on the loaded
+// value itself, or std::min / std::max, keeps GCC 12 from vectorising the loops below.
+inline float ClampIntoImage(float v, float max) {
+  const float v0 = v > 0 ? v : 0.f;
+  return v0 < max ? v0 : max;
+}
+
 // PaperTerm(q.DistanceAt(...)) over a run of views (RowViews' arrays) in a w x h projector
 // with q's lit_depth and distance, into term; entries that are not candidates (tolerance
 // < 0) get a meaningless value. The arrays are parameters so that the restrict qualifiers
@@ -383,12 +390,10 @@ void PaperTermRun(int w, int h, const float* __restrict lit_depth, const float* 
                   const float* __restrict px, const float* __restrict py, const float* __restrict depth,
                   const float* __restrict tolerance, size_t count, float* __restrict term) {
   // A non-candidate's (px, py) may lie anywhere (or be NaN): clamped into the image (a
-  // candidate's is unchanged), so that every gathered index is valid. A select on the
-  // tolerance instead would keep GCC 12 from vectorising the loop.
+  // candidate's is unchanged), so that every gathered index is valid.
   const float x_max = std::nextafter(float(w), 0.f), y_max = std::nextafter(float(h), 0.f);
   for (size_t k = 0; k < count; ++k) {
-    const float x0 = px[k] > 0 ? px[k] : 0.f, y0 = py[k] > 0 ? py[k] : 0.f;  // NaN: 0
-    const float x = x0 < x_max ? x0 : x_max, y = y0 < y_max ? y0 : y_max;
+    const float x = ClampIntoImage(px[k], x_max), y = ClampIntoImage(py[k], y_max);
     term[k] = PaperTerm(FastProjector::BilinearDistance(w, h, lit_depth, distance, x, y, depth[k], tolerance[k]));
   }
 }
@@ -403,8 +408,7 @@ void ProjectedPaperTermRun(const FastProjector q, const float* __restrict x, con
   for (size_t k = 0; k < count; ++k) {
     const View view = q.Project(x + 3 * k, n + 3 * k);
     const float tolerance = q.Tolerance(view);
-    const float px0 = view.px > 0 ? view.px : 0.f, py0 = view.py > 0 ? view.py : 0.f;  // as in PaperTermRun
-    const float px = px0 < x_max ? px0 : x_max, py = py0 < y_max ? py0 : y_max;
+    const float px = ClampIntoImage(view.px, x_max), py = ClampIntoImage(view.py, y_max);
     term[k] = PaperTerm(FastProjector::BilinearDistance(q.w, q.h, lit_depth, distance, px, py, view.depth, tolerance));
   }
 }
@@ -458,6 +462,13 @@ std::pair<int, int> Span(int w, Pred&& pred) {
   if (begin == w) return {0, 0};
   while (!pred(end - 1)) --end;
   return {begin, end};
+}
+
+// The smallest span holding spans a and b (either may be empty).
+std::pair<int, int> SpanUnion(std::pair<int, int> a, std::pair<int, int> b) {
+  if (a.first >= a.second) return b;
+  if (b.first >= b.second) return a;
+  return {std::min(a.first, b.first), std::max(a.second, b.second)};
 }
 
 // Whether neighbouring pixels a + k and b + k (k < count) lie on one surface: both lit, the
@@ -541,6 +552,9 @@ void VisibilityAndGraph(const BlendEvaluator::Impl& f, size_t p, const BlendWeig
                   c.point_in_world[a].data(), c.point_in_world[b].data(), size_t(end - begin), ratio_squared,
                   continuous + begin);
   };
+  // The lit span of every row, read for the row and its neighbours.
+  std::vector<std::pair<int, int>> lit_spans(h);
+  for (int y = 0; y < h; ++y) lit_spans[y] = Span(w, [&](int x) { return lit[size_t(y) * w + x] != 0; });
   ParallelFor(size_t(h), options.num_threads, [&](size_t row_begin, size_t row_end) {
     std::vector<RowViews> views(num);
     // Per pixel of the row: whether the step right / down / up stays on one surface
@@ -552,20 +566,14 @@ void VisibilityAndGraph(const BlendEvaluator::Impl& f, size_t p, const BlendWeig
     std::vector<uint8_t> lit_padded(w + 2, 0);
     for (int y = int(row_begin); y < int(row_end); ++y) {
       const size_t row = size_t(y) * w;
-      auto lit_span = [&](int yy) { return Span(w, [&](int x) { return lit[size_t(yy) * w + x] != 0; }); };
-      const auto [x_begin, x_end] = lit_span(y);
+      const auto [x_begin, x_end] = lit_spans[y];
       // Outside the lit spans of this row and its neighbours, nothing is lit nor borders a
       // lit pixel. (The next row's lit pixels lie inside this range, so `down` covers them
       // when it becomes `up`.)
-      int lo = x_begin, hi = x_end;
-      for (int yy : {y - 1, y + 1}) {
-        if (yy < 0 || yy >= h) continue;
-        const auto [b, e] = lit_span(yy);
-        if (b < e) {
-          lo = lo < hi ? std::min(lo, b) : b;
-          hi = std::max(hi, e);
-        }
-      }
+      std::pair<int, int> range = lit_spans[y];
+      if (y > 0) range = SpanUnion(range, lit_spans[y - 1]);
+      if (y + 1 < h) range = SpanUnion(range, lit_spans[y + 1]);
+      auto [lo, hi] = range;
       if (lo < hi) {
         lo = std::max(0, lo - 1);
         hi = std::min(w, hi + 1);
@@ -759,11 +767,7 @@ void PixelWeights(const BlendEvaluator::Impl& f, size_t p, const BlendWorkspace:
                                kStepRight);
       }
       if (y > int(row_begin)) {
-        const auto [b, e] = previous_span.first < previous_span.second
-                                ? (x_begin < x_end ? std::pair{std::min(previous_span.first, x_begin),
-                                                               std::max(previous_span.second, x_end)}
-                                                   : previous_span)
-                                : std::pair{x_begin, x_end};
+        const auto [b, e] = SpanUnion(previous_span, {x_begin, x_end});
         if (b < e) chunk_changes.AddPairs(weight, lit_by, cells, row - w, b, e, size_t(w), kStepDown);
       }
       previous_span = {x_begin, x_end};
@@ -773,10 +777,7 @@ void PixelWeights(const BlendEvaluator::Impl& f, size_t p, const BlendWorkspace:
     if (int(row_end) < h) chunk_last_rows.push_back(int(row_end) - 1);
   });
   for (const int y : chunk_last_rows) {
-    const auto [b0, e0] = OverlapSpan(lit_by, w, y);
-    const auto [b1, e1] = OverlapSpan(lit_by, w, y + 1);
-    const int b = b0 < e0 ? (b1 < e1 ? std::min(b0, b1) : b0) : b1;
-    const int e = b0 < e0 ? (b1 < e1 ? std::max(e0, e1) : e0) : e1;
+    const auto [b, e] = SpanUnion(OverlapSpan(lit_by, w, y), OverlapSpan(lit_by, w, y + 1));
     if (b < e) changes->AddPairs(weight, lit_by, cells, size_t(y) * w, b, e, size_t(w), kStepDown);
   }
 }
