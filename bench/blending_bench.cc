@@ -118,18 +118,8 @@ void BM_DistanceField1080p(benchmark::State& state) {
   const Coverage& c = rig->coverages[0];
   std::vector<uint8_t> source(c.lit.size());
   for (size_t i = 0; i < source.size(); ++i) source[i] = c.lit[i] && result.projectors[0].overlap_count.values()[i] == 1;
-  std::vector<uint8_t> cells(c.lit.size());
-  for (size_t i = 0; i < cells.size(); ++i) cells[i] = source[i] ? kSourceCell : 0;
-  for (int y = 0; y < 1080; ++y) {
-    for (int x = 0; x < 1920; ++x) {
-      const size_t i = size_t(y) * 1920 + x;
-      if (!c.lit[i]) continue;
-      if (x + 1 < 1920 && c.lit[i + 1]) cells[i] |= kStepRight;
-      if (x > 0 && c.lit[i - 1]) cells[i] |= kStepLeft;
-      if (y + 1 < 1080 && c.lit[i + 1920]) cells[i] |= kStepDown;
-      if (y > 0 && c.lit[i - 1920]) cells[i] |= kStepUp;
-    }
-  }
+  const std::vector<uint8_t> no_blocks(c.lit.size(), 0);
+  const std::vector<uint8_t> cells = MakeObstacleCells(1920, 1080, source, c.lit, no_blocks, no_blocks);
   std::vector<float> distance(cells.size());
   ObstacleDistanceWorkspace workspace;
   for (auto _ : state) {

@@ -75,10 +75,9 @@ void ComputeObstacleDistance(int width, int height, const uint8_t* cells, float*
   for (size_t i = 0; i < n; ++i) distance[i] = distance[i] == kInfinity ? kUnreachableDistance : distance[i] / float(kAxial);
 }
 
-std::vector<float> ComputeObstacleDistance(int width, int height, const std::vector<uint8_t>& source,
-                                           const std::vector<uint8_t>& region,
-                                           const std::vector<uint8_t>& blocked_right,
-                                           const std::vector<uint8_t>& blocked_down) {
+std::vector<uint8_t> MakeObstacleCells(int width, int height, const std::vector<uint8_t>& source,
+                                       const std::vector<uint8_t>& region, const std::vector<uint8_t>& blocked_right,
+                                       const std::vector<uint8_t>& blocked_down) {
   const size_t n = size_t(width) * height;
   SL_CHECK(source.size() == n && region.size() == n && blocked_right.size() == n && blocked_down.size() == n);
   std::vector<uint8_t> cells(n, 0);
@@ -94,7 +93,15 @@ std::vector<float> ComputeObstacleDistance(int width, int height, const std::vec
       cells[i] = bits;
     }
   }
-  std::vector<float> distance(n);
+  return cells;
+}
+
+std::vector<float> ComputeObstacleDistance(int width, int height, const std::vector<uint8_t>& source,
+                                           const std::vector<uint8_t>& region,
+                                           const std::vector<uint8_t>& blocked_right,
+                                           const std::vector<uint8_t>& blocked_down) {
+  const std::vector<uint8_t> cells = MakeObstacleCells(width, height, source, region, blocked_right, blocked_down);
+  std::vector<float> distance(cells.size());
   ComputeObstacleDistance(width, height, cells.data(), distance.data());
   return distance;
 }

@@ -40,10 +40,16 @@ struct ObstacleDistanceWorkspace {
 void ComputeObstacleDistance(int width, int height, const uint8_t* cells, float* distance,
                              ObstacleDistanceWorkspace* workspace = nullptr);
 
-// The same on a region and blocked steps: `source[i]` marks the pixels at distance 0,
+// The cells of a region with blocked steps: `source[i]` marks the pixels at distance 0,
 // `region[i]` the pixels paths may use (sources must be in it); `blocked_right[i]` /
 // `blocked_down[i]` forbid the step from pixel i to its right / lower neighbour (and back).
-// Outside the region: kUnreachableDistance.
+// Outside the region: 0.
+std::vector<uint8_t> MakeObstacleCells(int width, int height, const std::vector<uint8_t>& source,
+                                       const std::vector<uint8_t>& region, const std::vector<uint8_t>& blocked_right,
+                                       const std::vector<uint8_t>& blocked_down);
+
+// The distances on the cells MakeObstacleCells makes (kUnreachableDistance outside the
+// region).
 std::vector<float> ComputeObstacleDistance(int width, int height, const std::vector<uint8_t>& source,
                                            const std::vector<uint8_t>& region,
                                            const std::vector<uint8_t>& blocked_right,
