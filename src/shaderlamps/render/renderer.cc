@@ -6,6 +6,7 @@
 #include <map>
 #include <numeric>
 #include <optional>
+#include <tuple>
 #include <utility>
 
 #include <fmt/format.h>
@@ -89,26 +90,36 @@ GlTexture MakeTarget(GLenum internal_format, int width, int height) {
   return texture;
 }
 
-// Reads a texture back with row 0 = top into `image` (reshaped if needed, its memory reused
-// otherwise): the one place images are flipped from GL's order. `format` may hold fewer
-// channels than the texture (GL drops the rest).
-template <typename T>
-void ReadTextureInto(const GlTexture& texture, int width, int height, int channels, GLenum format, GLenum type,
-                     Image<T>* image) {
-  if (image->width() != width || image->height() != height || image->channels() != channels) {
-    *image = Image<T>(width, height, channels);
-  }
-  glPixelStorei(GL_PACK_ALIGNMENT, 1);
-  glGetTextureImage(texture.id(), 0, format, type, static_cast<GLsizei>(image->values().size() * sizeof(T)), image->data());
-  for (int y = 0; y < height / 2; ++y) std::swap_ranges(image->row(y), image->row(y) + size_t(width) * channels, image->row(height - 1 - y));
-}
-
+// Reads a texture back with row 0 = top, straight into the image and flipped in place: the
+// one place images are flipped from GL's order. `format` may hold fewer channels than the
+// texture (GL drops the rest).
 template <typename T>
 Image<T> ReadTexture(const GlTexture& texture, int width, int height, int channels, GLenum format, GLenum type) {
-  Image<T> image;
-  ReadTextureInto(texture, width, height, channels, format, type, &image);
+  Image<T> image(width, height, channels);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glGetTextureImage(texture.id(), 0, format, type, static_cast<GLsizei>(image.values().size() * sizeof(T)), image.data());
+  for (int y = 0; y < height / 2; ++y) std::swap_ranges(image.row(y), image.row(y) + size_t(width) * channels, image.row(height - 1 - y));
   return image;
 }
+
+// A colour texture of one format with a depth buffer.
+struct RenderTarget {
+  GlTexture color;
+  GlRenderbuffer depth;
+  GlFramebuffer framebuffer;
+  RenderTarget(GLenum format, int w, int h) : color(MakeTarget(format, w, h)) {
+    glNamedRenderbufferStorage(depth.id(), GL_DEPTH_COMPONENT32F, w, h);
+    glNamedFramebufferTexture(framebuffer.id(), GL_COLOR_ATTACHMENT0, color.id(), 0);
+    glNamedFramebufferRenderbuffer(framebuffer.id(), GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth.id());
+  }
+  // Colour to zero, depth to far.
+  void Clear() {
+    const float zero[4] = {0, 0, 0, 0};
+    const float one = 1.0f;
+    glClearNamedFramebufferfv(framebuffer.id(), GL_COLOR, 0, zero);
+    glClearNamedFramebufferfv(framebuffer.id(), GL_DEPTH, 0, &one);
+  }
+};
 
 struct GpuGroup {
   int material_id;
@@ -150,29 +161,16 @@ struct ProjectorRenderer::Impl {
 
   // GL objects kept from frame to frame (a live show renders the same projectors every
   // frame; creating and freeing them per frame costs more than drawing on a CPU driver):
-  // colour targets and encoding targets by size, the weight texture (re-uploaded per frame,
-  // its storage kept) and the lens pre-distortion map of the last distorted camera.
-  std::map<std::pair<int, int>, std::unique_ptr<ProjectorRenderer::ColorTarget>> color_targets;
-  struct EncodeTarget {  // RGBA16 drive values, with depth for the single-pass frame
-    GlTexture color;
-    GlRenderbuffer depth;
-    GlFramebuffer framebuffer;
-  };
-  // The cached encoding target of this size (depth cleared to far).
-  EncodeTarget& EncodeTargetFor(int w, int h) {
-    auto [slot, created] = encode_targets.try_emplace({w, h});
-    EncodeTarget& target = slot->second;
-    if (created) {
-      target.color = MakeTarget(GL_RGBA16, w, h);
-      glNamedRenderbufferStorage(target.depth.id(), GL_DEPTH_COMPONENT32F, w, h);
-      glNamedFramebufferTexture(target.framebuffer.id(), GL_COLOR_ATTACHMENT0, target.color.id(), 0);
-      glNamedFramebufferRenderbuffer(target.framebuffer.id(), GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, target.depth.id());
-    }
-    const float one = 1.0f;
-    glClearNamedFramebufferfv(target.framebuffer.id(), GL_DEPTH, 0, &one);
+  // render targets by format and size (RGBA32F linear frames, RGBA16 drive values), the
+  // weight texture (re-uploaded per frame, its storage kept) and the lens pre-distortion map
+  // of the last distorted camera.
+  std::map<std::tuple<GLenum, int, int>, RenderTarget> targets;
+  // The kept target of this format and size, cleared.
+  RenderTarget& ClearedTarget(GLenum format, int w, int h) {
+    RenderTarget& target = targets.try_emplace({format, w, h}, format, w, h).first->second;
+    target.Clear();
     return target;
   }
-  std::map<std::pair<int, int>, EncodeTarget> encode_targets;
   GlTexture weights;
   int weights_width = 0, weights_height = 0;
   GlTexture remap;
@@ -204,32 +202,6 @@ struct ProjectorRenderer::Impl {
     glBindTextureUnit(unit, has_texture ? texture : 0);
   }
 };
-
-// A float RGBA colour target with a depth buffer.
-struct ProjectorRenderer::ColorTarget {
-  GlTexture color;
-  GlRenderbuffer depth;
-  GlFramebuffer framebuffer;
-  ColorTarget(int w, int h) : color(MakeTarget(GL_RGBA32F, w, h)) {
-    glNamedRenderbufferStorage(depth.id(), GL_DEPTH_COMPONENT32F, w, h);
-    glNamedFramebufferTexture(framebuffer.id(), GL_COLOR_ATTACHMENT0, color.id(), 0);
-    glNamedFramebufferRenderbuffer(framebuffer.id(), GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth.id());
-  }
-  // Colour to zero, depth to far.
-  void Clear() {
-    const float zero[4] = {0, 0, 0, 0};
-    const float one = 1.0f;
-    glClearNamedFramebufferfv(framebuffer.id(), GL_COLOR, 0, zero);
-    glClearNamedFramebufferfv(framebuffer.id(), GL_DEPTH, 0, &one);
-  }
-};
-
-ProjectorRenderer::ColorTarget* ProjectorRenderer::ClearedColorTarget(int w, int h) {
-  auto& target = impl_->color_targets[{w, h}];
-  if (!target) target = std::make_unique<ColorTarget>(w, h);
-  target->Clear();
-  return target.get();
-}
 
 ProjectorRenderer::ProjectorRenderer(const std::vector<TriangleMesh>& meshes, const std::vector<double>& reflectance,
                                      const ResolvedAppearance& appearance, const RendererOptions& options)
@@ -516,10 +488,10 @@ ImageF ProjectorRenderer::RenderLinearFrame(const PinholeCamera& camera_in, cons
                                            const FrameOptions& options) {
   const int k = std::max(1, options.supersampling);
   const int w = camera_in.width * k, h = camera_in.height * k;
-  ColorTarget* target = ClearedColorTarget(w, h);
-  DrawLinearFrame(camera_in, proj_from_world, options, k, target->framebuffer.id(), std::nullopt);
-  if (k == 1) return ReadTexture<float>(target->color, w, h, 3, GL_RGB, GL_FLOAT);
-  const ImageF rgba = ReadTexture<float>(target->color, w, h, 4, GL_RGBA, GL_FLOAT);
+  RenderTarget& target = impl_->ClearedTarget(GL_RGBA32F, w, h);
+  DrawLinearFrame(camera_in, proj_from_world, options, k, target.framebuffer.id(), std::nullopt);
+  if (k == 1) return ReadTexture<float>(target.color, w, h, 3, GL_RGB, GL_FLOAT);
+  const ImageF rgba = ReadTexture<float>(target.color, w, h, 4, GL_RGBA, GL_FLOAT);
   // Box filter k x k samples into one pixel.
   ImageF linear(camera_in.width, camera_in.height, 3, 0.f);
   const float norm = 1.0f / float(k * k);
@@ -535,21 +507,19 @@ Image16 ProjectorRenderer::RenderEncodedFrame(const PinholeCamera& camera, const
                                               const FrameOptions& options, double brightness) {
   if (camera.distortion.IsZero()) {
     // One pass: the frame shader encodes its own output.
-    Impl::EncodeTarget& target = impl_->EncodeTargetFor(camera.width, camera.height);
-    const float zero[4] = {0, 0, 0, 0};
-    glClearNamedFramebufferfv(target.framebuffer.id(), GL_COLOR, 0, zero);
+    RenderTarget& target = impl_->ClearedTarget(GL_RGBA16, camera.width, camera.height);
     DrawLinearFrame(camera, proj_from_world, options, 1, target.framebuffer.id(), brightness);
     return ReadTexture<uint16_t>(target.color, camera.width, camera.height, 3, GL_RGB, GL_UNSIGNED_SHORT);
   }
-  ColorTarget* target = ClearedColorTarget(camera.width, camera.height);
-  DrawLinearFrame(camera, proj_from_world, options, 1, target->framebuffer.id(), std::nullopt);
+  RenderTarget& target = impl_->ClearedTarget(GL_RGBA32F, camera.width, camera.height);
+  DrawLinearFrame(camera, proj_from_world, options, 1, target.framebuffer.id(), std::nullopt);
   // The encoding samples the linear frame between texels where it pre-distorts for the
-  // lens, so with filtering; the cached target goes back to nearest for its other uses.
-  glTextureParameteri(target->color.id(), GL_TEXTURE_MIN_FILTER, GL_LINEAR);
-  glTextureParameteri(target->color.id(), GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-  Image16 frame = EncodeTexture(target->color.id(), camera, brightness, options.response);
-  glTextureParameteri(target->color.id(), GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-  glTextureParameteri(target->color.id(), GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  // lens, so with filtering; the kept target goes back to nearest for its other uses.
+  glTextureParameteri(target.color.id(), GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+  glTextureParameteri(target.color.id(), GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  Image16 frame = EncodeTexture(target.color.id(), camera, brightness, options.response);
+  glTextureParameteri(target.color.id(), GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  glTextureParameteri(target.color.id(), GL_TEXTURE_MAG_FILTER, GL_NEAREST);
   return frame;
 }
 
@@ -581,7 +551,7 @@ Image16 ProjectorRenderer::EncodeTexture(unsigned source_texture, const PinholeC
     impl_->remap_camera = camera;
   }
   const GlTexture& remap = impl_->remap;
-  Impl::EncodeTarget& encode_target = impl_->EncodeTargetFor(w, h);
+  RenderTarget& encode_target = impl_->ClearedTarget(GL_RGBA16, w, h);
   const GlTexture& target = encode_target.color;
   const GlFramebuffer& framebuffer = encode_target.framebuffer;
   const GlProgram& program = impl_->encode;
@@ -617,16 +587,16 @@ ImageF ProjectorRenderer::RenderAlbedo(const PinholeCamera& camera, const Rigid3
   double near = 0, far = 0;
   DepthRangeForBounds(proj_from_world, impl_->bounds, &near, &far);
   const GlCameraMatrices matrices = MakeGlCameraMatrices(camera, proj_from_world, near, far);
-  ColorTarget* target = ClearedColorTarget(w, h);
+  RenderTarget& target = impl_->ClearedTarget(GL_RGBA32F, w, h);
   const GlProgram& program = impl_->albedo;
   program.Use();
   SetMatrix(program, "clip_from_world", matrices.ClipFromWorld());
-  glBindFramebuffer(GL_FRAMEBUFFER, target->framebuffer.id());
+  glBindFramebuffer(GL_FRAMEBUFFER, target.framebuffer.id());
   glViewport(0, 0, w, h);
   glEnable(GL_DEPTH_TEST);
   impl_->DrawAll([&](size_t m, const GpuGroup& g) { impl_->BindMaterial(program, m, g.material_id, 0); });
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
-  return ReadTexture<float>(target->color, w, h, 3, GL_RGB, GL_FLOAT);
+  return ReadTexture<float>(target.color, w, h, 3, GL_RGB, GL_FLOAT);
 }
 
 }  // namespace shaderlamps

@@ -72,9 +72,6 @@ class ProjectorRenderer {
   ImageF RenderAlbedo(const PinholeCamera& camera, const Rigid3d& proj_from_world);
 
  private:
-  struct ColorTarget;  // a float colour texture with depth, renderer.cc
-  // The cached colour target of this size, cleared.
-  ColorTarget* ClearedColorTarget(int w, int h);
   // Draws the frame pass into `framebuffer` (colour and depth, cleared) at k x the camera's
   // resolution: linear values, or drive values encoded with this brightness.
   void DrawLinearFrame(const PinholeCamera& camera, const Rigid3d& proj_from_world, const FrameOptions& options,
