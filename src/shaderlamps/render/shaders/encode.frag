@@ -18,6 +18,5 @@ void main() {
   } else {
     v = texelFetch(linear_frame, ivec2(gl_FragCoord.xy), 0).rgb;
   }
-  v *= brightness;
-  out_drive = vec4(Encode(v.r, 0), Encode(v.g, 1), Encode(v.b, 2), 1.0);
+  out_drive = EncodeScaled(v, brightness);
 }

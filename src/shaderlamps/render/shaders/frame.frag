@@ -93,8 +93,7 @@ void main() {
   vec3 intensity = RequiredIntensity(radiance, v_position, n, projector_centre, reflectance, cos_theta_max);
   vec3 v = weight / max_intensity * intensity / gain;
   if (encode_output) {
-    v *= brightness;
-    out_linear = vec4(Encode(v.r, 0), Encode(v.g, 1), Encode(v.b, 2), 1.0);
+    out_linear = EncodeScaled(v, brightness);
   } else {
     out_linear = vec4(v, 1.0);
   }

@@ -20,3 +20,9 @@ float Encode(float v, int c) {
   float t = r1 > r0 ? (r - r0) / (r1 - r0) : 0.0;
   return (float(hi - 1) + t) / float(lut_size - 1);
 }
+
+// The drive values of linear value v at global brightness s, as a colour output.
+vec4 EncodeScaled(vec3 v, float s) {
+  v *= s;
+  return vec4(Encode(v.r, 0), Encode(v.g, 1), Encode(v.b, 2), 1.0);
+}
