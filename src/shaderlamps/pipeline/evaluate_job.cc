@@ -164,7 +164,7 @@ ProjectEvaluation RunEvaluateJob(Project project, const EvaluateOptions& options
       const ImageF& ratio = c.ratio_map;
       const SimulationResult& perceived = c.perceived;
       const ImageF& target = c.target;
-      const double white = c.white;
+      const double white = c.metrics.white;
       WritePng((dir / fmt::format("perceived_{}_{}.png", method_name, viewer.name)).string(), EncodeSrgb8(perceived.image, 1.0 / white));
       if (method == BlendMethod::kPaper) {
         WritePng((dir / fmt::format("target_{}.png", viewer.name)).string(), EncodeSrgb8(target, 1.0 / white));

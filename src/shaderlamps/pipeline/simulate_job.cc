@@ -36,7 +36,6 @@ ViewerComparison SimulateViewer(const SimulationScene& scene, const std::vector<
   target_options.num_threads = num_threads;
   out.target = RenderTarget(scene, appearance, camera, target_options);
   out.metrics = CompareToTarget(out.perceived, out.target, &out.delta_e_map, &out.ratio_map);
-  out.white = TargetWhite(out.target, out.perceived.object_mask);
   return out;
 }
 
@@ -109,7 +108,7 @@ SimulateJobReport RunSimulateJob(const Project& project, const SimulateJobOption
     ViewerSimulation result{v.name, c.metrics, timer.ElapsedSeconds()};
     const SimulationResult& perceived = c.perceived;
     const ImageF& target = c.target;
-    const double white = c.white;
+    const double white = c.metrics.white;
     WriteExr((out / ("perceived_" + v.name + ".exr")).string(), perceived.image);
     WriteExr((out / ("target_" + v.name + ".exr")).string(), target);
     WritePng((out / ("perceived_" + v.name + ".png")).string(), EncodeSrgb8(perceived.image, 1.0 / white));

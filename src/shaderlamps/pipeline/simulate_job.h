@@ -36,13 +36,12 @@ struct SimulateJobReport {
 };
 
 // One viewer through the twin: perceived (the project's reality settings), target (at the
-// global brightness s) and their comparison, with the heat maps and the target's white.
+// global brightness s) and their comparison (with the target's white), with the heat maps.
 struct ViewerComparison {
   SimulationResult perceived;
   ImageF target;
   ViewMetrics metrics;
   ImageF delta_e_map, ratio_map;
-  double white = 1.0;
 };
 ViewerComparison SimulateViewer(const SimulationScene& scene, const std::vector<TrueProjector>& projectors,
                                 const ResolvedAppearance& appearance, const Project& project, const Viewer& viewer,

@@ -23,8 +23,8 @@ double Percentile(std::vector<double> values, double p) {
   return values[k];
 }
 
-}  // namespace
-
+// The white W: the 99th percentile of the target's luminance over the mask's pixels (1 if
+// the mask is empty).
 double TargetWhite(const ImageF& target, const Image8& mask) {
   std::vector<double> luminances;
   for (int y = 0; y < target.height(); ++y) {
@@ -34,6 +34,8 @@ double TargetWhite(const ImageF& target, const Image8& mask) {
   }
   return luminances.empty() ? 1.0 : std::max(Percentile(luminances, 99.0), 1e-12);
 }
+
+}  // namespace
 
 nlohmann::json ViewMetricsToJson(const ViewMetrics& m) {
   return {{"psnr_db", std::isfinite(m.psnr_db) ? m.psnr_db : 999.0}, {"ssim", m.ssim},
@@ -49,7 +51,7 @@ ViewMetrics CompareToTarget(const SimulationResult& perceived, const ImageF& tar
   ViewMetrics m;
   for (uint8_t v : perceived.object_mask.values()) m.object_pixels += v != 0;
   if (m.object_pixels == 0) return m;
-  const double white = TargetWhite(target, perceived.object_mask);
+  const double white = m.white = TargetWhite(target, perceived.object_mask);
 
   ImageF a(w, h, 3), b(w, h, 3);
   for (size_t i = 0; i < a.values().size(); ++i) {

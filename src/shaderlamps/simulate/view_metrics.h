@@ -23,11 +23,8 @@ namespace shaderlamps {
 struct ViewMetrics {
   double psnr_db = 0, ssim = 0, delta_e_mean = 0, delta_e_p95 = 0, seam_score = 0, coverage = 0;
   size_t object_pixels = 0;
+  double white = 1.0;  // W (1 if no object pixel is seen), for previews at the same scale
 };
-
-// The white W above: the 99th percentile of the target's luminance over the mask's pixels
-// (1 if the mask is empty).
-double TargetWhite(const ImageF& target, const Image8& mask);
 
 // The six figures as metrics.json writes them (an infinite PSNR, for identical images, as 999).
 nlohmann::json ViewMetricsToJson(const ViewMetrics& metrics);
