@@ -1,12 +1,17 @@
 // The palace (21k triangles) from a projector at 1024x768 and 1920x1080 on this machine's
 // OpenGL: the bare textured render (albedo only) against the full frame pass (shading with
-// the viewer as shading view, shadow-map lookups, radiance adjustment, blend weights) plus
-// the encoding pass (brightness, response) with the linear frame kept on the GPU. Both
-// include reading the frame back. Issue target: the full pass costs at most 1.3x the bare
-// render.
+// the viewer as shading view, shadow-map lookups, radiance adjustment, blend weights, the
+// response encoding), both reading the frame back. Issue target: the full pass costs at
+// most 1.3x the bare render.
+//
+// The full pass as a live show runs it: the tracked viewer moves every frame, so the
+// specular lobes are shaded anew each time while the view-independent part is kept
+// (RendererOptions::cached_views); and, for comparison, every frame shaded from scratch (no
+// kept part), and a frame whose weights changed (the part redrawn and kept).
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <cmath>
 #include <vector>
 
 #include "shaderlamps/geometry/builtin_objects.h"
@@ -24,6 +29,7 @@ struct PalaceRig {
   Project project;
   std::vector<TriangleMesh> meshes;
   std::unique_ptr<ProjectorRenderer> renderer;
+  std::unique_ptr<ProjectorRenderer> renderer_without_parts;  // cached_views = 0
   PinholeCamera camera;
   Rigid3d pose;
   ImageF weights;
@@ -38,6 +44,10 @@ PalaceRig& Rig(int width) {
     rig->meshes.push_back(MakePalace());
     const ResolvedAppearance appearance = ResolveAppearance(rig->project, {rig->meshes[0].material_names});
     rig->renderer = std::make_unique<ProjectorRenderer>(rig->meshes, std::vector<double>{0.8}, appearance);
+    RendererOptions without_parts;
+    without_parts.cached_views = 0;
+    rig->renderer_without_parts =
+        std::make_unique<ProjectorRenderer>(rig->meshes, std::vector<double>{0.8}, appearance, without_parts);
   }
   if (current != width) {
     Projector projector = rig->project.projectors[0];
@@ -48,6 +58,13 @@ PalaceRig& Rig(int width) {
     current = width;
   }
   return *rig;
+}
+
+// The viewer of frame i: the project's first viewer moved along a 10 cm circle, a new
+// position every frame.
+Vec3d MovingViewer(const PalaceRig& rig, int64_t i) {
+  const double angle = 0.1 * static_cast<double>(i);
+  return rig.project.viewers[0].position + 0.1 * Vec3d(std::cos(angle), std::sin(angle), 0.0);
 }
 
 // The first viewer as the shading view, the projector's response, the rig's weights.
@@ -61,6 +78,7 @@ FrameOptions FrameOptionsFor(const PalaceRig& rig) {
 
 void BM_PalaceBareTexturedRender(benchmark::State& state) {
   PalaceRig& rig = Rig(static_cast<int>(state.range(0)));
+  benchmark::DoNotOptimize(rig.renderer->RenderAlbedo(rig.camera, rig.pose));  // warm-up, see Rig
   for (auto _ : state) benchmark::DoNotOptimize(rig.renderer->RenderAlbedo(rig.camera, rig.pose));
   state.counters["fps"] = benchmark::Counter(1, benchmark::Counter::kIsIterationInvariantRate);
 }
@@ -68,11 +86,45 @@ BENCHMARK(BM_PalaceBareTexturedRender)->Arg(1024)->Arg(1920)->Unit(benchmark::kM
 
 void BM_PalaceFullFramePass(benchmark::State& state) {
   PalaceRig& rig = Rig(static_cast<int>(state.range(0)));
-  const FrameOptions options = FrameOptionsFor(rig);
-  for (auto _ : state) benchmark::DoNotOptimize(rig.renderer->RenderEncodedFrame(rig.camera, rig.pose, options, 2.0));
+  FrameOptions options = FrameOptionsFor(rig);
+  int64_t frame = 0;
+  benchmark::DoNotOptimize(rig.renderer->RenderEncodedFrame(rig.camera, rig.pose, options, 2.0));  // warm-up
+  for (auto _ : state) {
+    options.viewer_position = MovingViewer(rig, ++frame);
+    benchmark::DoNotOptimize(rig.renderer->RenderEncodedFrame(rig.camera, rig.pose, options, 2.0));
+  }
   state.counters["fps"] = benchmark::Counter(1, benchmark::Counter::kIsIterationInvariantRate);
 }
 BENCHMARK(BM_PalaceFullFramePass)->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseRealTime()->ComputeStatistics("min", Min);
+
+void BM_PalaceFullFramePassWithoutKeptPart(benchmark::State& state) {
+  PalaceRig& rig = Rig(static_cast<int>(state.range(0)));
+  FrameOptions options = FrameOptionsFor(rig);
+  int64_t frame = 0;
+  benchmark::DoNotOptimize(rig.renderer_without_parts->RenderEncodedFrame(rig.camera, rig.pose, options, 2.0));
+  for (auto _ : state) {
+    options.viewer_position = MovingViewer(rig, ++frame);
+    benchmark::DoNotOptimize(rig.renderer_without_parts->RenderEncodedFrame(rig.camera, rig.pose, options, 2.0));
+  }
+  state.counters["fps"] = benchmark::Counter(1, benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK(BM_PalaceFullFramePassWithoutKeptPart)->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseRealTime()->ComputeStatistics("min", Min);
+
+// Weights that change every frame (a re-blend): the part is redrawn and kept each time.
+void BM_PalaceFullFramePassNewWeights(benchmark::State& state) {
+  PalaceRig& rig = Rig(static_cast<int>(state.range(0)));
+  FrameOptions options = FrameOptionsFor(rig);
+  ImageF weights = rig.weights;
+  options.weights = &weights;
+  int64_t frame = 0;
+  for (auto _ : state) {
+    weights.at(0, 0) = static_cast<float>(++frame % 2);
+    options.viewer_position = MovingViewer(rig, frame);
+    benchmark::DoNotOptimize(rig.renderer->RenderEncodedFrame(rig.camera, rig.pose, options, 2.0));
+  }
+  state.counters["fps"] = benchmark::Counter(1, benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK(BM_PalaceFullFramePassNewWeights)->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseRealTime()->ComputeStatistics("min", Min);
 
 // The same with the global brightness computed on the CPU from the read-back linear frame,
 // as `shaderlamps render` does for a first frame (upload, encode, read back again).

@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <map>
+#include <memory>
 #include <numeric>
 #include <optional>
 #include <tuple>
@@ -61,9 +63,9 @@ GlTexture UploadTexture(const ImageF& image, GLenum internal_format, bool linear
   return texture;
 }
 
-// Sets the uniforms of response.glsl in `program`, the LUT on texture unit `unit`; the
-// returned texture holds the LUT (none for a gamma response) and must outlive the draw.
-GlTexture SetResponse(const GlProgram& program, const ProjectorResponse& response, GLuint unit) {
+// The response's LUT as a lut_size x 1 RGB texture on unit `unit` (none for a gamma
+// response); it must outlive the draws that use it.
+GlTexture BindResponseLut(const ProjectorResponse& response, GLuint unit) {
   GlTexture lut;
   if (!response.lut.empty()) {
     ImageF table(static_cast<int>(response.lut.size()), 1, 3);
@@ -72,12 +74,17 @@ GlTexture SetResponse(const GlProgram& program, const ProjectorResponse& respons
     }
     lut = UploadTexture(table, GL_RGB32F, false, false);
   }
+  glBindTextureUnit(unit, response.lut.empty() ? 0 : lut.id());
+  return lut;
+}
+
+// Sets the uniforms of response.glsl in `program` (a variant with RESPONSE_LUT equal to
+// !response.lut.empty()), the LUT on texture unit `unit`.
+void SetResponse(const GlProgram& program, const ProjectorResponse& response, GLuint unit) {
   SetFloat(program, "gamma", response.gamma);
   SetFloat(program, "black_level", response.black_level);
   SetInt(program, "lut_size", static_cast<int>(response.lut.size()));
   SetInt(program, "lut", static_cast<int>(unit));
-  glBindTextureUnit(unit, response.lut.empty() ? 0 : lut.id());
-  return lut;
 }
 
 GlTexture MakeTarget(GLenum internal_format, int width, int height) {
@@ -143,6 +150,65 @@ struct ShadowMap {
   double texel_world = 0;  // size of a texel on the scene (bounding sphere diameter / size)
 };
 
+// The view-independent part of one projector view's frame (frame.frag's D and S) with the
+// depth of its visible surface, kept while what it depends on is unchanged: the view
+// (camera and pose), theta_max, the response's maximum intensity and gain, and the weights.
+struct FramePart {
+  PinholeCamera camera;
+  Mat34d proj_from_world = Mat34d::Zero();
+  double theta_max_deg = 0, max_intensity = 0;
+  Vec3d gain = Vec3d::Zero();
+  bool has_weights = false;
+  ImageF weights;  // a copy, compared with the frame's bit for bit
+  bool valid = false;
+  uint64_t last_use = 0;
+
+  GlTexture lights_0, lights_1;  // RGBA32F: D and S_0; S_1..S_3 (more than one light)
+  GlRenderbuffer depth;
+  GlFramebuffer write, read;  // output colour + parts + depth; output colour + depth
+
+  FramePart(const PinholeCamera& view_camera, const Rigid3d& view_pose, int num_lights)
+      : camera(view_camera), proj_from_world(view_pose.ToMatrix3x4()) {
+    const int w = camera.width, h = camera.height;
+    lights_0 = MakeTarget(GL_RGBA32F, w, h);
+    if (num_lights > 1) lights_1 = MakeTarget(GL_RGBA32F, w, h);
+    glNamedRenderbufferStorage(depth.id(), GL_DEPTH_COMPONENT32F, w, h);
+    glNamedFramebufferTexture(write.id(), GL_COLOR_ATTACHMENT1, lights_0.id(), 0);
+    if (num_lights > 1) glNamedFramebufferTexture(write.id(), GL_COLOR_ATTACHMENT2, lights_1.id(), 0);
+    const GLenum buffers[3] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2};
+    glNamedFramebufferDrawBuffers(write.id(), num_lights > 1 ? 3 : 2, buffers);
+    glNamedFramebufferRenderbuffer(write.id(), GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth.id());
+    glNamedFramebufferRenderbuffer(read.id(), GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth.id());
+  }
+  bool IsOf(const PinholeCamera& view_camera, const Rigid3d& view_pose) const {
+    return camera == view_camera && proj_from_world == view_pose.ToMatrix3x4();
+  }
+  // Whether the kept part is this frame's.
+  bool Holds(const FrameOptions& options) const {
+    if (!valid || theta_max_deg != options.theta_max_deg || max_intensity != options.response.max_intensity ||
+        gain != options.response.gain || has_weights != (options.weights != nullptr)) {
+      return false;
+    }
+    return !has_weights || (weights.values().size() == options.weights->values().size() &&
+                            std::memcmp(weights.data(), options.weights->data(), weights.values().size() * sizeof(float)) == 0);
+  }
+  // Records what the part is about to be drawn for.
+  void Keep(const FrameOptions& options) {
+    theta_max_deg = options.theta_max_deg;
+    max_intensity = options.response.max_intensity;
+    gain = options.response.gain;
+    has_weights = options.weights != nullptr;
+    if (has_weights) weights = *options.weights;
+    valid = true;
+  }
+  // The framebuffer to draw mode 1 (write) or 2 (read) into, with `color` as output 0.
+  GLuint Framebuffer(bool write_parts, GLuint color) {
+    const GLuint framebuffer = write_parts ? write.id() : read.id();
+    glNamedFramebufferTexture(framebuffer, GL_COLOR_ATTACHMENT0, color, 0);
+    return framebuffer;
+  }
+};
+
 }  // namespace
 
 struct ProjectorRenderer::Impl {
@@ -152,12 +218,41 @@ struct ProjectorRenderer::Impl {
   ResolvedAppearance appearance;
   Box3d bounds;
   GlProgram coverage{{"mesh.vert"}, {"shading.glsl", "coverage.frag"}};
-  GlProgram frame{{"mesh.vert"}, {"shading.glsl", "response.glsl", "frame.frag"}};
   GlProgram depth{{"mesh.vert"}, {"depth.frag"}};
-  GlProgram albedo{{"mesh.vert"}, {"albedo.frag"}};
-  GlProgram encode{{"fullscreen.vert"}, {"shading.glsl", "response.glsl", "encode.frag"}};
   GlVertexArray empty_vao;
   std::vector<ShadowMap> shadow_maps;  // one per light (depth 0 if no shadows)
+
+  // The albedo, frame and encoding programs come in variants specialised at compile time
+  // (shader.h's defines; frame.frag lists them), compiled on first use and kept: the lights'
+  // definitions are the renderer's, the rest are chosen per material group and frame.
+  ShaderDefines light_defines;
+  std::map<std::pair<std::string, ShaderDefines>, GlProgram> variants;
+  const GlProgram& Variant(const std::vector<std::string>& vertex_files, const std::vector<std::string>& fragment_files,
+                           const ShaderDefines& defines) {
+    auto key = std::make_pair(fragment_files.back(), defines);
+    auto it = variants.find(key);
+    if (it == variants.end()) it = variants.emplace(key, GlProgram(vertex_files, fragment_files, defines)).first;
+    return it->second;
+  }
+  bool HasTexture(size_t m, int material_id) const { return materials[m][material_id]->texture != nullptr; }
+  bool HasSpecular(size_t m, int material_id) const { return !materials[m][material_id]->material.specular.isZero(); }
+  const GlProgram& AlbedoProgram(size_t m, int material_id) {
+    return Variant({"mesh.vert"}, {"albedo.frag"}, {{"HAS_TEXTURE", HasTexture(m, material_id)}});
+  }
+  const GlProgram& FrameProgram(size_t m, int material_id, bool weights, bool encode, bool lut, int part_mode) {
+    ShaderDefines defines = light_defines;
+    defines.insert(defines.end(), {{"HAS_TEXTURE", HasTexture(m, material_id)},
+                                   {"HAS_SPECULAR", HasSpecular(m, material_id)},
+                                   {"HAS_WEIGHTS", weights},
+                                   {"ENCODE_OUTPUT", encode},
+                                   {"RESPONSE_LUT", lut},
+                                   {"PART_MODE", part_mode}});
+    return Variant({"mesh.vert"}, {"shading.glsl", "response.glsl", "frame.frag"}, defines);
+  }
+  const GlProgram& EncodeProgram(bool remap, bool lut) {
+    return Variant({"fullscreen.vert"}, {"shading.glsl", "response.glsl", "encode.frag"},
+                   {{"HAS_REMAP", remap}, {"RESPONSE_LUT", lut}});
+  }
 
   // GL objects kept from frame to frame (a live show renders the same projectors every
   // frame; creating and freeing them per frame costs more than drawing on a CPU driver):
@@ -175,6 +270,41 @@ struct ProjectorRenderer::Impl {
   int weights_width = 0, weights_height = 0;
   GlTexture remap;
   std::optional<PinholeCamera> remap_camera;
+  // The frame parts of the last RendererOptions::cached_views projector views.
+  int max_frame_parts = 0;
+  std::vector<std::unique_ptr<FramePart>> frame_parts;
+  uint64_t frame_count = 0;
+  bool last_frame_reused_part = false;
+  // The kept part of this view, or a new one (replacing the least recently used).
+  FramePart& FramePartOf(const PinholeCamera& camera, const Rigid3d& proj_from_world) {
+    ++frame_count;
+    FramePart* part = nullptr;
+    for (auto& p : frame_parts) {
+      if (p->IsOf(camera, proj_from_world)) part = p.get();
+    }
+    if (part == nullptr) {
+      auto fresh = std::make_unique<FramePart>(camera, proj_from_world, static_cast<int>(shadow_maps.size()));
+      if (static_cast<int>(frame_parts.size()) < max_frame_parts) {
+        frame_parts.push_back(std::move(fresh));
+        part = frame_parts.back().get();
+      } else {
+        auto oldest = std::min_element(frame_parts.begin(), frame_parts.end(),
+                                       [](const auto& a, const auto& b) { return a->last_use < b->last_use; });
+        *oldest = std::move(fresh);
+        part = oldest->get();
+      }
+    }
+    part->last_use = frame_count;
+    return *part;
+  }
+
+  // Calls f(mesh, group) for every group, drawing nothing.
+  template <typename F>
+  void ForEachGroup(F&& f) const {
+    for (size_t m = 0; m < meshes.size(); ++m) {
+      for (const GpuGroup& g : meshes[m].groups) f(m, g);
+    }
+  }
 
   // Draws every group; `per_group(mesh, group)` sets the uniforms before each draw.
   template <typename F>
@@ -195,11 +325,8 @@ struct ProjectorRenderer::Impl {
     SetVec3(program, "albedo", material->material.albedo);
     SetVec3(program, "specular", material->material.specular);
     SetFloat(program, "shininess", material->material.shininess);
-    const GLuint texture = textures[m][material_id].id();
-    const bool has_texture = material->texture != nullptr;
-    SetInt(program, "has_texture", has_texture ? 1 : 0);
     SetInt(program, "albedo_texture", static_cast<int>(unit));
-    glBindTextureUnit(unit, has_texture ? texture : 0);
+    glBindTextureUnit(unit, material->texture != nullptr ? textures[m][material_id].id() : 0);
   }
 };
 
@@ -207,6 +334,8 @@ ProjectorRenderer::ProjectorRenderer(const std::vector<TriangleMesh>& meshes, co
                                      const ResolvedAppearance& appearance, const RendererOptions& options)
     : impl_(std::make_unique<Impl>()) {
   SL_CHECK_EQ(meshes.size(), reflectance.size());
+  SL_CHECK_GE(options.cached_views, 0);
+  impl_->max_frame_parts = options.cached_views;
   SL_CHECK_EQ(meshes.size(), appearance.materials.size());
   impl_->appearance = appearance;
   for (size_t m = 0; m < meshes.size(); ++m) {
@@ -320,6 +449,14 @@ ProjectorRenderer::ProjectorRenderer(const std::vector<TriangleMesh>& meshes, co
     impl_->shadow_maps.push_back(std::move(map));
   }
   SL_CHECK_MSG(impl_->shadow_maps.size() <= 4, "at most 4 virtual lights are rendered, found {}", impl_->shadow_maps.size());
+  int point_bits = 0, shadow_bits = 0;
+  for (size_t i = 0; i < impl_->shadow_maps.size(); ++i) {
+    if (impl_->appearance.lights[i].type == VirtualLight::Type::kPoint) point_bits |= 1 << i;
+    if (impl_->shadow_maps[i].size > 0) shadow_bits |= 1 << i;
+  }
+  impl_->light_defines = {{"NUM_LIGHTS", static_cast<int>(impl_->shadow_maps.size())},
+                          {"LIGHT_POINT_BITS", point_bits},
+                          {"LIGHT_SHADOW_BITS", shadow_bits}};
 }
 
 ProjectorRenderer::~ProjectorRenderer() = default;
@@ -405,18 +542,27 @@ Coverage ProjectorRenderer::RenderCoverage(const PinholeCamera& camera, const Ri
 }
 
 void ProjectorRenderer::DrawLinearFrame(const PinholeCamera& camera_in, const Rigid3d& proj_from_world,
-                                        const FrameOptions& options, int k, unsigned framebuffer,
+                                        const FrameOptions& options, int k, const DrawTarget& target,
                                         std::optional<double> encode_brightness) {
   const PinholeCamera camera = camera_in.Scaled(k, k * camera_in.width, k * camera_in.height);
   const int w = camera.width, h = camera.height;
   double near = 0, far = 0;
   DepthRangeForBounds(proj_from_world, impl_->bounds, &near, &far);
   const GlCameraMatrices matrices = MakeGlCameraMatrices(camera, proj_from_world, near, far);
-
   const bool has_weights = options.weights != nullptr;
   if (has_weights) {
     const ImageF& image = *options.weights;
     SL_CHECK(image.width() == camera_in.width && image.height() == camera_in.height && image.channels() == 1);
+  }
+
+  // Part mode (frame.frag): 0 without kept parts (or with supersampling), 2 where this view's
+  // kept part holds for this frame, 1 (shade all and keep the part) otherwise.
+  FramePart* part = k == 1 && impl_->max_frame_parts > 0 ? &impl_->FramePartOf(camera, proj_from_world) : nullptr;
+  const int part_mode = part == nullptr ? 0 : part->Holds(options) ? 2 : 1;
+  impl_->last_frame_reused_part = part_mode == 2;
+  if (part_mode == 1) part->Keep(options);
+  if (has_weights && part_mode != 2) {
+    const ImageF& image = *options.weights;
     if (impl_->weights_width != image.width() || impl_->weights_height != image.height()) {
       impl_->weights = UploadTexture(image, GL_R32F, false, false);
       impl_->weights_width = image.width();
@@ -425,57 +571,78 @@ void ProjectorRenderer::DrawLinearFrame(const PinholeCamera& camera_in, const Ri
       UploadInto(image, impl_->weights);
     }
   }
-  const GlTexture& weights = impl_->weights;
-  const GlProgram& program = impl_->frame;
-  program.Use();
-  SetMatrix(program, "clip_from_world", matrices.ClipFromWorld());
-  SetVec3(program, "viewer_position", options.viewer_position);
-  SetVec3(program, "ambient", impl_->appearance.ambient);
-  SetVec3(program, "projector_centre", proj_from_world.InverseOrigin());
-  SetFloat(program, "cos_theta_max", std::cos(options.theta_max_deg * M_PI / 180.0));
-  SetFloat(program, "max_intensity", options.response.max_intensity);
-  SetVec3(program, "gain", options.response.gain);
-  SetInt(program, "has_weights", has_weights ? 1 : 0);
-  SetInt(program, "weight_texture", 1);
-  SetInt(program, "supersampling", k);
-  glBindTextureUnit(1, has_weights ? weights.id() : 0);
-  SetInt(program, "encode_output", encode_brightness ? 1 : 0);
-  SetFloat(program, "brightness", encode_brightness.value_or(1.0));
-  const GlTexture lut = SetResponse(program, options.response, 6);
-  const auto& lights = impl_->appearance.lights;
-  SetInt(program, "num_lights", static_cast<int>(lights.size()));
-  // Every shadow sampler gets its own unit (2..5) even when unused: a unit must not hold
-  // samplers of two types.
-  for (int i = 0; i < 4; ++i) SetInt(program, fmt::format("light_shadow_map[{}]", i), 2 + i);
-  for (size_t i = 0; i < lights.size(); ++i) {
-    const std::string index = fmt::format("[{}]", i);
-    SetInt(program, "light_is_point" + index, lights[i].type == VirtualLight::Type::kPoint ? 1 : 0);
-    SetVec3(program, "light_position" + index, lights[i].position);
-    SetVec3(program, "light_direction" + index, lights[i].direction);
-    SetVec3(program, "light_intensity" + index, lights[i].intensity);
+  const bool lut = !options.response.lut.empty();
+  const auto program_of = [&](size_t m, const GpuGroup& g) -> const GlProgram& {
+    return impl_->FrameProgram(m, g.material_id, has_weights, encode_brightness.has_value(), lut, part_mode);
+  };
+  // The frame's uniforms, in every variant the groups use.
+  const GlTexture response_lut = BindResponseLut(options.response, 6);
+  std::vector<const GlProgram*> used;
+  impl_->ForEachGroup([&](size_t m, const GpuGroup& g) {
+    const GlProgram& program = program_of(m, g);
+    if (std::find(used.begin(), used.end(), &program) != used.end()) return;
+    used.push_back(&program);
+    SetMatrix(program, "clip_from_world", matrices.ClipFromWorld());
+    SetVec3(program, "viewer_position", options.viewer_position);
+    SetVec3(program, "ambient", impl_->appearance.ambient);
+    SetVec3(program, "projector_centre", proj_from_world.InverseOrigin());
+    SetFloat(program, "cos_theta_max", std::cos(options.theta_max_deg * M_PI / 180.0));
+    SetFloat(program, "max_intensity", options.response.max_intensity);
+    SetVec3(program, "gain", options.response.gain);
+    SetInt(program, "weight_texture", 1);
+    SetInt(program, "supersampling", k);
+    SetFloat(program, "brightness", encode_brightness.value_or(1.0));
+    SetResponse(program, options.response, 6);
+    SetInt(program, "part_lights_0", 7);
+    SetInt(program, "part_lights_1", 8);
+    // Every shadow sampler gets its own unit (2..5) even when unused: a unit must not hold
+    // samplers of two types.
+    for (int i = 0; i < 4; ++i) SetInt(program, fmt::format("light_shadow_map[{}]", i), 2 + i);
+    const auto& lights = impl_->appearance.lights;
+    for (size_t i = 0; i < lights.size(); ++i) {
+      const std::string index = fmt::format("[{}]", i);
+      SetVec3(program, "light_position" + index, lights[i].position);
+      SetVec3(program, "light_direction" + index, lights[i].direction);
+      SetVec3(program, "light_intensity" + index, lights[i].intensity);
+      const ShadowMap& map = impl_->shadow_maps[i];
+      SetMatrix(program, "light_clip_from_world" + index, map.size > 0 ? map.clip_from_world : Mat4d::Identity());
+      SetFloat(program, "shadow_texel" + index, map.size > 0 ? 1.0 / map.size : 0.0);
+      SetFloat(program, "shadow_normal_offset" + index, ShadowNormalOffset(i));
+    }
+  });
+  glBindTextureUnit(1, has_weights ? impl_->weights.id() : 0);
+  for (size_t i = 0; i < impl_->shadow_maps.size(); ++i) {
     const ShadowMap& map = impl_->shadow_maps[i];
-    SetInt(program, "light_has_shadow" + index, map.size > 0 ? 1 : 0);
-    SetMatrix(program, "light_clip_from_world" + index, map.size > 0 ? map.clip_from_world : Mat4d::Identity());
-    SetFloat(program, "shadow_texel" + index, map.size > 0 ? 1.0 / map.size : 0.0);
-    SetFloat(program, "shadow_normal_offset" + index, ShadowNormalOffset(i));
-    SetInt(program, "light_shadow_map" + index, static_cast<int>(2 + i));
     glBindTextureUnit(static_cast<GLuint>(2 + i), map.size > 0 ? map.depth.id() : 0);
   }
-  glBindFramebuffer(GL_FRAMEBUFFER, framebuffer);
+  glBindTextureUnit(7, part_mode == 2 ? part->lights_0.id() : 0);
+  glBindTextureUnit(8, part_mode == 2 ? part->lights_1.id() : 0);
+
+  glBindFramebuffer(GL_FRAMEBUFFER, part == nullptr ? target.framebuffer : part->Framebuffer(part_mode == 1, target.color));
   glViewport(0, 0, w, h);
   glEnable(GL_DEPTH_TEST);
+  // The parts need no clearing: mode 2 reads them only where the depth test passes, where
+  // mode 1 wrote them.
+  if (part_mode == 1) {
+    const float one = 1.0f;
+    glClearNamedFramebufferfv(part->write.id(), GL_DEPTH, 0, &one);
+  }
   // Depth pre-pass: the nearest surface's depth first, colour masked, so that the frame
   // shader then runs once per pixel (depth equal) instead of once per overlapping fragment.
-  glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
-  glDepthFunc(GL_LESS);
-  impl_->depth.Use();
-  SetMatrix(impl_->depth, "clip_from_world", matrices.ClipFromWorld());
-  impl_->DrawAll([](size_t, const GpuGroup&) {});
-  glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+  // A kept part comes with its depth.
+  if (part_mode != 2) {
+    glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
+    glDepthFunc(GL_LESS);
+    impl_->depth.Use();
+    SetMatrix(impl_->depth, "clip_from_world", matrices.ClipFromWorld());
+    impl_->DrawAll([](size_t, const GpuGroup&) {});
+    glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+  }
   glDepthMask(GL_FALSE);
   glDepthFunc(GL_EQUAL);
-  program.Use();
   impl_->DrawAll([&](size_t m, const GpuGroup& g) {
+    const GlProgram& program = program_of(m, g);
+    program.Use();
     SetFloat(program, "reflectance", impl_->meshes[m].reflectance);
     impl_->BindMaterial(program, m, g.material_id, 0);
   });
@@ -489,7 +656,7 @@ ImageF ProjectorRenderer::RenderLinearFrame(const PinholeCamera& camera_in, cons
   const int k = std::max(1, options.supersampling);
   const int w = camera_in.width * k, h = camera_in.height * k;
   RenderTarget& target = impl_->ClearedTarget(GL_RGBA32F, w, h);
-  DrawLinearFrame(camera_in, proj_from_world, options, k, target.framebuffer.id(), std::nullopt);
+  DrawLinearFrame(camera_in, proj_from_world, options, k, {target.color.id(), target.framebuffer.id()}, std::nullopt);
   if (k == 1) return ReadTexture<float>(target.color, w, h, 3, GL_RGB, GL_FLOAT);
   const ImageF rgba = ReadTexture<float>(target.color, w, h, 4, GL_RGBA, GL_FLOAT);
   // Box filter k x k samples into one pixel.
@@ -508,11 +675,11 @@ Image16 ProjectorRenderer::RenderEncodedFrame(const PinholeCamera& camera, const
   if (camera.distortion.IsZero()) {
     // One pass: the frame shader encodes its own output.
     RenderTarget& target = impl_->ClearedTarget(GL_RGBA16, camera.width, camera.height);
-    DrawLinearFrame(camera, proj_from_world, options, 1, target.framebuffer.id(), brightness);
+    DrawLinearFrame(camera, proj_from_world, options, 1, {target.color.id(), target.framebuffer.id()}, brightness);
     return ReadTexture<uint16_t>(target.color, camera.width, camera.height, 3, GL_RGB, GL_UNSIGNED_SHORT);
   }
   RenderTarget& target = impl_->ClearedTarget(GL_RGBA32F, camera.width, camera.height);
-  DrawLinearFrame(camera, proj_from_world, options, 1, target.framebuffer.id(), std::nullopt);
+  DrawLinearFrame(camera, proj_from_world, options, 1, {target.color.id(), target.framebuffer.id()}, std::nullopt);
   // The encoding samples the linear frame between texels where it pre-distorts for the
   // lens, so with filtering; the kept target goes back to nearest for its other uses.
   glTextureParameteri(target.color.id(), GL_TEXTURE_MIN_FILTER, GL_LINEAR);
@@ -554,12 +721,12 @@ Image16 ProjectorRenderer::EncodeTexture(unsigned source_texture, const PinholeC
   RenderTarget& encode_target = impl_->ClearedTarget(GL_RGBA16, w, h);
   const GlTexture& target = encode_target.color;
   const GlFramebuffer& framebuffer = encode_target.framebuffer;
-  const GlProgram& program = impl_->encode;
+  const GlProgram& program = impl_->EncodeProgram(distorted, !response.lut.empty());
   program.Use();
   SetInt(program, "linear_frame", 0);
   SetFloat(program, "brightness", brightness);
-  const GlTexture lut = SetResponse(program, response, 1);
-  SetInt(program, "has_remap", distorted ? 1 : 0);
+  const GlTexture lut = BindResponseLut(response, 1);
+  SetResponse(program, response, 1);
   SetInt(program, "remap", 2);
   glBindTextureUnit(0, source_texture);
   glBindTextureUnit(2, distorted ? remap.id() : 0);
@@ -572,6 +739,8 @@ Image16 ProjectorRenderer::EncodeTexture(unsigned source_texture, const PinholeC
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
   return ReadTexture<uint16_t>(target, w, h, 3, GL_RGB, GL_UNSIGNED_SHORT);
 }
+
+bool ProjectorRenderer::LastFrameReusedPart() const { return impl_->last_frame_reused_part; }
 
 double ProjectorRenderer::ShadowNormalOffset(size_t light) const {
   const ShadowMap& map = impl_->shadow_maps.at(light);
@@ -588,13 +757,15 @@ ImageF ProjectorRenderer::RenderAlbedo(const PinholeCamera& camera, const Rigid3
   DepthRangeForBounds(proj_from_world, impl_->bounds, &near, &far);
   const GlCameraMatrices matrices = MakeGlCameraMatrices(camera, proj_from_world, near, far);
   RenderTarget& target = impl_->ClearedTarget(GL_RGBA32F, w, h);
-  const GlProgram& program = impl_->albedo;
-  program.Use();
-  SetMatrix(program, "clip_from_world", matrices.ClipFromWorld());
   glBindFramebuffer(GL_FRAMEBUFFER, target.framebuffer.id());
   glViewport(0, 0, w, h);
   glEnable(GL_DEPTH_TEST);
-  impl_->DrawAll([&](size_t m, const GpuGroup& g) { impl_->BindMaterial(program, m, g.material_id, 0); });
+  impl_->DrawAll([&](size_t m, const GpuGroup& g) {
+    const GlProgram& program = impl_->AlbedoProgram(m, g.material_id);
+    program.Use();
+    SetMatrix(program, "clip_from_world", matrices.ClipFromWorld());
+    impl_->BindMaterial(program, m, g.material_id, 0);
+  });
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
   return ReadTexture<float>(target.color, w, h, 3, GL_RGB, GL_FLOAT);
 }

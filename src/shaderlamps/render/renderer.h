@@ -30,6 +30,15 @@ struct FrameOptions {
 struct RendererOptions {
   // Texels per side of each light's shadow map, which frames the scene's bounding sphere.
   int shadow_map_size = 4096;
+  // Projector views (camera and pose) whose frame keeps its view-independent part on the GPU:
+  // everything but the specular lobes (diffuse shading, shadows, radiance adjustment,
+  // weights), 16 bytes per pixel (32 with more than one light) and the depth. A frame of a
+  // kept view that differs only in the viewer position or the brightness (a tracked viewer in
+  // a live show) then draws only the lobes and the encoding; a change of the weights (compared
+  // bit for bit), theta_max or the response's maximum intensity or gain redraws the part.
+  // Least recently used views make room; 0 draws everything every frame. Not with
+  // supersampling.
+  int cached_views = 4;
 };
 
 class ProjectorRenderer {
@@ -59,6 +68,10 @@ class ProjectorRenderer {
   Image16 RenderEncodedFrame(const PinholeCamera& camera, const Rigid3d& proj_from_world,
                              const FrameOptions& options, double brightness);
 
+  // Whether the last frame drawn (RenderLinearFrame, RenderEncodedFrame) used its view's kept
+  // view-independent part (RendererOptions::cached_views) instead of shading it.
+  bool LastFrameReusedPart() const;
+
   // The world distance a shadow lookup moves a point along its normal for light `i` (0 for a
   // light without shadows). CPU shadow tests that should agree with the renderer use the same.
   double ShadowNormalOffset(size_t light) const;
@@ -72,10 +85,17 @@ class ProjectorRenderer {
   ImageF RenderAlbedo(const PinholeCamera& camera, const Rigid3d& proj_from_world);
 
  private:
-  // Draws the frame pass into `framebuffer` (colour and depth, cleared) at k x the camera's
-  // resolution: linear values, or drive values encoded with this brightness.
+  // Where a frame is drawn: a colour texture and a framebuffer with it as colour 0 and a
+  // depth buffer, both cleared.
+  struct DrawTarget {
+    unsigned color;
+    unsigned framebuffer;
+  };
+  // Draws the frame pass into `target` at k x the camera's resolution: linear values, or
+  // drive values encoded with this brightness. With a kept view-independent part
+  // (RendererOptions::cached_views) it draws into the part's framebuffers with `target.color`.
   void DrawLinearFrame(const PinholeCamera& camera, const Rigid3d& proj_from_world, const FrameOptions& options,
-                       int k, unsigned framebuffer, std::optional<double> encode_brightness);
+                       int k, const DrawTarget& target, std::optional<double> encode_brightness);
   // The encoding pass reading the linear frame from a GL texture name.
   Image16 EncodeTexture(unsigned source_texture, const PinholeCamera& camera, double brightness,
                         const ProjectorResponse& response);

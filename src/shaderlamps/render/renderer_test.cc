@@ -298,6 +298,79 @@ TEST(ProjectorRenderer, EncodedFrameOnTheGpuEqualsTheTwoStepPath) {
   EXPECT_LE(worst, 2);  // of 65535: the float target vs the uploaded RGB32F copy
 }
 
+// Frames drawn with a kept view-independent part equal frames shaded from scratch (a
+// renderer keeping none), through a moving viewer, weights changed in place, a new theta_max,
+// two projector views taking turns in one slot, and three lights (point and directional,
+// with and without shadows, so that both part textures are used).
+TEST(ProjectorRenderer, KeptPartFramesEqualFramesShadedFromScratch) {
+  Context();
+  auto scene = LoadScene("vase_2proj.json");
+  VirtualLight directional;
+  directional.type = VirtualLight::Type::kDirectional;
+  directional.direction = Vec3d(0.3, 0.6, -0.7).normalized();
+  directional.intensity = Vec3d(0.4, 0.4, 0.5);
+  VirtualLight unshadowed;
+  unshadowed.position = Vec3d(-0.7, -0.9, 0.4);
+  unshadowed.intensity = Vec3d(0.2, 0.25, 0.2);
+  unshadowed.shadows = false;
+  scene->appearance.lights.push_back(directional);
+  scene->appearance.lights.push_back(unshadowed);
+  RendererOptions options_kept;
+  options_kept.cached_views = 1;
+  options_kept.shadow_map_size = 1024;
+  RendererOptions options_scratch = options_kept;
+  options_scratch.cached_views = 0;
+  ProjectorRenderer kept(scene->meshes, scene->reflectance, scene->appearance, options_kept);
+  ProjectorRenderer scratch(scene->meshes, scene->reflectance, scene->appearance, options_scratch);
+
+  Projector second = scene->project.projectors[1];
+  second.Resize(160);
+  ImageF weights(scene->camera.width, scene->camera.height, 1, 1.0f);
+  FrameOptions options = ViewerFrameOptions(*scene);
+  options.weights = &weights;
+  struct Step {
+    const char* what;
+    bool reuses;
+  };
+  const std::vector<Step> steps = {{"first frame", false},      {"viewer moved", true},   {"viewer moved again", true},
+                                   {"weights changed", false},  {"viewer moved", true},   {"theta_max changed", false},
+                                   {"other projector", false},  {"first projector", false}, {"viewer moved", true}};
+  double worst_linear = 0;
+  int worst_drive = 0;
+  for (size_t k = 0; k < steps.size(); ++k) {
+    const std::string what = steps[k].what;
+    options.viewer_position = scene->project.viewers[0].position + Vec3d(0.05 * k, -0.03 * k, 0.02 * k);
+    if (what == "weights changed") {
+      for (int x = 0; x < weights.width(); ++x) weights.at(x, weights.height() / 2) = 0.25f;
+    }
+    if (what == "theta_max changed") options.theta_max_deg = 50;
+    const bool other = what == "other projector";
+    const PinholeCamera& camera = other ? *second.intrinsics : scene->camera;
+    const Rigid3d& pose = other ? *second.proj_from_world : scene->proj_from_world;
+    const ImageF expected = scratch.RenderLinearFrame(camera, pose, options);
+    const ImageF actual = kept.RenderLinearFrame(camera, pose, options);
+    EXPECT_EQ(kept.LastFrameReusedPart(), steps[k].reuses) << k << ": " << what;
+    EXPECT_FALSE(scratch.LastFrameReusedPart());
+    double peak = 0;
+    for (float v : expected.values()) peak = std::max(peak, double(v));
+    ASSERT_GT(peak, 0.0);
+    for (size_t i = 0; i < actual.values().size(); ++i) {
+      worst_linear = std::max(worst_linear, std::abs(double(actual.values()[i]) - expected.values()[i]) / peak);
+    }
+    // The one-pass encoded frame goes through the same part (reused from the linear frame).
+    const Image16 drive_expected = scratch.RenderEncodedFrame(camera, pose, options, 1.0 / peak);
+    const Image16 drive_actual = kept.RenderEncodedFrame(camera, pose, options, 1.0 / peak);
+    EXPECT_TRUE(kept.LastFrameReusedPart()) << k << ": " << what;
+    for (size_t i = 0; i < drive_actual.values().size(); ++i) {
+      worst_drive = std::max(worst_drive, std::abs(int(drive_actual.values()[i]) - int(drive_expected.values()[i])));
+    }
+  }
+  std::printf("kept part vs shaded from scratch: largest linear difference %.2g of the peak, drive %d of 65535\n",
+              worst_linear, worst_drive);
+  EXPECT_LE(worst_linear, 1e-5);
+  EXPECT_LE(worst_drive, 2);
+}
+
 TEST(GlProgram, MissingShaderIsNamed) {
   Context();
   try {
@@ -318,13 +391,13 @@ TEST(GlProgram, CompileAndLinkErrorsNameTheFileAndLine) {
       {"needs_input.frag", "in vec3 v_never_written;\nout vec4 colour;\nvoid main() { colour = vec4(v_never_written, 1.0); }\n"},
   };
   try {
-    GlProgram program({"plain.vert"}, {"prelude.glsl", "broken.frag"}, sources);
+    GlProgram program({"plain.vert"}, {"prelude.glsl", "broken.frag"}, {}, sources);
     FAIL() << "compiled a broken shader";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("broken.frag:3"), std::string::npos) << e.what();
   }
   try {
-    GlProgram program({"plain.vert"}, {"prelude.glsl", "needs_input.frag"}, sources);
+    GlProgram program({"plain.vert"}, {"prelude.glsl", "needs_input.frag"}, {}, sources);
     FAIL() << "linked a fragment input no vertex shader writes";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("link error (plain.vert + prelude.glsl+needs_input.frag)"), std::string::npos)

@@ -56,12 +56,25 @@ std::string InfoLog(GLuint object, GetIv get_iv, GetLog get_log) {
   return log.c_str();
 }
 
-GLuint Compile(GLenum stage, const std::vector<std::string>& files, const std::vector<EmbeddedFile>& sources) {
+// The first file's text with the definitions after its #version line (which must come
+// first in GLSL), then a #line that gives its next line number 2 again.
+std::string WithDefines(const std::string& text, const ShaderDefines& defines) {
+  if (defines.empty()) return text;
+  std::string lines;
+  for (const auto& [name, value] : defines) lines += fmt::format("#define {} {}\n", name, value);
+  if (text.rfind("#version", 0) != 0) return lines + "#line 1 0\n" + text;
+  const size_t end = text.find('\n');
+  if (end == std::string::npos) return text + "\n" + lines;
+  return text.substr(0, end + 1) + lines + "#line 2 0\n" + text.substr(end + 1);
+}
+
+GLuint Compile(GLenum stage, const std::vector<std::string>& files, const ShaderDefines& defines,
+               const std::vector<EmbeddedFile>& sources) {
   std::vector<std::string> texts;
   for (size_t i = 0; i < files.size(); ++i) {
     // Every file after the first numbers its lines from i * kLinesPerFile + 1.
     std::string text = i > 0 ? fmt::format("#line {} {}\n", i * kLinesPerFile + 1, i) : std::string();
-    text.append(Find(files[i], sources));
+    text.append(i == 0 ? WithDefines(Find(files[i], sources), defines) : std::string(Find(files[i], sources)));
     texts.push_back(std::move(text));
   }
   std::vector<const char*> pointers;
@@ -82,11 +95,11 @@ GLuint Compile(GLenum stage, const std::vector<std::string>& files, const std::v
 }  // namespace
 
 GlProgram::GlProgram(const std::vector<std::string>& vertex_files, const std::vector<std::string>& fragment_files,
-                     const std::vector<EmbeddedFile>& sources) {
-  const GLuint vertex = Compile(GL_VERTEX_SHADER, vertex_files, sources);
+                     const ShaderDefines& defines, const std::vector<EmbeddedFile>& sources) {
+  const GLuint vertex = Compile(GL_VERTEX_SHADER, vertex_files, defines, sources);
   GLuint fragment = 0;
   try {
-    fragment = Compile(GL_FRAGMENT_SHADER, fragment_files, sources);
+    fragment = Compile(GL_FRAGMENT_SHADER, fragment_files, defines, sources);
   } catch (...) {
     glDeleteShader(vertex);
     throw;

@@ -1,10 +1,12 @@
 // GLSL programs from the shader files embedded at build time (render/shaders/*.vert, *.frag,
 // *.glsl; cmake/EmbedShaders.cmake). A stage may be several files concatenated (a shared
-// *.glsl first); compile and link errors name the shader file and line.
+// *.glsl first); compile and link errors name the shader file and line. Preprocessor
+// definitions select a variant of a program (a shader specialised at compile time).
 #pragma once
 
 #include <string>
 #include <unordered_map>
+#include <utility>
 #include <vector>
 
 #include "shaderlamps/core/embedded_file.h"
@@ -15,12 +17,16 @@ namespace shaderlamps {
 // Every embedded shader file (generated source).
 const std::vector<EmbeddedFile>& EmbeddedShaderSources();
 
+// "#define NAME VALUE" lines, given to both stages right after the first file's #version
+// line (line numbers in errors stay those of the files).
+using ShaderDefines = std::vector<std::pair<std::string, int>>;
+
 class GlProgram {
  public:
   // Throws std::runtime_error "frame.frag:12: error: ..." on compile or link errors, or if a
   // file is not among `sources` (the embedded shader files unless a test passes others).
   GlProgram(const std::vector<std::string>& vertex_files, const std::vector<std::string>& fragment_files,
-            const std::vector<EmbeddedFile>& sources = EmbeddedShaderSources());
+            const ShaderDefines& defines = {}, const std::vector<EmbeddedFile>& sources = EmbeddedShaderSources());
   ~GlProgram();
   GlProgram(GlProgram&& other) noexcept;
   GlProgram& operator=(GlProgram&& other) noexcept;

@@ -1,13 +1,31 @@
 // Frame pass: virtual appearance (shading view = the viewer) x radiance adjustment x blend
 // weight, as the unscaled linear value v (global scale s = 1); encode.frag applies s and the
-// projector's response, or this pass does (encode_output) when the lens needs no
+// projector's response, or this pass does (ENCODE_OUTPUT) when the lens needs no
 // pre-distortion. Built after shading.glsl and response.glsl.
+//
+// v splits into a view-independent part and the specular lobes, which alone follow the viewer
+// (shading.glsl's terms, regrouped; E_l = I_l e_l, e_l = 1 / d_l^2 for a point light, 1 for
+// a directional one):
+//   v   = D + sum_l S_l * (specular * I_l / gain) * SpecularLobe_l
+//   D   = a / gain * (ambient * base + sum_l F_l * E_l * base / pi)
+//   S_l = a * F_l * e_l,   a = w * RadianceAdjustment / I_max,   F_l = LightFactor_l
+// A live show whose viewer moves keeps D and S (the view-independent part) per projector on
+// the GPU and redraws only the lobes.
+//
+// One program per variant, the renderer defining (0 or 1 unless said):
+//   NUM_LIGHTS (0..4), LIGHT_POINT_BITS, LIGHT_SHADOW_BITS  the renderer's lights, bit i for light i
+//   HAS_TEXTURE, HAS_SPECULAR                               the material group's
+//   HAS_WEIGHTS, ENCODE_OUTPUT                              the frame's
+//   PART_MODE  0: shade everything; 1: shade everything and also write D and S (outputs 1, 2);
+//              2: read D and S (written by mode 1 for this projector view), add the lobes
+// and response.glsl's RESPONSE_LUT. A CPU driver such as llvmpipe runs both sides of every
+// branch under a mask, so what a variant leaves out costs nothing, where a uniform branch
+// would cost both sides.
 in vec3 v_position;
 in vec3 v_normal;
 in vec2 v_uv;
 
 uniform vec3 albedo;
-uniform bool has_texture;
 uniform sampler2D albedo_texture;
 uniform vec3 specular;
 uniform float shininess;
@@ -16,12 +34,9 @@ uniform vec3 viewer_position;
 uniform vec3 ambient;
 
 const int kMaxLights = 4;
-uniform int num_lights;
-uniform int light_is_point[kMaxLights];
 uniform vec3 light_position[kMaxLights];
 uniform vec3 light_direction[kMaxLights];
 uniform vec3 light_intensity[kMaxLights];
-uniform int light_has_shadow[kMaxLights];
 uniform mat4 light_clip_from_world[kMaxLights];
 uniform sampler2DShadow light_shadow_map[kMaxLights];
 uniform float shadow_texel[kMaxLights];
@@ -31,20 +46,42 @@ uniform vec3 projector_centre;
 uniform float cos_theta_max;
 uniform float max_intensity;
 uniform vec3 gain;
-uniform bool has_weights;
 uniform int supersampling;
 uniform sampler2D weight_texture;
-uniform bool encode_output;  // write drive values Encode(s v) instead of v
-uniform float brightness;    // s, when encode_output
+uniform float brightness;  // s, with ENCODE_OUTPUT
+uniform sampler2D part_lights_0;  // mode 2: D (rgb), S_0 (a)
+uniform sampler2D part_lights_1;  // mode 2: S_1, S_2, S_3
 
 layout(location = 0) out vec4 out_linear;
+#if PART_MODE == 1
+layout(location = 1) out vec4 out_part_0;
+#if NUM_LIGHTS > 1
+layout(location = 2) out vec4 out_part_1;
+#endif
+#endif
+
+bool LightIsPoint(int i) { return ((LIGHT_POINT_BITS >> i) & 1) != 0; }
+bool LightHasShadow(int i) { return ((LIGHT_SHADOW_BITS >> i) & 1) != 0; }
+
+// The unit direction from the fragment to light i.
+vec3 DirectionToLight(int i) {
+  return LightIsPoint(i) ? normalize(light_position[i] - v_position) : -normalize(light_direction[i]);
+}
+
+// Light i's irradiance E_l at the fragment (before n.l) is light_intensity[i] times this:
+// 1 / d^2 for a point light, 1 for a directional one.
+float IrradianceScale(int i) {
+  if (!LightIsPoint(i)) return 1.0;
+  vec3 to_light = light_position[i] - v_position;
+  return 1.0 / max(dot(to_light, to_light), 1e-12);
+}
 
 // Percentage-closer filtering: 2 x 2 hardware-bilinear comparison taps half a texel apart,
 // a tent filter over 3 x 3 texels (soft, filtered shadow edges at a quarter of the lookups
 // of a 3 x 3 tap kernel). Normal-offset lookup: the point is moved along the normal by a
 // few texels so that a sloped surface does not shadow itself between the taps (acne).
 float ShadowVisibility(int i, vec3 point, vec3 normal) {
-  if (light_has_shadow[i] == 0) return 1.0;
+  if (!LightHasShadow(i)) return 1.0;
   vec4 clip = light_clip_from_world[i] * vec4(point + shadow_normal_offset[i] * normal, 1.0);
   vec3 ndc = clip.xyz / clip.w;
   vec3 coord = ndc * 0.5 + 0.5;
@@ -56,45 +93,106 @@ float ShadowVisibility(int i, vec3 point, vec3 normal) {
                  texture(light_shadow_map[i], vec3(coord.xy + vec2(h, h), coord.z)));
 }
 
+// Light i's specular term of v for its view-independent factor S_i (0 without specular).
+vec3 LobeTerm(int i, float s_i, vec3 n, vec3 to_viewer) {
+#if HAS_SPECULAR
+  return s_i * (specular * light_intensity[i] / gain) * SpecularLobe(n, to_viewer, DirectionToLight(i), shininess);
+#else
+  return vec3(0.0);
+#endif
+}
+
+// The lights' specular terms. Each light is called with a constant index and the calls past
+// NUM_LIGHTS are constant-false, so every light keeps only its own code (a loop, even of
+// constant length, was measured slower on llvmpipe).
+vec3 Lobes(float s[kMaxLights], vec3 n, vec3 to_viewer) {
+  vec3 sum = vec3(0.0);
+  if (NUM_LIGHTS > 0) sum += LobeTerm(0, s[0], n, to_viewer);
+  if (NUM_LIGHTS > 1) sum += LobeTerm(1, s[1], n, to_viewer);
+  if (NUM_LIGHTS > 2) sum += LobeTerm(2, s[2], n, to_viewer);
+  if (NUM_LIGHTS > 3) sum += LobeTerm(3, s[3], n, to_viewer);
+  return sum;
+}
+
+// Light i's view-independent contributions: its diffuse radiance to `diffuse`, its S_i
+// (`scale` = w * adjustment / I_max) to s_i.
+void AddLight(int i, vec3 n, vec3 base, float scale, inout vec3 diffuse, inout float s_i) {
+  float factor = LightFactor(n, DirectionToLight(i), ShadowVisibility(i, v_position, n));
+  diffuse += factor * IrradianceScale(i) * light_intensity[i] * (base / kPi);
+  s_i = scale * factor * IrradianceScale(i);
+}
+
+void Output(vec3 v) {
+#if ENCODE_OUTPUT
+  out_linear = EncodeScaled(v, brightness);
+#else
+  out_linear = vec4(v, 1.0);
+#endif
+}
+
+#if PART_MODE == 2
+
 void main() {
-  // Early outs first, cheapest first (a CPU driver shades every fragment): back faces,
-  // blend weight 0 (another projector lights the point) and theta_p beyond theta_max give 0.
+  vec4 part_0 = texelFetch(part_lights_0, ivec2(gl_FragCoord.xy), 0);
+  vec3 v = part_0.rgb;
+#if HAS_SPECULAR
+  vec4 part_1 = NUM_LIGHTS > 1 ? texelFetch(part_lights_1, ivec2(gl_FragCoord.xy), 0) : vec4(0.0);
+  float s[kMaxLights] = float[](part_0.a, part_1.r, part_1.g, part_1.b);
+  v += Lobes(s, normalize(v_normal), normalize(viewer_position - v_position));
+#endif
+  Output(v);
+}
+
+#else
+
+void WriteParts(vec3 d, float s[kMaxLights]) {
+#if PART_MODE == 1
+  out_part_0 = vec4(d, s[0]);
+#if NUM_LIGHTS > 1
+  out_part_1 = vec4(s[1], s[2], s[3], 0.0);
+#endif
+#endif
+}
+
+void main() {
+  float s[kMaxLights] = float[](0.0, 0.0, 0.0, 0.0);
+  // Early outs first, cheapest first (a GPU skips the rest; a CPU driver shades every
+  // fragment anyway): back faces, blend weight 0 (another projector lights the point) and
+  // theta_p beyond theta_max give 0.
   if (!gl_FrontFacing) {
-    out_linear = vec4(0.0);
+    WriteParts(vec3(0.0), s);
+    Output(vec3(0.0));
     return;
   }
-  float weight = has_weights ? texelFetch(weight_texture, ivec2(gl_FragCoord.xy) / supersampling, 0).r : 1.0;
+#if HAS_WEIGHTS
+  float weight = texelFetch(weight_texture, ivec2(gl_FragCoord.xy) / supersampling, 0).r;
+#else
+  float weight = 1.0;
+#endif
   vec3 n = normalize(v_normal);
-  if (weight <= 0.0 || CosTheta(v_position, n, projector_centre) < cos_theta_max) {
-    out_linear = vec4(0.0);
+  float adjustment = RadianceAdjustment(v_position, n, projector_centre, reflectance, cos_theta_max);
+  if (weight <= 0.0 || adjustment <= 0.0) {
+    WriteParts(vec3(0.0), s);
+    Output(vec3(0.0));
     return;
   }
   vec3 base = albedo;
-  if (has_texture) base *= texture(albedo_texture, v_uv).rgb;
-  vec3 to_viewer = normalize(viewer_position - v_position);
-  vec3 radiance = ambient * base;
-  for (int i = 0; i < num_lights; ++i) {
-    vec3 direction;
-    vec3 irradiance;
-    if (light_is_point[i] != 0) {
-      vec3 to_light = light_position[i] - v_position;
-      float d2 = max(dot(to_light, to_light), 1e-12);
-      direction = to_light / sqrt(d2);
-      irradiance = light_intensity[i] / d2;
-    } else {
-      direction = -normalize(light_direction[i]);
-      irradiance = light_intensity[i];
-    }
-    // A surface facing away from the light gets nothing from it: no shadow lookup needed.
-    if (dot(n, direction) <= 0.0) continue;
-    radiance += ShadeLight(v_position, n, to_viewer, base, specular, shininess, direction, irradiance,
-                           ShadowVisibility(i, v_position, n));
-  }
-  vec3 intensity = RequiredIntensity(radiance, v_position, n, projector_centre, reflectance, cos_theta_max);
-  vec3 v = weight / max_intensity * intensity / gain;
-  if (encode_output) {
-    out_linear = EncodeScaled(v, brightness);
-  } else {
-    out_linear = vec4(v, 1.0);
-  }
+#if HAS_TEXTURE
+  base *= texture(albedo_texture, v_uv).rgb;
+#endif
+  float scale = weight * adjustment / max_intensity;
+  vec3 diffuse = ambient * base;
+  if (NUM_LIGHTS > 0) AddLight(0, n, base, scale, diffuse, s[0]);
+  if (NUM_LIGHTS > 1) AddLight(1, n, base, scale, diffuse, s[1]);
+  if (NUM_LIGHTS > 2) AddLight(2, n, base, scale, diffuse, s[2]);
+  if (NUM_LIGHTS > 3) AddLight(3, n, base, scale, diffuse, s[3]);
+  vec3 d = scale * diffuse / gain;
+  WriteParts(d, s);
+  vec3 v = d;
+#if HAS_SPECULAR
+  v += Lobes(s, n, normalize(viewer_position - v_position));
+#endif
+  Output(v);
 }
+
+#endif

@@ -1,14 +1,20 @@
 // The projector's response, as shading/EncodeDrive: linear value (after the global
 // brightness s) to drive value, through a gamma or a per-channel LUT, black level aware.
-// Used by the encoding pass and by the frame pass when it encodes in the same pass.
-uniform float gamma;
+// Used by the encoding pass and by the frame pass when it encodes in the same pass. The
+// program defines RESPONSE_LUT: 1 for a per-channel LUT, 0 for a gamma curve.
 uniform float black_level;
-uniform int lut_size;  // 0: gamma
+#if RESPONSE_LUT
+uniform int lut_size;
 uniform sampler2D lut;  // lut_size x 1, RGB emitted fractions at drive i / (lut_size - 1)
+#else
+uniform float gamma;
+#endif
 
 float Encode(float v, int c) {
   float r = clamp((v - black_level) / (1.0 - black_level), 0.0, 1.0);
-  if (lut_size == 0) return pow(r, 1.0 / gamma);
+#if !RESPONSE_LUT
+  return pow(r, 1.0 / gamma);
+#else
   float first = texelFetch(lut, ivec2(0, 0), 0)[c];
   float last = texelFetch(lut, ivec2(lut_size - 1, 0), 0)[c];
   if (r <= first) return 0.0;
@@ -19,6 +25,7 @@ float Encode(float v, int c) {
   float r1 = texelFetch(lut, ivec2(hi, 0), 0)[c];
   float t = r1 > r0 ? (r - r0) / (r1 - r0) : 0.0;
   return (float(hi - 1) + t) / float(lut_size - 1);
+#endif
 }
 
 // The drive values of linear value v at global brightness s, as a colour output.
