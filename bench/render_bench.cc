@@ -1,8 +1,8 @@
 // The palace (21k triangles) from a projector at 1024x768 and 1920x1080 on this machine's
 // OpenGL: the bare textured render (albedo only) against the full frame pass (shading with
 // the viewer as shading view, shadow-map lookups, radiance adjustment, blend weights, the
-// response encoding), both reading the frame back. Issue target: the full pass costs at
-// most 1.3x the bare render.
+// response encoding), both reading the frame back into an image kept from frame to frame.
+// Issue target: the full pass costs at most 1.3x the bare render.
 //
 // The full pass as a live show runs it: the tracked viewer moves every frame, so the
 // specular lobes are shaded anew each time while the view-independent part is kept
@@ -78,8 +78,12 @@ FrameOptions FrameOptionsFor(const PalaceRig& rig) {
 
 void BM_PalaceBareTexturedRender(benchmark::State& state) {
   PalaceRig& rig = Rig(static_cast<int>(state.range(0)));
-  benchmark::DoNotOptimize(rig.renderer->RenderAlbedo(rig.camera, rig.pose));  // warm-up, see Rig
-  for (auto _ : state) benchmark::DoNotOptimize(rig.renderer->RenderAlbedo(rig.camera, rig.pose));
+  ImageF albedo;
+  rig.renderer->RenderAlbedo(rig.camera, rig.pose, &albedo);  // warm-up: shaders compiled, targets made
+  for (auto _ : state) {
+    rig.renderer->RenderAlbedo(rig.camera, rig.pose, &albedo);
+    benchmark::DoNotOptimize(albedo.data());
+  }
   state.counters["fps"] = benchmark::Counter(1, benchmark::Counter::kIsIterationInvariantRate);
 }
 BENCHMARK(BM_PalaceBareTexturedRender)->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseRealTime()->ComputeStatistics("min", Min);
@@ -88,10 +92,12 @@ void BM_PalaceFullFramePass(benchmark::State& state) {
   PalaceRig& rig = Rig(static_cast<int>(state.range(0)));
   FrameOptions options = FrameOptionsFor(rig);
   int64_t frame = 0;
-  benchmark::DoNotOptimize(rig.renderer->RenderEncodedFrame(rig.camera, rig.pose, options, 2.0));  // warm-up
+  Image16 drive;
+  rig.renderer->RenderEncodedFrame(rig.camera, rig.pose, options, 2.0, &drive);  // warm-up
   for (auto _ : state) {
     options.viewer_position = MovingViewer(rig, ++frame);
-    benchmark::DoNotOptimize(rig.renderer->RenderEncodedFrame(rig.camera, rig.pose, options, 2.0));
+    rig.renderer->RenderEncodedFrame(rig.camera, rig.pose, options, 2.0, &drive);
+    benchmark::DoNotOptimize(drive.data());
   }
   state.counters["fps"] = benchmark::Counter(1, benchmark::Counter::kIsIterationInvariantRate);
 }
@@ -101,10 +107,12 @@ void BM_PalaceFullFramePassWithoutKeptPart(benchmark::State& state) {
   PalaceRig& rig = Rig(static_cast<int>(state.range(0)));
   FrameOptions options = FrameOptionsFor(rig);
   int64_t frame = 0;
-  benchmark::DoNotOptimize(rig.renderer_without_parts->RenderEncodedFrame(rig.camera, rig.pose, options, 2.0));
+  Image16 drive;
+  rig.renderer_without_parts->RenderEncodedFrame(rig.camera, rig.pose, options, 2.0, &drive);
   for (auto _ : state) {
     options.viewer_position = MovingViewer(rig, ++frame);
-    benchmark::DoNotOptimize(rig.renderer_without_parts->RenderEncodedFrame(rig.camera, rig.pose, options, 2.0));
+    rig.renderer_without_parts->RenderEncodedFrame(rig.camera, rig.pose, options, 2.0, &drive);
+    benchmark::DoNotOptimize(drive.data());
   }
   state.counters["fps"] = benchmark::Counter(1, benchmark::Counter::kIsIterationInvariantRate);
 }
@@ -117,32 +125,41 @@ void BM_PalaceFullFramePassNewWeights(benchmark::State& state) {
   ImageF weights = rig.weights;
   options.weights = &weights;
   int64_t frame = 0;
+  Image16 drive;
   for (auto _ : state) {
     weights.at(0, 0) = static_cast<float>(++frame % 2);
     options.viewer_position = MovingViewer(rig, frame);
-    benchmark::DoNotOptimize(rig.renderer->RenderEncodedFrame(rig.camera, rig.pose, options, 2.0));
+    rig.renderer->RenderEncodedFrame(rig.camera, rig.pose, options, 2.0, &drive);
+    benchmark::DoNotOptimize(drive.data());
   }
   state.counters["fps"] = benchmark::Counter(1, benchmark::Counter::kIsIterationInvariantRate);
 }
 BENCHMARK(BM_PalaceFullFramePassNewWeights)->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseRealTime()->ComputeStatistics("min", Min);
 
-// The same with the global brightness computed on the CPU from the read-back linear frame,
-// as `shaderlamps render` does for a first frame (upload, encode, read back again).
+// A first frame as `shaderlamps render` draws it (shaded from scratch, the global brightness
+// computed on the CPU from the read-back linear frame: upload, encode, read back again).
 void BM_PalaceFullFramePassTwoStep(benchmark::State& state) {
   PalaceRig& rig = Rig(static_cast<int>(state.range(0)));
-  const FrameOptions options = FrameOptionsFor(rig);
+  FrameOptions options = FrameOptionsFor(rig);
+  int64_t frame = 0;
   for (auto _ : state) {
-    const ImageF linear = rig.renderer->RenderLinearFrame(rig.camera, rig.pose, options);
-    benchmark::DoNotOptimize(rig.renderer->EncodeFrame(linear, rig.camera, 2.0, options.response));
+    options.viewer_position = MovingViewer(rig, ++frame);
+    const ImageF linear = rig.renderer_without_parts->RenderLinearFrame(rig.camera, rig.pose, options);
+    benchmark::DoNotOptimize(rig.renderer_without_parts->EncodeFrame(linear, rig.camera, 2.0, options.response));
   }
   state.counters["fps"] = benchmark::Counter(1, benchmark::Counter::kIsIterationInvariantRate);
 }
 BENCHMARK(BM_PalaceFullFramePassTwoStep)->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseRealTime()->ComputeStatistics("min", Min);
 
+// The full pass with the kept part, linear values read back as float (no encoding).
 void BM_PalaceFramePassWithoutEncoding(benchmark::State& state) {
   PalaceRig& rig = Rig(static_cast<int>(state.range(0)));
-  const FrameOptions options = FrameOptionsFor(rig);
-  for (auto _ : state) benchmark::DoNotOptimize(rig.renderer->RenderLinearFrame(rig.camera, rig.pose, options));
+  FrameOptions options = FrameOptionsFor(rig);
+  int64_t frame = 0;
+  for (auto _ : state) {
+    options.viewer_position = MovingViewer(rig, ++frame);
+    benchmark::DoNotOptimize(rig.renderer->RenderLinearFrame(rig.camera, rig.pose, options));
+  }
   state.counters["fps"] = benchmark::Counter(1, benchmark::Counter::kIsIterationInvariantRate);
 }
 BENCHMARK(BM_PalaceFramePassWithoutEncoding)->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseRealTime()->ComputeStatistics("min", Min);

@@ -97,16 +97,39 @@ GlTexture MakeTarget(GLenum internal_format, int width, int height) {
   return texture;
 }
 
-// Reads a texture back with row 0 = top, straight into the image and flipped in place: the
-// one place images are flipped from GL's order. `format` may hold fewer channels than the
-// texture (GL drops the rest).
+// Reads a 4-channel texture back with row 0 = top, the first `channels` of each pixel: the
+// one place images are flipped from GL's order. `format` and `type` are the texture's own
+// layout (GL_RGBA or GL_RGBA_INTEGER and the texel type), so the driver copies without
+// converting: a conversion (such as dropping alpha) costs Mesa a temporary of the whole
+// image, which on a CPU driver took more time than drawing the frame. Fewer than 4 channels
+// go through `staging`, kept by the caller from call to call. `image` keeps its storage when
+// it has the size.
 template <typename T>
-Image<T> ReadTexture(const GlTexture& texture, int width, int height, int channels, GLenum format, GLenum type) {
-  Image<T> image(width, height, channels);
+void ReadTexture(const GlTexture& texture, int width, int height, int channels, GLenum format, GLenum type,
+                 std::vector<T>* staging, Image<T>* image_out) {
+  Image<T>& image = *image_out;
+  if (image.width() != width || image.height() != height || image.channels() != channels) {
+    image = Image<T>(width, height, channels);
+  }
+  const size_t row = size_t(width) * 4;
+  T* rgba = image.data();
+  if (channels != 4) {
+    staging->resize(row * height);
+    rgba = staging->data();
+  }
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
-  glGetTextureImage(texture.id(), 0, format, type, static_cast<GLsizei>(image.values().size() * sizeof(T)), image.data());
-  for (int y = 0; y < height / 2; ++y) std::swap_ranges(image.row(y), image.row(y) + size_t(width) * channels, image.row(height - 1 - y));
-  return image;
+  glGetTextureImage(texture.id(), 0, format, type, static_cast<GLsizei>(row * height * sizeof(T)), rgba);
+  if (channels == 4) {
+    for (int y = 0; y < height / 2; ++y) std::swap_ranges(image.row(y), image.row(y) + row, image.row(height - 1 - y));
+    return;
+  }
+  for (int y = 0; y < height; ++y) {
+    const T* from = rgba + (height - 1 - y) * row;
+    T* to = image.row(y);
+    for (int x = 0; x < width; ++x) {
+      for (int c = 0; c < channels; ++c) to[x * channels + c] = from[4 * x + c];
+    }
+  }
 }
 
 // A colour texture of one format with a depth buffer.
@@ -270,6 +293,9 @@ struct ProjectorRenderer::Impl {
   int weights_width = 0, weights_height = 0;
   GlTexture remap;
   std::optional<PinholeCamera> remap_camera;
+  // Read-back buffers of ReadTexture, kept from frame to frame.
+  std::vector<float> staging_float;
+  std::vector<uint16_t> staging_16;
   // The frame parts of the last RendererOptions::cached_views projector views.
   int max_frame_parts = 0;
   std::vector<std::unique_ptr<FramePart>> frame_parts;
@@ -507,10 +533,12 @@ Coverage ProjectorRenderer::RenderCoverage(const PinholeCamera& camera, const Ri
   });
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
 
-  const ImageF points = ReadTexture<float>(point, w, h, 4, GL_RGBA, GL_FLOAT);
-  const ImageF normals = ReadTexture<float>(normal, w, h, 4, GL_RGBA, GL_FLOAT);
-  const Image<int32_t> id_image = ReadTexture<int32_t>(ids, w, h, 4, GL_RGBA_INTEGER, GL_INT);
-  const ImageF uvs = ReadTexture<float>(uv, w, h, 4, GL_RGBA, GL_FLOAT);
+  ImageF points, normals, uvs;
+  Image<int32_t> id_image;
+  ReadTexture<float>(point, w, h, 4, GL_RGBA, GL_FLOAT, nullptr, &points);
+  ReadTexture<float>(normal, w, h, 4, GL_RGBA, GL_FLOAT, nullptr, &normals);
+  ReadTexture<int32_t>(ids, w, h, 4, GL_RGBA_INTEGER, GL_INT, nullptr, &id_image);
+  ReadTexture<float>(uv, w, h, 4, GL_RGBA, GL_FLOAT, nullptr, &uvs);
   Coverage coverage;
   coverage.width = w;
   coverage.height = h;
@@ -657,8 +685,9 @@ ImageF ProjectorRenderer::RenderLinearFrame(const PinholeCamera& camera_in, cons
   const int w = camera_in.width * k, h = camera_in.height * k;
   RenderTarget& target = impl_->ClearedTarget(GL_RGBA32F, w, h);
   DrawLinearFrame(camera_in, proj_from_world, options, k, {target.color.id(), target.framebuffer.id()}, std::nullopt);
-  if (k == 1) return ReadTexture<float>(target.color, w, h, 3, GL_RGB, GL_FLOAT);
-  const ImageF rgba = ReadTexture<float>(target.color, w, h, 4, GL_RGBA, GL_FLOAT);
+  ImageF rgba;
+  ReadTexture<float>(target.color, w, h, k == 1 ? 3 : 4, GL_RGBA, GL_FLOAT, &impl_->staging_float, &rgba);
+  if (k == 1) return rgba;
   // Box filter k x k samples into one pixel.
   ImageF linear(camera_in.width, camera_in.height, 3, 0.f);
   const float norm = 1.0f / float(k * k);
@@ -672,11 +701,20 @@ ImageF ProjectorRenderer::RenderLinearFrame(const PinholeCamera& camera_in, cons
 
 Image16 ProjectorRenderer::RenderEncodedFrame(const PinholeCamera& camera, const Rigid3d& proj_from_world,
                                               const FrameOptions& options, double brightness) {
+  Image16 frame;
+  RenderEncodedFrame(camera, proj_from_world, options, brightness, &frame);
+  return frame;
+}
+
+void ProjectorRenderer::RenderEncodedFrame(const PinholeCamera& camera, const Rigid3d& proj_from_world,
+                                           const FrameOptions& options, double brightness, Image16* frame) {
   if (camera.distortion.IsZero()) {
     // One pass: the frame shader encodes its own output.
     RenderTarget& target = impl_->ClearedTarget(GL_RGBA16, camera.width, camera.height);
     DrawLinearFrame(camera, proj_from_world, options, 1, {target.color.id(), target.framebuffer.id()}, brightness);
-    return ReadTexture<uint16_t>(target.color, camera.width, camera.height, 3, GL_RGB, GL_UNSIGNED_SHORT);
+    ReadTexture<uint16_t>(target.color, camera.width, camera.height, 3, GL_RGBA, GL_UNSIGNED_SHORT, &impl_->staging_16,
+                          frame);
+    return;
   }
   RenderTarget& target = impl_->ClearedTarget(GL_RGBA32F, camera.width, camera.height);
   DrawLinearFrame(camera, proj_from_world, options, 1, {target.color.id(), target.framebuffer.id()}, std::nullopt);
@@ -684,21 +722,22 @@ Image16 ProjectorRenderer::RenderEncodedFrame(const PinholeCamera& camera, const
   // lens, so with filtering; the kept target goes back to nearest for its other uses.
   glTextureParameteri(target.color.id(), GL_TEXTURE_MIN_FILTER, GL_LINEAR);
   glTextureParameteri(target.color.id(), GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-  Image16 frame = EncodeTexture(target.color.id(), camera, brightness, options.response);
+  EncodeTexture(target.color.id(), camera, brightness, options.response, frame);
   glTextureParameteri(target.color.id(), GL_TEXTURE_MIN_FILTER, GL_NEAREST);
   glTextureParameteri(target.color.id(), GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-  return frame;
 }
 
 Image16 ProjectorRenderer::EncodeFrame(const ImageF& linear, const PinholeCamera& camera, double brightness,
                                        const ProjectorResponse& response) {
   SL_CHECK(linear.width() == camera.width && linear.height() == camera.height && linear.channels() == 3);
   GlTexture source = UploadTexture(linear, GL_RGB32F, true, false);
-  return EncodeTexture(source.id(), camera, brightness, response);
+  Image16 frame;
+  EncodeTexture(source.id(), camera, brightness, response, &frame);
+  return frame;
 }
 
-Image16 ProjectorRenderer::EncodeTexture(unsigned source_texture, const PinholeCamera& camera, double brightness,
-                                         const ProjectorResponse& response) {
+void ProjectorRenderer::EncodeTexture(unsigned source_texture, const PinholeCamera& camera, double brightness,
+                                      const ProjectorResponse& response, Image16* frame) {
   const int w = camera.width, h = camera.height;
   const bool distorted = !camera.distortion.IsZero();
   if (distorted && impl_->remap_camera != camera) {
@@ -737,7 +776,7 @@ Image16 ProjectorRenderer::EncodeTexture(unsigned source_texture, const PinholeC
   glDrawArrays(GL_TRIANGLES, 0, 3);
   glBindVertexArray(0);
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
-  return ReadTexture<uint16_t>(target, w, h, 3, GL_RGB, GL_UNSIGNED_SHORT);
+  ReadTexture<uint16_t>(target, w, h, 3, GL_RGBA, GL_UNSIGNED_SHORT, &impl_->staging_16, frame);
 }
 
 bool ProjectorRenderer::LastFrameReusedPart() const { return impl_->last_frame_reused_part; }
@@ -752,6 +791,12 @@ int ProjectorRenderer::ShadowMapSize(size_t light) const { return impl_->shadow_
 Mat4d ProjectorRenderer::ShadowClipFromWorld(size_t light) const { return impl_->shadow_maps.at(light).clip_from_world; }
 
 ImageF ProjectorRenderer::RenderAlbedo(const PinholeCamera& camera, const Rigid3d& proj_from_world) {
+  ImageF albedo;
+  RenderAlbedo(camera, proj_from_world, &albedo);
+  return albedo;
+}
+
+void ProjectorRenderer::RenderAlbedo(const PinholeCamera& camera, const Rigid3d& proj_from_world, ImageF* albedo) {
   const int w = camera.width, h = camera.height;
   double near = 0, far = 0;
   DepthRangeForBounds(proj_from_world, impl_->bounds, &near, &far);
@@ -767,7 +812,7 @@ ImageF ProjectorRenderer::RenderAlbedo(const PinholeCamera& camera, const Rigid3
     impl_->BindMaterial(program, m, g.material_id, 0);
   });
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
-  return ReadTexture<float>(target.color, w, h, 3, GL_RGB, GL_FLOAT);
+  ReadTexture<float>(target.color, w, h, 3, GL_RGBA, GL_FLOAT, &impl_->staging_float, albedo);
 }
 
 }  // namespace shaderlamps

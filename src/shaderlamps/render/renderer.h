@@ -67,6 +67,11 @@ class ProjectorRenderer {
   // EncodeFrame(RenderLinearFrame(...)).
   Image16 RenderEncodedFrame(const PinholeCamera& camera, const Rigid3d& proj_from_world,
                              const FrameOptions& options, double brightness);
+  // The same into `frame`, whose storage is reused when it has the size: a live show's loop
+  // then allocates nothing per frame (with glibc, a new multi-megabyte image per frame can
+  // cost more page faults than the frame costs to draw).
+  void RenderEncodedFrame(const PinholeCamera& camera, const Rigid3d& proj_from_world, const FrameOptions& options,
+                          double brightness, Image16* frame);
 
   // Whether the last frame drawn (RenderLinearFrame, RenderEncodedFrame) used its view's kept
   // view-independent part (RendererOptions::cached_views) instead of shading it.
@@ -83,6 +88,7 @@ class ProjectorRenderer {
 
   // The bare textured render (albedo only), for the benchmark's baseline.
   ImageF RenderAlbedo(const PinholeCamera& camera, const Rigid3d& proj_from_world);
+  void RenderAlbedo(const PinholeCamera& camera, const Rigid3d& proj_from_world, ImageF* albedo);
 
  private:
   // Where a frame is drawn: a colour texture and a framebuffer with it as colour 0 and a
@@ -97,8 +103,8 @@ class ProjectorRenderer {
   void DrawLinearFrame(const PinholeCamera& camera, const Rigid3d& proj_from_world, const FrameOptions& options,
                        int k, const DrawTarget& target, std::optional<double> encode_brightness);
   // The encoding pass reading the linear frame from a GL texture name.
-  Image16 EncodeTexture(unsigned source_texture, const PinholeCamera& camera, double brightness,
-                        const ProjectorResponse& response);
+  void EncodeTexture(unsigned source_texture, const PinholeCamera& camera, double brightness,
+                     const ProjectorResponse& response, Image16* frame);
 
   struct Impl;
   std::unique_ptr<Impl> impl_;
