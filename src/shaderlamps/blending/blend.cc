@@ -59,8 +59,9 @@ struct FastProjector {
   bool distorted;
   float tolerance_scale;  // visibility_tolerance_px / fx
   const float* depth;
-  const float* lit_depth = nullptr;  // paper only: depth where lit, +inf elsewhere
-  const float* distance = nullptr;   // paper only, set once computed
+  const float* lit_depth = nullptr;  // paper only: depth where lit, +inf elsewhere (step 1 on)
+  const float* distance = nullptr;   // paper only: d (step 2 on)
+  const uint64_t* taps = nullptr;    // paper only: PackTaps of lit_depth and distance (step 3 on)
 
   FastProjector(const BlendProjector& p, double visibility_tolerance_px)
       : camera(&p.camera), proj_from_world(&p.proj_from_world), distorted(!p.camera.distortion.IsZero()) {
@@ -151,31 +152,54 @@ struct FastProjector {
   // d at the point: bilinear over the lit pixels on the same surface (exact at pixel
   // centres). (px, py) must lie in the image.
   float DistanceAt(float px, float py, float point_depth, float tolerance) const {
-    return BilinearDistance(w, h, lit_depth, distance, px, py, point_depth, tolerance);
+    return BilinearDistance(w + 2, taps, px, py, point_depth, tolerance);
   }
-  // The same, branch-free, so that PaperTermRun vectorises (gathers from lit_depth and
-  // distance): taps outside the image get weight 0 and a clamped index.
-  static float BilinearDistance(int w, int h, const float* lit_depth, const float* distance, float px, float py,
-                                float point_depth, float tolerance) {
+  // The same, branch-free, so that PaperTermRun vectorises: four 64-bit loads (gathers) of
+  // lit depth and d from the padded table, whose border fails the depth test as pixels
+  // that are not lit do, so that taps outside the image get weight 0 with no clamping.
+  static float BilinearDistance(int stride, const uint64_t* taps, float px, float py, float point_depth,
+                                float tolerance) {
     const float x = px - 0.5f, y = py - 0.5f;
     const float fx0 = std::floor(x), fy0 = std::floor(y);
-    const int x0 = static_cast<int>(fx0), y0 = static_cast<int>(fy0);
+    const int x0 = static_cast<int>(fx0), y0 = static_cast<int>(fy0);  // >= -1
     const float tx = x - fx0, ty = y - fy0;
-    const float b_left = x0 >= 0 ? 1 - tx : 0.f, b_right = x0 + 1 < w ? tx : 0.f;
-    const float b_top = y0 >= 0 ? 1 - ty : 0.f, b_bottom = y0 + 1 < h ? ty : 0.f;
-    const int left = std::max(x0, 0), right = std::min(x0 + 1, w - 1);
-    const int top = std::max(y0, 0) * w, bottom = std::min(y0 + 1, h - 1) * w;
-    // lit_depth is +inf where the pixel is not lit: the test fails there.
-    const float b00 = std::abs(lit_depth[top + left] - point_depth) <= tolerance ? b_left * b_top : 0.f;
-    const float b01 = std::abs(lit_depth[top + right] - point_depth) <= tolerance ? b_right * b_top : 0.f;
-    const float b10 = std::abs(lit_depth[bottom + left] - point_depth) <= tolerance ? b_left * b_bottom : 0.f;
-    const float b11 = std::abs(lit_depth[bottom + right] - point_depth) <= tolerance ? b_right * b_bottom : 0.f;
-    const float sum = b00 * distance[top + left] + b01 * distance[top + right] + b10 * distance[bottom + left] +
-                      b11 * distance[bottom + right];
+    const float b_left = 1 - tx, b_right = tx, b_top = 1 - ty, b_bottom = ty;
+    const size_t top = size_t(y0 + 1) * size_t(stride) + size_t(x0 + 1), bottom = top + size_t(stride);
+    const uint64_t t00 = taps[top], t01 = taps[top + 1], t10 = taps[bottom], t11 = taps[bottom + 1];
+    const float b00 = std::abs(TapLitDepth(t00) - point_depth) <= tolerance ? b_left * b_top : 0.f;
+    const float b01 = std::abs(TapLitDepth(t01) - point_depth) <= tolerance ? b_right * b_top : 0.f;
+    const float b10 = std::abs(TapLitDepth(t10) - point_depth) <= tolerance ? b_left * b_bottom : 0.f;
+    const float b11 = std::abs(TapLitDepth(t11) - point_depth) <= tolerance ? b_right * b_bottom : 0.f;
+    const float sum = b00 * TapDistance(t00) + b01 * TapDistance(t01) + b10 * TapDistance(t10) + b11 * TapDistance(t11);
     const float weight = b00 + b01 + b10 + b11;
     return weight > 0 ? sum / weight : kUnreachableDistance;
   }
+  // A pixel's lit depth and d in one 64-bit word (low and high halves), so that the bilinear
+  // lookup loads both at once: half the loads of two arrays, which GCC emulates with scalar
+  // loads (this CPU's gather instructions were measured twice as slow).
+  static uint64_t PackTap(float lit_depth, float distance) {
+    return uint64_t(std::bit_cast<uint32_t>(lit_depth)) | (uint64_t(std::bit_cast<uint32_t>(distance)) << 32);
+  }
+  static float TapLitDepth(uint64_t tap) { return std::bit_cast<float>(uint32_t(tap)); }
+  static float TapDistance(uint64_t tap) { return std::bit_cast<float>(uint32_t(tap >> 32)); }
 };
+
+// The (w + 2) x (h + 2) table of FastProjector::taps: PackTap(lit_depth, distance) of pixel
+// (x, y) at (x + 1, y + 1), a border of (+inf, 0) around.
+void PackTaps(int w, int h, const float* lit_depth, const float* distance, std::vector<uint64_t>* taps) {
+  const size_t stride = size_t(w) + 2;
+  const uint64_t border = FastProjector::PackTap(std::numeric_limits<float>::infinity(), 0.f);
+  taps->resize(stride * (size_t(h) + 2));
+  uint64_t* t = taps->data();
+  std::fill(t, t + stride, border);
+  std::fill(t + stride * (size_t(h) + 1), t + stride * (size_t(h) + 2), border);
+  for (int y = 0; y < h; ++y) {
+    uint64_t* row = t + stride * (size_t(y) + 1);
+    const size_t i = size_t(y) * w;
+    row[0] = row[w + 1] = border;
+    for (int x = 0; x < w; ++x) row[x + 1] = FastProjector::PackTap(lit_depth[i + x], distance[i + x]);
+  }
+}
 
 // Bit counts of projector masks (std::popcount is a library call on baseline x86-64).
 inline int CountProjectors(uint32_t mask) {
@@ -225,9 +249,9 @@ struct BlendEvaluator::Impl {
   std::vector<FastProjector> fast;
   BlendWeightOptions options;
   float cos_max = 0.5f;
-  // Paper only, kept alive here: FastProjector::distance and lit_depth point into them.
-  std::vector<std::shared_ptr<const ImageF>> distance;
-  std::vector<std::shared_ptr<const std::vector<float>>> lit_depth;
+  // Paper only, kept alive here: FastProjector::taps point into them (lit_depth and
+  // distance into the workspace and the result, read only during the call).
+  std::vector<std::shared_ptr<const std::vector<uint64_t>>> taps;
 
   // Does q light the point? `view` receives q's view when it is in q's image.
   bool Lights(size_t q, const Vec3f& point, const Vec3f& normal, View* view) const {
@@ -324,8 +348,10 @@ struct BlendWorkspace::Buffers {
     std::vector<uint32_t> lit_by;  // projectors lighting each pixel's point (0 where unlit)
     std::vector<uint8_t> cells;    // the distance field's graph (ObstacleCell bits)
     // Paper only: the coverage depth where lit, +inf elsewhere (FastProjector::lit_depth),
-    // shared with an evaluator that outlives the call.
-    std::shared_ptr<std::vector<float>> lit_depth;
+    // and the lookup table of step 3 (FastProjector::taps), shared with an evaluator that
+    // outlives the call.
+    std::vector<float> lit_depth;
+    std::shared_ptr<std::vector<uint64_t>> taps;
     ObstacleDistanceWorkspace queues;
   };
   std::vector<PerProjector> projectors;
@@ -382,19 +408,19 @@ inline float ClampIntoImage(float v, float max) {
 }
 
 // PaperTerm(q.DistanceAt(...)) over a run of views (RowViews' arrays) in a w x h projector
-// with q's lit_depth and distance, into term; entries that are not candidates (tolerance
-// < 0) get a meaningless value. The arrays are parameters so that the restrict qualifiers
-// hold: vectorised like ProjectRun, with gathers, and bit-identical to the scalar DistanceAt.
+// with q's taps, into term; entries that are not candidates (tolerance < 0) get a
+// meaningless value. The arrays are parameters so that the restrict qualifiers hold:
+// vectorised like ProjectRun, with gathers, and bit-identical to the scalar DistanceAt.
 SL_VECTOR_CLONES
-void PaperTermRun(int w, int h, const float* __restrict lit_depth, const float* __restrict distance,
-                  const float* __restrict px, const float* __restrict py, const float* __restrict depth,
-                  const float* __restrict tolerance, size_t count, float* __restrict term) {
+void PaperTermRun(int w, int h, const uint64_t* __restrict taps, const float* __restrict px,
+                  const float* __restrict py, const float* __restrict depth, const float* __restrict tolerance,
+                  size_t count, float* __restrict term) {
   // A non-candidate's (px, py) may lie anywhere (or be NaN): clamped into the image (a
   // candidate's is unchanged), so that every gathered index is valid.
   const float x_max = std::nextafter(float(w), 0.f), y_max = std::nextafter(float(h), 0.f);
   for (size_t k = 0; k < count; ++k) {
     const float x = ClampIntoImage(px[k], x_max), y = ClampIntoImage(py[k], y_max);
-    term[k] = PaperTerm(FastProjector::BilinearDistance(w, h, lit_depth, distance, x, y, depth[k], tolerance[k]));
+    term[k] = PaperTerm(FastProjector::BilinearDistance(w + 2, taps, x, y, depth[k], tolerance[k]));
   }
 }
 
@@ -403,13 +429,13 @@ void PaperTermRun(int w, int h, const float* __restrict lit_depth, const float* 
 // loop, without the intermediate arrays; bit-identical to the two.
 SL_VECTOR_CLONES
 void ProjectedPaperTermRun(const FastProjector q, const float* __restrict x, const float* __restrict n, size_t count,
-                           const float* __restrict lit_depth, const float* __restrict distance, float* __restrict term) {
+                           const uint64_t* __restrict taps, float* __restrict term) {
   const float x_max = std::nextafter(q.width, 0.f), y_max = std::nextafter(q.height, 0.f);
   for (size_t k = 0; k < count; ++k) {
     const View view = q.Project(x + 3 * k, n + 3 * k);
     const float tolerance = q.Tolerance(view);
     const float px = ClampIntoImage(view.px, x_max), py = ClampIntoImage(view.py, y_max);
-    term[k] = PaperTerm(FastProjector::BilinearDistance(q.w, q.h, lit_depth, distance, px, py, view.depth, tolerance));
+    term[k] = PaperTerm(FastProjector::BilinearDistance(q.w + 2, taps, px, py, view.depth, tolerance));
   }
 }
 
@@ -543,7 +569,7 @@ void VisibilityAndGraph(const BlendEvaluator::Impl& f, size_t p, const BlendWeig
   uint8_t* cells = buf->cells.data();
   uint8_t* count = out->overlap_count.data();
   uint8_t* discontinuity = out->discontinuity.data();
-  float* lit_depth = buf->lit_depth ? buf->lit_depth->data() : nullptr;
+  float* lit_depth = options.method == BlendMethod::kPaper ? buf->lit_depth.data() : nullptr;
   constexpr float kInfinity = std::numeric_limits<float>::infinity();
   // continuous[x] for pixels (x, y) and (x + dx, y + dy), x in [begin, end).
   auto continuity = [&](int y, int begin, int end, int dx, int dy, uint8_t* continuous) {
@@ -748,11 +774,10 @@ void PixelWeights(const BlendEvaluator::Impl& f, size_t p, const BlendWorkspace:
           if (fq.distorted) {
             RowViews& v = views[q];
             v.Compute(fq, f.cos_max, points, normals, run);
-            PaperTermRun(fq.w, fq.h, fq.lit_depth, fq.distance, v.px.data(), v.py.data(), v.depth.data(),
-                         v.tolerance.data(), size_t(run), term.data());
+            PaperTermRun(fq.w, fq.h, fq.taps, v.px.data(), v.py.data(), v.depth.data(), v.tolerance.data(),
+                         size_t(run), term.data());
           } else {
-            ProjectedPaperTermRun(fq, points->data(), normals->data(), size_t(run), fq.lit_depth, fq.distance,
-                                  term.data());
+            ProjectedPaperTermRun(fq, points->data(), normals->data(), size_t(run), fq.taps, term.data());
           }
           // The same arithmetic as in step 1, so q's bit implies a candidate view.
           for (int x = q_begin; x < q_end; ++x) total[x] += (mask[x] & bit) ? term[x - q_begin] : 0.f;
@@ -818,8 +843,7 @@ void ComputeBlendWeightsInto(const std::vector<BlendProjector>& projectors, cons
   for (const BlendProjector& p : impl->projectors) impl->fast.emplace_back(p, options.visibility_tolerance_px);
   impl->options = options;
   impl->cos_max = static_cast<float>(std::cos(options.theta_max_deg * M_PI / 180.0));
-  impl->distance.resize(num);
-  impl->lit_depth.resize(num);
+  impl->taps.resize(num);
 
   result->projectors.resize(num);
   result->stats = BlendStats();
@@ -837,11 +861,8 @@ void ComputeBlendWeightsInto(const std::vector<BlendProjector>& projectors, cons
     buf.lit_by.resize(n);
     buf.cells.resize(n);
     if (options.method == BlendMethod::kPaper) {
-      // A fresh array where a kept evaluator still reads the previous one.
-      if (!(buf.lit_depth && buf.lit_depth.use_count() == 1)) buf.lit_depth = std::make_shared<std::vector<float>>();
-      buf.lit_depth->resize(n);
-      impl->fast[p].lit_depth = buf.lit_depth->data();
-      impl->lit_depth[p] = buf.lit_depth;
+      buf.lit_depth.resize(n);
+      impl->fast[p].lit_depth = buf.lit_depth.data();
     }
     VisibilityAndGraph(*impl, p, options, &buf, &out);
   }
@@ -862,7 +883,10 @@ void ComputeBlendWeightsInto(const std::vector<BlendProjector>& projectors, cons
       distance = std::make_shared<ImageF>(c.width, c.height, 1);
     }
     impl->fast[p].distance = distance->data();
-    impl->distance[p] = distance;
+    // A fresh table where a kept evaluator still reads the previous one.
+    std::shared_ptr<std::vector<uint64_t>>& taps = ws.projectors[p].taps;
+    if (!(taps && taps.use_count() == 1)) taps = std::make_shared<std::vector<uint64_t>>();
+    impl->taps[p] = taps;
   }
   if (options.method == BlendMethod::kPaper) {
     const int threads = std::min<int>(options.num_threads > 0 ? options.num_threads : DefaultThreadCount(), int(num));
@@ -871,6 +895,8 @@ void ComputeBlendWeightsInto(const std::vector<BlendProjector>& projectors, cons
         const Coverage& c = *projectors[p].coverage;
         ComputeObstacleDistance(c.width, c.height, ws.projectors[p].cells.data(), result->projectors[p].distance->data(),
                                 &ws.projectors[p].queues);
+        PackTaps(c.width, c.height, impl->fast[p].lit_depth, impl->fast[p].distance, ws.projectors[p].taps.get());
+        impl->fast[p].taps = ws.projectors[p].taps->data();
       }
     });
   }
@@ -888,7 +914,10 @@ void ComputeBlendWeightsInto(const std::vector<BlendProjector>& projectors, cons
   changes.Finish(&stats);
   stats.weights_seconds = step_timer.ElapsedSeconds();
   stats.seconds = timer.ElapsedSeconds();
-  if (evaluator_out != nullptr) *evaluator_out = BlendEvaluator(std::move(impl));
+  if (evaluator_out == nullptr) return;
+  // The evaluator keeps the taps; the workspace's and result's arrays may change after this.
+  for (FastProjector& f : impl->fast) f.lit_depth = f.distance = nullptr;
+  *evaluator_out = BlendEvaluator(std::move(impl));
 }
 
 void WriteWeightImages(const std::string& dir, const std::vector<std::string>& names,
