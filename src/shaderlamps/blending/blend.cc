@@ -724,6 +724,31 @@ std::pair<int, int> OverlapSpan(const uint32_t* lit_by, int w, int y) {
   return Span(w, [&](int x) { return SeveralProjectors(mask[x]); });
 }
 
+// The row loops of step 3, as functions so that their restrict qualifiers hold and GCC
+// vectorises them: weights 1 where lit and 0 elsewhere; each pixel's own term 1/d_p, also
+// the start of its total; the terms of a projector `bit` added where it lights; own / total
+// where several projectors light.
+SL_VECTOR_CLONES
+void LitOrNot(const uint32_t* __restrict mask, size_t count, float* __restrict weight) {
+  for (size_t k = 0; k < count; ++k) weight[k] = mask[k] == 0 ? 0.f : 1.f;
+}
+SL_VECTOR_CLONES
+void OwnTerms(const float* __restrict distance, size_t count, float* __restrict own, float* __restrict total) {
+  for (size_t k = 0; k < count; ++k) total[k] = own[k] = PaperTerm(distance[k]);
+}
+SL_VECTOR_CLONES
+void AddTerms(const uint32_t* __restrict mask, uint32_t bit, const float* __restrict term, size_t count,
+              float* __restrict total) {
+  for (size_t k = 0; k < count; ++k) total[k] += (mask[k] & bit) ? term[k] : 0.f;
+}
+SL_VECTOR_CLONES
+void Normalise(const uint32_t* __restrict mask, const float* __restrict own, const float* __restrict total, size_t count,
+               float* __restrict weight) {
+  for (size_t k = 0; k < count; ++k) {
+    if (SeveralProjectors(mask[k])) weight[k] = own[k] / total[k];
+  }
+}
+
 // Step 3 for projector p: each pixel's weight is the weight function at its surface point,
 // so the weights of the pixels that light one point come from one computation. For the
 // paper's method the pixel's own d_p is read directly (the function's bilinear lookup at
@@ -749,7 +774,7 @@ void PixelWeights(const BlendEvaluator::Impl& f, size_t p, const BlendWorkspace:
       const size_t row = size_t(y) * w;
       const uint32_t* mask = lit_by + row;
       const auto [x_begin, x_end] = OverlapSpan(lit_by, w, y);
-      for (int x = 0; x < w; ++x) weight[row + x] = mask[x] == 0 ? 0.f : 1.f;
+      LitOrNot(mask, size_t(w), weight + row);
       if (x_begin < x_end && f.options.method != BlendMethod::kPaper) {
         for (int x = x_begin; x < x_end; ++x) {
           if (!SeveralProjectors(mask[x])) continue;
@@ -758,7 +783,7 @@ void PixelWeights(const BlendEvaluator::Impl& f, size_t p, const BlendWorkspace:
           weight[row + x] = static_cast<float>(weights[p]);
         }
       } else if (x_begin < x_end) {
-        for (int x = x_begin; x < x_end; ++x) total[x] = own[x] = PaperTerm(own_distance[row + x]);
+        OwnTerms(own_distance + row + x_begin, size_t(x_end - x_begin), own.data() + x_begin, total.data() + x_begin);
         for (size_t q = 0; q < num; ++q) {
           if (q == p) continue;
           const FastProjector& fq = f.fast[q];
@@ -780,11 +805,10 @@ void PixelWeights(const BlendEvaluator::Impl& f, size_t p, const BlendWorkspace:
             ProjectedPaperTermRun(fq, points->data(), normals->data(), size_t(run), fq.taps, term.data());
           }
           // The same arithmetic as in step 1, so q's bit implies a candidate view.
-          for (int x = q_begin; x < q_end; ++x) total[x] += (mask[x] & bit) ? term[x - q_begin] : 0.f;
+          AddTerms(mask + q_begin, bit, term.data(), size_t(run), total.data() + q_begin);
         }
-        for (int x = x_begin; x < x_end; ++x) {
-          if (SeveralProjectors(mask[x])) weight[row + x] = own[x] / total[x];
-        }
+        Normalise(mask + x_begin, own.data() + x_begin, total.data() + x_begin, size_t(x_end - x_begin),
+                  weight + row + x_begin);
       }
       // Steps right within this row, and down from the previous one, touching an overlap.
       if (x_begin < x_end) {
