@@ -88,33 +88,29 @@ void BM_PalaceBareTexturedRender(benchmark::State& state) {
 }
 BENCHMARK(BM_PalaceBareTexturedRender)->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseRealTime()->ComputeStatistics("min", Min);
 
-void BM_PalaceFullFramePass(benchmark::State& state) {
-  PalaceRig& rig = Rig(static_cast<int>(state.range(0)));
+// Encoded frames of `renderer` with the viewer moving every frame (after one warm-up frame).
+void MovingViewerFrames(benchmark::State& state, const PalaceRig& rig, ProjectorRenderer& renderer) {
   FrameOptions options = FrameOptionsFor(rig);
   int64_t frame = 0;
   Image16 drive;
-  rig.renderer->RenderEncodedFrame(rig.camera, rig.pose, options, 2.0, &drive);  // warm-up
+  renderer.RenderEncodedFrame(rig.camera, rig.pose, options, 2.0, &drive);
   for (auto _ : state) {
     options.viewer_position = MovingViewer(rig, ++frame);
-    rig.renderer->RenderEncodedFrame(rig.camera, rig.pose, options, 2.0, &drive);
+    renderer.RenderEncodedFrame(rig.camera, rig.pose, options, 2.0, &drive);
     benchmark::DoNotOptimize(drive.data());
   }
   state.counters["fps"] = benchmark::Counter(1, benchmark::Counter::kIsIterationInvariantRate);
+}
+
+void BM_PalaceFullFramePass(benchmark::State& state) {
+  PalaceRig& rig = Rig(static_cast<int>(state.range(0)));
+  MovingViewerFrames(state, rig, *rig.renderer);
 }
 BENCHMARK(BM_PalaceFullFramePass)->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseRealTime()->ComputeStatistics("min", Min);
 
 void BM_PalaceFullFramePassWithoutKeptPart(benchmark::State& state) {
   PalaceRig& rig = Rig(static_cast<int>(state.range(0)));
-  FrameOptions options = FrameOptionsFor(rig);
-  int64_t frame = 0;
-  Image16 drive;
-  rig.renderer_without_parts->RenderEncodedFrame(rig.camera, rig.pose, options, 2.0, &drive);
-  for (auto _ : state) {
-    options.viewer_position = MovingViewer(rig, ++frame);
-    rig.renderer_without_parts->RenderEncodedFrame(rig.camera, rig.pose, options, 2.0, &drive);
-    benchmark::DoNotOptimize(drive.data());
-  }
-  state.counters["fps"] = benchmark::Counter(1, benchmark::Counter::kIsIterationInvariantRate);
+  MovingViewerFrames(state, rig, *rig.renderer_without_parts);
 }
 BENCHMARK(BM_PalaceFullFramePassWithoutKeptPart)->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseRealTime()->ComputeStatistics("min", Min);
 
