@@ -300,8 +300,9 @@ TEST(ProjectorRenderer, EncodedFrameOnTheGpuEqualsTheTwoStepPath) {
 
 // Frames drawn with a kept view-independent part equal frames shaded from scratch (a
 // renderer keeping none), through a moving viewer, weights changed in place, a new theta_max,
-// two projector views taking turns in one slot, and three lights (point and directional,
-// with and without shadows, so that both part textures are used).
+// two projector views taking turns in one slot, a distorted lens with a LUT response, and
+// three lights (point and directional, with and without shadows, so that both part textures
+// are used).
 TEST(ProjectorRenderer, KeptPartFramesEqualFramesShadedFromScratch) {
   Context();
   auto scene = LoadScene("vase_2proj.json");
@@ -363,6 +364,22 @@ TEST(ProjectorRenderer, KeptPartFramesEqualFramesShadedFromScratch) {
     EXPECT_TRUE(kept.LastFrameReusedPart()) << k << ": " << what;
     for (size_t i = 0; i < drive_actual.values().size(); ++i) {
       worst_drive = std::max(worst_drive, std::abs(int(drive_actual.values()[i]) - int(drive_expected.values()[i])));
+    }
+  }
+  // A distorted lens (the encoding pass pre-distorts the kept part's linear frame) with a
+  // LUT response, the viewer moving.
+  PinholeCamera distorted = scene->camera;
+  distorted.distortion.k1 = -0.08;
+  distorted.distortion.p2 = 0.002;
+  options.response.lut.clear();
+  for (int i = 0; i <= 16; ++i) options.response.lut.push_back({std::pow(i / 16.0, 2.2), std::pow(i / 16.0, 2.0), i / 16.0});
+  for (int k = 0; k < 3; ++k) {
+    options.viewer_position = scene->project.viewers[0].position + Vec3d(0.0, 0.04 * k, 0.0);
+    const Image16 expected = scratch.RenderEncodedFrame(distorted, scene->proj_from_world, options, 2.0);
+    const Image16 actual = kept.RenderEncodedFrame(distorted, scene->proj_from_world, options, 2.0);
+    EXPECT_EQ(kept.LastFrameReusedPart(), k > 0) << "distorted frame " << k;
+    for (size_t i = 0; i < actual.values().size(); ++i) {
+      worst_drive = std::max(worst_drive, std::abs(int(actual.values()[i]) - int(expected.values()[i])));
     }
   }
   std::printf("kept part vs shaded from scratch: largest linear difference %.2g of the peak, drive %d of 65535\n",
