@@ -1,6 +1,6 @@
 #version 450 core
-// GLSL mirror of shading/shading.h: the same formulas, line by line. A GL test compares the
-// two at the coverage pass's points.
+// GLSL mirror of shading/shading.h: the same formulas, as the terms frame.frag groups. A GL
+// test compares the frame with the CPU reference at the coverage pass's points.
 const float kPi = 3.14159265358979323846;
 
 float CosTheta(vec3 point, vec3 normal, vec3 projector_centre) {
