@@ -1,6 +1,7 @@
 #include "shaderlamps/render/renderer.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -63,19 +64,13 @@ GlTexture UploadTexture(const ImageF& image, GLenum internal_format, bool linear
   return texture;
 }
 
-// The response's LUT as a lut_size x 1 RGB texture on unit `unit` (none for a gamma
-// response); it must outlive the draws that use it.
-GlTexture BindResponseLut(const ProjectorResponse& response, GLuint unit) {
-  GlTexture lut;
-  if (!response.lut.empty()) {
-    ImageF table(static_cast<int>(response.lut.size()), 1, 3);
-    for (size_t i = 0; i < response.lut.size(); ++i) {
-      for (int c = 0; c < 3; ++c) table.at(static_cast<int>(i), 0, c) = static_cast<float>(response.lut[i][c]);
-    }
-    lut = UploadTexture(table, GL_RGB32F, false, false);
+// The response's LUT as a lut_size x 1 RGB texture.
+GlTexture UploadResponseLut(const ProjectorResponse& response) {
+  ImageF table(static_cast<int>(response.lut.size()), 1, 3);
+  for (size_t i = 0; i < response.lut.size(); ++i) {
+    for (int c = 0; c < 3; ++c) table.at(static_cast<int>(i), 0, c) = static_cast<float>(response.lut[i][c]);
   }
-  glBindTextureUnit(unit, response.lut.empty() ? 0 : lut.id());
-  return lut;
+  return UploadTexture(table, GL_RGB32F, false, false);
 }
 
 // Sets the uniforms of response.glsl in `program` (a variant with RESPONSE_LUT equal to
@@ -280,8 +275,8 @@ struct ProjectorRenderer::Impl {
   // GL objects kept from frame to frame (a live show renders the same projectors every
   // frame; creating and freeing them per frame costs more than drawing on a CPU driver):
   // render targets by format and size (RGBA32F linear frames, RGBA16 drive values), the
-  // weight texture (re-uploaded per frame, its storage kept) and the lens pre-distortion map
-  // of the last distorted camera.
+  // weight texture (re-uploaded for frames that shade the view-independent part, its storage
+  // kept), the lens pre-distortion map of the last distorted camera, the last response LUT.
   std::map<std::tuple<GLenum, int, int>, RenderTarget> targets;
   // The kept target of this format and size, cleared.
   RenderTarget& ClearedTarget(GLenum format, int w, int h) {
@@ -293,6 +288,17 @@ struct ProjectorRenderer::Impl {
   int weights_width = 0, weights_height = 0;
   GlTexture remap;
   std::optional<PinholeCamera> remap_camera;
+  // The last response LUT, uploaded again only when it changes.
+  std::vector<std::array<double, 3>> lut_values;
+  GlTexture lut;
+  // Binds the response's LUT (none for a gamma response) to texture unit `unit`.
+  void BindResponseLut(const ProjectorResponse& response, GLuint unit) {
+    if (!response.lut.empty() && response.lut != lut_values) {
+      lut = UploadResponseLut(response);
+      lut_values = response.lut;
+    }
+    glBindTextureUnit(unit, response.lut.empty() ? 0 : lut.id());
+  }
   // Read-back buffers of ReadTexture, kept from frame to frame.
   std::vector<float> staging_float;
   std::vector<uint16_t> staging_16;
@@ -604,7 +610,7 @@ void ProjectorRenderer::DrawLinearFrame(const PinholeCamera& camera_in, const Ri
     return impl_->FrameProgram(m, g.material_id, has_weights, encode_brightness.has_value(), lut, part_mode);
   };
   // The frame's uniforms, in every variant the groups use.
-  const GlTexture response_lut = BindResponseLut(options.response, 6);
+  impl_->BindResponseLut(options.response, 6);
   std::vector<const GlProgram*> used;
   impl_->ForEachGroup([&](size_t m, const GpuGroup& g) {
     const GlProgram& program = program_of(m, g);
@@ -764,7 +770,7 @@ void ProjectorRenderer::EncodeTexture(unsigned source_texture, const PinholeCame
   program.Use();
   SetInt(program, "linear_frame", 0);
   SetFloat(program, "brightness", brightness);
-  const GlTexture lut = BindResponseLut(response, 1);
+  impl_->BindResponseLut(response, 1);
   SetResponse(program, response, 1);
   SetInt(program, "remap", 2);
   glBindTextureUnit(0, source_texture);
