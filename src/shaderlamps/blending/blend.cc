@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <limits>
 #include <memory>
@@ -20,6 +21,24 @@
 
 namespace shaderlamps {
 namespace {
+
+// The inner loops over a row's pixels are separate functions so that the restrict
+// qualifiers hold and GCC vectorises them. Baseline x86-64 (SSE2) cannot deinterleave the
+// points' x, y, z nor round down, so GCC also builds AVX-512 (x86-64-v4) and AVX2 clones of
+// each, the best the CPU has picked at load time. GCC fuses multiplies and adds in the
+// clones that have FMA (it contracts by default, ISO mode or not), so they agree with the
+// scalar code (the weight function, BlendEvaluator) to rounding, not bit for bit.
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+#define SL_VECTOR_CLONES __attribute__((target_clones("arch=x86-64-v4", "avx2", "default")))
+#else
+#define SL_VECTOR_CLONES
+#endif
+// The inner loops vectorise only with every call in them inlined.
+#if defined(__GNUC__)
+#define SL_INLINE inline __attribute__((always_inline))
+#else
+#define SL_INLINE inline
+#endif
 
 // Bilinear weights of the four pixels around a continuous position (centres at +0.5);
 // f(index, weight) is called for each neighbour inside the image. The position must be
@@ -59,9 +78,11 @@ struct FastProjector {
   bool distorted;
   float tolerance_scale;  // visibility_tolerance_px / fx
   const float* depth;
-  const float* lit_depth = nullptr;  // paper only: depth where lit, +inf elsewhere (step 1 on)
-  const float* distance = nullptr;   // paper only: d (step 2 on)
-  const uint64_t* taps = nullptr;    // paper only: PackTaps of lit_depth and distance (step 3 on)
+  // Paper only. The tables are (w + 2) x (h + 2), pixel (x, y) at (x + 1, y + 1) with a
+  // border around, so that the four taps of a bilinear lookup need no clamping.
+  const float* lit_depth = nullptr;  // depth where lit, +inf elsewhere and on the border (step 1 on)
+  const float* distance = nullptr;   // d, w x h (step 2 on)
+  const float* d_taps = nullptr;     // DistanceTable of d (step 3 on)
 
   FastProjector(const BlendProjector& p, double visibility_tolerance_px)
       : camera(&p.camera), proj_from_world(&p.proj_from_world), distorted(!p.camera.distortion.IsZero()) {
@@ -88,7 +109,7 @@ struct FastProjector {
   // The view of world point x (normal n) without any test: the arithmetic shared by ViewOf
   // and ProjectRun (branch-free, so that loops over it vectorise; results are meaningless
   // where Valid() fails). Lens distortion is applied by the callers.
-  View Project(const float* x, const float* n) const {
+  SL_INLINE View Project(const float* x, const float* n) const {
     const float X = r[0] * x[0] + r[1] * x[1] + r[2] * x[2] + t[0];
     const float Y = r[3] * x[0] + r[4] * x[1] + r[5] * x[2] + t[1];
     const float Z = r[6] * x[0] + r[7] * x[1] + r[8] * x[2] + t[2];
@@ -121,7 +142,7 @@ struct FastProjector {
 
   // The shadow-buffer tolerance: visibility_tolerance_px pixel footprints at the point,
   // slope-scaled by 1 / cos theta.
-  float Tolerance(const View& view) const { return tolerance_scale * view.depth / std::max(view.cos_theta, 0.1f); }
+  SL_INLINE float Tolerance(const View& view) const { return tolerance_scale * view.depth / std::max(view.cos_theta, 0.1f); }
 
   // The shadow-buffer test: does this projector light the point, given its view (in the
   // image, within theta_max) and tolerance?
@@ -152,52 +173,112 @@ struct FastProjector {
   // d at the point: bilinear over the lit pixels on the same surface (exact at pixel
   // centres). (px, py) must lie in the image.
   float DistanceAt(float px, float py, float point_depth, float tolerance) const {
-    return BilinearDistance(w + 2, taps, px, py, point_depth, tolerance);
+    const Taps taps = TapsAt(w + 2, px, py);
+    const float d = SurfaceBilinear(w + 2, d_taps, taps);
+    return !IsFlagged(d) ? d : DepthTestedBilinear(w + 2, d_taps, lit_depth, taps, point_depth, tolerance);
   }
-  // The same, branch-free, so that PaperTermRun vectorises: four 64-bit loads (gathers) of
-  // lit depth and d from the padded table, whose border fails the depth test as pixels
-  // that are not lit do, so that taps outside the image get weight 0 with no clamping.
-  static float BilinearDistance(int stride, const uint64_t* taps, float px, float py, float point_depth,
-                                float tolerance) {
+
+  // DistanceAt in two parts. Most lookups fall in a 2 x 2 block of pixels on one surface
+  // (all four lit, the graph's steps between them open): there d is the plain bilinear mix,
+  // SurfaceBilinear, branch-free so that loops over it vectorise, reading one table. Where
+  // a discontinuity or the coverage's edge runs through the block (flagged in the table),
+  // SurfaceBilinear's value is flagged too, and DepthTestedBilinear mixes only the taps
+  // whose lit depth lies within the shadow-buffer tolerance of the point's (unlit pixels
+  // and the border have +inf), renormalised; kUnreachableDistance if none does.
+  struct Taps {
+    // Table index of the top-left tap, pixel (x0, y0), x0, y0 >= -1; 32-bit: with a
+    // 64-bit index GCC 12 does not vectorise the loops over SurfaceBilinear.
+    uint32_t top;
+    float left, right, upper, lower;  // bilinear weights of the two columns and the two rows
+  };
+  SL_INLINE static Taps TapsAt(int stride, float px, float py) {
     const float x = px - 0.5f, y = py - 0.5f;
     const float fx0 = std::floor(x), fy0 = std::floor(y);
-    const int x0 = static_cast<int>(fx0), y0 = static_cast<int>(fy0);  // >= -1
+    const int x0 = static_cast<int>(fx0), y0 = static_cast<int>(fy0);
     const float tx = x - fx0, ty = y - fy0;
-    const float b_left = 1 - tx, b_right = tx, b_top = 1 - ty, b_bottom = ty;
-    const size_t top = size_t(y0 + 1) * size_t(stride) + size_t(x0 + 1), bottom = top + size_t(stride);
-    const uint64_t t00 = taps[top], t01 = taps[top + 1], t10 = taps[bottom], t11 = taps[bottom + 1];
-    const float b00 = std::abs(TapLitDepth(t00) - point_depth) <= tolerance ? b_left * b_top : 0.f;
-    const float b01 = std::abs(TapLitDepth(t01) - point_depth) <= tolerance ? b_right * b_top : 0.f;
-    const float b10 = std::abs(TapLitDepth(t10) - point_depth) <= tolerance ? b_left * b_bottom : 0.f;
-    const float b11 = std::abs(TapLitDepth(t11) - point_depth) <= tolerance ? b_right * b_bottom : 0.f;
-    const float sum = b00 * TapDistance(t00) + b01 * TapDistance(t01) + b10 * TapDistance(t10) + b11 * TapDistance(t11);
-    const float weight = b00 + b01 + b10 + b11;
-    return weight > 0 ? sum / weight : kUnreachableDistance;
+    return Taps{uint32_t(y0 + 1) * uint32_t(stride) + uint32_t(x0 + 1), 1 - tx, tx, 1 - ty, ty};
   }
-  // A pixel's lit depth and d in one 64-bit word (low and high halves), so that the bilinear
-  // lookup loads both at once: half the loads of two arrays, which GCC emulates with scalar
-  // loads (this CPU's gather instructions were measured twice as slow).
-  static uint64_t PackTap(float lit_depth, float distance) {
-    return uint64_t(std::bit_cast<uint32_t>(lit_depth)) | (uint64_t(std::bit_cast<uint32_t>(distance)) << 32);
+  SL_INLINE static float SurfaceBilinear(int stride, const float* d_taps, const Taps& t) {
+    // Each row's two taps in one 64-bit load: half the loads, which GCC emulates with
+    // scalar ones (this CPU's gather instructions were measured twice as slow).
+    const uint64_t upper = LoadPair(d_taps + t.top), lower = LoadPair(d_taps + t.top + uint32_t(stride));
+    const float e00 = Low(upper), d01 = Unflagged(High(upper)), d10 = Unflagged(Low(lower)), d11 = Unflagged(High(lower));
+    const float d = t.upper * (t.left * Unflagged(e00) + t.right * d01) + t.lower * (t.left * d10 + t.right * d11);
+    return CopyFlag(d, e00);
   }
-  static float TapLitDepth(uint64_t tap) { return std::bit_cast<float>(uint32_t(tap)); }
-  static float TapDistance(uint64_t tap) { return std::bit_cast<float>(uint32_t(tap >> 32)); }
+  static float DepthTestedBilinear(int stride, const float* d_taps, const float* lit_depth, const Taps& t,
+                                   float point_depth, float tolerance) {
+    const size_t index[4] = {t.top, t.top + 1u, t.top + size_t(stride), t.top + size_t(stride) + 1u};
+    const float weight[4] = {t.left * t.upper, t.right * t.upper, t.left * t.lower, t.right * t.lower};
+    float sum = 0, total = 0;
+    for (int k = 0; k < 4; ++k) {
+      if (!(std::abs(lit_depth[index[k]] - point_depth) <= tolerance)) continue;
+      sum += weight[k] * Unflagged(d_taps[index[k]]);
+      total += weight[k];
+    }
+    return total > 0 ? sum / total : kUnreachableDistance;
+  }
+  // A pixel's d and the flag of the 2 x 2 block whose top-left it is (the sign bit, set
+  // where the block does not lie on one surface) as one float of the table, and back.
+  static float Flagged(float distance, bool one_surface) {
+    return std::bit_cast<float>(std::bit_cast<uint32_t>(distance) | (one_surface ? 0u : 0x80000000u));
+  }
+  static float Unflagged(float entry) { return std::bit_cast<float>(std::bit_cast<uint32_t>(entry) & 0x7fffffffu); }
+  SL_INLINE static uint64_t LoadPair(const float* entries) {
+    uint64_t pair;
+    std::memcpy(&pair, entries, sizeof(pair));
+    return pair;
+  }
+  static float Low(uint64_t pair) { return std::bit_cast<float>(uint32_t(pair)); }
+  static float High(uint64_t pair) { return std::bit_cast<float>(uint32_t(pair >> 32)); }
+  static bool IsFlagged(float entry) { return std::bit_cast<int32_t>(entry) < 0; }
+  // value (>= 0) with the flag of `entry`: bit operations, not selects, which GCC 12 would
+  // merge with the caller's test of the flag into a branch that stops vectorisation.
+  static float CopyFlag(float value, float entry) {
+    return std::bit_cast<float>(std::bit_cast<uint32_t>(value) | (std::bit_cast<uint32_t>(entry) & 0x80000000u));
+  }
 };
 
-// The (w + 2) x (h + 2) table of FastProjector::taps: PackTap(lit_depth, distance) of pixel
-// (x, y) at (x + 1, y + 1), a border of (+inf, 0) around.
-void PackTaps(int w, int h, const float* lit_depth, const float* distance, std::vector<uint64_t>* taps) {
+// The table index of pixel (x, y) in a padded (w + 2) x (h + 2) table.
+inline size_t PaddedIndex(int w, int x, int y) { return (size_t(y) + 1) * (size_t(w) + 2) + size_t(x) + 1; }
+
+// Gives a padded table its size for a w x h image and `value` on its border (the inside is
+// left as it is).
+void PaddedBorder(int w, int h, float value, std::vector<float>* table) {
   const size_t stride = size_t(w) + 2;
-  const uint64_t border = FastProjector::PackTap(std::numeric_limits<float>::infinity(), 0.f);
-  taps->resize(stride * (size_t(h) + 2));
-  uint64_t* t = taps->data();
-  std::fill(t, t + stride, border);
-  std::fill(t + stride * (size_t(h) + 1), t + stride * (size_t(h) + 2), border);
+  table->resize(stride * (size_t(h) + 2));
+  float* t = table->data();
+  std::fill(t, t + stride, value);
+  std::fill(t + stride * (size_t(h) + 1), t + stride * (size_t(h) + 2), value);
+  for (int y = 0; y < h; ++y) t[PaddedIndex(w, -1, y)] = t[PaddedIndex(w, w, y)] = value;
+}
+
+// The padded table of FastProjector::d_taps: pixel (x, y)'s d, flagged unless the 2 x 2
+// block (x, y) .. (x + 1, y + 1) lies on one surface (all four steps around it open in the
+// graph `cells`; the test of the distance field's diagonal step); a flagged 0 on the
+// border. d >= 0 everywhere, so the sign bit is free.
+SL_VECTOR_CLONES
+void DistanceTableRow(const uint8_t* __restrict cells, const uint8_t* __restrict cells_below,
+                      const float* __restrict distance, int count, float* __restrict row) {
+  for (int x = 0; x < count; ++x) {
+    const uint8_t c = cells[x];
+    const bool one_surface = ((c & (kStepRight | kStepDown)) == (kStepRight | kStepDown)) &
+                             ((cells[x + 1] & kStepDown) != 0) & ((cells_below[x] & kStepRight) != 0);
+    row[x] = FastProjector::Flagged(distance[x], one_surface);
+  }
+}
+void DistanceTable(int w, int h, const uint8_t* cells, const float* distance, std::vector<float>* table) {
+  PaddedBorder(w, h, FastProjector::Flagged(0.f, false), table);
   for (int y = 0; y < h; ++y) {
-    uint64_t* row = t + stride * (size_t(y) + 1);
+    float* row = table->data() + PaddedIndex(w, 0, y);
     const size_t i = size_t(y) * w;
-    row[0] = row[w + 1] = border;
-    for (int x = 0; x < w; ++x) row[x + 1] = FastProjector::PackTap(lit_depth[i + x], distance[i + x]);
+    if (y + 1 < h) {
+      // The last pixel's cells[x + 1] is the next row's first: read, never decisive (no
+      // step right leaves the image).
+      DistanceTableRow(cells + i, cells + i + w, distance + i, w, row);
+    } else {
+      for (int x = 0; x < w; ++x) row[x] = FastProjector::Flagged(distance[i + x], false);  // no step down
+    }
   }
 }
 
@@ -249,9 +330,9 @@ struct BlendEvaluator::Impl {
   std::vector<FastProjector> fast;
   BlendWeightOptions options;
   float cos_max = 0.5f;
-  // Paper only, kept alive here: FastProjector::taps point into them (lit_depth and
-  // distance into the workspace and the result, read only during the call).
-  std::vector<std::shared_ptr<const std::vector<uint64_t>>> taps;
+  // Paper only, kept alive here: FastProjector::lit_depth and d_taps point into them
+  // (distance into the result, read only during the call).
+  std::vector<std::shared_ptr<const std::vector<float>>> tables;
 
   // Does q light the point? `view` receives q's view when it is in q's image.
   bool Lights(size_t q, const Vec3f& point, const Vec3f& normal, View* view) const {
@@ -347,11 +428,10 @@ struct BlendWorkspace::Buffers {
   struct PerProjector {
     std::vector<uint32_t> lit_by;  // projectors lighting each pixel's point (0 where unlit)
     std::vector<uint8_t> cells;    // the distance field's graph (ObstacleCell bits)
-    // Paper only: the coverage depth where lit, +inf elsewhere (FastProjector::lit_depth),
-    // and the lookup table of step 3 (FastProjector::taps), shared with an evaluator that
-    // outlives the call.
-    std::vector<float> lit_depth;
-    std::shared_ptr<std::vector<uint64_t>> taps;
+    // Paper only: the padded tables of the bilinear d lookup, FastProjector::lit_depth
+    // (written in step 1) and d_taps (step 2), shared with an evaluator that outlives the
+    // call.
+    std::shared_ptr<std::vector<float>> lit_depth, d_taps;
     ObstacleDistanceWorkspace queues;
   };
   std::vector<PerProjector> projectors;
@@ -363,17 +443,6 @@ BlendWorkspace::BlendWorkspace(BlendWorkspace&&) noexcept = default;
 BlendWorkspace& BlendWorkspace::operator=(BlendWorkspace&&) noexcept = default;
 
 namespace {
-
-// The inner loops over a row's pixels are separate functions so that the restrict
-// qualifiers hold and GCC vectorises them. Baseline x86-64 (SSE2) cannot deinterleave the
-// points' x, y, z nor round down, so GCC also builds AVX-512 (x86-64-v4) and AVX2 clones of
-// each, the best the CPU has picked at load time; all round every operation the same way
-// (no FMA contraction in ISO C++ mode), so they and the scalar code agree bit for bit.
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
-#define SL_VECTOR_CLONES __attribute__((target_clones("arch=x86-64-v4", "avx2", "default")))
-#else
-#define SL_VECTOR_CLONES
-#endif
 
 // FastProjector::Project and Tolerance over a run of points, into arrays; `q` by value
 // keeps its members out of the stores' way.
@@ -408,34 +477,54 @@ inline float ClampIntoImage(float v, float max) {
 }
 
 // PaperTerm(q.DistanceAt(...)) over a run of views (RowViews' arrays) in a w x h projector
-// with q's taps, into term; entries that are not candidates (tolerance < 0) get a
-// meaningless value. The arrays are parameters so that the restrict qualifiers hold:
-// vectorised like ProjectRun, with gathers, and bit-identical to the scalar DistanceAt.
+// with q's tables, into term, where q lights the pixel (mask[k] & bit); the other entries
+// get a meaningless value. The arrays are parameters so that the restrict qualifiers hold:
+// the surface part vectorised like ProjectRun, with gathers; the depth-tested part, where
+// the table flags it (about 3 % of the lookups in the benchmark's rig), in a second,
+// scalar pass.
 SL_VECTOR_CLONES
-void PaperTermRun(int w, int h, const uint64_t* __restrict taps, const float* __restrict px,
-                  const float* __restrict py, const float* __restrict depth, const float* __restrict tolerance,
-                  size_t count, float* __restrict term) {
+void PaperTermRun(int w, int h, const float* __restrict d_taps, const float* __restrict lit_depth,
+                  const float* __restrict px, const float* __restrict py, const float* __restrict depth,
+                  const float* __restrict tolerance, size_t count, const uint32_t* __restrict mask, uint32_t bit,
+                  float* __restrict term) {
   // A non-candidate's (px, py) may lie anywhere (or be NaN): clamped into the image (a
   // candidate's is unchanged), so that every gathered index is valid.
   const float x_max = std::nextafter(float(w), 0.f), y_max = std::nextafter(float(h), 0.f);
+  const int stride = w + 2;
   for (size_t k = 0; k < count; ++k) {
     const float x = ClampIntoImage(px[k], x_max), y = ClampIntoImage(py[k], y_max);
-    term[k] = PaperTerm(FastProjector::BilinearDistance(w + 2, taps, x, y, depth[k], tolerance[k]));
+    const float d = FastProjector::SurfaceBilinear(stride, d_taps, FastProjector::TapsAt(stride, x, y));
+    term[k] = FastProjector::CopyFlag(PaperTerm(FastProjector::Unflagged(d)), d);
+  }
+  for (size_t k = 0; k < count; ++k) {
+    if (!FastProjector::IsFlagged(term[k]) || !(mask[k] & bit)) continue;
+    const float x = ClampIntoImage(px[k], x_max), y = ClampIntoImage(py[k], y_max);
+    term[k] = PaperTerm(FastProjector::DepthTestedBilinear(stride, d_taps, lit_depth, FastProjector::TapsAt(stride, x, y),
+                                                           depth[k], tolerance[k]));
   }
 }
 
 // PaperTermRun's terms straight from the points and normals of a run, for an undistorted
 // projector q: ProjectRun's view and tolerance and the bilinear lookup in one vectorised
-// loop, without the intermediate arrays; bit-identical to the two.
+// loop, without the intermediate arrays.
 SL_VECTOR_CLONES
 void ProjectedPaperTermRun(const FastProjector q, const float* __restrict x, const float* __restrict n, size_t count,
-                           const uint64_t* __restrict taps, float* __restrict term) {
+                           const float* __restrict d_taps, const uint32_t* __restrict mask, uint32_t bit,
+                           float* __restrict term) {
   const float x_max = std::nextafter(q.width, 0.f), y_max = std::nextafter(q.height, 0.f);
+  const int stride = q.w + 2;
   for (size_t k = 0; k < count; ++k) {
     const View view = q.Project(x + 3 * k, n + 3 * k);
-    const float tolerance = q.Tolerance(view);
     const float px = ClampIntoImage(view.px, x_max), py = ClampIntoImage(view.py, y_max);
-    term[k] = PaperTerm(FastProjector::BilinearDistance(q.w + 2, taps, px, py, view.depth, tolerance));
+    const float d = FastProjector::SurfaceBilinear(stride, d_taps, FastProjector::TapsAt(stride, px, py));
+    term[k] = FastProjector::CopyFlag(PaperTerm(FastProjector::Unflagged(d)), d);
+  }
+  for (size_t k = 0; k < count; ++k) {
+    if (!FastProjector::IsFlagged(term[k]) || !(mask[k] & bit)) continue;
+    const View view = q.Project(x + 3 * k, n + 3 * k);
+    const float px = ClampIntoImage(view.px, x_max), py = ClampIntoImage(view.py, y_max);
+    term[k] = PaperTerm(FastProjector::DepthTestedBilinear(stride, d_taps, q.lit_depth, FastProjector::TapsAt(stride, px, py),
+                                                           view.depth, q.Tolerance(view)));
   }
 }
 
@@ -569,7 +658,9 @@ void VisibilityAndGraph(const BlendEvaluator::Impl& f, size_t p, const BlendWeig
   uint8_t* cells = buf->cells.data();
   uint8_t* count = out->overlap_count.data();
   uint8_t* discontinuity = out->discontinuity.data();
-  float* lit_depth = options.method == BlendMethod::kPaper ? buf->lit_depth.data() : nullptr;
+  // Paper only: row y of the padded lit-depth table.
+  float* lit_depth_table = options.method == BlendMethod::kPaper ? buf->lit_depth->data() : nullptr;
+  auto lit_depth_row = [&](int y) { return lit_depth_table + PaddedIndex(w, 0, y); };
   constexpr float kInfinity = std::numeric_limits<float>::infinity();
   // continuous[x] for pixels (x, y) and (x + dx, y + dy), x in [begin, end).
   auto continuity = [&](int y, int begin, int end, int dx, int dy, uint8_t* continuous) {
@@ -610,7 +701,7 @@ void VisibilityAndGraph(const BlendEvaluator::Impl& f, size_t p, const BlendWeig
         std::fill(cells + row + b, cells + row + e, uint8_t(0));
         std::fill(count + row + b, count + row + e, uint8_t(0));
         std::fill(discontinuity + row + b, discontinuity + row + e, uint8_t(0));
-        if (lit_depth != nullptr) std::fill(lit_depth + row + b, lit_depth + row + e, kInfinity);
+        if (lit_depth_table != nullptr) std::fill(lit_depth_row(y) + b, lit_depth_row(y) + e, kInfinity);
       }
       if (lo == hi) continue;
 
@@ -666,7 +757,7 @@ void VisibilityAndGraph(const BlendEvaluator::Impl& f, size_t p, const BlendWeig
       lit_padded[hi + 1] = hi < w ? lit[row + hi] : 0;
       AssembleRow(w, y, h, lo, hi, own, lit + row, lit_padded.data(), right.data(), down.data(), up.data(), lights.data(),
                   lights_count.data(), depth + row, discontinuity + row, lit_by + row, count + row, cells + row,
-                  lit_depth != nullptr ? lit_depth + row : nullptr);
+                  lit_depth_table != nullptr ? lit_depth_row(y) : nullptr);
       std::swap(up, down);
     }
   });
@@ -679,16 +770,19 @@ void VisibilityAndGraph(const BlendEvaluator::Impl& f, size_t p, const BlendWeig
 class ChangeHistogram {
  public:
   static constexpr int kBins = 1 << 12;
-  ChangeHistogram() : bins_(kBins, 0) {}
+  // Two copies of the bins, for even and odd pixels, summed in Finish: neighbouring
+  // changes are alike and fall into one bin, whose increments would otherwise wait on each
+  // other.
+  ChangeHistogram() : bins_(2 * kBins, 0) {}
 
-  void Add(float change) {
+  void Add(float change, size_t copy) {
     max_ = std::max(max_, change);
-    ++bins_[std::min(kBins - 1, static_cast<int>(change * float(kBins)))];
+    ++bins_[copy * kBins + size_t(std::min(kBins - 1, static_cast<int>(change * float(kBins))))];
     ++total_;
   }
   void Merge(const ChangeHistogram& other) {
     max_ = std::max(max_, other.max_);
-    for (int k = 0; k < kBins; ++k) bins_[k] += other.bins_[k];
+    for (size_t k = 0; k < bins_.size(); ++k) bins_[k] += other.bins_[k];
     total_ += other.total_;
   }
   // Pairs of pixels i and i + 1 for i in [row + begin, row + end) (step right), or i and
@@ -697,7 +791,7 @@ class ChangeHistogram {
                 size_t offset, uint8_t step) {
     for (size_t i = row + begin; i < row + size_t(end); ++i) {
       if ((cells[i] & step) && (SeveralProjectors(lit_by[i]) || SeveralProjectors(lit_by[i + offset]))) {
-        Add(std::abs(weight[i] - weight[i + offset]));
+        Add(std::abs(weight[i] - weight[i + offset]), i & 1);
       }
     }
   }
@@ -708,7 +802,10 @@ class ChangeHistogram {
     const size_t k = std::min(total_ - 1, size_t(0.99 * double(total_)));
     size_t below = 0;
     int bin = 0;
-    while (below + bins_[bin] <= k) below += bins_[bin++];
+    while (below + bins_[bin] + bins_[kBins + bin] <= k) {
+      below += bins_[bin] + bins_[kBins + bin];
+      ++bin;
+    }
     stats->p99_neighbour_change = std::min<double>(max_, double(bin + 1) / kBins);
   }
 
@@ -799,10 +896,10 @@ void PixelWeights(const BlendEvaluator::Impl& f, size_t p, const BlendWorkspace:
           if (fq.distorted) {
             RowViews& v = views[q];
             v.Compute(fq, f.cos_max, points, normals, run);
-            PaperTermRun(fq.w, fq.h, fq.taps, v.px.data(), v.py.data(), v.depth.data(), v.tolerance.data(),
-                         size_t(run), term.data());
+            PaperTermRun(fq.w, fq.h, fq.d_taps, fq.lit_depth, v.px.data(), v.py.data(), v.depth.data(), v.tolerance.data(),
+                         size_t(run), mask + q_begin, bit, term.data());
           } else {
-            ProjectedPaperTermRun(fq, points->data(), normals->data(), size_t(run), fq.taps, term.data());
+            ProjectedPaperTermRun(fq, points->data(), normals->data(), size_t(run), fq.d_taps, mask + q_begin, bit, term.data());
           }
           // The same arithmetic as in step 1, so q's bit implies a candidate view.
           AddTerms(mask + q_begin, bit, term.data(), size_t(run), total.data() + q_begin);
@@ -867,7 +964,6 @@ void ComputeBlendWeightsInto(const std::vector<BlendProjector>& projectors, cons
   for (const BlendProjector& p : impl->projectors) impl->fast.emplace_back(p, options.visibility_tolerance_px);
   impl->options = options;
   impl->cos_max = static_cast<float>(std::cos(options.theta_max_deg * M_PI / 180.0));
-  impl->taps.resize(num);
 
   result->projectors.resize(num);
   result->stats = BlendStats();
@@ -885,8 +981,11 @@ void ComputeBlendWeightsInto(const std::vector<BlendProjector>& projectors, cons
     buf.lit_by.resize(n);
     buf.cells.resize(n);
     if (options.method == BlendMethod::kPaper) {
-      buf.lit_depth.resize(n);
-      impl->fast[p].lit_depth = buf.lit_depth.data();
+      // A fresh table where a kept evaluator still reads the previous one; its border +inf.
+      if (!(buf.lit_depth && buf.lit_depth.use_count() == 1)) buf.lit_depth = std::make_shared<std::vector<float>>();
+      PaddedBorder(c.width, c.height, std::numeric_limits<float>::infinity(), buf.lit_depth.get());
+      impl->fast[p].lit_depth = buf.lit_depth->data();
+      impl->tables.push_back(buf.lit_depth);
     }
     VisibilityAndGraph(*impl, p, options, &buf, &out);
   }
@@ -908,9 +1007,9 @@ void ComputeBlendWeightsInto(const std::vector<BlendProjector>& projectors, cons
     }
     impl->fast[p].distance = distance->data();
     // A fresh table where a kept evaluator still reads the previous one.
-    std::shared_ptr<std::vector<uint64_t>>& taps = ws.projectors[p].taps;
-    if (!(taps && taps.use_count() == 1)) taps = std::make_shared<std::vector<uint64_t>>();
-    impl->taps[p] = taps;
+    std::shared_ptr<std::vector<float>>& d_taps = ws.projectors[p].d_taps;
+    if (!(d_taps && d_taps.use_count() == 1)) d_taps = std::make_shared<std::vector<float>>();
+    impl->tables.push_back(d_taps);
   }
   if (options.method == BlendMethod::kPaper) {
     const int threads = std::min<int>(options.num_threads > 0 ? options.num_threads : DefaultThreadCount(), int(num));
@@ -919,8 +1018,8 @@ void ComputeBlendWeightsInto(const std::vector<BlendProjector>& projectors, cons
         const Coverage& c = *projectors[p].coverage;
         ComputeObstacleDistance(c.width, c.height, ws.projectors[p].cells.data(), result->projectors[p].distance->data(),
                                 &ws.projectors[p].queues);
-        PackTaps(c.width, c.height, impl->fast[p].lit_depth, impl->fast[p].distance, ws.projectors[p].taps.get());
-        impl->fast[p].taps = ws.projectors[p].taps->data();
+        DistanceTable(c.width, c.height, ws.projectors[p].cells.data(), impl->fast[p].distance, ws.projectors[p].d_taps.get());
+        impl->fast[p].d_taps = ws.projectors[p].d_taps->data();
       }
     });
   }
@@ -939,8 +1038,8 @@ void ComputeBlendWeightsInto(const std::vector<BlendProjector>& projectors, cons
   stats.weights_seconds = step_timer.ElapsedSeconds();
   stats.seconds = timer.ElapsedSeconds();
   if (evaluator_out == nullptr) return;
-  // The evaluator keeps the taps; the workspace's and result's arrays may change after this.
-  for (FastProjector& f : impl->fast) f.lit_depth = f.distance = nullptr;
+  // The evaluator keeps the tables; the result's arrays may change after this.
+  for (FastProjector& f : impl->fast) f.distance = nullptr;
   *evaluator_out = BlendEvaluator(std::move(impl));
 }
 
