@@ -122,12 +122,19 @@ void BM_DistanceField1080p(benchmark::State& state) {
   const std::vector<uint8_t> cells = MakeObstacleCells(1920, 1080, source, c.lit, no_blocks, no_blocks);
   std::vector<float> distance(cells.size());
   ObstacleDistanceWorkspace workspace;
+  ObstacleDistanceOptions options;
+  options.max_sweep_rows_per_row = static_cast<int>(state.range(0));
+  ObstacleDistanceReport report;
   for (auto _ : state) {
-    ComputeObstacleDistance(1920, 1080, cells.data(), distance.data(), &workspace);
+    ComputeObstacleDistance(1920, 1080, cells.data(), distance.data(), &workspace, options, &report);
     benchmark::DoNotOptimize(distance.data());
   }
+  state.counters["passes"] = report.passes;
+  state.counters["rows"] = double(report.rows_processed);
+  state.counters["dial"] = report.dial;
 }
-BENCHMARK(BM_DistanceField1080p)->Unit(benchmark::kMillisecond);
+// The default solver (sweeps) and Dial's algorithm alone.
+BENCHMARK(BM_DistanceField1080p)->ArgName("max_sweep_rows_per_row")->Arg(ObstacleDistanceOptions().max_sweep_rows_per_row)->Arg(0)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace shaderlamps

@@ -17,28 +17,14 @@
 #include "shaderlamps/core/error.h"
 #include "shaderlamps/core/parallel.h"
 #include "shaderlamps/core/timer.h"
+#include "shaderlamps/core/vectorize.h"
 #include "shaderlamps/image/image_io.h"
 
 namespace shaderlamps {
 namespace {
 
-// The inner loops over a row's pixels are separate functions so that the restrict
-// qualifiers hold and GCC vectorises them. Baseline x86-64 (SSE2) cannot deinterleave the
-// points' x, y, z nor round down, so GCC also builds AVX-512 (x86-64-v4) and AVX2 clones of
-// each, the best the CPU has picked at load time. GCC fuses multiplies and adds in the
-// clones that have FMA (it contracts by default, ISO mode or not), so they agree with the
-// scalar code (the weight function, BlendEvaluator) to rounding, not bit for bit.
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
-#define SL_VECTOR_CLONES __attribute__((target_clones("arch=x86-64-v4", "avx2", "default")))
-#else
-#define SL_VECTOR_CLONES
-#endif
-// The inner loops vectorise only with every call in them inlined.
-#if defined(__GNUC__)
-#define SL_INLINE inline __attribute__((always_inline))
-#else
-#define SL_INLINE inline
-#endif
+// The row loops below are functions that GCC vectorises (core/vectorize.h); they agree
+// with the scalar weight function (BlendEvaluator) to rounding.
 
 // Bilinear weights of the four pixels around a continuous position (centres at +0.5);
 // f(index, weight) is called for each neighbour inside the image. The position must be

@@ -3,12 +3,18 @@
 // discontinuities).
 //
 // Paths run between 8-neighbours; a step is allowed only if the graph says so. Distances
-// are computed exactly on that graph with integer step costs 5 (axial) and 7 (diagonal) by
-// Dial's bucket algorithm (O(pixels)), then divided by 5. On open ground this chamfer
-// metric lies within [0.9899, 1.078] of the Euclidean distance (tested); around obstacles
-// it is the same metric's geodesic.
+// are computed exactly on that graph with integer step costs 5 (axial) and 7 (diagonal),
+// then divided by 5. On open ground this chamfer metric lies within [0.9899, 1.078] of the
+// Euclidean distance (tested); around obstacles it is the same metric's geodesic.
+//
+// Two exact solvers, with equal results: raster sweeps (forward and backward row passes,
+// each relaxing the steps into a pixel from the row before and from its side, repeated on
+// the rows that may still change until none does; fast where paths turn back rarely, as
+// around a projection's shadows) and Dial's bucket algorithm (O(pixels) whatever the
+// obstacles). The sweeps hand over to Dial's algorithm when they have run too long.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -27,10 +33,25 @@ enum ObstacleCell : uint8_t {
   kSourceCell = 16,
 };
 
-// Scratch memory of the solver (its bucket queues); reusing one across calls avoids
-// reallocating them.
+// Scratch memory of the solvers (Dial's bucket queues; the sweeps' padded cost and step
+// images and row flags); reusing one across calls avoids reallocating them.
 struct ObstacleDistanceWorkspace {
   std::vector<uint32_t> buckets[8];
+  std::vector<uint32_t> cost;
+  std::vector<uint8_t> axial_steps, steps, dirty_forward, dirty_backward;
+  std::vector<int> span_begin, span_end;
+};
+
+struct ObstacleDistanceOptions {
+  // The sweeps may process this many rows per image row with content before Dial's
+  // algorithm takes over (from scratch); 0: Dial's algorithm only.
+  int max_sweep_rows_per_row = 8;
+};
+
+struct ObstacleDistanceReport {
+  int passes = 0;             // sweep passes run (forward and backward count one each)
+  size_t rows_processed = 0;  // rows the sweeps processed, all passes together
+  bool dial = false;          // whether Dial's algorithm gave the result
 };
 
 // Preconditions: `cells` and `distance` hold width * height values; steps are symmetric
@@ -38,7 +59,8 @@ struct ObstacleDistanceWorkspace {
 // leave the image. Writes distances in pixels to `distance`, kUnreachableDistance where no
 // path leads to a source.
 void ComputeObstacleDistance(int width, int height, const uint8_t* cells, float* distance,
-                             ObstacleDistanceWorkspace* workspace = nullptr);
+                             ObstacleDistanceWorkspace* workspace = nullptr, const ObstacleDistanceOptions& options = {},
+                             ObstacleDistanceReport* report = nullptr);
 
 // The cells of a region with blocked steps: `source[i]` marks the pixels at distance 0,
 // `region[i]` the pixels paths may use (sources must be in it); `blocked_right[i]` /
@@ -53,6 +75,8 @@ std::vector<uint8_t> MakeObstacleCells(int width, int height, const std::vector<
 std::vector<float> ComputeObstacleDistance(int width, int height, const std::vector<uint8_t>& source,
                                            const std::vector<uint8_t>& region,
                                            const std::vector<uint8_t>& blocked_right,
-                                           const std::vector<uint8_t>& blocked_down);
+                                           const std::vector<uint8_t>& blocked_down,
+                                           const ObstacleDistanceOptions& options = {},
+                                           ObstacleDistanceReport* report = nullptr);
 
 }  // namespace shaderlamps

@@ -15,7 +15,9 @@ struct Grid {
   int w, h;
   std::vector<uint8_t> source, region, right, down;
   Grid(int w_, int h_) : w(w_), h(h_), source(w_ * h_, 0), region(w_ * h_, 1), right(w_ * h_, 0), down(w_ * h_, 0) {}
-  std::vector<float> Solve() const { return ComputeObstacleDistance(w, h, source, region, right, down); }
+  std::vector<float> Solve(const ObstacleDistanceOptions& options = {}, ObstacleDistanceReport* report = nullptr) const {
+    return ComputeObstacleDistance(w, h, source, region, right, down, options, report);
+  }
 };
 
 TEST(ComputeObstacleDistance, OpenGroundIsWithinTheStatedBoundOfEuclidean) {
@@ -144,9 +146,65 @@ TEST(ComputeObstacleDistance, EqualsDijkstraOnRandomObstacles) {
         }
       }
     }
-    const std::vector<float> expected = ReferenceDijkstra(grid), actual = grid.Solve();
-    for (size_t i = 0; i < expected.size(); ++i) ASSERT_EQ(actual[i], expected[i]) << "trial " << trial << " pixel " << i;
+    const std::vector<float> expected = ReferenceDijkstra(grid);
+    // Each solver: Dial's algorithm alone, the sweeps to the end however long, the sweeps
+    // cut short and Dial's algorithm after them, and the default.
+    struct Solver {
+      const char* name;
+      int max_sweep_rows_per_row;
+      bool dial;  // expected report.dial, if not the default
+    };
+    for (const Solver& solver : {Solver{"dial", 0, true}, Solver{"sweeps", 1 << 30, false},
+                                 Solver{"sweeps cut short", 1, true}, Solver{"default", -1, false}}) {
+      ObstacleDistanceOptions options;
+      if (solver.max_sweep_rows_per_row >= 0) options.max_sweep_rows_per_row = solver.max_sweep_rows_per_row;
+      ObstacleDistanceReport report;
+      const std::vector<float> actual = grid.Solve(options, &report);
+      if (solver.max_sweep_rows_per_row >= 0) {
+        EXPECT_EQ(report.dial, solver.dial) << solver.name << " trial " << trial;
+      }
+      for (size_t i = 0; i < expected.size(); ++i) {
+        ASSERT_EQ(actual[i], expected[i]) << solver.name << " trial " << trial << " pixel " << i;
+      }
+    }
   }
+}
+
+// A spiral corridor: every turn sends the shortest paths back the way the sweeps came, so
+// they need a pass per turn; to the end or handing over to Dial's algorithm, the result is
+// exact.
+TEST(ComputeObstacleDistance, SpiralNeedsManySweepsAndStaysExact) {
+  Grid grid(61, 61);
+  // Walls on the rings of a square spiral, with a gap at alternating ends.
+  for (int ring = 1; ring < 30; ring += 2) {
+    const int lo = ring, hi = 60 - ring;
+    for (int k = lo; k <= hi; ++k) {
+      grid.down[(lo - 1) * 61 + k] = 1;  // above the ring's top row
+      grid.down[hi * 61 + k] = 1;        // below its bottom row
+      grid.right[k * 61 + lo - 1] = 1;   // left of its left column
+      grid.right[k * 61 + hi] = 1;       // right of its right column
+    }
+    // One gap per ring, alternately top-left and bottom-right.
+    if ((ring / 2) % 2 == 0) {
+      grid.down[(lo - 1) * 61 + lo + 1] = 0;
+    } else {
+      grid.down[hi * 61 + hi - 1] = 0;
+    }
+  }
+  grid.source[0] = 1;
+  const std::vector<float> expected = ReferenceDijkstra(grid);
+  ObstacleDistanceReport sweeps, cut_short;
+  ObstacleDistanceOptions unlimited, small_budget;
+  unlimited.max_sweep_rows_per_row = 1 << 30;
+  small_budget.max_sweep_rows_per_row = 4;
+  EXPECT_EQ(grid.Solve(unlimited, &sweeps), expected);
+  EXPECT_FALSE(sweeps.dial);
+  EXPECT_GT(sweeps.passes, 10);
+  EXPECT_GT(sweeps.rows_processed, 4u * 61) << sweeps.passes << " passes";
+  EXPECT_EQ(grid.Solve(small_budget, &cut_short), expected);
+  EXPECT_TRUE(cut_short.dial);
+  EXPECT_EQ(grid.Solve(), expected);
+  EXPECT_LT(expected[30 * 61 + 30], kUnreachableDistance) << "the centre should be reachable through the gaps";
 }
 
 }  // namespace
