@@ -246,11 +246,13 @@ void PaddedBorder(int w, int h, float value, std::vector<float>* table) {
 SL_VECTOR_CLONES
 void DistanceTableRow(const uint8_t* __restrict cells, const uint8_t* __restrict cells_below,
                       const float* __restrict distance, int count, float* __restrict row) {
+  static_assert(kStepRight == 1 && kStepDown == 4);
   for (int x = 0; x < count; ++x) {
-    const uint8_t c = cells[x];
-    const bool one_surface = ((c & (kStepRight | kStepDown)) == (kStepRight | kStepDown)) &
-                             ((cells[x + 1] & kStepDown) != 0) & ((cells_below[x] & kStepRight) != 0);
-    row[x] = FastProjector::Flagged(distance[x], one_surface);
+    // Bit arithmetic in 32 bits (bit 0 right, bit 2 down), which vectorises: this pixel
+    // steps right and down, its right neighbour down, the one below right.
+    const uint32_t c = cells[x], right = cells[x + 1], below = cells_below[x];
+    const uint32_t one_surface = c & (c >> 2) & (right >> 2) & below & 1u;
+    row[x] = FastProjector::Flagged(distance[x], one_surface != 0);
   }
 }
 void DistanceTable(int w, int h, const uint8_t* cells, const float* distance, std::vector<float>* table) {
