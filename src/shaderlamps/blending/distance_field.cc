@@ -236,7 +236,10 @@ bool SolveBySweeps(int width, int height, const uint8_t* cells, ObstacleDistance
         previous_fell = false;
         continue;
       }
-      if (++rows > max_rows) return false;
+      if (++rows > max_rows) {
+        report->rows_processed = rows - 1;
+        return false;
+      }
       dirty[y] = 0;
       uint32_t* cost = ws.cost.data() + (size_t(y) + 1) * stride + 1;
       const uint8_t* steps = ws.steps.data() + (size_t(y) + 1) * stride + 1;
