@@ -198,8 +198,18 @@ bool SolveBySweeps(int width, int height, const uint8_t* cells, ObstacleDistance
                    ObstacleDistanceReport* report) {
   const int w = width, h = height;
   const size_t stride = size_t(w) + 2;
-  ws.cost.assign(stride * (size_t(h) + 2), kUnreached);
-  ws.steps.assign(stride * (size_t(h) + 2), 0);
+  const size_t padded_size = stride * (size_t(h) + 2);
+  // Only the borders are set here; SetUpRow writes the rest (no pass over all the memory
+  // twice).
+  ws.cost.resize(padded_size);
+  ws.axial_steps.resize(padded_size);
+  ws.steps.resize(padded_size);
+  for (std::vector<uint8_t>* steps : {&ws.axial_steps, &ws.steps}) {
+    std::fill_n(steps->begin(), stride, uint8_t(0));
+    std::fill_n(steps->end() - ptrdiff_t(stride), stride, uint8_t(0));
+  }
+  std::fill_n(ws.cost.begin(), stride, kUnreached);
+  std::fill_n(ws.cost.end() - ptrdiff_t(stride), stride, kUnreached);
   ws.span_begin.assign(h, 0);
   ws.span_end.assign(h, 0);
   // Per row: the padded axial steps, the costs of the sources, the span of cells with
@@ -207,7 +217,9 @@ bool SolveBySweeps(int width, int height, const uint8_t* cells, ObstacleDistance
   for (int y = 0; y < h; ++y) {
     const uint8_t* row = cells + size_t(y) * w;
     const size_t padded = (size_t(y) + 1) * stride + 1;
-    SetUpRow(row, w, ws.steps.data() + padded, ws.cost.data() + padded);
+    for (std::vector<uint8_t>* steps : {&ws.axial_steps, &ws.steps}) (*steps)[padded - 1] = (*steps)[padded + w] = 0;
+    ws.cost[padded - 1] = ws.cost[padded + w] = kUnreached;
+    SetUpRow(row, w, ws.axial_steps.data() + padded, ws.cost.data() + padded);
     const auto nonzero = [](uint8_t c) { return c != 0; };
     const uint8_t* first = std::find_if(row, row + w, nonzero);
     if (first == row + w) continue;
@@ -215,7 +227,6 @@ bool SolveBySweeps(int width, int height, const uint8_t* cells, ObstacleDistance
     ws.span_begin[y] = int(first - row);
     ws.span_end[y] = int(last - row);
   }
-  ws.axial_steps = ws.steps;
   for (int y = 0; y < h; ++y) {
     const size_t padded = (size_t(y) + 1) * stride + 1;
     DiagonalRow(ws.axial_steps.data() + padded, stride, w, ws.steps.data() + padded);
