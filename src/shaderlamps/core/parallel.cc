@@ -21,8 +21,10 @@ void ParallelFor(size_t count, int num_threads, const std::function<void(size_t,
     f(0, count);
     return;
   }
-  // Chunks smaller than a thread's share balance uneven work (rays that miss are cheap).
-  const size_t chunk = std::max<size_t>(64, count / (threads * 8));
+  // Chunks smaller than a thread's share balance uneven work (rays that miss are cheap);
+  // at least one item each, so that a handful of items (projectors) spreads over the
+  // threads too.
+  const size_t chunk = std::max<size_t>(1, count / (threads * 8));
   std::atomic<size_t> next{0};
   std::exception_ptr error;
   std::mutex error_mutex;
