@@ -185,8 +185,8 @@ struct FastProjector {
     return Taps{uint32_t(y0 + 1) * uint32_t(stride) + uint32_t(x0 + 1), 1 - tx, tx, 1 - ty, ty};
   }
   SL_INLINE static float SurfaceBilinear(int stride, const float* d_taps, const Taps& t) {
-    // Each row's two taps in one 64-bit load: half the loads, which GCC emulates with
-    // scalar ones (this CPU's gather instructions were measured twice as slow).
+    // Each row's two taps in one 64-bit load: half the loads, which GCC 12 emulates with
+    // scalar ones (it emits no gather instructions for these loops).
     const uint64_t upper = LoadPair(d_taps + t.top), lower = LoadPair(d_taps + t.top + uint32_t(stride));
     const float e00 = Low(upper), d01 = Unflagged(High(upper)), d10 = Unflagged(Low(lower)), d11 = Unflagged(High(lower));
     const float d = t.upper * (t.left * Unflagged(e00) + t.right * d01) + t.lower * (t.left * d10 + t.right * d11);

@@ -17,7 +17,8 @@ constexpr uint32_t kAxial = 5, kDiagonal = 7;
 // Dial's algorithm on integer path costs, held exactly in `distance` (floats are exact up
 // to 2^24, far beyond 7 x the framebuffer's perimeter): a ring of kDiagonal + 1 buckets
 // holds every tentative cost in [current, current + kDiagonal].
-void SolveByDial(int width, int height, const uint8_t* cells, float* distance, ObstacleDistanceWorkspace& ws) {
+void SolveByDial(int width, int height, const uint8_t* cells, float* distance,
+                 ObstacleDistanceWorkspace& ws) {
   const size_t n = size_t(width) * height;
   const ptrdiff_t w = width;
   constexpr float kInfinity = std::numeric_limits<float>::infinity();
@@ -32,8 +33,10 @@ void SolveByDial(int width, int height, const uint8_t* cells, float* distance, O
     const uint8_t c = cells[i];
     distance[i] = (c & kSourceCell) ? 0.f : kInfinity;
     if (!(c & kSourceCell)) continue;
-    if (((c & kStepRight) && !(cells[i + 1] & kSourceCell)) || ((c & kStepLeft) && !(cells[i - 1] & kSourceCell)) ||
-        ((c & kStepDown) && !(cells[i + w] & kSourceCell)) || ((c & kStepUp) && !(cells[i - w] & kSourceCell))) {
+    if (((c & kStepRight) && !(cells[i + 1] & kSourceCell)) ||
+        ((c & kStepLeft) && !(cells[i - 1] & kSourceCell)) ||
+        ((c & kStepDown) && !(cells[i + w] & kSourceCell)) ||
+        ((c & kStepUp) && !(cells[i - w] & kSourceCell))) {
       ws.buckets[0].push_back(static_cast<uint32_t>(i));
       ++pending;
     }
@@ -60,22 +63,27 @@ void SolveByDial(int width, int height, const uint8_t* cells, float* distance, O
       if (bits & kStepDown) relax(i + w, kAxial);
       if (bits & kStepUp) relax(i - w, kAxial);
       // Diagonals: both L-shaped detours open.
-      if ((bits & (kStepRight | kStepDown)) == (kStepRight | kStepDown) && (cells[i + 1] & kStepDown) && (cells[i + w] & kStepRight)) {
+      if ((bits & (kStepRight | kStepDown)) == (kStepRight | kStepDown) &&
+          (cells[i + 1] & kStepDown) && (cells[i + w] & kStepRight)) {
         relax(i + w + 1, kDiagonal);
       }
-      if ((bits & (kStepLeft | kStepDown)) == (kStepLeft | kStepDown) && (cells[i - 1] & kStepDown) && (cells[i + w] & kStepLeft)) {
+      if ((bits & (kStepLeft | kStepDown)) == (kStepLeft | kStepDown) &&
+          (cells[i - 1] & kStepDown) && (cells[i + w] & kStepLeft)) {
         relax(i + w - 1, kDiagonal);
       }
-      if ((bits & (kStepRight | kStepUp)) == (kStepRight | kStepUp) && (cells[i + 1] & kStepUp) && (cells[i - w] & kStepRight)) {
+      if ((bits & (kStepRight | kStepUp)) == (kStepRight | kStepUp) && (cells[i + 1] & kStepUp) &&
+          (cells[i - w] & kStepRight)) {
         relax(i - w + 1, kDiagonal);
       }
-      if ((bits & (kStepLeft | kStepUp)) == (kStepLeft | kStepUp) && (cells[i - 1] & kStepUp) && (cells[i - w] & kStepLeft)) {
+      if ((bits & (kStepLeft | kStepUp)) == (kStepLeft | kStepUp) && (cells[i - 1] & kStepUp) &&
+          (cells[i - w] & kStepLeft)) {
         relax(i - w - 1, kDiagonal);
       }
     }
     bucket.clear();
   }
-  for (size_t i = 0; i < n; ++i) distance[i] = distance[i] == kInfinity ? kUnreachableDistance : distance[i] / float(kAxial);
+  for (size_t i = 0; i < n; ++i)
+    distance[i] = distance[i] == kInfinity ? kUnreachableDistance : distance[i] / float(kAxial);
 }
 
 // The sweeps work on padded images, (width + 2) x (height + 2) with a border of pixels
@@ -84,8 +92,14 @@ void SolveByDial(int width, int height, const uint8_t* cells, float* distance, O
 // diagonal ones derived from them).
 constexpr uint32_t kUnreached = 0x3fffffff;  // + kDiagonal still fits, and compares larger
 enum StepBits : uint8_t {
-  kRight = kStepRight, kLeft = kStepLeft, kDown = kStepDown, kUp = kStepUp,
-  kDownRight = 16, kDownLeft = 32, kUpRight = 64, kUpLeft = 128,
+  kRight = kStepRight,
+  kLeft = kStepLeft,
+  kDown = kStepDown,
+  kUp = kStepUp,
+  kDownRight = 16,
+  kDownLeft = 32,
+  kUpRight = 64,
+  kUpLeft = 128,
 };
 
 // The padded row of steps from the padded axial steps (`axial`, `stride` per row; the
@@ -98,18 +112,22 @@ void DiagonalRow(const uint8_t* __restrict axial, size_t stride, int w, uint8_t*
   const uint8_t* below = axial + stride;
   // Bit arithmetic on bytes (bit 0 right, 1 left, 2 down, 3 up), which vectorises.
   for (int x = 0; x < w; ++x) {
-    const uint8_t c = axial[x], left = axial[x - 1], right = axial[x + 1], up = above[x], down = below[x];
+    const uint8_t c = axial[x], left = axial[x - 1], right = axial[x + 1], up = above[x],
+                  down = below[x];
     const uint8_t down_right = c & uint8_t(c >> 2) & uint8_t(right >> 2) & down & 1;
-    const uint8_t down_left = uint8_t(c >> 1) & uint8_t(c >> 2) & uint8_t(left >> 2) & uint8_t(down >> 1) & 1;
+    const uint8_t down_left =
+        uint8_t(c >> 1) & uint8_t(c >> 2) & uint8_t(left >> 2) & uint8_t(down >> 1) & 1;
     const uint8_t up_right = c & uint8_t(c >> 3) & uint8_t(right >> 3) & up & 1;
-    const uint8_t up_left = uint8_t(c >> 1) & uint8_t(c >> 3) & uint8_t(left >> 3) & uint8_t(up >> 1) & 1;
+    const uint8_t up_left =
+        uint8_t(c >> 1) & uint8_t(c >> 3) & uint8_t(left >> 3) & uint8_t(up >> 1) & 1;
     out[x] = uint8_t(c | (down_right << 4) | (down_left << 5) | (up_right << 6) | (up_left << 7));
   }
 }
 
 // A row's axial steps and its sources' costs (0, else kUnreached).
 SL_VECTOR_CLONES
-void SetUpRow(const uint8_t* __restrict cells, int w, uint8_t* __restrict axial, uint32_t* __restrict cost) {
+void SetUpRow(const uint8_t* __restrict cells, int w, uint8_t* __restrict axial,
+              uint32_t* __restrict cost) {
   for (int x = 0; x < w; ++x) {
     axial[x] = cells[x] & (kRight | kLeft | kDown | kUp);
     cost[x] = (cells[x] & kSourceCell) ? 0u : kUnreached;
@@ -121,12 +139,14 @@ void SetUpRow(const uint8_t* __restrict cells, int w, uint8_t* __restrict axial,
 // `vertical`, `diagonal_minus` (from x - 1) and `diagonal_plus` (from x + 1). Returns whether
 // any cost fell.
 SL_VECTOR_CLONES
-bool VerticalSteps(uint32_t* __restrict cost, const uint32_t* __restrict from, const uint8_t* __restrict steps, int begin,
-                   int end, uint8_t vertical, uint8_t diagonal_minus, uint8_t diagonal_plus) {
+bool VerticalSteps(uint32_t* __restrict cost, const uint32_t* __restrict from,
+                   const uint8_t* __restrict steps, int begin, int end, uint8_t vertical,
+                   uint8_t diagonal_minus, uint8_t diagonal_plus) {
   uint32_t fell = 0;
   for (int x = begin; x < end; ++x) {
     const uint8_t s = steps[x];
-    const uint32_t straight = from[x] + kAxial, minus = from[x - 1] + kDiagonal, plus = from[x + 1] + kDiagonal;
+    const uint32_t straight = from[x] + kAxial, minus = from[x - 1] + kDiagonal,
+                   plus = from[x + 1] + kDiagonal;
     const uint32_t a = (s & vertical) ? straight : kUnreached;
     const uint32_t b = (s & diagonal_minus) ? minus : kUnreached;
     const uint32_t c = (s & diagonal_plus) ? plus : kUnreached;
@@ -164,7 +184,8 @@ bool StepsAlong(uint32_t* __restrict cost, const uint8_t* __restrict steps, int 
   for (int i = 0; i < piece; ++i) {
     for (int k = 0; k < kPieces; ++k) relax(at(k * piece + i), run[k]);
   }
-  for (int i = kPieces * piece; i < n; ++i) relax(at(i), run[kPieces - 1]);  // the last piece's rest
+  for (int i = kPieces * piece; i < n; ++i)
+    relax(at(i), run[kPieces - 1]);  // the last piece's rest
   for (int k = 1; k < kPieces; ++k) {
     uint32_t carry = cost[at(k * piece - 1)];
     for (int i = k * piece; i < n; ++i) {
@@ -181,7 +202,8 @@ bool StepsAlong(uint32_t* __restrict cost, const uint8_t* __restrict steps, int 
 // The distances of a row from its costs.
 SL_VECTOR_CLONES
 void DistanceRow(const uint32_t* __restrict cost, int w, float* __restrict distance) {
-  for (int x = 0; x < w; ++x) distance[x] = cost[x] >= kUnreached ? kUnreachableDistance : float(cost[x]) / float(kAxial);
+  for (int x = 0; x < w; ++x)
+    distance[x] = cost[x] >= kUnreached ? kUnreachableDistance : float(cost[x]) / float(kAxial);
 }
 
 // Raster sweeps until no cost falls; false (the result unfinished) if they would process
@@ -194,8 +216,8 @@ void DistanceRow(const uint32_t* __restrict cost, int w, float* __restrict dista
 // a pass again only where a cost that its steps start from has fallen since: a fall in row
 // y in a forward pass concerns the next row of this pass (y + 1) and, for the backward
 // pass, rows y and y - 1 (whose steps down start in row y); likewise the other way round.
-bool SolveBySweeps(int width, int height, const uint8_t* cells, ObstacleDistanceWorkspace& ws, size_t max_rows,
-                   ObstacleDistanceReport* report) {
+bool SolveBySweeps(int width, int height, const uint8_t* cells, ObstacleDistanceWorkspace& ws,
+                   size_t max_rows, ObstacleDistanceReport* report) {
   const int w = width, h = height;
   const size_t stride = size_t(w) + 2;
   const size_t padded_size = stride * (size_t(h) + 2);
@@ -217,13 +239,16 @@ bool SolveBySweeps(int width, int height, const uint8_t* cells, ObstacleDistance
   for (int y = 0; y < h; ++y) {
     const uint8_t* row = cells + size_t(y) * w;
     const size_t padded = (size_t(y) + 1) * stride + 1;
-    for (std::vector<uint8_t>* steps : {&ws.axial_steps, &ws.steps}) (*steps)[padded - 1] = (*steps)[padded + w] = 0;
+    for (std::vector<uint8_t>* steps : {&ws.axial_steps, &ws.steps})
+      (*steps)[padded - 1] = (*steps)[padded + w] = 0;
     ws.cost[padded - 1] = ws.cost[padded + w] = kUnreached;
     SetUpRow(row, w, ws.axial_steps.data() + padded, ws.cost.data() + padded);
     const auto nonzero = [](uint8_t c) { return c != 0; };
     const uint8_t* first = std::find_if(row, row + w, nonzero);
     if (first == row + w) continue;
-    const uint8_t* last = std::find_if(std::make_reverse_iterator(row + w), std::make_reverse_iterator(first), nonzero).base();
+    const uint8_t* last = std::find_if(std::make_reverse_iterator(row + w),
+                                       std::make_reverse_iterator(first), nonzero)
+                              .base();
     ws.span_begin[y] = int(first - row);
     ws.span_end[y] = int(last - row);
   }
@@ -279,7 +304,8 @@ bool SolveBySweeps(int width, int height, const uint8_t* cells, ObstacleDistance
 }  // namespace
 
 void ComputeObstacleDistance(int width, int height, const uint8_t* cells, float* distance,
-                             ObstacleDistanceWorkspace* workspace, const ObstacleDistanceOptions& options,
+                             ObstacleDistanceWorkspace* workspace,
+                             const ObstacleDistanceOptions& options,
                              ObstacleDistanceReport* report) {
   SL_CHECK(width >= 0 && height >= 0);
   SL_CHECK(options.max_sweep_rows_per_row >= 0);
@@ -294,10 +320,12 @@ void ComputeObstacleDistance(int width, int height, const uint8_t* cells, float*
       const uint8_t* row = cells + size_t(y) * width;
       rows_with_content += std::any_of(row, row + width, [](uint8_t c) { return c != 0; });
     }
-    if (SolveBySweeps(width, height, cells, ws, size_t(options.max_sweep_rows_per_row) * rows_with_content, &r)) {
+    if (SolveBySweeps(width, height, cells, ws,
+                      size_t(options.max_sweep_rows_per_row) * rows_with_content, &r)) {
       const size_t stride = size_t(width) + 2;
       for (int y = 0; y < height; ++y) {
-        DistanceRow(ws.cost.data() + (size_t(y) + 1) * stride + 1, width, distance + size_t(y) * width);
+        DistanceRow(ws.cost.data() + (size_t(y) + 1) * stride + 1, width,
+                    distance + size_t(y) * width);
       }
       return;
     }
@@ -307,10 +335,12 @@ void ComputeObstacleDistance(int width, int height, const uint8_t* cells, float*
 }
 
 std::vector<uint8_t> MakeObstacleCells(int width, int height, const std::vector<uint8_t>& source,
-                                       const std::vector<uint8_t>& region, const std::vector<uint8_t>& blocked_right,
+                                       const std::vector<uint8_t>& region,
+                                       const std::vector<uint8_t>& blocked_right,
                                        const std::vector<uint8_t>& blocked_down) {
   const size_t n = size_t(width) * height;
-  SL_CHECK(source.size() == n && region.size() == n && blocked_right.size() == n && blocked_down.size() == n);
+  SL_CHECK(source.size() == n && region.size() == n && blocked_right.size() == n &&
+           blocked_down.size() == n);
   std::vector<uint8_t> cells(n, 0);
   for (int y = 0; y < height; ++y) {
     for (int x = 0; x < width; ++x) {
@@ -327,12 +357,12 @@ std::vector<uint8_t> MakeObstacleCells(int width, int height, const std::vector<
   return cells;
 }
 
-std::vector<float> ComputeObstacleDistance(int width, int height, const std::vector<uint8_t>& source,
-                                           const std::vector<uint8_t>& region,
-                                           const std::vector<uint8_t>& blocked_right,
-                                           const std::vector<uint8_t>& blocked_down,
-                                           const ObstacleDistanceOptions& options, ObstacleDistanceReport* report) {
-  const std::vector<uint8_t> cells = MakeObstacleCells(width, height, source, region, blocked_right, blocked_down);
+std::vector<float> ComputeObstacleDistance(
+    int width, int height, const std::vector<uint8_t>& source, const std::vector<uint8_t>& region,
+    const std::vector<uint8_t>& blocked_right, const std::vector<uint8_t>& blocked_down,
+    const ObstacleDistanceOptions& options, ObstacleDistanceReport* report) {
+  const std::vector<uint8_t> cells =
+      MakeObstacleCells(width, height, source, region, blocked_right, blocked_down);
   std::vector<float> distance(cells.size());
   ComputeObstacleDistance(width, height, cells.data(), distance.data(), nullptr, options, report);
   return distance;

@@ -59,7 +59,8 @@ struct ObstacleDistanceReport {
 // leave the image. Writes distances in pixels to `distance`, kUnreachableDistance where no
 // path leads to a source.
 void ComputeObstacleDistance(int width, int height, const uint8_t* cells, float* distance,
-                             ObstacleDistanceWorkspace* workspace = nullptr, const ObstacleDistanceOptions& options = {},
+                             ObstacleDistanceWorkspace* workspace = nullptr,
+                             const ObstacleDistanceOptions& options = {},
                              ObstacleDistanceReport* report = nullptr);
 
 // The cells of a region with blocked steps: `source[i]` marks the pixels at distance 0,
@@ -67,16 +68,15 @@ void ComputeObstacleDistance(int width, int height, const uint8_t* cells, float*
 // `blocked_down[i]` forbid the step from pixel i to its right / lower neighbour (and back).
 // Outside the region: 0.
 std::vector<uint8_t> MakeObstacleCells(int width, int height, const std::vector<uint8_t>& source,
-                                       const std::vector<uint8_t>& region, const std::vector<uint8_t>& blocked_right,
+                                       const std::vector<uint8_t>& region,
+                                       const std::vector<uint8_t>& blocked_right,
                                        const std::vector<uint8_t>& blocked_down);
 
 // The distances on the cells MakeObstacleCells makes (kUnreachableDistance outside the
 // region).
-std::vector<float> ComputeObstacleDistance(int width, int height, const std::vector<uint8_t>& source,
-                                           const std::vector<uint8_t>& region,
-                                           const std::vector<uint8_t>& blocked_right,
-                                           const std::vector<uint8_t>& blocked_down,
-                                           const ObstacleDistanceOptions& options = {},
-                                           ObstacleDistanceReport* report = nullptr);
+std::vector<float> ComputeObstacleDistance(
+    int width, int height, const std::vector<uint8_t>& source, const std::vector<uint8_t>& region,
+    const std::vector<uint8_t>& blocked_right, const std::vector<uint8_t>& blocked_down,
+    const ObstacleDistanceOptions& options = {}, ObstacleDistanceReport* report = nullptr);
 
 }  // namespace shaderlamps

@@ -14,8 +14,10 @@ namespace {
 struct Grid {
   int w, h;
   std::vector<uint8_t> source, region, right, down;
-  Grid(int w_, int h_) : w(w_), h(h_), source(w_ * h_, 0), region(w_ * h_, 1), right(w_ * h_, 0), down(w_ * h_, 0) {}
-  std::vector<float> Solve(const ObstacleDistanceOptions& options = {}, ObstacleDistanceReport* report = nullptr) const {
+  Grid(int w_, int h_)
+      : w(w_), h(h_), source(w_ * h_, 0), region(w_ * h_, 1), right(w_ * h_, 0), down(w_ * h_, 0) {}
+  std::vector<float> Solve(const ObstacleDistanceOptions& options = {},
+                           ObstacleDistanceReport* report = nullptr) const {
     return ComputeObstacleDistance(w, h, source, region, right, down, options, report);
   }
 };
@@ -111,7 +113,8 @@ std::vector<float> ReferenceDijkstra(const Grid& g) {
         if (dx == 0 || dy == 0) {
           ok = open(x, y, x + dx, y + dy);
         } else {
-          ok = open(x, y, x + dx, y) && open(x + dx, y, x + dx, y + dy) && open(x, y, x, y + dy) && open(x, y + dy, x + dx, y + dy);
+          ok = open(x, y, x + dx, y) && open(x + dx, y, x + dx, y + dy) && open(x, y, x, y + dy) &&
+               open(x, y + dy, x + dx, y + dy);
         }
         if (ok) heap.push({d + (dx == 0 || dy == 0 ? 5 : 7), (y + dy) * w + x + dx});
       }
@@ -128,7 +131,8 @@ TEST(ComputeObstacleDistance, EqualsDijkstraOnRandomObstacles) {
   std::mt19937 rng(11);
   for (int trial = 0; trial < 20; ++trial) {
     Grid grid(37 + trial, 23 + 2 * trial);
-    std::bernoulli_distribution wall(0.15 + 0.01 * trial), hole(0.05), source(trial % 2 ? 0.002 : 0.05);
+    std::bernoulli_distribution wall(0.15 + 0.01 * trial), hole(0.05),
+        source(trial % 2 ? 0.002 : 0.05);
     std::uniform_int_distribution<int> blob(0, grid.w * grid.h - 1);
     for (size_t i = 0; i < grid.source.size(); ++i) {
       grid.right[i] = wall(rng);
@@ -142,7 +146,8 @@ TEST(ComputeObstacleDistance, EqualsDijkstraOnRandomObstacles) {
       for (int dy = 0; dy < 4; ++dy) {
         for (int dx = 0; dx < 4; ++dx) {
           const int x = c % grid.w + dx, y = c / grid.w + dy;
-          if (x < grid.w && y < grid.h && grid.region[y * grid.w + x]) grid.source[y * grid.w + x] = 1;
+          if (x < grid.w && y < grid.h && grid.region[y * grid.w + x])
+            grid.source[y * grid.w + x] = 1;
         }
       }
     }
@@ -154,10 +159,12 @@ TEST(ComputeObstacleDistance, EqualsDijkstraOnRandomObstacles) {
       int max_sweep_rows_per_row;
       bool dial;  // expected report.dial, if not the default
     };
-    for (const Solver& solver : {Solver{"dial", 0, true}, Solver{"sweeps", 1 << 30, false},
-                                 Solver{"sweeps cut short", 1, true}, Solver{"default", -1, false}}) {
+    for (const Solver& solver :
+         {Solver{"dial", 0, true}, Solver{"sweeps", 1 << 30, false},
+          Solver{"sweeps cut short", 1, true}, Solver{"default", -1, false}}) {
       ObstacleDistanceOptions options;
-      if (solver.max_sweep_rows_per_row >= 0) options.max_sweep_rows_per_row = solver.max_sweep_rows_per_row;
+      if (solver.max_sweep_rows_per_row >= 0)
+        options.max_sweep_rows_per_row = solver.max_sweep_rows_per_row;
       ObstacleDistanceReport report;
       const std::vector<float> actual = grid.Solve(options, &report);
       if (solver.max_sweep_rows_per_row >= 0) {
@@ -204,7 +211,8 @@ TEST(ComputeObstacleDistance, SpiralNeedsManySweepsAndStaysExact) {
   EXPECT_EQ(grid.Solve(small_budget, &cut_short), expected);
   EXPECT_TRUE(cut_short.dial);
   EXPECT_EQ(grid.Solve(), expected);
-  EXPECT_LT(expected[30 * 61 + 30], kUnreachableDistance) << "the centre should be reachable through the gaps";
+  EXPECT_LT(expected[30 * 61 + 30], kUnreachableDistance)
+      << "the centre should be reachable through the gaps";
 }
 
 }  // namespace

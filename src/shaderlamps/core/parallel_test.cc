@@ -21,7 +21,8 @@ TEST(ParallelFor, VisitsEveryIndexOnce) {
         ASSERT_LE(end, count);
         for (size_t i = begin; i < end; ++i) ++visits[i];
       });
-      for (size_t i = 0; i < count; ++i) ASSERT_EQ(visits[i], 1) << count << " items, " << threads << " threads, item " << i;
+      for (size_t i = 0; i < count; ++i)
+        ASSERT_EQ(visits[i], 1) << count << " items, " << threads << " threads, item " << i;
     }
   }
 }
@@ -39,7 +40,8 @@ TEST(ParallelFor, AFewItemsSpreadOverTheThreads) {
       std::unique_lock<std::mutex> lock(mutex);
       ++started;
       both_started.notify_all();
-      if (!both_started.wait_for(lock, std::chrono::seconds(20), [&] { return started >= 2; })) together = false;
+      if (!both_started.wait_for(lock, std::chrono::seconds(20), [&] { return started >= 2; }))
+        together = false;
     }
   });
   EXPECT_TRUE(together) << "items 0 and 1 ran one after the other";
