@@ -53,10 +53,10 @@ struct View {
 // A projector's camera, pose and coverage unpacked for the inner loops, in float like the
 // coverage data (no quaternions, no optionals).
 struct FastProjector {
-  float r[9];       // proj_from_world rotation, row-major
-  float t[3];       // proj_from_world translation
+  // The pixel's homogeneous coordinates (x z, y z, z) of a world point: K [R | t] in rows
+  // of four (the intrinsics folded in, in double, so that a projection costs 9 multiply-adds).
+  float image_from_world[12];
   float centre[3];  // projector centre in the world
-  float fx, fy, skew, cx, cy;
   float width, height;
   int w, h;
   const PinholeCamera* camera;     // for lens distortion
@@ -72,18 +72,14 @@ struct FastProjector {
 
   FastProjector(const BlendProjector& p, double visibility_tolerance_px)
       : camera(&p.camera), proj_from_world(&p.proj_from_world), distorted(!p.camera.distortion.IsZero()) {
-    const Mat3d rotation = p.proj_from_world.RotationMatrix();
+    Eigen::Matrix<double, 3, 4> proj;
+    proj << p.proj_from_world.RotationMatrix(), p.proj_from_world.translation;
+    Mat3d intrinsics;
+    intrinsics << p.camera.fx, p.camera.skew, p.camera.cx, 0, p.camera.fy, p.camera.cy, 0, 0, 1;
+    const Eigen::Matrix<double, 3, 4> image = intrinsics * proj;
+    for (int k = 0; k < 12; ++k) image_from_world[k] = float(image(k / 4, k % 4));
     const Vec3d c = p.proj_from_world.InverseOrigin();
-    for (int k = 0; k < 9; ++k) r[k] = float(rotation(k / 3, k % 3));
-    for (int k = 0; k < 3; ++k) {
-      t[k] = float(p.proj_from_world.translation[k]);
-      centre[k] = float(c[k]);
-    }
-    fx = float(p.camera.fx);
-    fy = float(p.camera.fy);
-    skew = float(p.camera.skew);
-    cx = float(p.camera.cx);
-    cy = float(p.camera.cy);
+    for (int k = 0; k < 3; ++k) centre[k] = float(c[k]);
     w = p.camera.width;
     h = p.camera.height;
     width = float(w);
@@ -96,13 +92,13 @@ struct FastProjector {
   // and ProjectRun (branch-free, so that loops over it vectorise; results are meaningless
   // where Valid() fails). Lens distortion is applied by the callers.
   SL_INLINE View Project(const float* x, const float* n) const {
-    const float X = r[0] * x[0] + r[1] * x[1] + r[2] * x[2] + t[0];
-    const float Y = r[3] * x[0] + r[4] * x[1] + r[5] * x[2] + t[1];
-    const float Z = r[6] * x[0] + r[7] * x[1] + r[8] * x[2] + t[2];
-    const float inv_z = 1.0f / Z, u = X * inv_z, v = Y * inv_z;
+    const float* m = image_from_world;
+    const float xz = m[0] * x[0] + m[1] * x[1] + m[2] * x[2] + m[3];
+    const float yz = m[4] * x[0] + m[5] * x[1] + m[6] * x[2] + m[7];
+    const float z = m[8] * x[0] + m[9] * x[1] + m[10] * x[2] + m[11];
+    const float inv_z = 1.0f / z;
     const float dx = centre[0] - x[0], dy = centre[1] - x[1], dz = centre[2] - x[2];
-    return View{fx * u + skew * v + cx, fy * v + cy, Z,
-                (n[0] * dx + n[1] * dy + n[2] * dz) / std::sqrt(dx * dx + dy * dy + dz * dz)};
+    return View{xz * inv_z, yz * inv_z, z, (n[0] * dx + n[1] * dy + n[2] * dz) / std::sqrt(dx * dx + dy * dy + dz * dz)};
   }
 
   // The pixel of a distorted projector (camera model in double); false if none.
