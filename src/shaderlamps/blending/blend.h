@@ -109,7 +109,7 @@ class BlendEvaluator {
 };
 
 // Scratch memory of ComputeBlendWeights (per-pixel projector masks, the distance field's
-// graph and queues). Passing the same workspace to repeated calls, as a runtime that
+// graph and its solvers' memory, the tables of the bilinear d lookup). Passing the same workspace to repeated calls, as a runtime that
 // re-blends after a projector moved does, reuses its buffers instead of allocating and
 // page-faulting them again. Results do not depend on it. Not for concurrent calls.
 class BlendWorkspace {
@@ -135,8 +135,8 @@ BlendResult ComputeBlendWeights(const std::vector<BlendProjector>& projectors,
                                 BlendEvaluator* evaluator = nullptr, BlendWorkspace* workspace = nullptr);
 
 // The same into `result`, reusing the memory of its images where their sizes match (a
-// distance image only if no evaluator still shares it). A runtime that re-blends with the
-// previous result and one workspace allocates nothing.
+// distance image only where no copy of its pointer is held elsewhere). A runtime that re-blends with the previous result and one workspace allocates nothing
+// (except the d lookup's tables while an evaluator from an earlier call still holds them).
 void ComputeBlendWeightsInto(const std::vector<BlendProjector>& projectors, const BlendWeightOptions& options,
                              BlendResult* result, BlendEvaluator* evaluator = nullptr,
                              BlendWorkspace* workspace = nullptr);
