@@ -135,8 +135,9 @@ BlendResult ComputeBlendWeights(const std::vector<BlendProjector>& projectors,
                                 BlendEvaluator* evaluator = nullptr, BlendWorkspace* workspace = nullptr);
 
 // The same into `result`, reusing the memory of its images where their sizes match (a
-// distance image only where no copy of its pointer is held elsewhere). A runtime that re-blends with the previous result and one workspace allocates nothing
-// (except the d lookup's tables while an evaluator from an earlier call still holds them).
+// distance image only where no copy of its pointer is held elsewhere). A runtime that
+// re-blends with the previous result and one workspace allocates nothing (except the d
+// lookup's tables while an evaluator from an earlier call still holds them).
 void ComputeBlendWeightsInto(const std::vector<BlendProjector>& projectors, const BlendWeightOptions& options,
                              BlendResult* result, BlendEvaluator* evaluator = nullptr,
                              BlendWorkspace* workspace = nullptr);
