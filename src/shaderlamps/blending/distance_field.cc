@@ -207,7 +207,7 @@ void DistanceRow(const uint32_t* __restrict cost, int w, float* __restrict dista
 }
 
 // Raster sweeps until no cost falls; false (the result unfinished) if they would process
-// more than max_rows rows.
+// more than max_rows_per_row rows per row with content.
 //
 // Why they are exact: a forward pass over row y relaxes every step into its pixels from row
 // y - 1 and from the left, a backward pass those from row y + 1 and from the right, so
@@ -217,7 +217,7 @@ void DistanceRow(const uint32_t* __restrict cost, int w, float* __restrict dista
 // y in a forward pass concerns the next row of this pass (y + 1) and, for the backward
 // pass, rows y and y - 1 (whose steps down start in row y); likewise the other way round.
 bool SolveBySweeps(int width, int height, const uint8_t* cells, ObstacleDistanceWorkspace& ws,
-                   size_t max_rows, ObstacleDistanceReport* report) {
+                   int max_rows_per_row, ObstacleDistanceReport* report) {
   const int w = width, h = height;
   const size_t stride = size_t(w) + 2;
   const size_t padded_size = stride * (size_t(h) + 2);
@@ -256,6 +256,9 @@ bool SolveBySweeps(int width, int height, const uint8_t* cells, ObstacleDistance
     const size_t padded = (size_t(y) + 1) * stride + 1;
     DiagonalRow(ws.axial_steps.data() + padded, stride, w, ws.steps.data() + padded);
   }
+  size_t rows_with_content = 0;
+  for (int y = 0; y < h; ++y) rows_with_content += ws.span_begin[y] < ws.span_end[y];
+  const size_t max_rows = size_t(max_rows_per_row) * rows_with_content;
   ws.dirty_forward.assign(h, 1);
   ws.dirty_backward.assign(h, 1);
   size_t rows = 0;
@@ -315,13 +318,7 @@ void ComputeObstacleDistance(int width, int height, const uint8_t* cells, float*
   ObstacleDistanceReport& r = report != nullptr ? *report : local_report;
   r = ObstacleDistanceReport();
   if (options.max_sweep_rows_per_row > 0) {
-    size_t rows_with_content = 0;
-    for (int y = 0; y < height; ++y) {
-      const uint8_t* row = cells + size_t(y) * width;
-      rows_with_content += std::any_of(row, row + width, [](uint8_t c) { return c != 0; });
-    }
-    if (SolveBySweeps(width, height, cells, ws,
-                      size_t(options.max_sweep_rows_per_row) * rows_with_content, &r)) {
+    if (SolveBySweeps(width, height, cells, ws, options.max_sweep_rows_per_row, &r)) {
       const size_t stride = size_t(width) + 2;
       for (int y = 0; y < height; ++y) {
         DistanceRow(ws.cost.data() + (size_t(y) + 1) * stride + 1, width,
