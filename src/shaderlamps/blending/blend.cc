@@ -236,18 +236,15 @@ void PaddedBorder(int w, int h, float value, std::vector<float>* table) {
 }
 
 // The padded table of FastProjector::d_taps: pixel (x, y)'s d, flagged unless the 2 x 2
-// block (x, y) .. (x + 1, y + 1) lies on one surface (all four steps around it open in the
-// graph `cells`; the test of the distance field's diagonal step); a flagged 0 on the
+// block (x, y) .. (x + 1, y + 1) lies on one surface (the distance field's diagonal step
+// down-right is open in the graph `cells`: DownRightStep); a flagged 0 on the
 // border. d >= 0 everywhere, so the sign bit is free.
 SL_VECTOR_CLONES
 void DistanceTableRow(const uint8_t* __restrict cells, const uint8_t* __restrict cells_below,
                       const float* __restrict distance, int count, float* __restrict row) {
-  static_assert(kStepRight == 1 && kStepDown == 4);
   for (int x = 0; x < count; ++x) {
-    // Bit arithmetic in 32 bits (bit 0 right, bit 2 down), which vectorises: this pixel
-    // steps right and down, its right neighbour down, the one below right.
-    const uint32_t c = cells[x], right = cells[x + 1], below = cells_below[x];
-    const uint32_t one_surface = c & (c >> 2) & (right >> 2) & below & 1u;
+    // In 32 bits, which vectorises beside the float loads.
+    const uint32_t one_surface = DownRightStep<uint32_t>(cells[x], cells[x + 1], cells_below[x]);
     row[x] = FastProjector::Flagged(distance[x], one_surface != 0);
   }
 }

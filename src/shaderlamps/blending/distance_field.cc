@@ -114,7 +114,7 @@ void DiagonalRow(const uint8_t* __restrict axial, size_t stride, int w, uint8_t*
   for (int x = 0; x < w; ++x) {
     const uint8_t c = axial[x], left = axial[x - 1], right = axial[x + 1], up = above[x],
                   down = below[x];
-    const uint8_t down_right = c & uint8_t(c >> 2) & uint8_t(right >> 2) & down & 1;
+    const uint8_t down_right = DownRightStep(c, right, down);
     const uint8_t down_left =
         uint8_t(c >> 1) & uint8_t(c >> 2) & uint8_t(left >> 2) & uint8_t(down >> 1) & 1;
     const uint8_t up_right = c & uint8_t(c >> 3) & uint8_t(right >> 3) & up & 1;

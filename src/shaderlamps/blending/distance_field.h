@@ -33,6 +33,17 @@ enum ObstacleCell : uint8_t {
   kSourceCell = 16,
 };
 
+// Whether the diagonal step from a pixel (cells c) to its lower-right neighbour is open:
+// c steps right and down, its right neighbour (cells `right`) down, its lower neighbour
+// (`below`) right, i.e. both L-shaped detours are open and the 2 x 2 block lies on one
+// piece of the graph. 1 or 0, in bit arithmetic on any unsigned type, so that row loops
+// over it vectorise.
+template <typename T>
+constexpr T DownRightStep(T c, T right, T below) {
+  static_assert(kStepRight == 1 && kStepDown == 4);
+  return T(c & T(c >> 2) & T(right >> 2) & below & T(1));
+}
+
 // Scratch memory of the solvers (Dial's bucket queues; the sweeps' padded cost and step
 // images and row flags); reusing one across calls avoids reallocating them.
 struct ObstacleDistanceWorkspace {
