@@ -546,7 +546,6 @@ struct RowViews {
   bool Lights(const FastProjector& q, int k) const {
     return decision[k] == FastProjector::kVisible || (decision[k] == FastProjector::kVote && q.Vote(ViewAt(k), tolerance[k]));
   }
-  bool Candidate(int k) const { return tolerance[k] >= 0; }
   View ViewAt(int k) const { return View{px[k], py[k], depth[k], cos_theta[k]}; }
 };
 
