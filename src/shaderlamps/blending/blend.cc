@@ -443,7 +443,11 @@ void ProjectRun(const FastProjector q, float cos_max, const float* __restrict x,
     if (nearest != nullptr) nearest[k] = candidate ? static_cast<uint32_t>(q.NearestPixel(view)) : 0u;
   }
   if (decision == nullptr) return;
-  // The shadow-buffer decision at the nearest pixel, a gather (an AVX2 instruction).
+  // The shadow-buffer decision at the nearest pixel: loads from q's depth map (8 MB at
+  // 1920x1080, beyond L2) along the run's curve through q's image. Prefetching every
+  // fourth pixel's line first lets the loads of the whole run overlap (the decision loop
+  // alone waits on a few at a time): step 1 of the benchmark's 4 projectors 86 -> 77 ms.
+  for (size_t k = 0; k < count; k += 4) __builtin_prefetch(q.depth + nearest[k]);
   for (size_t k = 0; k < count; ++k) {
     const FastProjector::Decision d = FastProjector::Decide(q.depth[nearest[k]] - depth[k], tolerance[k]);
     decision[k] = tolerance[k] >= 0 ? d : FastProjector::kHidden;
