@@ -461,55 +461,79 @@ inline float ClampIntoImage(float v, float max) {
   return v0 < max ? v0 : max;
 }
 
-// PaperTerm(q.DistanceAt(...)) over a run of views (RowViews' arrays) in a w x h projector
-// with q's tables, into term, where q lights the pixel (mask[k] & bit); the other entries
-// get a meaningless value. The arrays are parameters so that the restrict qualifiers hold:
-// the surface part vectorised like ProjectRun, with gathers; the depth-tested part, where
-// the table flags it (about 3 % of the lookups in the benchmark's rig), in a second,
-// scalar pass.
-SL_VECTOR_CLONES
-void PaperTermRun(int w, int h, const float* __restrict d_taps, const float* __restrict lit_depth,
-                  const float* __restrict px, const float* __restrict py, const float* __restrict depth,
-                  const float* __restrict tolerance, size_t count, const uint32_t* __restrict mask, uint32_t bit,
-                  float* __restrict term) {
-  // A non-candidate's (px, py) may lie anywhere (or be NaN): clamped into the image (a
-  // candidate's is unchanged), so that every gathered index is valid.
-  const float x_max = std::nextafter(float(w), 0.f), y_max = std::nextafter(float(h), 0.f);
-  const int stride = w + 2;
-  for (size_t k = 0; k < count; ++k) {
-    const float x = ClampIntoImage(px[k], x_max), y = ClampIntoImage(py[k], y_max);
-    const float d = FastProjector::SurfaceBilinear(stride, d_taps, FastProjector::TapsAt(stride, x, y));
-    term[k] = FastProjector::CopyFlag(PaperTerm(FastProjector::Unflagged(d)), d);
+// The surface part of PaperTerm(q.DistanceAt(...)) over a run of pixel coordinates in the
+// image of a projector with d table d_taps (row stride `stride`), into term:
+// FastProjector::SurfaceBilinear's term, flagged where the table flags the block (the
+// caller then takes the depth-tested path). Vectorised like ProjectRun; the loads come from
+// a table beyond L2 and are prefetched first, as in ProjectRun (the benchmark's step 3:
+// 98 -> 85 ms).
+SL_INLINE void SurfaceTermRun(int stride, const float* __restrict d_taps, const float* __restrict px,
+                              const float* __restrict py, size_t count, float* __restrict term) {
+  for (size_t k = 0; k < count; k += 4) {
+    const uint32_t top = FastProjector::TapsAt(stride, px[k], py[k]).top;
+    __builtin_prefetch(d_taps + top);
+    __builtin_prefetch(d_taps + top + stride);
   }
   for (size_t k = 0; k < count; ++k) {
-    if (!FastProjector::IsFlagged(term[k]) || !(mask[k] & bit)) continue;
-    const float x = ClampIntoImage(px[k], x_max), y = ClampIntoImage(py[k], y_max);
-    term[k] = PaperTerm(FastProjector::DepthTestedBilinear(stride, d_taps, lit_depth, FastProjector::TapsAt(stride, x, y),
-                                                           depth[k], tolerance[k]));
+    const float d = FastProjector::SurfaceBilinear(stride, d_taps, FastProjector::TapsAt(stride, px[k], py[k]));
+    term[k] = FastProjector::CopyFlag(PaperTerm(FastProjector::Unflagged(d)), d);
   }
 }
 
-// PaperTermRun's terms straight from the points and normals of a run, for an undistorted
-// projector q: ProjectRun's view and tolerance and the bilinear lookup in one vectorised
-// loop, without the intermediate arrays.
+// A run of pixel coordinates of q's views clamped into q's image: a non-candidate's may lie
+// anywhere (or be NaN), a candidate's is unchanged, so that every index of a lookup is
+// valid. The inline helpers below are called by vectorised clones, and vectorise there.
+SL_INLINE void ClampRun(const FastProjector& q, const float* __restrict px, const float* __restrict py, size_t count,
+                        float* __restrict x, float* __restrict y) {
+  const float x_max = std::nextafter(q.width, 0.f), y_max = std::nextafter(q.height, 0.f);
+  for (size_t k = 0; k < count; ++k) {
+    x[k] = ClampIntoImage(px[k], x_max);
+    y[k] = ClampIntoImage(py[k], y_max);
+  }
+}
+
+// PaperTerm(q.DistanceAt(...)) over a run of views (RowViews' arrays) of projector q, into
+// term, where q lights the pixel (mask[k] & bit); the other entries get a meaningless
+// value. The surface part by SurfaceTermRun, from the coordinates clamped into x and y; the
+// depth-tested part, where the table flags it (about 3 % of the lookups in the benchmark's
+// rig), in a second, scalar pass.
+SL_VECTOR_CLONES
+void PaperTermRun(const FastProjector q, const float* __restrict px, const float* __restrict py,
+                  const float* __restrict depth, const float* __restrict tolerance, size_t count,
+                  const uint32_t* __restrict mask, uint32_t bit, float* __restrict term, float* __restrict x,
+                  float* __restrict y) {
+  const int stride = q.w + 2;
+  ClampRun(q, px, py, count, x, y);
+  SurfaceTermRun(stride, q.d_taps, x, y, count, term);
+  for (size_t k = 0; k < count; ++k) {
+    if (!FastProjector::IsFlagged(term[k]) || !(mask[k] & bit)) continue;
+    term[k] = PaperTerm(FastProjector::DepthTestedBilinear(stride, q.d_taps, q.lit_depth,
+                                                           FastProjector::TapsAt(stride, x[k], y[k]), depth[k],
+                                                           tolerance[k]));
+  }
+}
+
+// PaperTermRun straight from the points and normals of a run, for an undistorted projector
+// q: only the pixels are computed for the surface part, clamped into px and py (the other
+// parts of the views are needed only where the table flags the lookup, and computed there).
 SL_VECTOR_CLONES
 void ProjectedPaperTermRun(const FastProjector q, const float* __restrict x, const float* __restrict n, size_t count,
-                           const float* __restrict d_taps, const uint32_t* __restrict mask, uint32_t bit,
-                           float* __restrict term) {
+                           const uint32_t* __restrict mask, uint32_t bit, float* __restrict term, float* __restrict px,
+                           float* __restrict py) {
   const float x_max = std::nextafter(q.width, 0.f), y_max = std::nextafter(q.height, 0.f);
   const int stride = q.w + 2;
   for (size_t k = 0; k < count; ++k) {
-    const View view = q.Project(x + 3 * k, n + 3 * k);
-    const float px = ClampIntoImage(view.px, x_max), py = ClampIntoImage(view.py, y_max);
-    const float d = FastProjector::SurfaceBilinear(stride, d_taps, FastProjector::TapsAt(stride, px, py));
-    term[k] = FastProjector::CopyFlag(PaperTerm(FastProjector::Unflagged(d)), d);
+    const View view = q.Project(x + 3 * k, n + 3 * k);  // cos theta unused: not computed
+    px[k] = ClampIntoImage(view.px, x_max);
+    py[k] = ClampIntoImage(view.py, y_max);
   }
+  SurfaceTermRun(stride, q.d_taps, px, py, count, term);
   for (size_t k = 0; k < count; ++k) {
     if (!FastProjector::IsFlagged(term[k]) || !(mask[k] & bit)) continue;
     const View view = q.Project(x + 3 * k, n + 3 * k);
-    const float px = ClampIntoImage(view.px, x_max), py = ClampIntoImage(view.py, y_max);
-    term[k] = PaperTerm(FastProjector::DepthTestedBilinear(stride, d_taps, q.lit_depth, FastProjector::TapsAt(stride, px, py),
-                                                           view.depth, q.Tolerance(view)));
+    term[k] = PaperTerm(FastProjector::DepthTestedBilinear(stride, q.d_taps, q.lit_depth,
+                                                           FastProjector::TapsAt(stride, px[k], py[k]), view.depth,
+                                                           q.Tolerance(view)));
   }
 }
 
@@ -848,7 +872,7 @@ void PixelWeights(const BlendEvaluator::Impl& f, size_t p, const BlendWorkspace:
   std::vector<int> chunk_last_rows;  // their steps down are added after all rows are done
   ParallelFor(size_t(h), num_threads, [&](size_t row_begin, size_t row_end) {
     std::vector<RowViews> views(num);
-    std::vector<float> own(w), total(w), term(w);
+    std::vector<float> own(w), total(w), term(w), px(w), py(w);
     ChangeHistogram chunk_changes;
     std::pair<int, int> previous_span{0, 0};
     for (int y = int(row_begin); y < int(row_end); ++y) {
@@ -880,10 +904,11 @@ void PixelWeights(const BlendEvaluator::Impl& f, size_t p, const BlendWorkspace:
           if (fq.distorted) {
             RowViews& v = views[q];
             v.Compute(fq, f.cos_max, points, normals, run);
-            PaperTermRun(fq.w, fq.h, fq.d_taps, fq.lit_depth, v.px.data(), v.py.data(), v.depth.data(), v.tolerance.data(),
-                         size_t(run), mask + q_begin, bit, term.data());
+            PaperTermRun(fq, v.px.data(), v.py.data(), v.depth.data(), v.tolerance.data(), size_t(run), mask + q_begin,
+                         bit, term.data(), px.data(), py.data());
           } else {
-            ProjectedPaperTermRun(fq, points->data(), normals->data(), size_t(run), fq.d_taps, mask + q_begin, bit, term.data());
+            ProjectedPaperTermRun(fq, points->data(), normals->data(), size_t(run), mask + q_begin, bit, term.data(),
+                                  px.data(), py.data());
           }
           // The same arithmetic as in step 1, so q's bit implies a candidate view.
           AddTerms(mask + q_begin, bit, term.data(), size_t(run), total.data() + q_begin);
