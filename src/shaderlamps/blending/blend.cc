@@ -612,6 +612,21 @@ void ContinuityRun(const uint8_t* __restrict lit_a, const uint8_t* __restrict li
   }
 }
 
+// Projector `bit` added to the masks and counts of a run's pixels where its decision says
+// visible; whether any decision is a vote (which the caller then takes).
+SL_VECTOR_CLONES
+bool AddVisible(const uint8_t* __restrict decision, size_t count, uint32_t bit, uint32_t* __restrict mask,
+                uint8_t* __restrict n) {
+  uint8_t votes = 0;
+  for (size_t k = 0; k < count; ++k) {
+    const uint8_t visible = decision[k] == FastProjector::kVisible;
+    mask[k] |= bit & (0u - visible);
+    n[k] += visible;
+    votes |= decision[k] == FastProjector::kVote;
+  }
+  return votes != 0;
+}
+
 // The per-pixel outputs of step 1 for row y, pixels [lo, hi), from the row passes: the
 // graph's cells, the discontinuity image, lit_by, overlap counts and (if not null)
 // lit_depth. right[x + 1] is the step right of pixel x; lit_row points at the row's lit
@@ -724,19 +739,16 @@ void VisibilityAndGraph(const BlendEvaluator::Impl& f, size_t p, const BlendWeig
                   x_end - x_begin, true);
         const uint32_t bit = 1u << q;
         const int run = x_end - x_begin;
-        uint8_t* decision = v.decision.data();
-        // Where the nearest pixel is inconclusive, its bilinear neighbours vote (rare).
-        for (int k = 0; k < run; ++k) {
-          if (decision[k] == FastProjector::kVote) {
-            decision[k] = v.Lights(f.fast[q], k) ? FastProjector::kVisible : FastProjector::kHidden;
-          }
-        }
+        const uint8_t* decision = v.decision.data();
         uint32_t* mask = lights.data() + x_begin;
         uint8_t* n = lights_count.data() + x_begin;
+        if (!AddVisible(decision, size_t(run), bit, mask, n)) continue;
+        // Where the nearest pixel is inconclusive, its bilinear neighbours vote (rare).
         for (int k = 0; k < run; ++k) {
-          const bool visible = decision[k] == FastProjector::kVisible;
-          mask[k] |= visible ? bit : 0u;
-          n[k] += visible;
+          if (decision[k] == FastProjector::kVote && v.Lights(f.fast[q], k)) {
+            mask[k] |= bit;
+            ++n[k];
+          }
         }
       }
 
