@@ -461,78 +461,83 @@ inline float ClampIntoImage(float v, float max) {
   return v0 < max ? v0 : max;
 }
 
-// The surface part of PaperTerm(q.DistanceAt(...)) over a run of pixel coordinates in the
-// image of a projector with d table d_taps (row stride `stride`), into term:
-// FastProjector::SurfaceBilinear's term, flagged where the table flags the block (the
-// caller then takes the depth-tested path). Vectorised like ProjectRun; the loads come from
-// a table beyond L2 and are prefetched first, as in ProjectRun (the benchmark's step 3:
-// 98 -> 85 ms).
-SL_INLINE void SurfaceTermRun(int stride, const float* __restrict d_taps, const float* __restrict px,
-                              const float* __restrict py, size_t count, float* __restrict term) {
-  for (size_t k = 0; k < count; k += 4) {
-    const uint32_t top = FastProjector::TapsAt(stride, px[k], py[k]).top;
-    __builtin_prefetch(d_taps + top);
-    __builtin_prefetch(d_taps + top + stride);
+// A run's FastProjector::Taps as arrays (scratch of a caller), for the passes below: the
+// table index of the top-left tap and the weights of the right column and the lower row
+// (the others are 1 minus them).
+struct TapsRun {
+  uint32_t* __restrict top;
+  float* __restrict right;
+  float* __restrict lower;
+
+  SL_INLINE void Set(size_t k, const FastProjector::Taps& t) const {
+    top[k] = t.top;
+    right[k] = t.right;
+    lower[k] = t.lower;
   }
-  for (size_t k = 0; k < count; ++k) {
-    const float d = FastProjector::SurfaceBilinear(stride, d_taps, FastProjector::TapsAt(stride, px[k], py[k]));
-    term[k] = FastProjector::CopyFlag(PaperTerm(FastProjector::Unflagged(d)), d);
+  SL_INLINE FastProjector::Taps operator[](size_t k) const {
+    return FastProjector::Taps{top[k], 1 - right[k], right[k], 1 - lower[k], lower[k]};
   }
+};
+
+// The taps of pixel (px, py) of a w x h projector, clamped into its image: a non-candidate
+// view's pixel may lie anywhere (or be NaN), a candidate's is unchanged, so that every index
+// of a lookup is valid.
+SL_INLINE FastProjector::Taps ClampedTaps(int w, int h, float px, float py) {
+  const float x_max = std::nextafter(float(w), 0.f), y_max = std::nextafter(float(h), 0.f);
+  return FastProjector::TapsAt(w + 2, ClampIntoImage(px, x_max), ClampIntoImage(py, y_max));
 }
 
-// A run of pixel coordinates of q's views clamped into q's image: a non-candidate's may lie
-// anywhere (or be NaN), a candidate's is unchanged, so that every index of a lookup is
-// valid. The inline helpers below are called by vectorised clones, and vectorise there.
-SL_INLINE void ClampRun(const FastProjector& q, const float* __restrict px, const float* __restrict py, size_t count,
-                        float* __restrict x, float* __restrict y) {
-  const float x_max = std::nextafter(q.width, 0.f), y_max = std::nextafter(q.height, 0.f);
+// The surface part of PaperTerm(q.DistanceAt(...)) over a run of taps into q's d table
+// (row stride `stride`), into term: FastProjector::SurfaceBilinear's term, flagged where
+// the table flags the block (the caller then takes the depth-tested path). Vectorised like
+// ProjectRun. The table lies beyond L2 and its lines are prefetched first, as in ProjectRun
+// (the benchmark's step 3: 98 -> 85 ms). The inline helpers here are called by vectorised
+// clones, and vectorise there.
+SL_INLINE void SurfaceTermRun(int stride, const float* __restrict d_taps, const TapsRun& taps, size_t count,
+                              float* __restrict term) {
+  for (size_t k = 0; k < count; k += 4) {
+    __builtin_prefetch(d_taps + taps.top[k]);
+    __builtin_prefetch(d_taps + taps.top[k] + stride);
+  }
   for (size_t k = 0; k < count; ++k) {
-    x[k] = ClampIntoImage(px[k], x_max);
-    y[k] = ClampIntoImage(py[k], y_max);
+    const float d = FastProjector::SurfaceBilinear(stride, d_taps, taps[k]);
+    term[k] = FastProjector::CopyFlag(PaperTerm(FastProjector::Unflagged(d)), d);
   }
 }
 
 // PaperTerm(q.DistanceAt(...)) over a run of views (RowViews' arrays) of projector q, into
 // term, where q lights the pixel (mask[k] & bit); the other entries get a meaningless
-// value. The surface part by SurfaceTermRun, from the coordinates clamped into x and y; the
-// depth-tested part, where the table flags it (about 3 % of the lookups in the benchmark's
-// rig), in a second, scalar pass.
+// value. The surface part by SurfaceTermRun; the depth-tested part, where the table flags
+// it (about 3 % of the lookups in the benchmark's rig), in a second, scalar pass.
 SL_VECTOR_CLONES
 void PaperTermRun(const FastProjector q, const float* __restrict px, const float* __restrict py,
                   const float* __restrict depth, const float* __restrict tolerance, size_t count,
-                  const uint32_t* __restrict mask, uint32_t bit, float* __restrict term, float* __restrict x,
-                  float* __restrict y) {
+                  const uint32_t* __restrict mask, uint32_t bit, float* __restrict term, TapsRun taps) {
   const int stride = q.w + 2;
-  ClampRun(q, px, py, count, x, y);
-  SurfaceTermRun(stride, q.d_taps, x, y, count, term);
+  for (size_t k = 0; k < count; ++k) taps.Set(k, ClampedTaps(q.w, q.h, px[k], py[k]));
+  SurfaceTermRun(stride, q.d_taps, taps, count, term);
   for (size_t k = 0; k < count; ++k) {
     if (!FastProjector::IsFlagged(term[k]) || !(mask[k] & bit)) continue;
-    term[k] = PaperTerm(FastProjector::DepthTestedBilinear(stride, q.d_taps, q.lit_depth,
-                                                           FastProjector::TapsAt(stride, x[k], y[k]), depth[k],
-                                                           tolerance[k]));
+    term[k] = PaperTerm(FastProjector::DepthTestedBilinear(stride, q.d_taps, q.lit_depth, taps[k], depth[k], tolerance[k]));
   }
 }
 
 // PaperTermRun straight from the points and normals of a run, for an undistorted projector
-// q: only the pixels are computed for the surface part, clamped into px and py (the other
-// parts of the views are needed only where the table flags the lookup, and computed there).
+// q: only the pixels' taps are computed for the surface part (the other parts of the views
+// are needed only where the table flags the lookup, and computed there).
 SL_VECTOR_CLONES
 void ProjectedPaperTermRun(const FastProjector q, const float* __restrict x, const float* __restrict n, size_t count,
-                           const uint32_t* __restrict mask, uint32_t bit, float* __restrict term, float* __restrict px,
-                           float* __restrict py) {
-  const float x_max = std::nextafter(q.width, 0.f), y_max = std::nextafter(q.height, 0.f);
+                           const uint32_t* __restrict mask, uint32_t bit, float* __restrict term, TapsRun taps) {
   const int stride = q.w + 2;
   for (size_t k = 0; k < count; ++k) {
     const View view = q.Project(x + 3 * k, n + 3 * k);  // cos theta unused: not computed
-    px[k] = ClampIntoImage(view.px, x_max);
-    py[k] = ClampIntoImage(view.py, y_max);
+    taps.Set(k, ClampedTaps(q.w, q.h, view.px, view.py));
   }
-  SurfaceTermRun(stride, q.d_taps, px, py, count, term);
+  SurfaceTermRun(stride, q.d_taps, taps, count, term);
   for (size_t k = 0; k < count; ++k) {
     if (!FastProjector::IsFlagged(term[k]) || !(mask[k] & bit)) continue;
     const View view = q.Project(x + 3 * k, n + 3 * k);
-    term[k] = PaperTerm(FastProjector::DepthTestedBilinear(stride, q.d_taps, q.lit_depth,
-                                                           FastProjector::TapsAt(stride, px[k], py[k]), view.depth,
+    term[k] = PaperTerm(FastProjector::DepthTestedBilinear(stride, q.d_taps, q.lit_depth, taps[k], view.depth,
                                                            q.Tolerance(view)));
   }
 }
@@ -884,7 +889,9 @@ void PixelWeights(const BlendEvaluator::Impl& f, size_t p, const BlendWorkspace:
   std::vector<int> chunk_last_rows;  // their steps down are added after all rows are done
   ParallelFor(size_t(h), num_threads, [&](size_t row_begin, size_t row_end) {
     std::vector<RowViews> views(num);
-    std::vector<float> own(w), total(w), term(w), px(w), py(w);
+    std::vector<float> own(w), total(w), term(w), tap_right(w), tap_lower(w);
+    std::vector<uint32_t> tap_top(w);
+    const TapsRun taps{tap_top.data(), tap_right.data(), tap_lower.data()};
     ChangeHistogram chunk_changes;
     std::pair<int, int> previous_span{0, 0};
     for (int y = int(row_begin); y < int(row_end); ++y) {
@@ -917,10 +924,10 @@ void PixelWeights(const BlendEvaluator::Impl& f, size_t p, const BlendWorkspace:
             RowViews& v = views[q];
             v.Compute(fq, f.cos_max, points, normals, run);
             PaperTermRun(fq, v.px.data(), v.py.data(), v.depth.data(), v.tolerance.data(), size_t(run), mask + q_begin,
-                         bit, term.data(), px.data(), py.data());
+                         bit, term.data(), taps);
           } else {
             ProjectedPaperTermRun(fq, points->data(), normals->data(), size_t(run), mask + q_begin, bit, term.data(),
-                                  px.data(), py.data());
+                                  taps);
           }
           // The same arithmetic as in step 1, so q's bit implies a candidate view.
           AddTerms(mask + q_begin, bit, term.data(), size_t(run), total.data() + q_begin);
