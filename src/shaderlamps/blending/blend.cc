@@ -409,6 +409,8 @@ struct BlendWorkspace::Buffers {
   struct PerProjector {
     std::vector<uint32_t> lit_by;  // projectors lighting each pixel's point (0 where unlit)
     std::vector<uint8_t> cells;    // the distance field's graph (ObstacleCell bits)
+    // Per row, the span of the pixels lit by several projectors ({0, 0} if none; step 1).
+    std::vector<std::pair<int, int>> overlap_spans;
     // Paper only: the padded tables of the bilinear d lookup, FastProjector::lit_depth
     // (written in step 1) and d_taps (step 2), shared with an evaluator that outlives the
     // call.
@@ -592,6 +594,15 @@ std::pair<int, int> Span(int w, Pred&& pred) {
   return {begin, end};
 }
 
+// The span of the pixels in [begin, end) of a row of lit_by masks that are lit by several
+// projectors ({0, 0} if none).
+std::pair<int, int> OverlapSpan(const uint32_t* mask, int begin, int end) {
+  while (begin < end && !SeveralProjectors(mask[begin])) ++begin;
+  if (begin == end) return {0, 0};
+  while (!SeveralProjectors(mask[end - 1])) --end;
+  return {begin, end};
+}
+
 // The smallest span holding spans a and b (either may be empty).
 std::pair<int, int> SpanUnion(std::pair<int, int> a, std::pair<int, int> b) {
   if (a.first >= a.second) return b;
@@ -686,6 +697,7 @@ void VisibilityAndGraph(const BlendEvaluator::Impl& f, size_t p, const BlendWeig
   uint8_t* cells = buf->cells.data();
   uint8_t* count = out->overlap_count.data();
   uint8_t* discontinuity = out->discontinuity.data();
+  std::pair<int, int>* overlap_spans = buf->overlap_spans.data();
   // Paper only: row y of the padded lit-depth table.
   float* lit_depth_table = options.method == BlendMethod::kPaper ? buf->lit_depth->data() : nullptr;
   auto lit_depth_row = [&](int y) { return lit_depth_table + PaddedIndex(w, 0, y); };
@@ -719,6 +731,7 @@ void VisibilityAndGraph(const BlendEvaluator::Impl& f, size_t p, const BlendWeig
       if (y > 0) range = SpanUnion(range, lit_spans[y - 1]);
       if (y + 1 < h) range = SpanUnion(range, lit_spans[y + 1]);
       auto [lo, hi] = range;
+      overlap_spans[y] = {0, 0};
       if (lo < hi) {
         lo = std::max(0, lo - 1);
         hi = std::min(w, hi + 1);
@@ -783,6 +796,7 @@ void VisibilityAndGraph(const BlendEvaluator::Impl& f, size_t p, const BlendWeig
       AssembleRow(w, y, h, lo, hi, own, lit + row, lit_padded.data(), right.data(), down.data(), up.data(), lights.data(),
                   lights_count.data(), depth + row, discontinuity + row, lit_by + row, count + row, cells + row,
                   lit_depth_table != nullptr ? lit_depth_row(y) : nullptr);
+      overlap_spans[y] = OverlapSpan(lit_by + row, x_begin, x_end);  // lit pixels lie in [x_begin, x_end)
       std::swap(up, down);
     }
   });
@@ -840,12 +854,6 @@ class ChangeHistogram {
   size_t total_ = 0;
 };
 
-// The span of pixels lit by several projectors in row y ({0, 0} if none).
-std::pair<int, int> OverlapSpan(const uint32_t* lit_by, int w, int y) {
-  const uint32_t* mask = lit_by + size_t(y) * w;
-  return Span(w, [&](int x) { return SeveralProjectors(mask[x]); });
-}
-
 // The row loops of step 3, as functions so that their restrict qualifiers hold and GCC
 // vectorises them: weights 1 where lit and 0 elsewhere; each pixel's own term 1/d_p, also
 // the start of its total; the terms of a projector `bit` added where it lights; own / total
@@ -897,7 +905,7 @@ void PixelWeights(const BlendEvaluator::Impl& f, size_t p, const BlendWorkspace:
     for (int y = int(row_begin); y < int(row_end); ++y) {
       const size_t row = size_t(y) * w;
       const uint32_t* mask = lit_by + row;
-      const auto [x_begin, x_end] = OverlapSpan(lit_by, w, y);
+      const auto [x_begin, x_end] = buf.overlap_spans[y];
       LitOrNot(mask, size_t(w), weight + row);
       if (x_begin < x_end && f.options.method != BlendMethod::kPaper) {
         for (int x = x_begin; x < x_end; ++x) {
@@ -951,7 +959,7 @@ void PixelWeights(const BlendEvaluator::Impl& f, size_t p, const BlendWorkspace:
     if (int(row_end) < h) chunk_last_rows.push_back(int(row_end) - 1);
   });
   for (const int y : chunk_last_rows) {
-    const auto [b, e] = SpanUnion(OverlapSpan(lit_by, w, y), OverlapSpan(lit_by, w, y + 1));
+    const auto [b, e] = SpanUnion(buf.overlap_spans[y], buf.overlap_spans[y + 1]);
     if (b < e) changes->AddPairs(weight, lit_by, cells, size_t(y) * w, b, e, size_t(w), kStepDown);
   }
 }
@@ -1008,6 +1016,7 @@ void ComputeBlendWeightsInto(const std::vector<BlendProjector>& projectors, cons
     BlendWorkspace::Buffers::PerProjector& buf = ws.projectors[p];
     buf.lit_by.resize(n);
     buf.cells.resize(n);
+    buf.overlap_spans.resize(size_t(c.height));
     if (options.method == BlendMethod::kPaper) {
       // A fresh table where a kept evaluator still reads the previous one; its border +inf.
       if (!(buf.lit_depth && buf.lit_depth.use_count() == 1)) buf.lit_depth = std::make_shared<std::vector<float>>();
