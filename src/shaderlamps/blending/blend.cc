@@ -74,9 +74,7 @@ struct FastProjector {
       : camera(&p.camera), proj_from_world(&p.proj_from_world), distorted(!p.camera.distortion.IsZero()) {
     Eigen::Matrix<double, 3, 4> proj;
     proj << p.proj_from_world.RotationMatrix(), p.proj_from_world.translation;
-    Mat3d intrinsics;
-    intrinsics << p.camera.fx, p.camera.skew, p.camera.cx, 0, p.camera.fy, p.camera.cy, 0, 0, 1;
-    const Eigen::Matrix<double, 3, 4> image = intrinsics * proj;
+    const Eigen::Matrix<double, 3, 4> image = p.camera.K() * proj;
     for (int k = 0; k < 12; ++k) image_from_world[k] = float(image(k / 4, k % 4));
     const Vec3d c = p.proj_from_world.InverseOrigin();
     for (int k = 0; k < 3; ++k) centre[k] = float(c[k]);
@@ -524,16 +522,47 @@ void PaperTermRun(const FastProjector q, const float* __restrict px, const float
   }
 }
 
-// PaperTermRun straight from the points and normals of a run, for an undistorted projector
-// q: only the pixels' taps are computed for the surface part (the other parts of the views
-// are needed only where the table flags the lookup, and computed there).
+// Where projector q sees the pixels of a row of projector p, both undistorted, from their
+// depths alone: pixel centre u of row v at depth z (on p's ray through the centre, as
+// Coverage defines the point) has q's homogeneous image coordinates (x z_q, y z_q, z_q) =
+// z (base + u step) + offset. In double: K_q R_q R_p^T K_p^-1 and K_q (R_q c_p + t_q).
+struct DepthsToImage {
+  Mat3d image_from_ray;   // q's image from p's pixel ray (u, v, 1) scaled to z = 1
+  Vec3d image_of_centre;  // q's image of p's centre
+  DepthsToImage(const BlendProjector& p, const BlendProjector& q) {
+    const Mat3d q_rotation = q.proj_from_world.RotationMatrix();
+    image_from_ray = q.camera.K() * q_rotation * p.proj_from_world.RotationMatrix().transpose() * p.camera.K().inverse();
+    image_of_centre = q.camera.K() * (q_rotation * p.proj_from_world.InverseOrigin() + q.proj_from_world.translation);
+  }
+};
+struct RowFromDepths {
+  float base[3], step[3], offset[3];
+  RowFromDepths(const DepthsToImage& m, int y) {
+    const Vec3d b = m.image_from_ray * Vec3d(0, y + 0.5, 1), s = m.image_from_ray.col(0);
+    for (int k = 0; k < 3; ++k) {
+      base[k] = float(b[k]);
+      step[k] = float(s[k]);
+      offset[k] = float(m.image_of_centre[k]);
+    }
+  }
+};
+
+// PaperTermRun for a run of pixels [x0, x0 + count) of one row of projector p and an
+// undistorted q (p undistorted too), straight from the coverage: the taps of the surface
+// part from the pixels' depths (RowFromDepths, which reads 4 bytes per pixel rather than
+// the point's 12: step 3 72 -> 69 ms in the benchmark); the depth-tested part, where the
+// table flags the lookup, from the points and normals through FastProjector::Project.
 SL_VECTOR_CLONES
-void ProjectedPaperTermRun(const FastProjector q, const float* __restrict x, const float* __restrict n, size_t count,
-                           const uint32_t* __restrict mask, uint32_t bit, float* __restrict term, TapsRun taps) {
+void DepthsPaperTermRun(const FastProjector q, const RowFromDepths m, int x0, const float* __restrict depth,
+                        const float* __restrict x, const float* __restrict n, size_t count,
+                        const uint32_t* __restrict mask, uint32_t bit, float* __restrict term, TapsRun taps) {
   const int stride = q.w + 2;
   for (size_t k = 0; k < count; ++k) {
-    const View view = q.Project(x + 3 * k, n + 3 * k);  // cos theta unused: not computed
-    taps.Set(k, ClampedTaps(q.w, q.h, view.px, view.py));
+    const float u = float(x0 + int(k)) + 0.5f, z = depth[k];
+    const float xz = z * (m.base[0] + u * m.step[0]) + m.offset[0];
+    const float yz = z * (m.base[1] + u * m.step[1]) + m.offset[1];
+    const float inv_z = 1.0f / (z * (m.base[2] + u * m.step[2]) + m.offset[2]);
+    taps.Set(k, ClampedTaps(q.w, q.h, xz * inv_z, yz * inv_z));
   }
   SurfaceTermRun(stride, q.d_taps, taps, count, term);
   for (size_t k = 0; k < count; ++k) {
@@ -895,6 +924,9 @@ void PixelWeights(const BlendEvaluator::Impl& f, size_t p, const BlendWorkspace:
   const float* own_distance = f.fast[p].distance;
   std::mutex mutex;
   std::vector<int> chunk_last_rows;  // their steps down are added after all rows are done
+  const bool p_distorted = f.fast[p].distorted;
+  std::vector<DepthsToImage> to_image;  // for DepthsPaperTermRun
+  for (size_t q = 0; q < num; ++q) to_image.emplace_back(f.projectors[p], f.projectors[q]);
   ParallelFor(size_t(h), num_threads, [&](size_t row_begin, size_t row_end) {
     std::vector<RowViews> views(num);
     std::vector<float> own(w), total(w), term(w), tap_right(w), tap_lower(w);
@@ -928,16 +960,16 @@ void PixelWeights(const BlendEvaluator::Impl& f, size_t p, const BlendWorkspace:
           const int run = q_end - q_begin;
           const Vec3f* points = &c.point_in_world[row + q_begin];
           const Vec3f* normals = &c.normal_in_world[row + q_begin];
-          if (fq.distorted) {
+          if (fq.distorted || p_distorted) {
             RowViews& v = views[q];
             v.Compute(fq, f.cos_max, points, normals, run);
             PaperTermRun(fq, v.px.data(), v.py.data(), v.depth.data(), v.tolerance.data(), size_t(run), mask + q_begin,
                          bit, term.data(), taps);
           } else {
-            ProjectedPaperTermRun(fq, points->data(), normals->data(), size_t(run), mask + q_begin, bit, term.data(),
-                                  taps);
+            DepthsPaperTermRun(fq, RowFromDepths(to_image[q], y), q_begin, c.depth.data() + row + q_begin, points->data(),
+                               normals->data(), size_t(run), mask + q_begin, bit, term.data(), taps);
           }
-          // The same arithmetic as in step 1, so q's bit implies a candidate view.
+          // Where q's bit is set, q lights the point and its term counts.
           AddTerms(mask + q_begin, bit, term.data(), size_t(run), total.data() + q_begin);
         }
         Normalise(mask + x_begin, own.data() + x_begin, total.data() + x_begin, size_t(x_end - x_begin),

@@ -127,9 +127,12 @@ class BlendWorkspace {
   std::unique_ptr<Buffers> buffers_;
 };
 
-// Preconditions: every coverage has its camera's resolution; options.Check() is empty; at
-// most 32 projectors. If `evaluator` is given, it receives the weight function (valid while
-// the coverages live). `workspace` may be null (a temporary one is used).
+// Preconditions: every coverage has its camera's resolution and holds, at each hit pixel,
+// the point on the ray through the pixel centre at the stated depth (as Coverage defines
+// it: the paper's method finds where another undistorted projector sees the pixel of an
+// undistorted one from that depth, the weight function from the point); options.Check()
+// is empty; at most 32 projectors. If `evaluator` is given, it receives the weight function
+// (valid while the coverages live). `workspace` may be null (a temporary one is used).
 BlendResult ComputeBlendWeights(const std::vector<BlendProjector>& projectors,
                                 const BlendWeightOptions& options = {},
                                 BlendEvaluator* evaluator = nullptr, BlendWorkspace* workspace = nullptr);

@@ -337,6 +337,32 @@ TEST(ComputeBlendWeights, DiscontinuitiesAndOverlapCountsFollowTheirDefinitions)
   }
 }
 
+TEST(ComputeBlendWeights, PixelWeightsEqualTheWeightFunctionWithSkewAndLensShift) {
+  // For undistorted projectors, step 3 finds where the others see a pixel from the pixel's
+  // depth on its ray (K_q R_q R_p^T K_p^-1 composed in double), the weight function from its
+  // point: with skew and an off-centre principal point both must agree in every overlap.
+  auto scene = MakeScene("palace", 3, 120);
+  for (size_t p = 0; p < scene->cameras.size(); ++p) {
+    PinholeCamera& camera = scene->cameras[p];
+    camera.skew = (p == 1 ? -0.04 : 0.06) * camera.fx;
+    camera.cx = (0.3 + 0.2 * double(p)) * kWidth;
+    scene->coverages[p] = ComputeCoverageRayCast(scene->caster, camera, scene->poses[p]);
+  }
+  BlendEvaluator evaluator;
+  const BlendResult result = ComputeBlendWeights(scene->Projectors(), {}, &evaluator);
+  size_t compared = 0;
+  for (size_t p = 0; p < scene->cameras.size(); ++p) {
+    const Coverage& cov = scene->coverages[p];
+    for (size_t i = 0; i < cov.lit.size(); i += 3) {
+      if (!cov.lit[i] || result.projectors[p].overlap_count.values()[i] < 2) continue;
+      const auto w = evaluator.WeightsAt(cov.point_in_world[i].cast<double>(), cov.normal_in_world[i].cast<double>());
+      ASSERT_NEAR(result.projectors[p].weight.values()[i], w[p], 1e-4) << "projector " << p << " pixel " << i;
+      ++compared;
+    }
+  }
+  EXPECT_GT(compared, 2000u);
+}
+
 TEST(ComputeBlendWeightsInto, ReusingResultAndWorkspaceGivesTheSameWeights) {
   // One workspace and one result through scenes of different sizes and methods: every
   // image equals a fresh computation's, and an evaluator kept from an earlier call still
