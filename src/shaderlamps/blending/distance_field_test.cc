@@ -127,6 +127,32 @@ std::vector<float> ReferenceDijkstra(const Grid& g) {
   return out;
 }
 
+// Each solver on `grid` against the reference: Dial's algorithm alone, the sweeps to the end
+// however long, the sweeps cut short and Dial's algorithm after them, and the default.
+void ExpectEverySolverEqualsDijkstra(const Grid& grid, int trial) {
+  const std::vector<float> expected = ReferenceDijkstra(grid);
+  struct Solver {
+    const char* name;
+    int max_sweep_rows_per_row;
+    bool dial;  // expected report.dial, if not the default
+  };
+  for (const Solver& solver :
+       {Solver{"dial", 0, true}, Solver{"sweeps", 1 << 30, false},
+        Solver{"sweeps cut short", 1, true}, Solver{"default", -1, false}}) {
+    ObstacleDistanceOptions options;
+    if (solver.max_sweep_rows_per_row >= 0)
+      options.max_sweep_rows_per_row = solver.max_sweep_rows_per_row;
+    ObstacleDistanceReport report;
+    const std::vector<float> actual = grid.Solve(options, &report);
+    if (solver.max_sweep_rows_per_row >= 0) {
+      EXPECT_EQ(report.dial, solver.dial) << solver.name << " trial " << trial;
+    }
+    for (size_t i = 0; i < expected.size(); ++i) {
+      ASSERT_EQ(actual[i], expected[i]) << solver.name << " trial " << trial << " pixel " << i;
+    }
+  }
+}
+
 TEST(ComputeObstacleDistance, EqualsDijkstraOnRandomObstacles) {
   std::mt19937 rng(11);
   for (int trial = 0; trial < 20; ++trial) {
@@ -151,29 +177,26 @@ TEST(ComputeObstacleDistance, EqualsDijkstraOnRandomObstacles) {
         }
       }
     }
-    const std::vector<float> expected = ReferenceDijkstra(grid);
-    // Each solver: Dial's algorithm alone, the sweeps to the end however long, the sweeps
-    // cut short and Dial's algorithm after them, and the default.
-    struct Solver {
-      const char* name;
-      int max_sweep_rows_per_row;
-      bool dial;  // expected report.dial, if not the default
-    };
-    for (const Solver& solver :
-         {Solver{"dial", 0, true}, Solver{"sweeps", 1 << 30, false},
-          Solver{"sweeps cut short", 1, true}, Solver{"default", -1, false}}) {
-      ObstacleDistanceOptions options;
-      if (solver.max_sweep_rows_per_row >= 0)
-        options.max_sweep_rows_per_row = solver.max_sweep_rows_per_row;
-      ObstacleDistanceReport report;
-      const std::vector<float> actual = grid.Solve(options, &report);
-      if (solver.max_sweep_rows_per_row >= 0) {
-        EXPECT_EQ(report.dial, solver.dial) << solver.name << " trial " << trial;
-      }
-      for (size_t i = 0; i < expected.size(); ++i) {
-        ASSERT_EQ(actual[i], expected[i]) << solver.name << " trial " << trial << " pixel " << i;
-      }
+    ExpectEverySolverEqualsDijkstra(grid, trial);
+  }
+}
+
+TEST(ComputeObstacleDistance, EqualsDijkstraOnSparseObstacles) {
+  // Few walls and sources on small grids: long paths that turn rarely, so that the later
+  // sweeps change only a few pixels of a row (a sweep that skipped the pixels beside such a
+  // change, one diagonal step away, fails here).
+  std::mt19937 rng(11);
+  for (int trial = 0; trial < 200; ++trial) {
+    Grid grid(17 + trial % 50, 13 + (trial * 7) % 40);
+    std::bernoulli_distribution wall(0.02 + 0.003 * (trial % 100)), hole(0.02 * (trial % 3)),
+        source(trial % 2 ? 0.002 : 0.03);
+    for (size_t i = 0; i < grid.source.size(); ++i) {
+      grid.right[i] = wall(rng);
+      grid.down[i] = wall(rng);
+      grid.region[i] = !hole(rng);
+      grid.source[i] = source(rng) && grid.region[i];
     }
+    ExpectEverySolverEqualsDijkstra(grid, trial);
   }
 }
 
