@@ -108,8 +108,9 @@ class BlendEvaluator {
   std::unique_ptr<Impl> impl_;
 };
 
-// Scratch memory of ComputeBlendWeights (per-pixel projector masks, the distance field's
-// graph and its solvers' memory, the tables of the bilinear d lookup). Passing the same workspace to repeated calls, as a runtime that
+// Scratch memory of ComputeBlendWeights (per-pixel projector masks, per-row overlap spans,
+// the distance field's graph and its solvers' memory, the tables of the bilinear d
+// lookup). Passing the same workspace to repeated calls, as a runtime that
 // re-blends after a projector moved does, reuses its buffers instead of allocating and
 // page-faulting them again. Results do not depend on it. Not for concurrent calls.
 class BlendWorkspace {
