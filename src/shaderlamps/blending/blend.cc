@@ -613,22 +613,12 @@ struct RowViews {
   View ViewAt(int k) const { return View{px[k], py[k], depth[k], cos_theta[k]}; }
 };
 
-// The first and one-past-last index in [0, w) where pred holds ({0, 0} if nowhere).
+// The first and one-past-last index in [begin, end) where pred holds ({0, 0} if nowhere).
 template <typename Pred>
-std::pair<int, int> Span(int w, Pred&& pred) {
-  int begin = 0, end = w;
-  while (begin < w && !pred(begin)) ++begin;
-  if (begin == w) return {0, 0};
-  while (!pred(end - 1)) --end;
-  return {begin, end};
-}
-
-// The span of the pixels in [begin, end) of a row of lit_by masks that are lit by several
-// projectors ({0, 0} if none).
-std::pair<int, int> OverlapSpan(const uint32_t* mask, int begin, int end) {
-  while (begin < end && !SeveralProjectors(mask[begin])) ++begin;
+std::pair<int, int> Span(int begin, int end, Pred&& pred) {
+  while (begin < end && !pred(begin)) ++begin;
   if (begin == end) return {0, 0};
-  while (!SeveralProjectors(mask[end - 1])) --end;
+  while (!pred(end - 1)) --end;
   return {begin, end};
 }
 
@@ -740,7 +730,7 @@ void VisibilityAndGraph(const BlendEvaluator::Impl& f, size_t p, const BlendWeig
   };
   // The lit span of every row, read for the row and its neighbours.
   std::vector<std::pair<int, int>> lit_spans(h);
-  for (int y = 0; y < h; ++y) lit_spans[y] = Span(w, [&](int x) { return lit[size_t(y) * w + x] != 0; });
+  for (int y = 0; y < h; ++y) lit_spans[y] = Span(0, w, [&](int x) { return lit[size_t(y) * w + x] != 0; });
   ParallelFor(size_t(h), options.num_threads, [&](size_t row_begin, size_t row_end) {
     std::vector<RowViews> views(num);
     // Per pixel of the row: whether the step right / down / up stays on one surface
@@ -825,7 +815,8 @@ void VisibilityAndGraph(const BlendEvaluator::Impl& f, size_t p, const BlendWeig
       AssembleRow(w, y, h, lo, hi, own, lit + row, lit_padded.data(), right.data(), down.data(), up.data(), lights.data(),
                   lights_count.data(), depth + row, discontinuity + row, lit_by + row, count + row, cells + row,
                   lit_depth_table != nullptr ? lit_depth_row(y) : nullptr);
-      overlap_spans[y] = OverlapSpan(lit_by + row, x_begin, x_end);  // lit pixels lie in [x_begin, x_end)
+      // The pixels lit by several projectors, within the lit span.
+      overlap_spans[y] = Span(x_begin, x_end, [&](int x) { return SeveralProjectors(lit_by[row + x]); });
       std::swap(up, down);
     }
   });
