@@ -39,22 +39,32 @@ void SetInt(const GlProgram& program, const std::string& name, int v) {
   glProgramUniform1i(program.id(), program.Location(name), v);
 }
 
-// Replaces the contents of a texture of the image's size, bottom row first (GL's t = 0 is
-// the image's bottom).
-void UploadInto(const ImageF& image, const GlTexture& texture) {
+// How an image's rows map to a texture's: kBottomFirst puts the image's bottom row at GL's
+// t = 0 (one upload call per row, as GL has no negative row stride); kTopFirst keeps the
+// image's row order, row y at texel row y, in one call (the shader then flips the row it
+// reads: with 1024 rows, one call per row cost more than a millisecond on llvmpipe).
+enum class RowOrder { kBottomFirst, kTopFirst };
+
+// Replaces the contents of a texture of the image's size.
+void UploadInto(const ImageF& image, const GlTexture& texture, RowOrder order = RowOrder::kBottomFirst) {
   const int channels = image.channels();
   const GLenum format = channels == 1 ? GL_RED : channels == 2 ? GL_RG : channels == 3 ? GL_RGB : GL_RGBA;
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  if (order == RowOrder::kTopFirst) {
+    glTextureSubImage2D(texture.id(), 0, 0, 0, image.width(), image.height(), format, GL_FLOAT, image.data());
+    return;
+  }
   for (int y = 0; y < image.height(); ++y) {
     glTextureSubImage2D(texture.id(), 0, 0, image.height() - 1 - y, image.width(), 1, format, GL_FLOAT, image.row(y));
   }
 }
 
 // Uploads an image as a new texture (see UploadInto).
-GlTexture UploadTexture(const ImageF& image, GLenum internal_format, bool linear_filter, bool repeat) {
+GlTexture UploadTexture(const ImageF& image, GLenum internal_format, bool linear_filter, bool repeat,
+                        RowOrder order = RowOrder::kBottomFirst) {
   GlTexture texture;
   glTextureStorage2D(texture.id(), 1, internal_format, image.width(), image.height());
-  UploadInto(image, texture);
+  UploadInto(image, texture, order);
   const GLint filter = linear_filter ? GL_LINEAR : GL_NEAREST;
   glTextureParameteri(texture.id(), GL_TEXTURE_MIN_FILTER, filter);
   glTextureParameteri(texture.id(), GL_TEXTURE_MAG_FILTER, filter);
@@ -598,11 +608,11 @@ void ProjectorRenderer::DrawLinearFrame(const PinholeCamera& camera_in, const Ri
   if (has_weights && part_mode != 2) {
     const ImageF& image = *options.weights;
     if (impl_->weights_width != image.width() || impl_->weights_height != image.height()) {
-      impl_->weights = UploadTexture(image, GL_R32F, false, false);
+      impl_->weights = UploadTexture(image, GL_R32F, false, false, RowOrder::kTopFirst);
       impl_->weights_width = image.width();
       impl_->weights_height = image.height();
     } else {
-      UploadInto(image, impl_->weights);
+      UploadInto(image, impl_->weights, RowOrder::kTopFirst);
     }
   }
   const bool lut = !options.response.lut.empty();

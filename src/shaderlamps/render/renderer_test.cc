@@ -134,7 +134,7 @@ double ReferenceShadowVisibility(const TestScene& scene, const ProjectorRenderer
 // The CPU reference of one lit coverage pixel: shading/ formulas with the CPU shadow filter.
 double ReferenceDrive(const TestScene& scene, const Coverage& c, size_t i, int channel, const Vec3d& viewer,
                       const ProjectorResponse& response, double brightness, const ProjectorRenderer& renderer,
-                      Vec3d* linear_out) {
+                      Vec3d* linear_out, double weight = 1.0) {
   const Vec3d point = c.point_in_world[i].cast<double>(), normal = c.normal_in_world[i].cast<double>();
   const ResolvedMaterial& material = scene.appearance.materials[c.object_id[i]][c.material_id[i]];
   SurfaceMaterial surface = material.material;
@@ -148,7 +148,7 @@ double ReferenceDrive(const TestScene& scene, const Coverage& c, size_t i, int c
   const Vec3d radiance = ShadeVirtual(point, normal, viewer, surface, lights, scene.appearance.ambient);
   const Vec3d intensity = RequiredIntensity(radiance, point, normal, scene.proj_from_world.InverseOrigin(),
                                             scene.reflectance[c.object_id[i]], std::cos(60.0 * M_PI / 180.0));
-  const Vec3d linear = LinearValue(intensity, 1.0, brightness, response);
+  const Vec3d linear = LinearValue(intensity, weight, brightness, response);
   if (linear_out) *linear_out = linear;
   return EncodeDrive(linear[channel], channel, response);
 }
@@ -159,7 +159,14 @@ TEST(ProjectorRenderer, FramePassEqualsTheCpuReferenceAtTheCoveragePoints) {
     const auto scene = LoadScene(example);
     ProjectorRenderer renderer(scene->meshes, scene->reflectance, scene->appearance);
     const Coverage coverage = renderer.RenderCoverage(scene->camera, scene->proj_from_world, 60.0);
-    const FrameOptions options = ViewerFrameOptions(*scene);
+    FrameOptions options = ViewerFrameOptions(*scene);
+    // Blend weights that change from pixel to pixel in both directions, none of them 0, so
+    // that a weight image read flipped or transposed shows at most pixels.
+    ImageF weights(scene->camera.width, scene->camera.height, 1);
+    for (int y = 0; y < weights.height(); ++y) {
+      for (int x = 0; x < weights.width(); ++x) weights.at(x, y) = 0.3f + 0.7f * float((x + 3 * y) % 11) / 10.0f;
+    }
+    options.weights = &weights;
     const ImageF linear = renderer.RenderLinearFrame(scene->camera, scene->proj_from_world, options);
     // s from the frame itself (the 99.9th percentile fits), as the render job does.
     std::vector<double> values;
@@ -175,7 +182,8 @@ TEST(ProjectorRenderer, FramePassEqualsTheCpuReferenceAtTheCoveragePoints) {
         ++lit;
         bool ok = true;
         for (int c = 0; c < 3; ++c) {
-          const double reference = ReferenceDrive(*scene, coverage, i, c, options.viewer_position, options.response, s, renderer, nullptr);
+          const double reference = ReferenceDrive(*scene, coverage, i, c, options.viewer_position, options.response, s,
+                                                  renderer, nullptr, weights.at(x, y));
           const double rendered = frame.at(x, y, c) / 65535.0;
           worst = std::max(worst, std::abs(rendered - reference));
           ok = ok && std::abs(rendered - reference) <= 1.0 / 255.0;

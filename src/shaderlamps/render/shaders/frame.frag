@@ -47,7 +47,7 @@ uniform float cos_theta_max;
 uniform float max_intensity;
 uniform vec3 gain;
 uniform int supersampling;
-uniform sampler2D weight_texture;
+uniform sampler2D weight_texture;  // the weight image's rows top first (row y at texel row y)
 uniform float brightness;  // s, with ENCODE_OUTPUT
 uniform sampler2D part_lights_0;  // mode 2: D (rgb), S_0 (a)
 uniform sampler2D part_lights_1;  // mode 2: S_1, S_2, S_3
@@ -165,7 +165,9 @@ void main() {
     return;
   }
 #if HAS_WEIGHTS
-  float weight = texelFetch(weight_texture, ivec2(gl_FragCoord.xy) / supersampling, 0).r;
+  ivec2 pixel = ivec2(gl_FragCoord.xy) / supersampling;  // GL window origin: bottom row first
+  pixel.y = textureSize(weight_texture, 0).y - 1 - pixel.y;
+  float weight = texelFetch(weight_texture, pixel, 0).r;
 #else
   float weight = 1.0;
 #endif
