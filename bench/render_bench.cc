@@ -7,7 +7,10 @@
 // The full pass as a live show runs it: the tracked viewer moves every frame, so the
 // specular lobes are shaded anew each time while the view-independent part is kept
 // (RendererOptions::cached_views); and, for comparison, every frame shaded from scratch (no
-// kept part), and a frame whose weights changed (the part redrawn and kept).
+// kept part), and a frame whose weights changed (the part redrawn and kept). Where a frame
+// shaded from scratch spends its time: the same frames with the light's shadows off, with a
+// 1024 x 1024 shadow map instead of 4096 x 4096, and with no lights at all (what is left:
+// the depth pre-pass, radiance adjustment, weights, ambient and the encoding).
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -30,6 +33,8 @@ struct PalaceRig {
   std::vector<TriangleMesh> meshes;
   std::unique_ptr<ProjectorRenderer> renderer;
   std::unique_ptr<ProjectorRenderer> renderer_without_parts;  // cached_views = 0
+  // cached_views = 0 and: the light without shadows; a 1024 x 1024 shadow map; no lights.
+  std::unique_ptr<ProjectorRenderer> renderer_without_shadows, renderer_small_shadow_map, renderer_without_lights;
   PinholeCamera camera;
   Rigid3d pose;
   ImageF weights;
@@ -48,6 +53,18 @@ PalaceRig& Rig(int width) {
     without_parts.cached_views = 0;
     rig->renderer_without_parts =
         std::make_unique<ProjectorRenderer>(rig->meshes, std::vector<double>{0.8}, appearance, without_parts);
+    ResolvedAppearance without_shadows = appearance;
+    for (VirtualLight& light : without_shadows.lights) light.shadows = false;
+    rig->renderer_without_shadows =
+        std::make_unique<ProjectorRenderer>(rig->meshes, std::vector<double>{0.8}, without_shadows, without_parts);
+    RendererOptions small_shadow_map = without_parts;
+    small_shadow_map.shadow_map_size = 1024;
+    rig->renderer_small_shadow_map =
+        std::make_unique<ProjectorRenderer>(rig->meshes, std::vector<double>{0.8}, appearance, small_shadow_map);
+    ResolvedAppearance without_lights = appearance;
+    without_lights.lights.clear();
+    rig->renderer_without_lights =
+        std::make_unique<ProjectorRenderer>(rig->meshes, std::vector<double>{0.8}, without_lights, without_parts);
   }
   if (current != width) {
     Projector projector = rig->project.projectors[0];
@@ -113,6 +130,24 @@ void BM_PalaceFullFramePassWithoutKeptPart(benchmark::State& state) {
   MovingViewerFrames(state, rig, *rig.renderer_without_parts);
 }
 BENCHMARK(BM_PalaceFullFramePassWithoutKeptPart)->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseRealTime()->ComputeStatistics("min", Min);
+
+void BM_PalaceFromScratchWithoutShadows(benchmark::State& state) {
+  PalaceRig& rig = Rig(static_cast<int>(state.range(0)));
+  MovingViewerFrames(state, rig, *rig.renderer_without_shadows);
+}
+BENCHMARK(BM_PalaceFromScratchWithoutShadows)->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseRealTime()->ComputeStatistics("min", Min);
+
+void BM_PalaceFromScratchShadowMap1024(benchmark::State& state) {
+  PalaceRig& rig = Rig(static_cast<int>(state.range(0)));
+  MovingViewerFrames(state, rig, *rig.renderer_small_shadow_map);
+}
+BENCHMARK(BM_PalaceFromScratchShadowMap1024)->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseRealTime()->ComputeStatistics("min", Min);
+
+void BM_PalaceFromScratchWithoutLights(benchmark::State& state) {
+  PalaceRig& rig = Rig(static_cast<int>(state.range(0)));
+  MovingViewerFrames(state, rig, *rig.renderer_without_lights);
+}
+BENCHMARK(BM_PalaceFromScratchWithoutLights)->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseRealTime()->ComputeStatistics("min", Min);
 
 // Weights that change every frame (a re-blend): the part is redrawn and kept each time.
 void BM_PalaceFullFramePassNewWeights(benchmark::State& state) {
