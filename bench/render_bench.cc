@@ -131,23 +131,17 @@ void BM_PalaceFullFramePassWithoutKeptPart(benchmark::State& state) {
 }
 BENCHMARK(BM_PalaceFullFramePassWithoutKeptPart)->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseRealTime()->ComputeStatistics("min", Min);
 
-void BM_PalaceFromScratchWithoutShadows(benchmark::State& state) {
+// Frames shaded from scratch by one of the rig's variant renderers (the viewer moving).
+void BM_PalaceFromScratch(benchmark::State& state, std::unique_ptr<ProjectorRenderer> PalaceRig::*renderer) {
   PalaceRig& rig = Rig(static_cast<int>(state.range(0)));
-  MovingViewerFrames(state, rig, *rig.renderer_without_shadows);
+  MovingViewerFrames(state, rig, *(rig.*renderer));
 }
-BENCHMARK(BM_PalaceFromScratchWithoutShadows)->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseRealTime()->ComputeStatistics("min", Min);
-
-void BM_PalaceFromScratchShadowMap1024(benchmark::State& state) {
-  PalaceRig& rig = Rig(static_cast<int>(state.range(0)));
-  MovingViewerFrames(state, rig, *rig.renderer_small_shadow_map);
-}
-BENCHMARK(BM_PalaceFromScratchShadowMap1024)->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseRealTime()->ComputeStatistics("min", Min);
-
-void BM_PalaceFromScratchWithoutLights(benchmark::State& state) {
-  PalaceRig& rig = Rig(static_cast<int>(state.range(0)));
-  MovingViewerFrames(state, rig, *rig.renderer_without_lights);
-}
-BENCHMARK(BM_PalaceFromScratchWithoutLights)->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseRealTime()->ComputeStatistics("min", Min);
+BENCHMARK_CAPTURE(BM_PalaceFromScratch, without_shadows, &PalaceRig::renderer_without_shadows)
+    ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseRealTime()->ComputeStatistics("min", Min);
+BENCHMARK_CAPTURE(BM_PalaceFromScratch, shadow_map_1024, &PalaceRig::renderer_small_shadow_map)
+    ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseRealTime()->ComputeStatistics("min", Min);
+BENCHMARK_CAPTURE(BM_PalaceFromScratch, without_lights, &PalaceRig::renderer_without_lights)
+    ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseRealTime()->ComputeStatistics("min", Min);
 
 // Weights that change every frame (a re-blend): the part is redrawn and kept each time.
 void BM_PalaceFullFramePassNewWeights(benchmark::State& state) {
