@@ -43,13 +43,14 @@ int RunCalibrate(const CalibrateCommandOptions& options) {
   if (!problem.empty()) throw InputError("calibrate", problem);
 
   const CalibrationResult result = CalibrateProjector(fiducials, width, height, calibration);
+  // A failure is said once, on stderr, as every error is.
+  if (!result.report.success) throw FileError(options.points_file, "calibration failed: " + result.report.failure);
   std::printf("%s", result.report.BriefReport().c_str());
   if (IsLogEnabled(LogLevel::kDebug)) {
     for (const FiducialResidual& p : result.report.points) {
       LogDebug("  {:>8} line {:>4}  residual {:8.3f} px {}", p.id, p.line, p.residual_px, p.inlier ? "" : "(outlier)");
     }
   }
-  if (!result.report.success) throw FileError(options.points_file, "calibration failed: " + result.report.failure);
 
   Projector projector;
   projector.name = options.name.empty() ? std::filesystem::path(options.output_file).stem().string() : options.name;

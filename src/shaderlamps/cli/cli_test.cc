@@ -219,6 +219,7 @@ TEST(Calibrate, CoplanarClicksFailWithTheReasonThenWorkWithKnownIntrinsics) {
   const Result refused = RunBinary("calibrate --points " + points + " -o " + CliDir() + "/wall.json");
   EXPECT_EQ(refused.exit_code, 1);
   EXPECT_EQ(refused.err.rfind("error: " + points + ": calibration failed: no solution, because the 3D points lie (nearly) on a plane", 0), 0u) << refused.err;
+  EXPECT_EQ(refused.out.find("calibration failed"), std::string::npos) << "said once, on stderr: " << refused.out;
   const std::string k = CliDir() + "/k.json";
   shaderlamps::WriteJsonFile(k, {{"fx", 1800}, {"fy", 1800}, {"cx", 512}, {"cy", 700}});
   const Result solved = RunBinary("calibrate --points " + points + " --intrinsics " + k + " -o " + CliDir() + "/wall.json");
