@@ -64,6 +64,14 @@ RenderJobReport RunRenderJob(const Project& project, const RenderJobOptions& opt
   for (const TriangleMesh& mesh : scene.meshes) groups.push_back(mesh.material_names);
   const ResolvedAppearance appearance = ResolveAppearance(project, groups);
 
+  // The output folder first, so that one that cannot be made fails before the work.
+  const std::filesystem::path dir = options.out_dir;
+  if (options.write_files) {
+    std::error_code ec;
+    std::filesystem::create_directories(dir, ec);
+    if (ec) throw FileError(dir.string(), "cannot create directory: " + ec.message());
+  }
+
   RenderJobReport report;
   HeadlessGlContext context;
   report.gl_description = context.Description();
@@ -112,10 +120,6 @@ RenderJobReport RunRenderJob(const Project& project, const RenderJobOptions& opt
   progress.Finish();
 
   if (options.write_files) {
-    const std::filesystem::path dir = options.out_dir;
-    std::error_code ec;
-    std::filesystem::create_directories(dir, ec);
-    if (ec) throw FileError(dir.string(), "cannot create directory: " + ec.message());
     nlohmann::json summary = {{"brightness", report.brightness}, {"automatic_brightness", report.automatic_brightness},
                               {"clip_percentile", project.render.clip_percentile}, {"gl", report.gl_description},
                               {"coverage_seconds", report.coverage_seconds}, {"blend_seconds", report.blend_seconds},
