@@ -134,4 +134,17 @@ ImageF DecodeSrgb8(const Image8& encoded) {
   return out;
 }
 
+Image8 RoundTo8Bit(const Image16& image) {
+  Image8 out(image.width(), image.height(), image.channels());
+  // (v + 128) / 257 in integers is round(v / 257): v / 257 is never exactly half way.
+  for (size_t i = 0; i < out.values().size(); ++i) out.values()[i] = static_cast<uint8_t>((image.values()[i] + 128u) / 257u);
+  return out;
+}
+
+Image16 WidenTo16Bit(const Image8& image) {
+  Image16 out(image.width(), image.height(), image.channels());
+  for (size_t i = 0; i < out.values().size(); ++i) out.values()[i] = static_cast<uint16_t>(image.values()[i] * 257u);
+  return out;
+}
+
 }  // namespace shaderlamps

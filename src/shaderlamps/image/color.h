@@ -31,4 +31,11 @@ Image8 EncodeSrgb8(const ImageF& linear);
 Image8 EncodeSrgb8(const ImageF& linear, double scale);
 ImageF DecodeSrgb8(const Image8& encoded);
 
+// Bit depth of code values (no transfer curve). RoundTo8Bit: each 16-bit value to the nearest
+// of the 256 8-bit levels, round(v / 257); WidenTo16Bit: v * 257, what ReadPng16 makes of an
+// 8-bit file, so WidenTo16Bit(RoundTo8Bit(x)) is x quantised to 8 bits, and RoundTo8Bit of
+// that gives the same 8-bit values back.
+Image8 RoundTo8Bit(const Image16& image);
+Image16 WidenTo16Bit(const Image8& image);
+
 }  // namespace shaderlamps

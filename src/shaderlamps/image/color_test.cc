@@ -1,5 +1,7 @@
 #include "shaderlamps/image/color.h"
 
+#include <cmath>
+
 #include <gtest/gtest.h>
 
 namespace shaderlamps {
@@ -75,6 +77,19 @@ TEST(EncodeSrgb8, DecodeInvertsEncode) {
   for (int i = 0; i < 256; ++i) all.at(i, 0) = static_cast<uint8_t>(i);
   const Image8 again = EncodeSrgb8(DecodeSrgb8(all));
   EXPECT_EQ(again.values(), all.values());
+}
+
+TEST(RoundTo8Bit, IsTheNearestLevelForEvery16BitValue) {
+  Image16 all(65536, 1, 1);
+  for (int v = 0; v < 65536; ++v) all.at(v, 0) = static_cast<uint16_t>(v);
+  const Image8 rounded = RoundTo8Bit(all);
+  const Image16 widened = WidenTo16Bit(rounded);
+  for (int v = 0; v < 65536; ++v) {
+    // The nearest of the 256 levels q * 257 (closed form: within half a level, 128.5).
+    ASSERT_LE(std::abs(int(widened.at(v, 0)) - v), 128) << v;
+    ASSERT_EQ(rounded.at(v, 0), static_cast<int>(std::lround(v / 257.0))) << v;
+  }
+  EXPECT_EQ(RoundTo8Bit(widened).values(), rounded.values());
 }
 
 }  // namespace

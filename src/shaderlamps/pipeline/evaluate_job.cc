@@ -25,15 +25,6 @@
 #include "shaderlamps/shading/appearance.h"
 
 namespace shaderlamps {
-namespace {
-
-Image8 To8Bit(const Image16& frame) {
-  Image8 out(frame.width(), frame.height(), frame.channels());
-  for (size_t i = 0; i < out.values().size(); ++i) out.values()[i] = static_cast<uint8_t>((frame.values()[i] + 128) / 257);
-  return out;
-}
-
-}  // namespace
 
 ProjectEvaluation RunEvaluateJob(Project project, const EvaluateOptions& options) {
   ProjectEvaluation evaluation;
@@ -149,7 +140,7 @@ ProjectEvaluation RunEvaluateJob(Project project, const EvaluateOptions& options
       const std::vector<Image16>& frames = rendered.frames;
       if (method == BlendMethod::kPaper && v == 0) {
         for (size_t p = 0; p < cameras.size(); ++p) {
-          WritePng((dir / ("frame_" + project.projectors[p].name + ".png")).string(), To8Bit(frames[p]));
+          WritePng((dir / ("frame_" + project.projectors[p].name + ".png")).string(), RoundTo8Bit(frames[p]));
         }
       }
       m.render_seconds += timer.ElapsedSeconds();

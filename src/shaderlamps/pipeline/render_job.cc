@@ -9,6 +9,7 @@
 #include "shaderlamps/core/json.h"
 #include "shaderlamps/core/progress.h"
 #include "shaderlamps/core/timer.h"
+#include "shaderlamps/image/color.h"
 #include "shaderlamps/image/image_io.h"
 #include "shaderlamps/pipeline/physical_scene.h"
 #include "shaderlamps/render/gl_context.h"
@@ -40,6 +41,9 @@ ViewerFrames RenderViewerFrames(ProjectorRenderer& renderer, const Project& proj
   out.brightness = brightness ? *brightness : AutomaticBrightnessScale(values, project.render.clip_percentile);
   for (size_t p = 0; p < cameras.size(); ++p) {
     out.frames.push_back(renderer.EncodeFrame(unscaled[p], cameras[p], out.brightness, project.projectors[p].response));
+    // What an 8-bit input receives: the drive rounded to 256 levels (the digital twin then
+    // sees the same quantisation as the projector).
+    if (project.render.frame_bits == 8) out.frames.back() = WidenTo16Bit(RoundTo8Bit(out.frames.back()));
     ImageF linear = std::move(unscaled[p]);
     for (float& v : linear.values()) v = static_cast<float>(v * out.brightness);
     out.linear.push_back(std::move(linear));
@@ -121,11 +125,17 @@ RenderJobReport RunRenderJob(const Project& project, const RenderJobOptions& opt
 
   if (options.write_files) {
     nlohmann::json summary = {{"brightness", report.brightness}, {"automatic_brightness", report.automatic_brightness},
-                              {"clip_percentile", project.render.clip_percentile}, {"gl", report.gl_description},
+                              {"clip_percentile", project.render.clip_percentile},
+                              {"frame_bits", project.render.frame_bits}, {"gl", report.gl_description},
                               {"coverage_seconds", report.coverage_seconds}, {"blend_seconds", report.blend_seconds},
                               {"frame_seconds", report.frame_seconds}, {"viewer", {viewer.x(), viewer.y(), viewer.z()}}};
     for (const ProjectorFrame& f : report.frames) {
-      WritePng((dir / ("frame_" + f.name + ".png")).string(), f.frame);
+      const std::string frame_path = (dir / ("frame_" + f.name + ".png")).string();
+      if (project.render.frame_bits == 8) {
+        WritePng(frame_path, RoundTo8Bit(f.frame));
+      } else {
+        WritePng(frame_path, f.frame);
+      }
       WriteExr((dir / ("linear_" + f.name + ".exr")).string(), f.linear);
       WriteExr((dir / ("weight_" + f.name + ".exr")).string(), f.weight);
       summary["projectors"][f.name] = {{"lit_pixels", f.lit_pixels}, {"clipped_pixels", f.clipped_pixels}};

@@ -3,7 +3,8 @@
 // viewer as the shading view, one global brightness s for all projectors (automatic: the
 // clip percentile of the required linear values maps to 1; or the project's / the caller's),
 // and the encoding through each projector's response. Writes into out_dir:
-//   frame_<projector>.png   16-bit RGB drive values, what the projector shows
+//   frame_<projector>.png   RGB drive values, what the projector shows: 16 bits per channel,
+//                           or 8 with the project's render.frame_bits 8
 //   linear_<projector>.exr  the linear values s * v (emitted fraction of full white)
 //   weight_<projector>.exr  the blend weights used
 //   render.json             s, clipped pixels per projector, times
@@ -27,7 +28,7 @@ struct RenderJobOptions {
 
 struct ProjectorFrame {
   std::string name;
-  Image16 frame;          // drive values, row 0 = top
+  Image16 frame;          // drive values, row 0 = top; multiples of 257 for 8-bit frames
   ImageF linear;          // s * v
   ImageF weight;
   size_t lit_pixels = 0;
@@ -49,7 +50,7 @@ class ProjectorRenderer;
 struct ViewerFrames {
   double brightness = 1.0;      // the global s used
   std::vector<ImageF> linear;   // s * v per projector
-  std::vector<Image16> frames;  // drive values per projector
+  std::vector<Image16> frames;  // drive values per projector (8-bit levels x 257 for 8-bit frames)
 };
 
 // Every projector's frame for one viewer position (the shading view), with one global

@@ -4,22 +4,20 @@
 // goldens.
 #include "shaderlamps/pipeline/render_job.h"
 
+#include <cmath>
 #include <filesystem>
+#include <fstream>
 
 #include <gtest/gtest.h>
 
 #include "shaderlamps/pipeline/example_projects_for_tests.h"
 
+#include "shaderlamps/core/json.h"
+#include "shaderlamps/image/color.h"
 #include "shaderlamps/image/image_io.h"
 
 namespace shaderlamps {
 namespace {
-
-Image8 To8Bit(const Image16& frame) {
-  Image8 out(frame.width(), frame.height(), frame.channels());
-  for (size_t i = 0; i < out.values().size(); ++i) out.values()[i] = static_cast<uint8_t>((frame.values()[i] + 128) / 257);
-  return out;
-}
 
 // Compares with a tolerance: at most 2/255 off on 99.5 % of the values, mean below 0.5/255.
 void ExpectMatchesGolden(const Image8& actual, const std::string& name) {
@@ -66,7 +64,7 @@ TEST(RunRenderJob, VaseAndPalaceFramesMatchTheirGoldens) {
       EXPECT_GT(frame.lit_pixels, 500u);
       EXPECT_TRUE(std::filesystem::exists(options.out_dir + "/frame_" + frame.name + ".png"));
       EXPECT_TRUE(std::filesystem::exists(options.out_dir + "/linear_" + frame.name + ".exr"));
-      ExpectMatchesGolden(To8Bit(frame.frame), std::string(example) + "_" + frame.name);
+      ExpectMatchesGolden(RoundTo8Bit(frame.frame), std::string(example) + "_" + frame.name);
     }
     // The automatic s clips only the 0.1 % of all lit values (3 per pixel) above the 99.9th
     // percentile.
@@ -85,6 +83,44 @@ TEST(RunRenderJob, UserBrightnessIsUsedAndClippingCounted) {
   EXPECT_FALSE(bright.automatic_brightness);
   EXPECT_DOUBLE_EQ(bright.brightness, automatic.brightness * 20);
   EXPECT_GT(bright.frames[0].clipped_pixels, automatic.frames[0].clipped_pixels + bright.frames[0].lit_pixels / 10);
+}
+
+// The PNG's bit depth, from its IHDR chunk (byte 24 of the file).
+int PngBitDepth(const std::string& path) {
+  std::ifstream file(path, std::ios::binary);
+  char header[25] = {};
+  file.read(header, sizeof(header));
+  return file ? static_cast<unsigned char>(header[24]) : -1;
+}
+
+TEST(RunRenderJob, EightBitFramesAreTheSixteenBitFramesRounded) {
+  Project project = SmallExample("vase_2proj.json", 160);
+  RenderJobOptions options;
+  options.out_dir = std::string(SL_TEST_OUTPUT_DIR) + "/render_job/vase_16bit";
+  const RenderJobReport sixteen = RunRenderJob(project, options);
+  project.render.frame_bits = 8;
+  options.out_dir = std::string(SL_TEST_OUTPUT_DIR) + "/render_job/vase_8bit";
+  const RenderJobReport eight = RunRenderJob(project, options);
+  ASSERT_EQ(eight.frames.size(), sixteen.frames.size());
+  EXPECT_EQ(eight.brightness, sixteen.brightness);
+  for (size_t p = 0; p < eight.frames.size(); ++p) {
+    const std::string path = options.out_dir + "/frame_" + eight.frames[p].name + ".png";
+    EXPECT_EQ(PngBitDepth(path), 8) << path;
+    EXPECT_EQ(PngBitDepth(std::string(SL_TEST_OUTPUT_DIR) + "/render_job/vase_16bit/frame_" + sixteen.frames[p].name + ".png"), 16);
+    // Each value the nearest of the 256 levels to the 16-bit frame's: round(v16 / 257).
+    const Image8 file = ReadPng8(path);
+    const Image16& v16 = sixteen.frames[p].frame;
+    ASSERT_TRUE(file.width() == v16.width() && file.height() == v16.height() && file.channels() == v16.channels());
+    size_t changed = 0;
+    for (size_t i = 0; i < file.values().size(); ++i) {
+      ASSERT_EQ(file.values()[i], static_cast<int>(std::lround(v16.values()[i] / 257.0))) << i;
+      // The frame the job hands on (to the digital twin) is the file's.
+      ASSERT_EQ(eight.frames[p].frame.values()[i], file.values()[i] * 257) << i;
+      changed += eight.frames[p].frame.values()[i] != v16.values()[i];
+    }
+    EXPECT_GT(changed, file.values().size() / 20) << "the 16-bit frames use levels between the 8-bit ones";
+  }
+  EXPECT_EQ(JsonReader(ReadJsonFile(options.out_dir + "/render.json"), "render.json").GetInt("frame_bits"), 8);
 }
 
 }  // namespace

@@ -59,6 +59,19 @@ TEST(RunSimulateJob, AGainMismatchShowsInTheMetrics) {
   EXPECT_GT(off.delta_e_mean, exact.delta_e_mean);
 }
 
+TEST(RunSimulateJob, EightBitFramesAreWhatTheTwinSees) {
+  Project project = SmallExample("vase_2proj.json", 256, 160);
+  const ViewMetrics sixteen = RenderAndSimulate(project, "vase_16bit");
+  project.render.frame_bits = 8;
+  const ViewMetrics eight = RenderAndSimulate(project, "vase_8bit");
+  std::printf("vase, reality = estimates: 16-bit frames PSNR %.2f dB dE %.3f; 8-bit frames PSNR %.2f dB dE %.3f\n",
+              sixteen.psnr_db, sixteen.delta_e_mean, eight.psnr_db, eight.delta_e_mean);
+  // The twin reads the 8-bit files (their quantisation shows, a little).
+  EXPECT_NE(eight.psnr_db, sixteen.psnr_db);
+  EXPECT_NEAR(eight.delta_e_mean, sixteen.delta_e_mean, 0.5);
+  EXPECT_GT(eight.psnr_db, 25.0);
+}
+
 TEST(RunSimulateJob, InterreflectionAddsLight) {
   Project project = SmallExample("wall_occluder_2proj.json", 256, 160);
   RenderAndSimulate(project, "wall_direct");

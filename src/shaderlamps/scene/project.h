@@ -104,6 +104,9 @@ struct RenderOptions {
   std::optional<double> brightness;   // global scale s; empty = automatic
   double clip_percentile = 99.9;      // automatic s fits this percentile of required values
   int supersampling = 1;
+  // Bits per channel of the frames the projectors are sent: 16, or 8 (most projector inputs;
+  // the drive values are then rounded to 256 levels before they are written or simulated).
+  int frame_bits = 16;
 };
 
 struct BlendOptions {
