@@ -46,6 +46,7 @@ struct RenderCommandOptions {
   std::string out_dir = "out/frames";
   std::string viewer;  // "x,y,z", empty: the project's first viewer
   std::optional<double> brightness;
+  std::optional<int> frame_bits;  // 8 or 16; empty: the project's render.frame_bits
 };
 
 struct SimulateCommandOptions {

@@ -53,6 +53,7 @@ int main(int argc, char** argv) {
   render_cmd->add_option("--out", render.out_dir, "Output directory")->capture_default_str();
   render_cmd->add_option("--viewer", render.viewer, "Viewer position x,y,z (the shading view)");
   render_cmd->add_option("--brightness", render.brightness, "Global brightness s (default: automatic)");
+  render_cmd->add_option("--frame-bits", render.frame_bits, "Bits per channel of the frames, 8 or 16 (default: the project's, 16)");
 
   SimulateCommandOptions simulate;
   CLI::App* simulate_cmd = app.add_subcommand("simulate", "The digital twin: what the viewers see, against the target");

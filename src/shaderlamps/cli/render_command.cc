@@ -28,7 +28,11 @@ int RunRender(const RenderCommandOptions& options) {
       throw InputError("--viewer", fmt::format("'{}' is not x,y,z (metres)", options.viewer));
     }
   }
-  const Project project = ReadProject(options.project_file);
+  if (options.frame_bits && *options.frame_bits != 8 && *options.frame_bits != 16) {
+    throw InputError("--frame-bits", fmt::format("expected 8 or 16, found {}", *options.frame_bits));
+  }
+  Project project = ReadProject(options.project_file);
+  if (options.frame_bits) project.render.frame_bits = *options.frame_bits;
   const RenderJobReport report = RunRenderJob(project, job);
   std::printf("global brightness s = %.6g (%s)\n", report.brightness,
               report.automatic_brightness ? fmt::format("automatic, {}th percentile fits", project.render.clip_percentile).c_str() : "set");
