@@ -141,6 +141,24 @@ Image8 RoundTo8Bit(const Image16& image) {
   return out;
 }
 
+Image8 DitherTo8Bit(const Image16& image) {
+  static constexpr unsigned kBayer[4][4] = {{0, 8, 2, 10}, {12, 4, 14, 6}, {3, 11, 1, 9}, {15, 7, 13, 5}};
+  Image8 out(image.width(), image.height(), image.channels());
+  const int channels = image.channels();
+  for (int y = 0; y < image.height(); ++y) {
+    const uint16_t* from = image.row(y);
+    uint8_t* to = out.row(y);
+    for (int x = 0; x < image.width(); ++x) {
+      // floor(v / 257 + (2b + 1) / 32) in integers: the threshold (b + 1/2) / 16 of the cell.
+      const unsigned offset = 257u * (2u * kBayer[y % 4][x % 4] + 1u);
+      for (int c = 0; c < channels; ++c) {
+        to[x * channels + c] = static_cast<uint8_t>((32u * from[x * channels + c] + offset) / 8224u);
+      }
+    }
+  }
+  return out;
+}
+
 Image16 WidenTo16Bit(const Image8& image) {
   Image16 out(image.width(), image.height(), image.channels());
   for (size_t i = 0; i < out.values().size(); ++i) out.values()[i] = static_cast<uint16_t>(image.values()[i] * 257u);

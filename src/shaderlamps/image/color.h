@@ -37,5 +37,10 @@ ImageF DecodeSrgb8(const Image8& encoded);
 // that gives the same 8-bit values back.
 Image8 RoundTo8Bit(const Image16& image);
 Image16 WidenTo16Bit(const Image8& image);
+// Ordered dithering to 8 bits (4 x 4 Bayer matrix, tied to the pixel position): each value
+// v / 257 becomes its floor or its ceiling, so that over every aligned 4 x 4 block of equal
+// values the mean is within 1/32 of a level of v / 257; values on a level stay on it. Smooth
+// gradients (blend ramps, dark tones) then show fine noise instead of bands.
+Image8 DitherTo8Bit(const Image16& image);
 
 }  // namespace shaderlamps

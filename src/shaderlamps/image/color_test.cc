@@ -1,6 +1,7 @@
 #include "shaderlamps/image/color.h"
 
 #include <cmath>
+#include <cstdio>
 
 #include <gtest/gtest.h>
 
@@ -90,6 +91,48 @@ TEST(RoundTo8Bit, IsTheNearestLevelForEvery16BitValue) {
     ASSERT_EQ(rounded.at(v, 0), static_cast<int>(std::lround(v / 257.0))) << v;
   }
   EXPECT_EQ(RoundTo8Bit(widened).values(), rounded.values());
+}
+
+TEST(DitherTo8Bit, FloorOrCeilingWithTheBlockMeanWithinAThirtySecondOfALevel) {
+  // Every 16-bit value as a flat 4 x 4 block.
+  for (int v = 0; v < 65536; ++v) {
+    Image16 block(4, 4, 1, static_cast<uint16_t>(v));
+    const Image8 dithered = DitherTo8Bit(block);
+    const double level = v / 257.0;
+    double mean = 0;
+    for (uint8_t q : dithered.values()) {
+      ASSERT_TRUE(q == std::floor(level) || q == std::ceil(level)) << v;
+      mean += q / 16.0;
+    }
+    ASSERT_LE(std::abs(mean - level), 1.0 / 32 + 1e-9) << v;
+    if (v % 257 == 0) ASSERT_EQ(dithered.values(), RoundTo8Bit(block).values()) << "a level stays on it: " << v;
+  }
+  // A ramp: the 4 x 4 box-filtered error of plain rounding reaches half a level, dithering's
+  // stays within a thirty-second of one (banding against fine noise).
+  Image16 ramp(1024, 4, 3);
+  for (int y = 0; y < 4; ++y) {
+    for (int x = 0; x < 1024; ++x) {
+      for (int c = 0; c < 3; ++c) ramp.at(x, y, c) = static_cast<uint16_t>(20000 + 3 * x + 5 * c);
+    }
+  }
+  const Image8 rounded = RoundTo8Bit(ramp), dithered = DitherTo8Bit(ramp);
+  double worst_rounded = 0, worst_dithered = 0;
+  for (int bx = 0; bx < 256; ++bx) {
+    double exact = 0, mean_rounded = 0, mean_dithered = 0;
+    for (int y = 0; y < 4; ++y) {
+      for (int x = 4 * bx; x < 4 * bx + 4; ++x) {
+        exact += ramp.at(x, y, 0) / 257.0 / 16;
+        mean_rounded += rounded.at(x, y, 0) / 16.0;
+        mean_dithered += dithered.at(x, y, 0) / 16.0;
+      }
+    }
+    worst_rounded = std::max(worst_rounded, std::abs(mean_rounded - exact));
+    worst_dithered = std::max(worst_dithered, std::abs(mean_dithered - exact));
+  }
+  std::printf("ramp, worst 4x4 block mean error: rounded %.3f, dithered %.3f of a level\n", worst_rounded, worst_dithered);
+  EXPECT_GT(worst_rounded, 0.45);
+  // The ramp rises 3 of 65535 per pixel, 0.035 of a level across a block, on top of 1/32.
+  EXPECT_LT(worst_dithered, 1.0 / 32 + 0.035);
 }
 
 }  // namespace

@@ -41,9 +41,12 @@ ViewerFrames RenderViewerFrames(ProjectorRenderer& renderer, const Project& proj
   out.brightness = brightness ? *brightness : AutomaticBrightnessScale(values, project.render.clip_percentile);
   for (size_t p = 0; p < cameras.size(); ++p) {
     out.frames.push_back(renderer.EncodeFrame(unscaled[p], cameras[p], out.brightness, project.projectors[p].response));
-    // What an 8-bit input receives: the drive rounded to 256 levels (the digital twin then
-    // sees the same quantisation as the projector).
-    if (project.render.frame_bits == 8) out.frames.back() = WidenTo16Bit(RoundTo8Bit(out.frames.back()));
+    // What an 8-bit input receives: the drive dithered or rounded to 256 levels (the digital
+    // twin then sees the same quantisation as the projector).
+    if (project.render.frame_bits == 8) {
+      Image16& frame = out.frames.back();
+      frame = WidenTo16Bit(project.render.dither ? DitherTo8Bit(frame) : RoundTo8Bit(frame));
+    }
     ImageF linear = std::move(unscaled[p]);
     for (float& v : linear.values()) v = static_cast<float>(v * out.brightness);
     out.linear.push_back(std::move(linear));
@@ -126,7 +129,8 @@ RenderJobReport RunRenderJob(const Project& project, const RenderJobOptions& opt
   if (options.write_files) {
     nlohmann::json summary = {{"brightness", report.brightness}, {"automatic_brightness", report.automatic_brightness},
                               {"clip_percentile", project.render.clip_percentile},
-                              {"frame_bits", project.render.frame_bits}, {"gl", report.gl_description},
+                              {"frame_bits", project.render.frame_bits}, {"dither", project.render.dither},
+                              {"gl", report.gl_description},
                               {"coverage_seconds", report.coverage_seconds}, {"blend_seconds", report.blend_seconds},
                               {"frame_seconds", report.frame_seconds}, {"viewer", {viewer.x(), viewer.y(), viewer.z()}}};
     for (const ProjectorFrame& f : report.frames) {

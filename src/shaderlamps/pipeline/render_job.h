@@ -4,7 +4,8 @@
 // clip percentile of the required linear values maps to 1; or the project's / the caller's),
 // and the encoding through each projector's response. Writes into out_dir:
 //   frame_<projector>.png   RGB drive values, what the projector shows: 16 bits per channel,
-//                           or 8 with the project's render.frame_bits 8
+//                           or 8 with the project's render.frame_bits 8 (dithered unless
+//                           render.dither is false)
 //   linear_<projector>.exr  the linear values s * v (emitted fraction of full white)
 //   weight_<projector>.exr  the blend weights used
 //   render.json             s, clipped pixels per projector, times

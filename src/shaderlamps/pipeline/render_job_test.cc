@@ -93,34 +93,57 @@ int PngBitDepth(const std::string& path) {
   return file ? static_cast<unsigned char>(header[24]) : -1;
 }
 
-TEST(RunRenderJob, EightBitFramesAreTheSixteenBitFramesRounded) {
+TEST(RunRenderJob, EightBitFramesAreTheSixteenBitFramesRoundedOrDithered) {
   Project project = SmallExample("vase_2proj.json", 160);
   RenderJobOptions options;
-  options.out_dir = std::string(SL_TEST_OUTPUT_DIR) + "/render_job/vase_16bit";
+  const std::string base = std::string(SL_TEST_OUTPUT_DIR) + "/render_job/vase_";
+  options.out_dir = base + "16bit";
   const RenderJobReport sixteen = RunRenderJob(project, options);
-  project.render.frame_bits = 8;
-  options.out_dir = std::string(SL_TEST_OUTPUT_DIR) + "/render_job/vase_8bit";
-  const RenderJobReport eight = RunRenderJob(project, options);
-  ASSERT_EQ(eight.frames.size(), sixteen.frames.size());
-  EXPECT_EQ(eight.brightness, sixteen.brightness);
-  for (size_t p = 0; p < eight.frames.size(); ++p) {
-    const std::string path = options.out_dir + "/frame_" + eight.frames[p].name + ".png";
-    EXPECT_EQ(PngBitDepth(path), 8) << path;
-    EXPECT_EQ(PngBitDepth(std::string(SL_TEST_OUTPUT_DIR) + "/render_job/vase_16bit/frame_" + sixteen.frames[p].name + ".png"), 16);
-    // Each value the nearest of the 256 levels to the 16-bit frame's: round(v16 / 257).
-    const Image8 file = ReadPng8(path);
-    const Image16& v16 = sixteen.frames[p].frame;
-    ASSERT_TRUE(file.width() == v16.width() && file.height() == v16.height() && file.channels() == v16.channels());
-    size_t changed = 0;
-    for (size_t i = 0; i < file.values().size(); ++i) {
-      ASSERT_EQ(file.values()[i], static_cast<int>(std::lround(v16.values()[i] / 257.0))) << i;
-      // The frame the job hands on (to the digital twin) is the file's.
-      ASSERT_EQ(eight.frames[p].frame.values()[i], file.values()[i] * 257) << i;
-      changed += eight.frames[p].frame.values()[i] != v16.values()[i];
+  for (const bool dither : {false, true}) {
+    project.render.frame_bits = 8;
+    project.render.dither = dither;
+    options.out_dir = base + (dither ? "8bit_dithered" : "8bit_rounded");
+    const RenderJobReport eight = RunRenderJob(project, options);
+    ASSERT_EQ(eight.frames.size(), sixteen.frames.size());
+    EXPECT_EQ(eight.brightness, sixteen.brightness);
+    for (size_t p = 0; p < eight.frames.size(); ++p) {
+      const std::string path = options.out_dir + "/frame_" + eight.frames[p].name + ".png";
+      EXPECT_EQ(PngBitDepth(path), 8) << path;
+      EXPECT_EQ(PngBitDepth(base + "16bit/frame_" + sixteen.frames[p].name + ".png"), 16);
+      const Image8 file = ReadPng8(path);
+      const Image16& v16 = sixteen.frames[p].frame;
+      ASSERT_TRUE(file.width() == v16.width() && file.height() == v16.height() && file.channels() == v16.channels());
+      size_t changed = 0, rounded_up = 0, rounded_down = 0;
+      for (size_t i = 0; i < file.values().size(); ++i) {
+        const double level = v16.values()[i] / 257.0;
+        if (dither) {
+          // Each value the floor or the ceiling of v16 / 257 (DitherTo8Bit's own test checks
+          // the block means).
+          ASSERT_TRUE(file.values()[i] == std::floor(level) || file.values()[i] == std::ceil(level)) << i;
+          rounded_up += file.values()[i] > std::lround(level);
+          rounded_down += file.values()[i] < std::lround(level);
+        } else {
+          // Each value the nearest of the 256 levels: round(v16 / 257).
+          ASSERT_EQ(file.values()[i], static_cast<int>(std::lround(level))) << i;
+        }
+        // The frame the job hands on (to the digital twin) is the file's.
+        ASSERT_EQ(eight.frames[p].frame.values()[i], file.values()[i] * 257) << i;
+        changed += eight.frames[p].frame.values()[i] != v16.values()[i];
+      }
+      EXPECT_GT(changed, file.values().size() / 20) << "the 16-bit frames use levels between the 8-bit ones";
+      if (dither) {
+        // Dithering moves some values off the nearest level, as many up as down.
+        std::printf("%s: %zu values off a level, dithered %zu up and %zu down from the nearest\n",
+                    eight.frames[p].name.c_str(), changed, rounded_up, rounded_down);
+        EXPECT_GT(rounded_up, changed / 20);
+        EXPECT_GT(rounded_down, changed / 20);
+      }
     }
-    EXPECT_GT(changed, file.values().size() / 20) << "the 16-bit frames use levels between the 8-bit ones";
+    const nlohmann::json json = ReadJsonFile(options.out_dir + "/render.json");
+    const JsonReader summary(json, "render.json");
+    EXPECT_EQ(summary.GetInt("frame_bits"), 8);
+    EXPECT_EQ(summary.GetBool("dither", !dither), dither);
   }
-  EXPECT_EQ(JsonReader(ReadJsonFile(options.out_dir + "/render.json"), "render.json").GetInt("frame_bits"), 8);
 }
 
 }  // namespace

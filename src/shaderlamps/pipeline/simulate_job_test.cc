@@ -64,7 +64,7 @@ TEST(RunSimulateJob, EightBitFramesAreWhatTheTwinSees) {
   const ViewMetrics sixteen = RenderAndSimulate(project, "vase_16bit");
   project.render.frame_bits = 8;
   const ViewMetrics eight = RenderAndSimulate(project, "vase_8bit");
-  std::printf("vase, reality = estimates: 16-bit frames PSNR %.2f dB dE %.3f; 8-bit frames PSNR %.2f dB dE %.3f\n",
+  std::printf("vase, reality = estimates: 16-bit frames PSNR %.2f dB dE %.3f; 8-bit dithered frames PSNR %.2f dB dE %.3f\n",
               sixteen.psnr_db, sixteen.delta_e_mean, eight.psnr_db, eight.delta_e_mean);
   // The twin reads the 8-bit files (their quantisation shows, a little).
   EXPECT_NE(eight.psnr_db, sixteen.psnr_db);

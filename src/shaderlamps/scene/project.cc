@@ -391,6 +391,7 @@ Project ProjectFromJson(const nlohmann::json& json, const std::string& file, con
     const int64_t bits = render->GetInt("frame_bits", r.frame_bits);
     if (bits != 8 && bits != 16) render->Child("frame_bits").Fail(fmt::format("expected 8 or 16 bits per channel, found {}", bits));
     r.frame_bits = static_cast<int>(bits);
+    r.dither = render->GetBool("dither", r.dither);
     render->Finish();
   }
   if (auto blend = root.OptionalChild("blend")) {
@@ -510,7 +511,8 @@ nlohmann::json ProjectToJson(const Project& project) {
   nlohmann::json render = {{"theta_max_deg", project.render.theta_max_deg},
                            {"clip_percentile", project.render.clip_percentile},
                            {"supersampling", project.render.supersampling},
-                           {"frame_bits", project.render.frame_bits}};
+                           {"frame_bits", project.render.frame_bits},
+                           {"dither", project.render.dither}};
   if (project.render.brightness) render["brightness"] = *project.render.brightness;
   else render["brightness"] = "auto";
   j["render"] = render;

@@ -89,8 +89,10 @@ TEST(ProjectFromJson, ImpossibleValuesNameThePath) {
             "p.json: at /objects/0/mesh: file '/tmp/nope.stl' does not exist");
   EXPECT_EQ(ErrorFor(R"({"schema_version": 1, "objects": [{"builtin": "vase"}], "render": {"frame_bits": 10}})"),
             "p.json: at /render/frame_bits: expected 8 or 16 bits per channel, found 10");
-  EXPECT_EQ(ErrorFor(R"({"schema_version": 1, "objects": [{"builtin": "vase"}], "render": {"frame_bits": 8}})"),
+  EXPECT_EQ(ErrorFor(R"({"schema_version": 1, "objects": [{"builtin": "vase"}], "render": {"frame_bits": 8, "dither": false}})"),
             "no error");
+  EXPECT_EQ(ErrorFor(R"({"schema_version": 1, "objects": [{"builtin": "vase"}], "render": {"dither": 1}})"),
+            "p.json: at /render/dither: expected true or false, found a number");
   EXPECT_EQ(ErrorFor(R"({"schema_version": 2, "objects": []})"),
             "p.json: at /schema_version: expected schema_version 1, found 2");
   std::string p = kProjector;
