@@ -13,9 +13,14 @@ find_package(OpenEXR 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)
+# Windows with an OpenGL context (render/gl_window.h), the live show's output.
+pkg_check_modules(GLFW REQUIRED IMPORTED_TARGET glfw3)
 
 if(SL_BUILD_TESTS)
   find_package(GTest REQUIRED)
+  # The window tests read what an X server shows (Xlib) and run under Xvfb.
+  find_package(X11 REQUIRED)
+  find_program(SL_XVFB_RUN xvfb-run REQUIRED)
 endif()
 if(SL_BUILD_BENCH)
   find_package(benchmark REQUIRED)

@@ -25,6 +25,14 @@ void GLAPIENTRY DebugCallback(GLenum, GLenum type, GLuint, GLenum severity, GLsi
 
 }  // namespace
 
+void EnableGlDebugOutput() {
+#ifndef NDEBUG
+  glEnable(GL_DEBUG_OUTPUT);
+  glEnable(GL_DEBUG_OUTPUT_SYNCHRONOUS);
+  glDebugMessageCallback(DebugCallback, nullptr);
+#endif
+}
+
 struct HeadlessGlContext::Impl {
   EGLDisplay display = EGL_NO_DISPLAY;
   EGLContext context = EGL_NO_CONTEXT;
@@ -58,11 +66,7 @@ HeadlessGlContext::HeadlessGlContext() : impl_(std::make_unique<Impl>()) {
     throw std::runtime_error(fmt::format("EGL: cannot create an OpenGL 4.5 core context (0x{:x})", eglGetError()));
   }
   MakeCurrent();
-#ifndef NDEBUG
-  glEnable(GL_DEBUG_OUTPUT);
-  glEnable(GL_DEBUG_OUTPUT_SYNCHRONOUS);
-  glDebugMessageCallback(DebugCallback, nullptr);
-#endif
+  EnableGlDebugOutput();
   LogDebug("OpenGL context: {}", Description());
 }
 

@@ -8,6 +8,10 @@
 
 namespace shaderlamps {
 
+// In debug builds, routes the current context's GL debug messages to the log (errors as
+// errors); does nothing in release builds. The contexts here call it when they are made.
+void EnableGlDebugOutput();
+
 class HeadlessGlContext {
  public:
   // Creates the context and makes it current on this thread. Throws std::runtime_error
