@@ -32,6 +32,16 @@ void OnGlfwError(int code, const char* description) {
   LastGlfwError() = fmt::format("{} (GLFW error 0x{:x})", description, code);
 }
 
+// GLFW is initialised while any GlWindow exists (GLFW is used from one thread only).
+int& OpenWindows() {
+  static int count = 0;
+  return count;
+}
+
+void ReleaseGlfw() {
+  if (--OpenWindows() == 0) glfwTerminate();
+}
+
 [[noreturn]] void ThrowGlfw(const std::string& what) {
   const std::string detail = LastGlfwError().empty() ? std::string("no detail") : LastGlfwError();
   throw std::runtime_error(fmt::format("window: {}: {}", what, detail));
@@ -52,14 +62,17 @@ struct GlWindow::Impl {
 GlWindow::GlWindow(const GlWindowOptions& options) : impl_(std::make_unique<Impl>()) {
   LastGlfwError().clear();
   glfwSetErrorCallback(OnGlfwError);
-  if (!glfwInit()) ThrowGlfw("cannot initialise GLFW (is there a display? DISPLAY or WAYLAND_DISPLAY)");
+  if (OpenWindows() == 0 && !glfwInit()) {
+    ThrowGlfw("cannot initialise GLFW (is there a display? DISPLAY or WAYLAND_DISPLAY)");
+  }
+  ++OpenWindows();
   GLFWmonitor* monitor = nullptr;
   int width = options.width, height = options.height;
   if (options.monitor >= 0) {
     int count = 0;
     GLFWmonitor** monitors = glfwGetMonitors(&count);
     if (options.monitor >= count) {
-      glfwTerminate();
+      ReleaseGlfw();
       throw std::runtime_error(fmt::format("window: no monitor {} (the display has {})", options.monitor, count));
     }
     monitor = monitors[options.monitor];
@@ -67,7 +80,7 @@ GlWindow::GlWindow(const GlWindowOptions& options) : impl_(std::make_unique<Impl
     width = mode->width;
     height = mode->height;
   } else if (width <= 0 || height <= 0) {
-    glfwTerminate();
+    ReleaseGlfw();
     throw std::runtime_error(fmt::format("window: size {}x{}, expected positive", width, height));
   }
   glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 4);
@@ -80,9 +93,10 @@ GlWindow::GlWindow(const GlWindowOptions& options) : impl_(std::make_unique<Impl
 #endif
   impl_->window = glfwCreateWindow(width, height, options.title.c_str(), monitor, nullptr);
   if (impl_->window == nullptr) {
-    glfwTerminate();
+    ReleaseGlfw();
     ThrowGlfw("cannot open a window with an OpenGL 4.5 core context");
   }
+  if (monitor == nullptr && options.x >= 0 && options.y >= 0) glfwSetWindowPos(impl_->window, options.x, options.y);
   MakeCurrent();
   glfwSwapInterval(options.vsync ? 1 : 0);
   glfwGetFramebufferSize(impl_->window, &impl_->width, &impl_->height);
@@ -97,7 +111,7 @@ GlWindow::~GlWindow() {
   impl_->frame_framebuffer.reset();
   impl_->frame.reset();
   glfwDestroyWindow(impl_->window);
-  glfwTerminate();
+  ReleaseGlfw();
 }
 
 void GlWindow::MakeCurrent() { glfwMakeContextCurrent(impl_->window); }

@@ -15,6 +15,10 @@ struct GlWindowOptions {
   int width = 1024;
   int height = 768;
   std::string title = "shaderlamps";
+  // Top-left corner on the desktop (a projector's output within a desktop that spans
+  // several); negative: where the window system puts it.
+  int x = -1;
+  int y = -1;
   // -1: a window on the desktop; i >= 0: full screen on monitor i at its current video mode
   // (the projector's output), the frame size then being the monitor's.
   int monitor = -1;
@@ -25,7 +29,9 @@ class GlWindow {
  public:
   // Opens the window and makes its context current on this thread. Throws
   // std::runtime_error naming what failed (no display, no such monitor, no 4.5 core context).
-  // At most one GlWindow at a time.
+  // Several windows (one per projector output) may be open at once, each with its own
+  // context: a renderer draws in the context it was made in. Windows are made, used and
+  // closed on one thread (GLFW's rule).
   explicit GlWindow(const GlWindowOptions& options = {});
   ~GlWindow();
   GlWindow(const GlWindow&) = delete;

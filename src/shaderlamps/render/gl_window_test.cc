@@ -29,8 +29,8 @@ struct VaseFrame {
   PinholeCamera camera;
   Rigid3d pose;
 
-  VaseFrame() {
-    Projector projector = project.projectors[0];
+  explicit VaseFrame(int projector_index = 0) {
+    Projector projector = project.projectors[projector_index];
     projector.Resize(160);
     camera = *projector.intrinsics;
     pose = *projector.proj_from_world;
@@ -44,6 +44,14 @@ struct VaseFrame {
     options.response = project.projectors[0].response;
     return renderer.RenderEncodedFrame(camera, pose, options, 2.0);
   }
+
+  GlWindowOptions WindowOptions() const {
+    GlWindowOptions options;
+    options.width = camera.width;
+    options.height = camera.height;
+    options.vsync = false;
+    return options;
+  }
 };
 
 TEST(GlWindow, TheRendererDrawsTheSameFrameInAWindowsContext) {
@@ -53,11 +61,7 @@ TEST(GlWindow, TheRendererDrawsTheSameFrameInAWindowsContext) {
     HeadlessGlContext context;
     headless = vase.Render();
   }
-  GlWindowOptions options;
-  options.width = vase.camera.width;
-  options.height = vase.camera.height;
-  options.vsync = false;
-  GlWindow window(options);
+  GlWindow window(vase.WindowOptions());
   std::printf("window context: %s\n", window.Description().c_str());
   ASSERT_EQ(window.width(), vase.camera.width);
   ASSERT_EQ(window.height(), vase.camera.height);
@@ -71,11 +75,7 @@ TEST(GlWindow, TheRendererDrawsTheSameFrameInAWindowsContext) {
 
 TEST(GlWindow, PresentShowsTheFramePixelForPixel) {
   const VaseFrame vase;
-  GlWindowOptions options;
-  options.width = vase.camera.width;
-  options.height = vase.camera.height;
-  options.vsync = false;
-  GlWindow window(options);
+  GlWindow window(vase.WindowOptions());
   const Image16 frame = vase.Render();
   // Twice: the first frame shown may still be the window being mapped.
   window.Present(frame);
@@ -98,6 +98,40 @@ TEST(GlWindow, PresentShowsTheFramePixelForPixel) {
   // truncates. A frame turned over, shifted or scaled would be far off.
   EXPECT_LE(worst, 1u);
   EXPECT_EQ(off, 0u);
+}
+
+// Largest difference between what the X server shows for a window and a frame's 8-bit levels.
+int LargestDifferenceShown(const GlWindow& window, const Image16& frame) {
+  const Image8 shown = ReadX11Window(window.NativeDisplay(), window.NativeWindow(), window.width(), window.height());
+  const Image8 expected = RoundTo8Bit(frame);
+  int worst = 0;
+  for (size_t i = 0; i < shown.values().size(); ++i) {
+    worst = std::max(worst, std::abs(int(shown.values()[i]) - int(expected.values()[i])));
+  }
+  return worst;
+}
+
+TEST(GlWindow, TwoWindowsAtOnceEachShowTheirProjectorsFrame) {
+  // A live show with one window per projector output, each with its own context and renderer.
+  const VaseFrame left(0), right(1);
+  GlWindowOptions left_options = left.WindowOptions(), right_options = right.WindowOptions();
+  left_options.x = left_options.y = 0;
+  right_options.x = left_options.width + 20;  // side by side on the 640 x 480 screen
+  right_options.y = 0;
+  GlWindow left_window(left_options), right_window(right_options);
+  left_window.MakeCurrent();
+  const Image16 left_frame = left.Render();
+  right_window.MakeCurrent();
+  const Image16 right_frame = right.Render();
+  ASSERT_NE(left_frame.values(), right_frame.values());
+  for (int i = 0; i < 2; ++i) {
+    left_window.Present(left_frame);
+    right_window.Present(right_frame);
+    left_window.PollEventsAndShouldClose();
+  }
+  EXPECT_LE(LargestDifferenceShown(left_window, left_frame), 1);
+  EXPECT_LE(LargestDifferenceShown(right_window, right_frame), 1);
+  EXPECT_GT(LargestDifferenceShown(right_window, left_frame), 16) << "the windows show different frames";
 }
 
 TEST(GlWindow, NoSuchMonitorIsNamed) {
