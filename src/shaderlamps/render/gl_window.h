@@ -41,11 +41,11 @@ class GlWindow {
   // The default framebuffer's size in pixels (a frame Present() shows must have it).
   int width() const;
   int height() const;
-  // "vendor | renderer | version".
+  // "vendor | renderer | version" of the current context (this window's after MakeCurrent).
   std::string Description() const;
 
   // Shows drive values (RGB, row 0 = top, the window's size; Image16 as ProjectorRenderer
-  // encodes them) 1:1 in the window and swaps buffers. The window's framebuffer has the
+  // encodes them) 1:1 in the window and swaps buffers; leaves this window's context current. The window's framebuffer has the
   // display's depth (8 bits per channel on most): GL converts to it, rounding.
   void Present(const Image16& frame);
 
