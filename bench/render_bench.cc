@@ -14,6 +14,7 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <vector>
 
@@ -142,6 +143,43 @@ BENCHMARK_CAPTURE(BM_PalaceFromScratch, shadow_map_1024, &PalaceRig::renderer_sm
     ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseRealTime()->ComputeStatistics("min", Min);
 BENCHMARK_CAPTURE(BM_PalaceFromScratch, without_lights, &PalaceRig::renderer_without_lights)
     ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseRealTime()->ComputeStatistics("min", Min);
+
+// The ratio measured within one loop: each iteration draws a bare frame and a full
+// frame (viewer moving) one after the other, so that both see the same phase of a machine
+// whose speed drifts (this VM's does, by 10-30 % over seconds). The iteration time is the
+// full frame's; counters: bare_ms, and ratio = the sum of full frames' times over the sum
+// of bare frames'.
+void BM_PalaceRatioToBare(benchmark::State& state, std::unique_ptr<ProjectorRenderer> PalaceRig::*renderer) {
+  PalaceRig& rig = Rig(static_cast<int>(state.range(0)));
+  ProjectorRenderer& full = *(rig.*renderer);
+  FrameOptions options = FrameOptionsFor(rig);
+  ImageF albedo;
+  Image16 drive;
+  rig.renderer->RenderAlbedo(rig.camera, rig.pose, &albedo);
+  full.RenderEncodedFrame(rig.camera, rig.pose, options, 2.0, &drive);
+  using Clock = std::chrono::steady_clock;
+  double bare_s = 0, full_s = 0;
+  int64_t frame = 0;
+  for (auto _ : state) {
+    const Clock::time_point start = Clock::now();
+    rig.renderer->RenderAlbedo(rig.camera, rig.pose, &albedo);
+    benchmark::DoNotOptimize(albedo.data());
+    const Clock::time_point middle = Clock::now();
+    options.viewer_position = MovingViewer(rig, ++frame);
+    full.RenderEncodedFrame(rig.camera, rig.pose, options, 2.0, &drive);
+    benchmark::DoNotOptimize(drive.data());
+    const Clock::time_point end = Clock::now();
+    bare_s += std::chrono::duration<double>(middle - start).count();
+    full_s += std::chrono::duration<double>(end - middle).count();
+    state.SetIterationTime(std::chrono::duration<double>(end - middle).count());
+  }
+  state.counters["bare_ms"] = 1e3 * bare_s / static_cast<double>(std::max<int64_t>(frame, 1));
+  state.counters["ratio"] = bare_s > 0 ? full_s / bare_s : 0.0;
+}
+BENCHMARK_CAPTURE(BM_PalaceRatioToBare, kept_part, &PalaceRig::renderer)
+    ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime()->ComputeStatistics("min", Min);
+BENCHMARK_CAPTURE(BM_PalaceRatioToBare, from_scratch, &PalaceRig::renderer_without_parts)
+    ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime()->ComputeStatistics("min", Min);
 
 // Weights that change every frame (a re-blend): the part is redrawn and kept each time.
 void BM_PalaceFullFramePassNewWeights(benchmark::State& state) {
