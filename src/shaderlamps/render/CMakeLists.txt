@@ -7,6 +7,7 @@ set(SL_SHADERS
   ${CMAKE_CURRENT_SOURCE_DIR}/shaders/frame.frag
   ${CMAKE_CURRENT_SOURCE_DIR}/shaders/fullscreen.vert
   ${CMAKE_CURRENT_SOURCE_DIR}/shaders/mesh.vert
+  ${CMAKE_CURRENT_SOURCE_DIR}/shaders/present.frag
   ${CMAKE_CURRENT_SOURCE_DIR}/shaders/response.glsl
   ${CMAKE_CURRENT_SOURCE_DIR}/shaders/shading.glsl)
 set(SL_EMBEDDED_SHADERS ${CMAKE_CURRENT_BINARY_DIR}/embedded_shaders.cc)

@@ -2,6 +2,8 @@
 
 #include <optional>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -18,6 +20,7 @@
 #include "shaderlamps/core/logging.h"
 #include "shaderlamps/render/gl_context.h"
 #include "shaderlamps/render/gl_objects.h"
+#include "shaderlamps/render/shader.h"
 
 namespace shaderlamps {
 namespace {
@@ -52,10 +55,16 @@ void ReleaseGlfw() {
 struct GlWindow::Impl {
   GLFWwindow* window = nullptr;
   int width = 0, height = 0;
-  // Present()'s frame texture (RGBA16, rows top first) and the framebuffer that reads it;
-  // made on first use, in this window's context.
+  // Dithering to the framebuffer: asked for, and the framebuffer has 8 bits per channel.
+  bool dither = false;
+  // Present()'s frame texture (rows top first: RGBA16UI read by present.frag when
+  // dithering, RGBA16 read by a blit otherwise), the framebuffer a blit reads it through, and
+  // the dithering program with its empty vertex array; made on first use, in this window's
+  // context.
   std::optional<GlTexture> frame;
   std::optional<GlFramebuffer> frame_framebuffer;
+  std::optional<GlProgram> present;
+  std::optional<GlVertexArray> empty_vao;
   int frame_width = 0, frame_height = 0;
 };
 
@@ -101,6 +110,11 @@ GlWindow::GlWindow(const GlWindowOptions& options) : impl_(std::make_unique<Impl
   glfwSwapInterval(options.vsync ? 1 : 0);
   glfwGetFramebufferSize(impl_->window, &impl_->width, &impl_->height);
   EnableGlDebugOutput();
+  GLint red_bits = 0, green_bits = 0, blue_bits = 0;
+  glGetNamedFramebufferAttachmentParameteriv(0, GL_BACK_LEFT, GL_FRAMEBUFFER_ATTACHMENT_RED_SIZE, &red_bits);
+  glGetNamedFramebufferAttachmentParameteriv(0, GL_BACK_LEFT, GL_FRAMEBUFFER_ATTACHMENT_GREEN_SIZE, &green_bits);
+  glGetNamedFramebufferAttachmentParameteriv(0, GL_BACK_LEFT, GL_FRAMEBUFFER_ATTACHMENT_BLUE_SIZE, &blue_bits);
+  impl_->dither = options.dither && red_bits == 8 && green_bits == 8 && blue_bits == 8;
   LogDebug("window {}x{}: {}", impl_->width, impl_->height, Description());
 }
 
@@ -108,6 +122,8 @@ GlWindow::~GlWindow() {
   if (impl_->window == nullptr) return;
   // The GL objects go while their context is current, then the window with its context.
   MakeCurrent();
+  impl_->empty_vao.reset();
+  impl_->present.reset();
   impl_->frame_framebuffer.reset();
   impl_->frame.reset();
   glfwDestroyWindow(impl_->window);
@@ -130,25 +146,45 @@ void GlWindow::Present(const Image16& frame) {
                "Present: a {}x{}x{} frame for a {}x{} RGB window", frame.width(), frame.height(), frame.channels(),
                impl_->width, impl_->height);
   MakeCurrent();
-  if (!impl_->frame || impl_->frame_width != frame.width() || impl_->frame_height != frame.height()) {
+  const int w = frame.width(), h = frame.height();
+  if (!impl_->frame || impl_->frame_width != w || impl_->frame_height != h) {
     impl_->frame_framebuffer.reset();
     impl_->frame.emplace();
-    glTextureStorage2D(impl_->frame->id(), 1, GL_RGBA16, frame.width(), frame.height());
-    impl_->frame_framebuffer.emplace();
-    glNamedFramebufferTexture(impl_->frame_framebuffer->id(), GL_COLOR_ATTACHMENT0, impl_->frame->id(), 0);
-    glNamedFramebufferReadBuffer(impl_->frame_framebuffer->id(), GL_COLOR_ATTACHMENT0);
-    impl_->frame_width = frame.width();
-    impl_->frame_height = frame.height();
+    glTextureStorage2D(impl_->frame->id(), 1, impl_->dither ? GL_RGBA16UI : GL_RGBA16, w, h);
+    glTextureParameteri(impl_->frame->id(), GL_TEXTURE_MIN_FILTER, GL_NEAREST);  // complete as an integer texture
+    glTextureParameteri(impl_->frame->id(), GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    if (impl_->dither) {
+      if (!impl_->present) impl_->present.emplace(std::vector<std::string>{"fullscreen.vert"}, std::vector<std::string>{"present.frag"});
+      if (!impl_->empty_vao) impl_->empty_vao.emplace();
+    } else {
+      impl_->frame_framebuffer.emplace();
+      glNamedFramebufferTexture(impl_->frame_framebuffer->id(), GL_COLOR_ATTACHMENT0, impl_->frame->id(), 0);
+      glNamedFramebufferReadBuffer(impl_->frame_framebuffer->id(), GL_COLOR_ATTACHMENT0);
+    }
+    impl_->frame_width = w;
+    impl_->frame_height = h;
   }
-  // The image's rows as they are (texel row y = image row y), in one call; the blit below
-  // turns them over into GL's bottom-up window.
+  // The image's rows as they are (texel row y = image row y), in one call; both ways below
+  // turn them over into GL's bottom-up window.
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-  glTextureSubImage2D(impl_->frame->id(), 0, 0, 0, frame.width(), frame.height(), GL_RGB, GL_UNSIGNED_SHORT,
+  glTextureSubImage2D(impl_->frame->id(), 0, 0, 0, w, h, impl_->dither ? GL_RGB_INTEGER : GL_RGB, GL_UNSIGNED_SHORT,
                       frame.data());
   glDisable(GL_DITHER);
   glDisable(GL_FRAMEBUFFER_SRGB);
-  const int w = frame.width(), h = frame.height();
-  glBlitNamedFramebuffer(impl_->frame_framebuffer->id(), 0, 0, 0, w, h, 0, h, w, 0, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  if (impl_->dither) {
+    glViewport(0, 0, w, h);
+    glDisable(GL_DEPTH_TEST);
+    glDisable(GL_BLEND);
+    impl_->present->Use();
+    glProgramUniform1i(impl_->present->id(), impl_->present->Location("frame"), 0);
+    glBindTextureUnit(0, impl_->frame->id());
+    glBindVertexArray(impl_->empty_vao->id());
+    glDrawArrays(GL_TRIANGLES, 0, 3);
+    glBindVertexArray(0);
+  } else {
+    glBlitNamedFramebuffer(impl_->frame_framebuffer->id(), 0, 0, 0, w, h, 0, h, w, 0, GL_COLOR_BUFFER_BIT, GL_NEAREST);
+  }
   glfwSwapBuffers(impl_->window);
 }
 

@@ -23,6 +23,9 @@ struct GlWindowOptions {
   // (the projector's output), the frame size then being the monitor's.
   int monitor = -1;
   bool vsync = true;  // Present() waits for the display's refresh
+  // On an 8-bit framebuffer, Present() dithers 16-bit frames as image/color.h DitherTo8Bit
+  // does (what the display shows equals DitherTo8Bit(frame)); false: GL rounds each value.
+  bool dither = true;
 };
 
 class GlWindow {
@@ -45,8 +48,9 @@ class GlWindow {
   std::string Description() const;
 
   // Shows drive values (RGB, row 0 = top, the window's size; Image16 as ProjectorRenderer
-  // encodes them) 1:1 in the window and swaps buffers; leaves this window's context current. The window's framebuffer has the
-  // display's depth (8 bits per channel on most): GL converts to it, rounding.
+  // encodes them) 1:1 in the window and swaps buffers; leaves this window's context current.
+  // The framebuffer has the display's depth (8 bits per channel on most);
+  // GlWindowOptions::dither says how 16-bit values get there.
   void Present(const Image16& frame);
 
   // Handles pending window events; true once the user asked to close the window.

@@ -73,42 +73,47 @@ TEST(GlWindow, TheRendererDrawsTheSameFrameInAWindowsContext) {
   EXPECT_EQ(windowed.values(), headless.values()) << "the same GL calls and shaders in another context";
 }
 
-TEST(GlWindow, PresentShowsTheFramePixelForPixel) {
-  const VaseFrame vase;
-  GlWindow window(vase.WindowOptions());
-  const Image16 frame = vase.Render();
-  // Twice: the first frame shown may still be the window being mapped.
-  window.Present(frame);
-  window.PollEventsAndShouldClose();
-  window.Present(frame);
-  window.PollEventsAndShouldClose();
-
-  // What the X server holds for the window, pixel by pixel.
-  ASSERT_NE(window.NativeDisplay(), nullptr) << "an X11 display (run under Xvfb)";
+// Largest difference between what the X server shows for a window and 8-bit values.
+int LargestDifferenceShown(const GlWindow& window, const Image8& expected) {
   const Image8 shown = ReadX11Window(window.NativeDisplay(), window.NativeWindow(), window.width(), window.height());
-  const Image8 expected = RoundTo8Bit(frame);  // the 8-bit framebuffer's nearest levels
-  size_t off = 0, worst = 0;
-  for (size_t i = 0; i < shown.values().size(); ++i) {
-    const size_t d = static_cast<size_t>(std::abs(int(shown.values()[i]) - int(expected.values()[i])));
-    worst = std::max(worst, d);
-    off += d > 1;
-  }
-  std::printf("shown vs frame: worst %zu of 255, %zu values more than 1 off\n", worst, off);
-  // GL converts 16 to 8 bits by rounding (GL 4.5 §2.3.5.2); 1 allows an implementation that
-  // truncates. A frame turned over, shifted or scaled would be far off.
-  EXPECT_LE(worst, 1u);
-  EXPECT_EQ(off, 0u);
-}
-
-// Largest difference between what the X server shows for a window and a frame's 8-bit levels.
-int LargestDifferenceShown(const GlWindow& window, const Image16& frame) {
-  const Image8 shown = ReadX11Window(window.NativeDisplay(), window.NativeWindow(), window.width(), window.height());
-  const Image8 expected = RoundTo8Bit(frame);
   int worst = 0;
   for (size_t i = 0; i < shown.values().size(); ++i) {
     worst = std::max(worst, std::abs(int(shown.values()[i]) - int(expected.values()[i])));
   }
   return worst;
+}
+
+// Shows the frame (twice: the first may still meet the window being mapped).
+void Show(GlWindow& window, const Image16& frame) {
+  for (int i = 0; i < 2; ++i) {
+    window.Present(frame);
+    window.PollEventsAndShouldClose();
+  }
+}
+
+TEST(GlWindow, PresentShowsTheFramePixelForPixel) {
+  const VaseFrame vase;
+  for (const bool dither : {false, true}) {
+    GlWindowOptions options = vase.WindowOptions();
+    options.dither = dither;
+    GlWindow window(options);
+    ASSERT_NE(window.NativeDisplay(), nullptr) << "an X11 display (run under Xvfb)";
+    const Image16 frame = vase.Render();
+    Show(window, frame);
+    // What the X server holds for the window, pixel by pixel: with dithering exactly
+    // DitherTo8Bit's values; without, GL's conversion to 8 bits, round(v / 257) by GL 4.5
+    // §2.3.5.2 (1 allows an implementation that truncates). A frame turned over, shifted or
+    // scaled would be far off.
+    const int off_dithered = LargestDifferenceShown(window, DitherTo8Bit(frame));
+    const int off_rounded = LargestDifferenceShown(window, RoundTo8Bit(frame));
+    std::printf("dither %d: shown vs DitherTo8Bit worst %d, vs RoundTo8Bit worst %d (of 255)\n", int(dither),
+                off_dithered, off_rounded);
+    if (dither) {
+      EXPECT_EQ(off_dithered, 0);
+    } else {
+      EXPECT_LE(off_rounded, 1);
+    }
+  }
 }
 
 TEST(GlWindow, TwoWindowsAtOnceEachShowTheirProjectorsFrame) {
@@ -124,14 +129,11 @@ TEST(GlWindow, TwoWindowsAtOnceEachShowTheirProjectorsFrame) {
   right_window.MakeCurrent();
   const Image16 right_frame = right.Render();
   ASSERT_NE(left_frame.values(), right_frame.values());
-  for (int i = 0; i < 2; ++i) {
-    left_window.Present(left_frame);
-    right_window.Present(right_frame);
-    left_window.PollEventsAndShouldClose();
-  }
-  EXPECT_LE(LargestDifferenceShown(left_window, left_frame), 1);
-  EXPECT_LE(LargestDifferenceShown(right_window, right_frame), 1);
-  EXPECT_GT(LargestDifferenceShown(right_window, left_frame), 16) << "the windows show different frames";
+  Show(left_window, left_frame);
+  Show(right_window, right_frame);
+  EXPECT_EQ(LargestDifferenceShown(left_window, DitherTo8Bit(left_frame)), 0);
+  EXPECT_EQ(LargestDifferenceShown(right_window, DitherTo8Bit(right_frame)), 0);
+  EXPECT_GT(LargestDifferenceShown(right_window, DitherTo8Bit(left_frame)), 16) << "the windows show different frames";
 }
 
 TEST(GlWindow, NoSuchMonitorIsNamed) {
