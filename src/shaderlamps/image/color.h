@@ -41,6 +41,7 @@ Image16 WidenTo16Bit(const Image8& image);
 // v / 257 becomes its floor or its ceiling, so that over every aligned 4 x 4 block of equal
 // values the mean is within 1/32 of a level of v / 257; values on a level stay on it. Smooth
 // gradients (blend ramps, dark tones) then show fine noise instead of bands.
+// render/shaders/present.frag does the same on the GPU (GlWindow::Present).
 Image8 DitherTo8Bit(const Image16& image);
 
 }  // namespace shaderlamps

@@ -42,7 +42,7 @@ void SetInt(const GlProgram& program, const std::string& name, int v) {
 // How an image's rows map to a texture's: kBottomFirst puts the image's bottom row at GL's
 // t = 0 (one upload call per row, as GL has no negative row stride); kTopFirst keeps the
 // image's row order, row y at texel row y, in one call (the shader then flips the row it
-// reads: with 1024 rows, one call per row cost more than a millisecond on llvmpipe).
+// reads: for a 1024x768 weight image, one call per row cost about 1 ms a frame on llvmpipe).
 enum class RowOrder { kBottomFirst, kTopFirst };
 
 // Replaces the contents of a texture of the image's size.

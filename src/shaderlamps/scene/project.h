@@ -105,7 +105,7 @@ struct RenderOptions {
   double clip_percentile = 99.9;      // automatic s fits this percentile of required values
   int supersampling = 1;
   // Bits per channel of the frames the projectors are sent: 16, or 8 (most projector inputs;
-  // the drive values are then rounded to 256 levels before they are written or simulated).
+  // the drive values are then reduced to 256 levels before they are written or simulated).
   int frame_bits = 16;
   // With 8-bit frames: ordered dithering (image/color.h DitherTo8Bit) instead of rounding,
   // so that smooth gradients show fine noise instead of bands.
