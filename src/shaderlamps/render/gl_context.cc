@@ -84,10 +84,12 @@ void HeadlessGlContext::MakeCurrent() {
   }
 }
 
-std::string HeadlessGlContext::Description() const {
+std::string CurrentGlDescription() {
   return fmt::format("{} | {} | {}", reinterpret_cast<const char*>(glGetString(GL_VENDOR)),
                      reinterpret_cast<const char*>(glGetString(GL_RENDERER)),
                      reinterpret_cast<const char*>(glGetString(GL_VERSION)));
 }
+
+std::string HeadlessGlContext::Description() const { return CurrentGlDescription(); }
 
 }  // namespace shaderlamps

@@ -12,6 +12,9 @@ namespace shaderlamps {
 // errors); does nothing in release builds. The contexts here call it when they are made.
 void EnableGlDebugOutput();
 
+// "vendor | renderer | version" of the current context.
+std::string CurrentGlDescription();
+
 class HeadlessGlContext {
  public:
   // Creates the context and makes it current on this thread. Throws std::runtime_error

@@ -135,11 +135,7 @@ void GlWindow::MakeCurrent() { glfwMakeContextCurrent(impl_->window); }
 int GlWindow::width() const { return impl_->width; }
 int GlWindow::height() const { return impl_->height; }
 
-std::string GlWindow::Description() const {
-  return fmt::format("{} | {} | {}", reinterpret_cast<const char*>(glGetString(GL_VENDOR)),
-                     reinterpret_cast<const char*>(glGetString(GL_RENDERER)),
-                     reinterpret_cast<const char*>(glGetString(GL_VERSION)));
-}
+std::string GlWindow::Description() const { return CurrentGlDescription(); }
 
 void GlWindow::Present(const Image16& frame) {
   SL_CHECK_MSG(frame.width() == impl_->width && frame.height() == impl_->height && frame.channels() == 3,
