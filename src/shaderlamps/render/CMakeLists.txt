@@ -31,14 +31,16 @@ sl_add_module(
 )
 
 # The window tests need a display: one ctest entry that runs them under Xvfb (a 24-bit
-# screen, the server's built-in fonts so that no font package is needed), outside
-# gtest_discover_tests, which would list and run them without one.
+# screen; the server's built-in fonts, so that no font package is needed; -noreset, as
+# Xvfb otherwise resets when its last client leaves, and a test that opens the display
+# again meanwhile finds none), outside gtest_discover_tests, which would list and run them
+# without one.
 if(SL_BUILD_TESTS)
   add_executable(shaderlamps_render_window_test gl_window_test.cc x11_readback_for_tests.cc)
   target_link_libraries(shaderlamps_render_window_test PRIVATE shaderlamps_render X11::X11 GTest::gtest GTest::gtest_main)
   target_compile_definitions(shaderlamps_render_window_test PRIVATE SL_SOURCE_DIR="${SL_SOURCE_DIR}")
   sl_apply_common_options(shaderlamps_render_window_test)
   add_test(NAME GlWindow.UnderXvfb
-           COMMAND ${SL_XVFB_RUN} -a -s "-fp built-ins -screen 0 640x480x24" $<TARGET_FILE:shaderlamps_render_window_test>)
+           COMMAND ${SL_XVFB_RUN} -a -s "-noreset -fp built-ins -screen 0 640x480x24" $<TARGET_FILE:shaderlamps_render_window_test>)
   set_tests_properties(GlWindow.UnderXvfb PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0" TIMEOUT 120)
 endif()
