@@ -169,9 +169,10 @@ void BM_PalaceRatioToBare(benchmark::State& state, std::unique_ptr<ProjectorRend
     full.RenderEncodedFrame(rig.camera, rig.pose, options, 2.0, &drive);
     benchmark::DoNotOptimize(drive.data());
     const Clock::time_point end = Clock::now();
+    const double full_frame_s = std::chrono::duration<double>(end - middle).count();
     bare_s += std::chrono::duration<double>(middle - start).count();
-    full_s += std::chrono::duration<double>(end - middle).count();
-    state.SetIterationTime(std::chrono::duration<double>(end - middle).count());
+    full_s += full_frame_s;
+    state.SetIterationTime(full_frame_s);
   }
   state.counters["bare_ms"] = 1e3 * bare_s / static_cast<double>(std::max<int64_t>(frame, 1));
   state.counters["ratio"] = bare_s > 0 ? full_s / bare_s : 0.0;
