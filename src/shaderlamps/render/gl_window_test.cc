@@ -21,15 +21,16 @@
 namespace shaderlamps {
 namespace {
 
-// The vase project's first projector at 160 x 120 and the frame the renderer encodes for it
-// in whatever context is current.
+// One of the vase project's projectors at 160 x 120 and the frame the renderer encodes for
+// it in whatever context is current.
 struct VaseFrame {
   Project project = ReadProject(SL_SOURCE_DIR "/examples/vase_2proj.json");
   std::vector<TriangleMesh> meshes{MakeVase()};
+  int index;
   PinholeCamera camera;
   Rigid3d pose;
 
-  explicit VaseFrame(int projector_index = 0) {
+  explicit VaseFrame(int projector_index = 0) : index(projector_index) {
     Projector projector = project.projectors[projector_index];
     projector.Resize(160);
     camera = *projector.intrinsics;
@@ -41,7 +42,7 @@ struct VaseFrame {
     ProjectorRenderer renderer(meshes, {0.8}, appearance);
     FrameOptions options;
     options.viewer_position = project.viewers[0].position;
-    options.response = project.projectors[0].response;
+    options.response = project.projectors[index].response;
     return renderer.RenderEncodedFrame(camera, pose, options, 2.0);
   }
 
