@@ -105,7 +105,9 @@ TEST(DitherTo8Bit, FloorOrCeilingWithTheBlockMeanWithinAThirtySecondOfALevel) {
       mean += q / 16.0;
     }
     ASSERT_LE(std::abs(mean - level), 1.0 / 32 + 1e-9) << v;
-    if (v % 257 == 0) ASSERT_EQ(dithered.values(), RoundTo8Bit(block).values()) << "a level stays on it: " << v;
+    if (v % 257 == 0) {
+      ASSERT_EQ(dithered.values(), RoundTo8Bit(block).values()) << "a level stays on it: " << v;
+    }
   }
   // A ramp: the 4 x 4 box-filtered error of plain rounding reaches half a level, dithering's
   // stays within a thirty-second of one (banding against fine noise).
