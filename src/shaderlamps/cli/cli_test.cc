@@ -4,7 +4,6 @@
 
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <cmath>
 #include <cstdlib>
 #include <map>
@@ -251,10 +250,7 @@ TEST(Render, WritesFramesAndReportsBrightness) {
   EXPECT_EQ(bad.err, "error: --viewer: '1,2' is not x,y,z (metres)\n");
   const Result eight = RunBinary("render " + std::string(SL_SOURCE_DIR) + "/examples/wall_occluder_2proj.json --frame-bits 8 --out " + out + "8");
   ASSERT_EQ(eight.exit_code, 0) << eight.err;
-  std::ifstream png(out + "8/frame_left.png", std::ios::binary);
-  char header[25] = {};
-  png.read(header, sizeof(header));
-  EXPECT_EQ(static_cast<int>(header[24]), 8) << "the IHDR's bit depth";
+  EXPECT_EQ(shaderlamps::ReadPngHeader(out + "8/frame_left.png").bit_depth, 8);
   const Result twelve = RunBinary("render " + std::string(SL_SOURCE_DIR) + "/examples/wall_occluder_2proj.json --frame-bits 12 --out " + out);
   EXPECT_EQ(twelve.exit_code, 1);
   EXPECT_EQ(twelve.err, "error: --frame-bits: expected 8 or 16, found 12\n");

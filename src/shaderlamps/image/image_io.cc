@@ -47,7 +47,8 @@ struct PngReadResult {
 };
 
 // Reads a PNG into `result`; on failure result->error is set. want_16: 16 bits per channel.
-void ReadPngRaw(std::FILE* file, bool want_16, PngReadResult* result) {
+// header_only: the file's own size, channels and bit depth, no pixels.
+void ReadPngRaw(std::FILE* file, bool want_16, bool header_only, PngReadResult* result) {
   PngErrorState state;
   png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &state, PngErrorFn, PngWarningFn);
   png_infop info = png ? png_create_info_struct(png) : nullptr;
@@ -70,6 +71,14 @@ void ReadPngRaw(std::FILE* file, bool want_16, PngReadResult* result) {
   png_read_info(png, info);
   const int color_type = png_get_color_type(png, info);
   const int depth = png_get_bit_depth(png, info);
+  if (header_only) {
+    result->width = static_cast<int>(png_get_image_width(png, info));
+    result->height = static_cast<int>(png_get_image_height(png, info));
+    result->channels = png_get_channels(png, info);
+    result->bit_depth = depth;
+    png_destroy_read_struct(&png, &info, nullptr);
+    return;
+  }
   if (color_type == PNG_COLOR_TYPE_PALETTE) png_set_palette_to_rgb(png);
   if (color_type == PNG_COLOR_TYPE_GRAY && depth < 8) png_set_expand_gray_1_2_4_to_8(png);
   if (png_get_valid(png, info, PNG_INFO_tRNS)) png_set_tRNS_to_alpha(png);
@@ -131,7 +140,7 @@ struct FileCloser {
 };
 using FilePtr = std::unique_ptr<std::FILE, FileCloser>;
 
-PngReadResult ReadPngChecked(const std::string& path, bool want_16) {
+PngReadResult ReadPngChecked(const std::string& path, bool want_16, bool header_only = false) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) throw FileError(path, "is a directory, expected a PNG file");
   FilePtr file(std::fopen(path.c_str(), "rb"));
@@ -142,7 +151,7 @@ PngReadResult ReadPngChecked(const std::string& path, bool want_16) {
   }
   std::rewind(file.get());
   PngReadResult result;
-  ReadPngRaw(file.get(), want_16, &result);
+  ReadPngRaw(file.get(), want_16, header_only, &result);
   if (result.error[0] != '\0') throw FileError(path, fmt::format("invalid PNG: {}", result.error));
   return result;
 }
@@ -190,6 +199,11 @@ Image16 ReadPng16(const std::string& path) {
   }
   std::free(raw.pixels);
   return image;
+}
+
+PngHeader ReadPngHeader(const std::string& path) {
+  const PngReadResult raw = ReadPngChecked(path, false, true);
+  return {raw.width, raw.height, raw.channels, raw.bit_depth};
 }
 
 void WritePng(const std::string& path, const Image8& image) { WritePngImpl(path, image); }

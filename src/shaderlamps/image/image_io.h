@@ -18,6 +18,13 @@ Image16 ReadPng16(const std::string& path);  // 8-bit files are scaled by 257
 void WritePng(const std::string& path, const Image8& image);
 void WritePng(const std::string& path, const Image16& image);
 
+// What a PNG file stores, from its header alone (no pixels decoded): size, channels (1-4,
+// before palette expansion: a palette file has 1) and bits per channel (1, 2, 4, 8 or 16).
+struct PngHeader {
+  int width = 0, height = 0, channels = 0, bit_depth = 0;
+};
+PngHeader ReadPngHeader(const std::string& path);
+
 // EXR, 32-bit float. 1 channel is written as "Y", 3 as "R,G,B", 4 as "R,G,B,A".
 ImageF ReadExr(const std::string& path);
 void WriteExr(const std::string& path, const ImageF& image);

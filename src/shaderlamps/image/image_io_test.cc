@@ -39,6 +39,32 @@ TEST(Png, RoundTrips8And16Bit) {
   }
 }
 
+// The header as the file's IHDR chunk holds it (PNG spec: width and height big-endian at
+// bytes 16 and 20, bit depth at 24, colour type at 25), read here byte by byte.
+TEST(Png, HeaderIsTheFilesOwn) {
+  const int kChannelsOfColourType[7] = {1, 0, 3, 1, 2, 0, 4};
+  for (int channels = 1; channels <= 4; ++channels) {
+    WritePng(OutPath("h8.png"), Image8(300, 2, channels));
+    WritePng(OutPath("h16.png"), Image16(5, 3000, channels));
+    for (const char* name : {"h8.png", "h16.png"}) {
+      std::ifstream file(OutPath(name), std::ios::binary);
+      unsigned char ihdr[26] = {};
+      file.read(reinterpret_cast<char*>(ihdr), sizeof(ihdr));
+      ASSERT_TRUE(file) << name;
+      const auto be32 = [&](int at) { return (ihdr[at] << 24) | (ihdr[at + 1] << 16) | (ihdr[at + 2] << 8) | ihdr[at + 3]; };
+      const PngHeader header = ReadPngHeader(OutPath(name));
+      EXPECT_EQ(header.width, be32(16)) << name;
+      EXPECT_EQ(header.height, be32(20)) << name;
+      EXPECT_EQ(header.bit_depth, ihdr[24]) << name;
+      ASSERT_LT(ihdr[25], 7);
+      EXPECT_EQ(header.channels, kChannelsOfColourType[ihdr[25]]) << name;
+      EXPECT_EQ(header.channels, channels) << name;
+    }
+    EXPECT_EQ(ReadPngHeader(OutPath("h8.png")).bit_depth, 8);
+    EXPECT_EQ(ReadPngHeader(OutPath("h16.png")).bit_depth, 16);
+  }
+}
+
 TEST(Exr, RoundTripsFloats) {
   for (int channels : {1, 3, 4}) {
     ImageF image(9, 4, channels);
@@ -71,6 +97,17 @@ TEST(ImageReaders, BrokenFilesGiveClearErrors) {
   ExpectReadFails(dir + "empty.exr", "not an OpenEXR");
   ExpectReadFails(dir + "truncated.exr", "invalid EXR");
   ExpectReadFails(dir + "missing.png", "cannot open");
+  // The header reader: the same errors for what its header shows.
+  for (const auto& [name, fragment] : {std::pair{"empty.png", "not a PNG"}, {"wrong_magic.png", "not a PNG"},
+                                       {"absurd_size.png", "invalid PNG"}, {"missing.png", "cannot open"}}) {
+    try {
+      ReadPngHeader(dir + name);
+      ADD_FAILURE() << "expected an InputError for " << name;
+    } catch (const InputError& e) {
+      EXPECT_EQ(std::string(e.what()).rfind(dir + name, 0), 0u) << e.what();
+      EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
+    }
+  }
 }
 
 }  // namespace

@@ -6,7 +6,6 @@
 
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 
 #include <gtest/gtest.h>
 
@@ -85,14 +84,6 @@ TEST(RunRenderJob, UserBrightnessIsUsedAndClippingCounted) {
   EXPECT_GT(bright.frames[0].clipped_pixels, automatic.frames[0].clipped_pixels + bright.frames[0].lit_pixels / 10);
 }
 
-// The PNG's bit depth, from its IHDR chunk (byte 24 of the file).
-int PngBitDepth(const std::string& path) {
-  std::ifstream file(path, std::ios::binary);
-  char header[25] = {};
-  file.read(header, sizeof(header));
-  return file ? static_cast<unsigned char>(header[24]) : -1;
-}
-
 TEST(RunRenderJob, EightBitFramesAreTheSixteenBitFramesRoundedOrDithered) {
   Project project = SmallExample("vase_2proj.json", 160);
   RenderJobOptions options;
@@ -108,8 +99,8 @@ TEST(RunRenderJob, EightBitFramesAreTheSixteenBitFramesRoundedOrDithered) {
     EXPECT_EQ(eight.brightness, sixteen.brightness);
     for (size_t p = 0; p < eight.frames.size(); ++p) {
       const std::string path = options.out_dir + "/frame_" + eight.frames[p].name + ".png";
-      EXPECT_EQ(PngBitDepth(path), 8) << path;
-      EXPECT_EQ(PngBitDepth(base + "16bit/frame_" + sixteen.frames[p].name + ".png"), 16);
+      EXPECT_EQ(ReadPngHeader(path).bit_depth, 8) << path;
+      EXPECT_EQ(ReadPngHeader(base + "16bit/frame_" + sixteen.frames[p].name + ".png").bit_depth, 16);
       const Image8 file = ReadPng8(path);
       const Image16& v16 = sixteen.frames[p].frame;
       ASSERT_TRUE(file.width() == v16.width() && file.height() == v16.height() && file.channels() == v16.channels());
