@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cstddef>
 #include <iterator>
-#include <limits>
 
 #include "shaderlamps/core/check.h"
 #include "shaderlamps/core/vectorize.h"
@@ -13,78 +12,6 @@ namespace shaderlamps {
 namespace {
 
 constexpr uint32_t kAxial = 5, kDiagonal = 7;
-
-// Dial's algorithm on integer path costs, held exactly in `distance` (floats are exact up
-// to 2^24, far beyond 7 x the framebuffer's perimeter): a ring of kDiagonal + 1 buckets
-// holds every tentative cost in [current, current + kDiagonal].
-void SolveByDial(int width, int height, const uint8_t* cells, float* distance,
-                 ObstacleDistanceWorkspace& ws) {
-  const size_t n = size_t(width) * height;
-  const ptrdiff_t w = width;
-  constexpr float kInfinity = std::numeric_limits<float>::infinity();
-  constexpr uint32_t kRing = kDiagonal + 1;
-  static_assert(sizeof(ws.buckets) / sizeof(ws.buckets[0]) == kRing);
-  for (auto& bucket : ws.buckets) bucket.clear();
-  // Only sources with a step to a non-source start the search: every other pixel is reached
-  // first from one of those (a diagonal from an inner source costs more than the axial step
-  // from the source beside it).
-  size_t pending = 0;
-  for (size_t i = 0; i < n; ++i) {
-    const uint8_t c = cells[i];
-    distance[i] = (c & kSourceCell) ? 0.f : kInfinity;
-    if (!(c & kSourceCell)) continue;
-    if (((c & kStepRight) && !(cells[i + 1] & kSourceCell)) ||
-        ((c & kStepLeft) && !(cells[i - 1] & kSourceCell)) ||
-        ((c & kStepDown) && !(cells[i + w] & kSourceCell)) ||
-        ((c & kStepUp) && !(cells[i - w] & kSourceCell))) {
-      ws.buckets[0].push_back(static_cast<uint32_t>(i));
-      ++pending;
-    }
-  }
-  for (uint32_t current = 0; pending > 0; ++current) {
-    std::vector<uint32_t>& bucket = ws.buckets[current % kRing];
-    const float current_f = float(current);
-    for (size_t k = 0; k < bucket.size(); ++k) {
-      const uint32_t i = bucket[k];
-      --pending;
-      // Stale entries (the pixel was reached more cheaply since) are skipped.
-      if (distance[i] != current_f) continue;
-      auto relax = [&](size_t j, uint32_t cost) {
-        const float d = float(current + cost);
-        if (d < distance[j]) {
-          distance[j] = d;
-          ws.buckets[(current + cost) % kRing].push_back(static_cast<uint32_t>(j));
-          ++pending;
-        }
-      };
-      const uint8_t bits = cells[i];
-      if (bits & kStepRight) relax(i + 1, kAxial);
-      if (bits & kStepLeft) relax(i - 1, kAxial);
-      if (bits & kStepDown) relax(i + w, kAxial);
-      if (bits & kStepUp) relax(i - w, kAxial);
-      // Diagonals: both L-shaped detours open.
-      if ((bits & (kStepRight | kStepDown)) == (kStepRight | kStepDown) &&
-          (cells[i + 1] & kStepDown) && (cells[i + w] & kStepRight)) {
-        relax(i + w + 1, kDiagonal);
-      }
-      if ((bits & (kStepLeft | kStepDown)) == (kStepLeft | kStepDown) &&
-          (cells[i - 1] & kStepDown) && (cells[i + w] & kStepLeft)) {
-        relax(i + w - 1, kDiagonal);
-      }
-      if ((bits & (kStepRight | kStepUp)) == (kStepRight | kStepUp) && (cells[i + 1] & kStepUp) &&
-          (cells[i - w] & kStepRight)) {
-        relax(i - w + 1, kDiagonal);
-      }
-      if ((bits & (kStepLeft | kStepUp)) == (kStepLeft | kStepUp) && (cells[i - 1] & kStepUp) &&
-          (cells[i - w] & kStepLeft)) {
-        relax(i - w - 1, kDiagonal);
-      }
-    }
-    bucket.clear();
-  }
-  for (size_t i = 0; i < n; ++i)
-    distance[i] = distance[i] == kInfinity ? kUnreachableDistance : distance[i] / float(kAxial);
-}
 
 // The sweeps work on padded images, (width + 2) x (height + 2) with a border of pixels
 // without steps, so that no neighbour access needs a bound check: `cost` (integer path
@@ -206,18 +133,9 @@ void DistanceRow(const uint32_t* __restrict cost, int w, float* __restrict dista
     distance[x] = cost[x] >= kUnreached ? kUnreachableDistance : float(cost[x]) / float(kAxial);
 }
 
-// Raster sweeps until no cost falls; false (the result unfinished) if they would process
-// more than max_rows_per_row rows per row with content.
-//
-// Why they are exact: a forward pass over row y relaxes every step into its pixels from row
-// y - 1 and from the left, a backward pass those from row y + 1 and from the right, so
-// together every step; a cost only falls to the length of some path; and once no step can
-// lower a cost, the costs are the shortest paths' (Bellman-Ford's fixed point). A row needs
-// a pass again only where a cost that its steps start from has fallen since: a fall in row
-// y in a forward pass concerns the next row of this pass (y + 1) and, for the backward
-// pass, rows y and y - 1 (whose steps down start in row y); likewise the other way round.
-bool SolveBySweeps(int width, int height, const uint8_t* cells, ObstacleDistanceWorkspace& ws,
-                   int max_rows_per_row, ObstacleDistanceReport* report) {
+// The padded images of `cells` in `ws`: the steps (axial and diagonal), the costs of the
+// sources (0, else kUnreached) and each row's span of cells with content.
+void SetUpPadded(int width, int height, const uint8_t* cells, ObstacleDistanceWorkspace& ws) {
   const int w = width, h = height;
   const size_t stride = size_t(w) + 2;
   const size_t padded_size = stride * (size_t(h) + 2);
@@ -256,6 +174,22 @@ bool SolveBySweeps(int width, int height, const uint8_t* cells, ObstacleDistance
     const size_t padded = (size_t(y) + 1) * stride + 1;
     DiagonalRow(ws.axial_steps.data() + padded, stride, w, ws.steps.data() + padded);
   }
+}
+
+// Raster sweeps until no cost falls; false (the result unfinished) if they would process
+// more than max_rows_per_row rows per row with content.
+//
+// Why they are exact: a forward pass over row y relaxes every step into its pixels from row
+// y - 1 and from the left, a backward pass those from row y + 1 and from the right, so
+// together every step; a cost only falls to the length of some path; and once no step can
+// lower a cost, the costs are the shortest paths' (Bellman-Ford's fixed point). A row needs
+// a pass again only where a cost that its steps start from has fallen since: a fall in row
+// y in a forward pass concerns the next row of this pass (y + 1) and, for the backward
+// pass, rows y and y - 1 (whose steps down start in row y); likewise the other way round.
+bool SolveBySweeps(int width, int height, ObstacleDistanceWorkspace& ws, int max_rows_per_row,
+                   ObstacleDistanceReport* report) {
+  const int w = width, h = height;
+  const size_t stride = size_t(w) + 2;
   size_t rows_with_content = 0;
   for (int y = 0; y < h; ++y) rows_with_content += ws.span_begin[y] < ws.span_end[y];
   const size_t max_rows = size_t(max_rows_per_row) * rows_with_content;
@@ -304,6 +238,70 @@ bool SolveBySweeps(int width, int height, const uint8_t* cells, ObstacleDistance
   return true;
 }
 
+// Dial's algorithm on the padded images of SetUpPadded (ws.cost: the sources' 0, kUnreached
+// elsewhere): a ring of kDiagonal + 1 buckets holds every tentative cost in
+// [current, current + kDiagonal]. Exact for any graph; the sweeps' fallback.
+void SolveByDial(int width, int height, ObstacleDistanceWorkspace& ws) {
+  const ptrdiff_t stride = ptrdiff_t(width) + 2;
+  constexpr uint32_t kRing = kDiagonal + 1;
+  static_assert(sizeof(ws.buckets) / sizeof(ws.buckets[0]) == kRing);
+  static_assert(kRight == 1 && kLeft == 2 && kDown == 4 && kUp == 8 && kDownRight == 16 &&
+                kDownLeft == 32 && kUpRight == 64 && kUpLeft == 128);
+  // Step bit k leads to the pixel offset[k] away, at cost step_cost[k].
+  const ptrdiff_t offset[8] = {1, -1, stride, -stride, stride + 1, stride - 1, 1 - stride, -1 - stride};
+  constexpr uint32_t step_cost[8] = {kAxial, kAxial, kAxial, kAxial, kDiagonal, kDiagonal, kDiagonal, kDiagonal};
+  for (auto& bucket : ws.buckets) bucket.clear();
+  uint32_t* cost = ws.cost.data();
+  const uint8_t* steps = ws.steps.data();
+  // Only sources with a step to a non-source start the search: every other pixel is reached
+  // first from one of those (a diagonal from an inner source costs more than the axial step
+  // from the source beside it).
+  size_t pending = 0;
+  for (int y = 0; y < height; ++y) {
+    for (ptrdiff_t i = (y + 1) * stride + 1, end = i + width; i < end; ++i) {
+      if (cost[i] != 0) continue;
+      for (int k = 0; k < 4; ++k) {
+        if (((steps[i] >> k) & 1) && cost[i + offset[k]] != 0) {
+          ws.buckets[0].push_back(static_cast<uint32_t>(i));
+          ++pending;
+          break;
+        }
+      }
+    }
+  }
+  for (uint32_t current = 0; pending > 0; ++current) {
+    std::vector<uint32_t>& bucket = ws.buckets[current % kRing];
+    for (size_t b = 0; b < bucket.size(); ++b) {
+      const uint32_t i = bucket[b];
+      --pending;
+      // Stale entries (the pixel was reached more cheaply since) are skipped.
+      if (cost[i] != current) continue;
+      const uint8_t s = steps[i];
+      for (int k = 0; k < 8; ++k) {
+        if (!((s >> k) & 1)) continue;
+        const size_t j = size_t(ptrdiff_t(i) + offset[k]);
+        const uint32_t c = current + step_cost[k];
+        if (c < cost[j]) {
+          cost[j] = c;
+          ws.buckets[c % kRing].push_back(static_cast<uint32_t>(j));
+          ++pending;
+        }
+      }
+    }
+    bucket.clear();
+  }
+}
+
+// The sources' costs again (0, else kUnreached), from `cells`, where the sweeps left theirs.
+void ResetCosts(int width, int height, const uint8_t* cells, ObstacleDistanceWorkspace& ws) {
+  const size_t stride = size_t(width) + 2;
+  for (int y = 0; y < height; ++y) {
+    const uint8_t* row = cells + size_t(y) * width;
+    uint32_t* cost = ws.cost.data() + (size_t(y) + 1) * stride + 1;
+    for (int x = 0; x < width; ++x) cost[x] = (row[x] & kSourceCell) ? 0u : kUnreached;
+  }
+}
+
 }  // namespace
 
 void ComputeObstacleDistance(int width, int height, const uint8_t* cells, float* distance,
@@ -317,18 +315,18 @@ void ComputeObstacleDistance(int width, int height, const uint8_t* cells, float*
   ObstacleDistanceReport local_report;
   ObstacleDistanceReport& r = report != nullptr ? *report : local_report;
   r = ObstacleDistanceReport();
-  if (options.max_sweep_rows_per_row > 0) {
-    if (SolveBySweeps(width, height, cells, ws, options.max_sweep_rows_per_row, &r)) {
-      const size_t stride = size_t(width) + 2;
-      for (int y = 0; y < height; ++y) {
-        DistanceRow(ws.cost.data() + (size_t(y) + 1) * stride + 1, width,
-                    distance + size_t(y) * width);
-      }
-      return;
-    }
+  SetUpPadded(width, height, cells, ws);
+  const bool swept = options.max_sweep_rows_per_row > 0 &&
+                     SolveBySweeps(width, height, ws, options.max_sweep_rows_per_row, &r);
+  if (!swept) {
+    if (options.max_sweep_rows_per_row > 0) ResetCosts(width, height, cells, ws);
+    r.dial = true;
+    SolveByDial(width, height, ws);
   }
-  r.dial = true;
-  SolveByDial(width, height, cells, distance, ws);
+  const size_t stride = size_t(width) + 2;
+  for (int y = 0; y < height; ++y) {
+    DistanceRow(ws.cost.data() + (size_t(y) + 1) * stride + 1, width, distance + size_t(y) * width);
+  }
 }
 
 std::vector<uint8_t> MakeObstacleCells(int width, int height, const std::vector<uint8_t>& source,

@@ -44,8 +44,9 @@ constexpr T DownRightStep(T c, T right, T below) {
   return T(c & T(c >> 2) & T(right >> 2) & below & T(1));
 }
 
-// Scratch memory of the solvers (Dial's bucket queues; the sweeps' padded cost and step
-// images and row flags); reusing one across calls avoids reallocating them.
+// Scratch memory of the solvers (the padded cost and step images both work on, Dial's
+// bucket queues, the sweeps' row spans and flags); reusing one across calls avoids
+// reallocating them.
 struct ObstacleDistanceWorkspace {
   std::vector<uint32_t> buckets[8];
   std::vector<uint32_t> cost;
