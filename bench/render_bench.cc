@@ -28,17 +28,41 @@ namespace {
 
 double Min(const std::vector<double>& v) { return *std::min_element(v.begin(), v.end()); }
 
+// The renderers the benchmarks compare, each made on first use (a renderer with shadows
+// holds a 4096 x 4096 shadow map per light).
+enum class Variant {
+  kKeptPart,        // the default options: the view-independent part kept per view
+  kFromScratch,     // cached_views = 0: every frame shaded from scratch
+  kWithoutShadows,  // from scratch, the light without shadows
+  kShadowMap1024,   // from scratch, a 1024 x 1024 shadow map
+  kWithoutLights,   // from scratch, no lights
+  kCount,
+};
+
 struct PalaceRig {
   HeadlessGlContext context;
   Project project;
   std::vector<TriangleMesh> meshes;
-  std::unique_ptr<ProjectorRenderer> renderer;
-  std::unique_ptr<ProjectorRenderer> renderer_without_parts;  // cached_views = 0
-  // cached_views = 0 and: the light without shadows; a 1024 x 1024 shadow map; no lights.
-  std::unique_ptr<ProjectorRenderer> renderer_without_shadows, renderer_small_shadow_map, renderer_without_lights;
+  ResolvedAppearance appearance;
+  std::unique_ptr<ProjectorRenderer> renderers[static_cast<int>(Variant::kCount)];
   PinholeCamera camera;
   Rigid3d pose;
   ImageF weights;
+
+  ProjectorRenderer& Renderer(Variant variant) {
+    std::unique_ptr<ProjectorRenderer>& renderer = renderers[static_cast<int>(variant)];
+    if (renderer) return *renderer;
+    ResolvedAppearance variant_appearance = appearance;
+    RendererOptions options;
+    if (variant != Variant::kKeptPart) options.cached_views = 0;
+    if (variant == Variant::kWithoutShadows) {
+      for (VirtualLight& light : variant_appearance.lights) light.shadows = false;
+    }
+    if (variant == Variant::kShadowMap1024) options.shadow_map_size = 1024;
+    if (variant == Variant::kWithoutLights) variant_appearance.lights.clear();
+    renderer = std::make_unique<ProjectorRenderer>(meshes, std::vector<double>{0.8}, variant_appearance, options);
+    return *renderer;
+  }
 };
 
 PalaceRig& Rig(int width) {
@@ -48,24 +72,7 @@ PalaceRig& Rig(int width) {
     rig = std::make_unique<PalaceRig>();
     rig->project = ReadProject(SL_SOURCE_DIR "/examples/palace_3proj.json");
     rig->meshes.push_back(MakePalace());
-    const ResolvedAppearance appearance = ResolveAppearance(rig->project, {rig->meshes[0].material_names});
-    rig->renderer = std::make_unique<ProjectorRenderer>(rig->meshes, std::vector<double>{0.8}, appearance);
-    RendererOptions without_parts;
-    without_parts.cached_views = 0;
-    rig->renderer_without_parts =
-        std::make_unique<ProjectorRenderer>(rig->meshes, std::vector<double>{0.8}, appearance, without_parts);
-    ResolvedAppearance without_shadows = appearance;
-    for (VirtualLight& light : without_shadows.lights) light.shadows = false;
-    rig->renderer_without_shadows =
-        std::make_unique<ProjectorRenderer>(rig->meshes, std::vector<double>{0.8}, without_shadows, without_parts);
-    RendererOptions small_shadow_map = without_parts;
-    small_shadow_map.shadow_map_size = 1024;
-    rig->renderer_small_shadow_map =
-        std::make_unique<ProjectorRenderer>(rig->meshes, std::vector<double>{0.8}, appearance, small_shadow_map);
-    ResolvedAppearance without_lights = appearance;
-    without_lights.lights.clear();
-    rig->renderer_without_lights =
-        std::make_unique<ProjectorRenderer>(rig->meshes, std::vector<double>{0.8}, without_lights, without_parts);
+    rig->appearance = ResolveAppearance(rig->project, {rig->meshes[0].material_names});
   }
   if (current != width) {
     Projector projector = rig->project.projectors[0];
@@ -97,9 +104,9 @@ FrameOptions FrameOptionsFor(const PalaceRig& rig) {
 void BM_PalaceBareTexturedRender(benchmark::State& state) {
   PalaceRig& rig = Rig(static_cast<int>(state.range(0)));
   ImageF albedo;
-  rig.renderer->RenderAlbedo(rig.camera, rig.pose, &albedo);  // warm-up: shaders compiled, targets made
+  rig.Renderer(Variant::kKeptPart).RenderAlbedo(rig.camera, rig.pose, &albedo);  // warm-up: shaders compiled, targets made
   for (auto _ : state) {
-    rig.renderer->RenderAlbedo(rig.camera, rig.pose, &albedo);
+    rig.Renderer(Variant::kKeptPart).RenderAlbedo(rig.camera, rig.pose, &albedo);
     benchmark::DoNotOptimize(albedo.data());
   }
   state.counters["fps"] = benchmark::Counter(1, benchmark::Counter::kIsIterationInvariantRate);
@@ -122,26 +129,26 @@ void MovingViewerFrames(benchmark::State& state, const PalaceRig& rig, Projector
 
 void BM_PalaceFullFramePass(benchmark::State& state) {
   PalaceRig& rig = Rig(static_cast<int>(state.range(0)));
-  MovingViewerFrames(state, rig, *rig.renderer);
+  MovingViewerFrames(state, rig, rig.Renderer(Variant::kKeptPart));
 }
 BENCHMARK(BM_PalaceFullFramePass)->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseRealTime()->ComputeStatistics("min", Min);
 
 void BM_PalaceFullFramePassWithoutKeptPart(benchmark::State& state) {
   PalaceRig& rig = Rig(static_cast<int>(state.range(0)));
-  MovingViewerFrames(state, rig, *rig.renderer_without_parts);
+  MovingViewerFrames(state, rig, rig.Renderer(Variant::kFromScratch));
 }
 BENCHMARK(BM_PalaceFullFramePassWithoutKeptPart)->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseRealTime()->ComputeStatistics("min", Min);
 
 // Frames shaded from scratch by one of the rig's variant renderers (the viewer moving).
-void BM_PalaceFromScratch(benchmark::State& state, std::unique_ptr<ProjectorRenderer> PalaceRig::*renderer) {
+void BM_PalaceFromScratch(benchmark::State& state, Variant variant) {
   PalaceRig& rig = Rig(static_cast<int>(state.range(0)));
-  MovingViewerFrames(state, rig, *(rig.*renderer));
+  MovingViewerFrames(state, rig, rig.Renderer(variant));
 }
-BENCHMARK_CAPTURE(BM_PalaceFromScratch, without_shadows, &PalaceRig::renderer_without_shadows)
+BENCHMARK_CAPTURE(BM_PalaceFromScratch, without_shadows, Variant::kWithoutShadows)
     ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseRealTime()->ComputeStatistics("min", Min);
-BENCHMARK_CAPTURE(BM_PalaceFromScratch, shadow_map_1024, &PalaceRig::renderer_small_shadow_map)
+BENCHMARK_CAPTURE(BM_PalaceFromScratch, shadow_map_1024, Variant::kShadowMap1024)
     ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseRealTime()->ComputeStatistics("min", Min);
-BENCHMARK_CAPTURE(BM_PalaceFromScratch, without_lights, &PalaceRig::renderer_without_lights)
+BENCHMARK_CAPTURE(BM_PalaceFromScratch, without_lights, Variant::kWithoutLights)
     ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseRealTime()->ComputeStatistics("min", Min);
 
 // The ratio measured within one loop: each iteration draws a bare frame and a full
@@ -149,20 +156,21 @@ BENCHMARK_CAPTURE(BM_PalaceFromScratch, without_lights, &PalaceRig::renderer_wit
 // whose speed drifts (this VM's does, by 10-30 % over seconds). The iteration time is the
 // full frame's; counters: bare_ms, and ratio = the sum of full frames' times over the sum
 // of bare frames'.
-void BM_PalaceRatioToBare(benchmark::State& state, std::unique_ptr<ProjectorRenderer> PalaceRig::*renderer) {
+void BM_PalaceRatioToBare(benchmark::State& state, Variant variant) {
   PalaceRig& rig = Rig(static_cast<int>(state.range(0)));
-  ProjectorRenderer& full = *(rig.*renderer);
+  ProjectorRenderer& full = rig.Renderer(variant);
+  ProjectorRenderer& bare = rig.Renderer(Variant::kKeptPart);  // as BM_PalaceBareTexturedRender's
   FrameOptions options = FrameOptionsFor(rig);
   ImageF albedo;
   Image16 drive;
-  rig.renderer->RenderAlbedo(rig.camera, rig.pose, &albedo);
+  bare.RenderAlbedo(rig.camera, rig.pose, &albedo);
   full.RenderEncodedFrame(rig.camera, rig.pose, options, 2.0, &drive);
   using Clock = std::chrono::steady_clock;
   double bare_s = 0, full_s = 0;
   int64_t frame = 0;
   for (auto _ : state) {
     const Clock::time_point start = Clock::now();
-    rig.renderer->RenderAlbedo(rig.camera, rig.pose, &albedo);
+    bare.RenderAlbedo(rig.camera, rig.pose, &albedo);
     benchmark::DoNotOptimize(albedo.data());
     const Clock::time_point middle = Clock::now();
     options.viewer_position = MovingViewer(rig, ++frame);
@@ -177,9 +185,9 @@ void BM_PalaceRatioToBare(benchmark::State& state, std::unique_ptr<ProjectorRend
   state.counters["bare_ms"] = 1e3 * bare_s / static_cast<double>(std::max<int64_t>(frame, 1));
   state.counters["ratio"] = bare_s > 0 ? full_s / bare_s : 0.0;
 }
-BENCHMARK_CAPTURE(BM_PalaceRatioToBare, kept_part, &PalaceRig::renderer)
+BENCHMARK_CAPTURE(BM_PalaceRatioToBare, kept_part, Variant::kKeptPart)
     ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime()->ComputeStatistics("min", Min);
-BENCHMARK_CAPTURE(BM_PalaceRatioToBare, from_scratch, &PalaceRig::renderer_without_parts)
+BENCHMARK_CAPTURE(BM_PalaceRatioToBare, from_scratch, Variant::kFromScratch)
     ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime()->ComputeStatistics("min", Min);
 
 // Weights that change every frame (a re-blend): the part is redrawn and kept each time.
@@ -193,7 +201,7 @@ void BM_PalaceFullFramePassNewWeights(benchmark::State& state) {
   for (auto _ : state) {
     weights.at(0, 0) = static_cast<float>(++frame % 2);
     options.viewer_position = MovingViewer(rig, frame);
-    rig.renderer->RenderEncodedFrame(rig.camera, rig.pose, options, 2.0, &drive);
+    rig.Renderer(Variant::kKeptPart).RenderEncodedFrame(rig.camera, rig.pose, options, 2.0, &drive);
     benchmark::DoNotOptimize(drive.data());
   }
   state.counters["fps"] = benchmark::Counter(1, benchmark::Counter::kIsIterationInvariantRate);
@@ -208,8 +216,8 @@ void BM_PalaceFullFramePassTwoStep(benchmark::State& state) {
   int64_t frame = 0;
   for (auto _ : state) {
     options.viewer_position = MovingViewer(rig, ++frame);
-    const ImageF linear = rig.renderer_without_parts->RenderLinearFrame(rig.camera, rig.pose, options);
-    benchmark::DoNotOptimize(rig.renderer_without_parts->EncodeFrame(linear, rig.camera, 2.0, options.response));
+    const ImageF linear = rig.Renderer(Variant::kFromScratch).RenderLinearFrame(rig.camera, rig.pose, options);
+    benchmark::DoNotOptimize(rig.Renderer(Variant::kFromScratch).EncodeFrame(linear, rig.camera, 2.0, options.response));
   }
   state.counters["fps"] = benchmark::Counter(1, benchmark::Counter::kIsIterationInvariantRate);
 }
@@ -222,7 +230,7 @@ void BM_PalaceFramePassWithoutEncoding(benchmark::State& state) {
   int64_t frame = 0;
   for (auto _ : state) {
     options.viewer_position = MovingViewer(rig, ++frame);
-    benchmark::DoNotOptimize(rig.renderer->RenderLinearFrame(rig.camera, rig.pose, options));
+    benchmark::DoNotOptimize(rig.Renderer(Variant::kKeptPart).RenderLinearFrame(rig.camera, rig.pose, options));
   }
   state.counters["fps"] = benchmark::Counter(1, benchmark::Counter::kIsIterationInvariantRate);
 }
