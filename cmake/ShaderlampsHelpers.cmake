@@ -22,6 +22,11 @@ function(sl_apply_common_options target)
   if(SL_ASAN)
     target_compile_options(${target} PRIVATE -fsanitize=address,undefined -fno-omit-frame-pointer)
     target_link_options(${target} PRIVATE -fsanitize=address,undefined)
+    # Eigen allocates with its own aligned malloc under AddressSanitizer, where Debian's
+    # static Ceres (built without it) frees Eigen memory with free(): the templates the
+    # linker merges then mix the two (ASan reports a bad free in Ceres' covariance). glibc's
+    # malloc is 16-byte aligned, all that Eigen needs here.
+    target_compile_definitions(${target} PRIVATE EIGEN_MALLOC_ALREADY_ALIGNED=1)
   endif()
 endfunction()
 
