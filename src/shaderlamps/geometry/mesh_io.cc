@@ -9,6 +9,7 @@
 #include <unordered_map>
 #include <vector>
 #include <filesystem>
+#include <cctype>
 #include <fstream>
 #include <sstream>
 #include <memory>
@@ -241,7 +242,24 @@ void CheckPly(const std::string& path, const std::string& text) {
   }
 }
 
-void CheckDeclaredCounts(const std::string& path, const std::string& ext, uintmax_t file_size) {
+// The format whose declared counts CheckDeclaredCounts checks: PLY or OFF by the file's first
+// bytes, whatever its name (Assimp reads a file by its content when the importer of its
+// extension refuses it: a PLY named .glb reached Assimp's PLY parser unchecked, which then
+// never returned), else by the extension.
+std::string FormatToCheck(const std::string& path, const std::string& ext) {
+  std::ifstream in(path, std::ios::binary);
+  char head[4] = {0, 0, 0, 0};
+  in.read(head, sizeof(head));
+  if (in.gcount() < 4 || !std::isspace(static_cast<unsigned char>(head[3]))) return ext;
+  std::string magic(head, 3);
+  for (char& c : magic) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (magic == "ply") return ".ply";
+  if (magic == "off") return ".off";
+  return ext;
+}
+
+void CheckDeclaredCounts(const std::string& path, uintmax_t file_size) {
+  const std::string ext = FormatToCheck(path, Extension(path));
   if (ext != ".ply" && ext != ".off") return;
   if (ext == ".ply") {
     // Binary PLY layouts are walked in full; files in the gigabytes are not (Assimp's own
@@ -279,7 +297,7 @@ TriangleMesh ImportMesh(const std::string& path, const MeshImportOptions& option
   if (std::filesystem::is_directory(path, ec)) throw FileError(path, "is a directory, expected a mesh file");
   const uintmax_t file_size = std::filesystem::file_size(path, ec);
   if (file_size == 0) throw FileError(path, "is empty, expected a mesh");
-  CheckDeclaredCounts(path, Extension(path), file_size);
+  CheckDeclaredCounts(path, file_size);
 
   Assimp::Importer importer;
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);

@@ -60,6 +60,26 @@ TEST(ImportMesh, ReadsAValidAsciiPlyThroughTheHeaderChecks) {
   EXPECT_NEAR(mesh.SurfaceArea(), 1.0, 1e-6);
 }
 
+// A PLY under another name is checked as a PLY: Assimp reads a file by its content when the
+// importer of its extension refuses it, and its PLY parser did not return on this header
+// (a fuzzer's find: a broken PLY named .glb).
+TEST(ImportMesh, PlyContentIsCheckedWhateverTheName) {
+  const std::string broken = std::string(SL_SOURCE_DIR) + "/tests/data/broken/ply_content_named_glb.glb";
+  try {
+    ImportMesh(broken);
+    ADD_FAILURE() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), broken + ": PLY header has no end_header line in its first 64 KiB");
+  }
+  // A sound PLY under the name still reads (Assimp's choice by content).
+  const std::string path = OutPath("quad_named.glb");
+  WriteFileAtomically(path,
+                      "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
+                      "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n"
+                      "0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3\n");
+  EXPECT_EQ(ImportMesh(path).num_triangles(), 2u);
+}
+
 // Every file in the broken corpus gives an InputError that starts with its path.
 TEST(ImportMesh, BrokenCorpusGivesClearErrors) {
   const std::filesystem::path dir = std::filesystem::path(SL_SOURCE_DIR) / "tests/data/broken";
