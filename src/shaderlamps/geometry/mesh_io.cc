@@ -90,6 +90,15 @@ int PlyScalarSize(const std::string& type) {
   return 0;
 }
 
+// A face whose vertex index list is empty stops the process inside Assimp (an assertion in
+// its triangulation, kept in Debian's build), so it is refused here.
+void CheckFaceNotEmpty(const std::string& path, const std::string& element, const std::string& property,
+                       uint64_t index) {
+  if (element == "face" && (property == "vertex_indices" || property == "vertex_index")) {
+    throw FileError(path, fmt::format("PLY face {} has no vertex indices", index));
+  }
+}
+
 void CheckPly(const std::string& path, const std::string& text) {
   if (text.rfind("ply", 0) != 0 && text.rfind("PLY", 0) != 0) throw FileError(path, "not a PLY file (wrong magic)");
   const size_t header_end = text.find("end_header");
@@ -183,13 +192,15 @@ void CheckPly(const std::string& path, const std::string& text) {
                                           e.name, text.size() - offset));
       }
       for (uint64_t i = 0; i < static_cast<uint64_t>(e.count); ++i) {
-        for (const Property& p : e.properties) {
+        for (size_t k = 0; k < e.properties.size(); ++k) {
+          const Property& p = e.properties[k];
           if (p.count_size == 0) {
             next_number(e.name, i);
             continue;
           }
           const double n = next_number(e.name, i);
           if (!(n >= 0 && n <= 1e6)) throw FileError(path, fmt::format("ASCII PLY list of {} entries in '{}' {}", n, e.name, i));
+          if (n == 0) CheckFaceNotEmpty(path, e.name, e.property_names[k], i);
           for (int k = 0; k < static_cast<int>(n); ++k) next_number(e.name, i);
         }
       }
@@ -222,7 +233,8 @@ void CheckPly(const std::string& path, const std::string& text) {
       continue;
     }
     for (uint64_t i = 0; i < static_cast<uint64_t>(e.count); ++i) {
-      for (const Property& p : e.properties) {
+      for (size_t k = 0; k < e.properties.size(); ++k) {
+        const Property& p = e.properties[k];
         const size_t need = p.count_size > 0 ? p.count_size : p.size;
         if (offset + need > text.size()) {
           throw FileError(path, fmt::format("binary PLY ends inside element '{}' {} (truncated)", e.name, i));
@@ -233,6 +245,7 @@ void CheckPly(const std::string& path, const std::string& text) {
         }
         const uint64_t n = read_count(p.count_size);
         offset += p.count_size;
+        if (n == 0) CheckFaceNotEmpty(path, e.name, e.property_names[k], i);
         if (double(n) * p.size > double(text.size() - offset)) {
           throw FileError(path, fmt::format("binary PLY list in element '{}' {} runs past the end of the file", e.name, i));
         }

@@ -80,6 +80,20 @@ TEST(ImportMesh, PlyContentIsCheckedWhateverTheName) {
   EXPECT_EQ(ImportMesh(path).num_triangles(), 2u);
 }
 
+// A face without vertex indices aborted the process in Assimp's triangulation (an assertion
+// Debian's build keeps; another fuzzer find): the header checks refuse it, ASCII and binary.
+TEST(ImportMesh, PlyFaceWithoutIndicesIsAnError) {
+  const std::string dir = std::string(SL_SOURCE_DIR) + "/tests/data/broken/";
+  for (const auto& [name, face] : {std::pair{"empty_face_ascii.ply", 1}, {"empty_face_binary.ply", 0}}) {
+    try {
+      ImportMesh(dir + name);
+      ADD_FAILURE() << "expected an InputError for " << name;
+    } catch (const InputError& e) {
+      EXPECT_EQ(std::string(e.what()), dir + name + ": PLY face " + std::to_string(face) + " has no vertex indices");
+    }
+  }
+}
+
 // Every file in the broken corpus gives an InputError that starts with its path.
 TEST(ImportMesh, BrokenCorpusGivesClearErrors) {
   const std::filesystem::path dir = std::filesystem::path(SL_SOURCE_DIR) / "tests/data/broken";
