@@ -101,10 +101,6 @@ void CheckFaceNotEmpty(const std::string& path, const std::string& element, cons
 
 void CheckPly(const std::string& path, const std::string& text) {
   if (text.rfind("ply", 0) != 0 && text.rfind("PLY", 0) != 0) throw FileError(path, "not a PLY file (wrong magic)");
-  const size_t header_end = text.find("end_header");
-  if (header_end == std::string::npos || header_end > 64 * 1024) {
-    throw FileError(path, "PLY header has no end_header line in its first 64 KiB");
-  }
   struct Property {
     int size = 0;        // scalar size, or the item size of a list
     int count_size = 0;  // > 0 for a list: the size of its count
@@ -117,21 +113,52 @@ void CheckPly(const std::string& path, const std::string& text) {
   };
   std::vector<Element> elements;
   std::string format, version;
-  std::istringstream lines(text.substr(0, header_end));
-  std::string line;
-  while (std::getline(lines, line)) {
+  // The header line by line, as the PLY specification has it (Assimp's parser is lenient
+  // and crashed on headers with stray lines or an "end_header" run into other text): the
+  // magic line, then format, comment, obj_info, element and property lines up to a line
+  // that is exactly end_header. `offset` ends at the data's first byte.
+  constexpr size_t kMaxHeader = 64 * 1024;
+  size_t offset = 0;
+  bool ended = false;
+  for (int number = 1; !ended; ++number) {
+    const size_t newline = text.find('\n', offset);
+    if (newline == std::string::npos || newline >= kMaxHeader) {
+      throw FileError(path, "PLY header has no end_header line in its first 64 KiB");
+    }
+    std::string line = text.substr(offset, newline - offset);
+    offset = newline + 1;
+    while (!line.empty() && std::isspace(static_cast<unsigned char>(line.back()))) line.pop_back();
+    if (number == 1) {
+      if (line != "ply" && line != "PLY") throw FileError(path, "not a PLY file (its first line is not 'ply')");
+      continue;
+    }
     std::istringstream words(line);
     std::string keyword;
     words >> keyword;
+    if (keyword == "end_header") {
+      std::string rest;
+      if (words >> rest) throw FileError(path, fmt::format("PLY header line {}: text after end_header", number));
+      ended = true;
+      continue;
+    }
+    if (keyword == "comment" || keyword == "obj_info") continue;
+    if (keyword != "format" && keyword != "element" && keyword != "property") {
+      std::string shown;
+      for (char c : keyword.substr(0, 32)) shown += std::isprint(static_cast<unsigned char>(c)) ? c : '?';
+      throw FileError(path, fmt::format("PLY header line {}: '{}' is not a header keyword (expected format, "
+                                        "element, property, comment, obj_info or end_header)",
+                                        number, shown));
+    }
     if (keyword == "format") {
       words >> format >> version;
     } else if (keyword == "element") {
       Element element;
       words >> element.name >> element.count;
-      if (!(element.count >= 0)) throw FileError(path, fmt::format("PLY element '{}' has an invalid count", element.name));
+      if (element.name.empty()) throw FileError(path, fmt::format("PLY header line {}: element without a name", number));
+      if (!(element.count >= 0)) throw FileError(path, fmt::format("PLY header line {}: element '{}' has an invalid count", number, element.name));
       elements.push_back(element);
     } else if (keyword == "property") {
-      if (elements.empty()) throw FileError(path, "PLY property before any element");
+      if (elements.empty()) throw FileError(path, fmt::format("PLY header line {}: property before any element", number));
       std::string type;
       words >> type;
       Property property;
@@ -141,12 +168,13 @@ void CheckPly(const std::string& path, const std::string& text) {
         words >> count_type >> item_type >> name;
         property.count_size = PlyScalarSize(count_type);
         property.size = PlyScalarSize(item_type);
-        if (property.count_size == 0 || property.size == 0) throw FileError(path, "PLY list property with an unknown type");
+        if (property.count_size == 0 || property.size == 0) throw FileError(path, fmt::format("PLY header line {}: list property with an unknown type", number));
       } else {
         words >> name;
         property.size = PlyScalarSize(type);
-        if (property.size == 0) throw FileError(path, fmt::format("PLY property of unknown type '{}'", type));
+        if (property.size == 0) throw FileError(path, fmt::format("PLY header line {}: property of unknown type '{}'", number, type));
       }
+      if (name.empty()) throw FileError(path, fmt::format("PLY header line {}: property without a name", number));
       elements.back().properties.push_back(property);
       elements.back().property_names.push_back(name);
     }
@@ -169,8 +197,6 @@ void CheckPly(const std::string& path, const std::string& text) {
     has_vertices = has_vertices || e.count > 0;
   }
   if (!has_vertices) throw FileError(path, "PLY file declares no vertices");
-  size_t offset = text.find('\n', header_end);
-  offset = offset == std::string::npos ? text.size() : offset + 1;
   if (format == "ascii") {
     // Walk the data: every scalar one number, every list a count and that many numbers.
     std::istringstream data(text.substr(offset));

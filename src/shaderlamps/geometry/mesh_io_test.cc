@@ -69,7 +69,7 @@ TEST(ImportMesh, PlyContentIsCheckedWhateverTheName) {
     ImportMesh(broken);
     ADD_FAILURE() << "expected an InputError";
   } catch (const InputError& e) {
-    EXPECT_EQ(std::string(e.what()), broken + ": PLY header has no end_header line in its first 64 KiB");
+    EXPECT_EQ(std::string(e.what()), broken + ": PLY header line 4: property of unknown type 'ft'");
   }
   // A sound PLY under the name still reads (Assimp's choice by content).
   const std::string path = OutPath("quad_named.glb");
@@ -78,6 +78,26 @@ TEST(ImportMesh, PlyContentIsCheckedWhateverTheName) {
                       "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n"
                       "0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3\n");
   EXPECT_EQ(ImportMesh(path).num_triangles(), 2u);
+}
+
+// The header is read as the PLY specification has it: comment and obj_info lines, CRLF line
+// ends and trailing blanks are fine; a line with no header keyword (Assimp crashed on one,
+// a fuzzer's find) is an error naming the line.
+TEST(ImportMesh, PlyHeaderFollowsTheSpecification) {
+  const std::string path = OutPath("crlf.ply");
+  WriteFileAtomically(path,
+                      "ply\r\nformat ascii 1.0 \r\ncomment made by hand\r\nobj_info a unit quad\r\nelement vertex 4\r\n"
+                      "property float x\r\nproperty float y\r\nproperty float z\r\nelement face 1\r\n"
+                      "property list uchar int vertex_indices\r\nend_header\r\n0 0 0\r\n1 0 0\r\n1 1 0\r\n0 1 0\r\n4 0 1 2 3\r\n");
+  EXPECT_EQ(ImportMesh(path).num_triangles(), 2u);
+  const std::string broken = std::string(SL_SOURCE_DIR) + "/tests/data/broken/stray_header_line.ply";
+  try {
+    ImportMesh(broken);
+    ADD_FAILURE() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), broken + ": PLY header line 7: 'el?ment' is not a header keyword (expected "
+                                              "format, element, property, comment, obj_info or end_header)");
+  }
 }
 
 // A face without vertex indices aborted the process in Assimp's triangulation (an assertion
