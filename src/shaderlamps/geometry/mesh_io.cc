@@ -128,6 +128,14 @@ void CheckPly(const std::string& path, const std::string& text) {
     std::string line = text.substr(offset, newline - offset);
     offset = newline + 1;
     while (!line.empty() && std::isspace(static_cast<unsigned char>(line.back()))) line.pop_back();
+    // Header text only: Assimp's parser reads a NUL as the end of a word and found an
+    // element count of 11 billion in a name that held one.
+    for (char c : line) {
+      const auto byte = static_cast<unsigned char>(c);
+      if ((byte < 0x20 && c != '\t') || byte == 0x7f) {
+        throw FileError(path, fmt::format("PLY header line {}: control character 0x{:02x}, expected text", number, byte));
+      }
+    }
     if (number == 1) {
       if (line != "ply" && line != "PLY") throw FileError(path, "not a PLY file (its first line is not 'ply')");
       continue;
@@ -227,7 +235,7 @@ void CheckPly(const std::string& path, const std::string& text) {
           const double n = next_number(e.name, i);
           if (!(n >= 0 && n <= 1e6)) throw FileError(path, fmt::format("ASCII PLY list of {} entries in '{}' {}", n, e.name, i));
           if (n == 0) CheckFaceNotEmpty(path, e.name, e.property_names[k], i);
-          for (int k = 0; k < static_cast<int>(n); ++k) next_number(e.name, i);
+          for (int j = 0; j < static_cast<int>(n); ++j) next_number(e.name, i);
         }
       }
     }

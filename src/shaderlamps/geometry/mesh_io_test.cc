@@ -98,6 +98,14 @@ TEST(ImportMesh, PlyHeaderFollowsTheSpecification) {
     EXPECT_EQ(std::string(e.what()), broken + ": PLY header line 7: 'el?ment' is not a header keyword (expected "
                                               "format, element, property, comment, obj_info or end_header)");
   }
+  // A NUL inside an element's name: Assimp's parser took a count of 11 billion from it.
+  const std::string nul = std::string(SL_SOURCE_DIR) + "/tests/data/broken/nul_in_header.ply";
+  try {
+    ImportMesh(nul);
+    ADD_FAILURE() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), nul + ": PLY header line 7: control character 0x00, expected text");
+  }
 }
 
 // A face without vertex indices aborted the process in Assimp's triangulation (an assertion
