@@ -15,11 +15,17 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)
 # Windows with an OpenGL context (render/gl_window.h), the live show's output.
 pkg_check_modules(GLFW REQUIRED IMPORTED_TARGET glfw3)
+# gl_window.cc asks GLFW for its X11 display and window (glfw3native.h), whose header includes
+# Xlib's and XRandR's: Debian's libglfw3-dev does not pull libxrandr-dev in.
+find_package(X11 REQUIRED)
+if(NOT X11_Xrandr_FOUND)
+  message(FATAL_ERROR "X11/extensions/Xrandr.h not found (GLFW's native X11 header needs it): "
+                      "run scripts/install-deps, or install libxrandr-dev")
+endif()
 
 if(SL_BUILD_TESTS)
   find_package(GTest REQUIRED)
-  # The window tests read what an X server shows (Xlib) and run under Xvfb.
-  find_package(X11 REQUIRED)
+  # The window tests read what an X server shows (Xlib, found above) and run under Xvfb.
   find_program(SL_XVFB_RUN xvfb-run REQUIRED)
 endif()
 if(SL_BUILD_BENCH)
