@@ -1,5 +1,6 @@
 #include "shaderlamps/geometry/mesh_io.h"
 
+#include <cmath>
 #include <filesystem>
 
 #include <gtest/gtest.h>
@@ -119,6 +120,38 @@ TEST(ImportMesh, PlyFaceWithoutIndicesIsAnError) {
     } catch (const InputError& e) {
       EXPECT_EQ(std::string(e.what()), dir + name + ": PLY face " + std::to_string(face) + " has no vertex indices");
     }
+  }
+}
+
+// The same unit tetrahedron (0,0,0), (1,0,0), (0,1,0), (0,0,1), its faces outward, written in
+// every format ImportMesh reads by a program other than ours (tests/data/valid/make_tetrahedra.py,
+// Python's standard library): each reader keeps the triangles, the positions and the
+// winding (signed volume +1/6, which RepairMesh then leaves as it is).
+TEST(ImportMesh, ReadsTheSameTetrahedronInEveryFormat) {
+  const std::filesystem::path dir = std::filesystem::path(SL_SOURCE_DIR) / "tests/data/valid";
+  for (const char* name : {"tetrahedron_ascii.ply", "tetrahedron_binary.ply", "tetrahedron.obj",
+                           "tetrahedron_ascii.stl", "tetrahedron_binary.stl", "tetrahedron.off",
+                           "tetrahedron.gltf", "tetrahedron.glb"}) {
+    SCOPED_TRACE(name);
+    TriangleMesh mesh = ImportMesh((dir / name).string());
+    ASSERT_EQ(mesh.num_triangles(), 4u);
+    double signed_volume = 0.0;
+    for (const auto& t : mesh.triangles) {
+      signed_volume += mesh.positions[t[0]].cast<double>().dot(
+                           mesh.positions[t[1]].cast<double>().cross(mesh.positions[t[2]].cast<double>())) /
+                       6.0;
+    }
+    EXPECT_NEAR(signed_volume, 1.0 / 6.0, 1e-7);
+    EXPECT_NEAR(mesh.SurfaceArea(), 1.5 + std::sqrt(3.0) / 2.0, 1e-6);
+    EXPECT_LT(mesh.Bounds().min().norm(), 1e-7);
+    EXPECT_LT((mesh.Bounds().max() - Vec3d(1, 1, 1)).norm(), 1e-7);
+    const MeshTopology topology = AnalyzeTopology(mesh);
+    EXPECT_EQ(topology.num_welded_vertices, 4u);
+    EXPECT_EQ(topology.num_closed_components, 1u);
+    EXPECT_EQ(topology.num_boundary_edges, 0u);
+    const MeshRepairReport report = RepairMesh(&mesh);
+    EXPECT_EQ(report.flipped_triangles, 0u);
+    EXPECT_EQ(report.closed_components_turned_outward, 0u);
   }
 }
 

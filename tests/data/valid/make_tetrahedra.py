@@ -1,0 +1,103 @@
+#!/usr/bin/env python3
+"""Writes the unit tetrahedron (0,0,0), (1,0,0), (0,1,0), (0,0,1), faces outward, in every
+mesh format shaderlamps reads, with nothing but Python's standard library: an importer test
+(geometry/mesh_io_test.cc) reads files written by a program other than ours, and scripts/fuzz
+starts its mesh target from them. Run from this folder; the output is committed."""
+import base64
+import json
+import struct
+
+POSITIONS = [(0, 0, 0), (1, 0, 0), (0, 1, 0), (0, 0, 1)]
+TRIANGLES = [(0, 2, 1), (0, 1, 3), (0, 3, 2), (1, 2, 3)]  # counter-clockwise seen from outside
+
+
+def face_normal(t):
+    a, b, c = (POSITIONS[i] for i in t)
+    u = [b[k] - a[k] for k in range(3)]
+    v = [c[k] - a[k] for k in range(3)]
+    n = (u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0])
+    length = sum(x * x for x in n) ** 0.5
+    return tuple(x / length for x in n)
+
+
+def write_text(name, text):
+    with open(name, "w", newline="\n") as f:
+        f.write(text)
+
+
+def write_bytes(name, data):
+    with open(name, "wb") as f:
+        f.write(data)
+
+
+def ply_header(encoding):
+    return ("ply\nformat %s 1.0\ncomment a unit tetrahedron\nelement vertex 4\n"
+            "property float x\nproperty float y\nproperty float z\nelement face 4\n"
+            "property list uchar int vertex_indices\nend_header\n" % encoding)
+
+
+def gltf_document(buffer, uri):
+    positions_size = 4 * 12
+    buffer_entry = {"byteLength": len(buffer)}
+    if uri is not None:
+        buffer_entry["uri"] = uri
+    return {
+        "asset": {"version": "2.0", "generator": "tests/data/valid/make_tetrahedra.py"},
+        "scene": 0,
+        "scenes": [{"nodes": [0]}],
+        "nodes": [{"mesh": 0, "name": "tetrahedron"}],
+        "meshes": [{"primitives": [{"attributes": {"POSITION": 0}, "indices": 1, "material": 0}]}],
+        "materials": [{"name": "white", "pbrMetallicRoughness": {"baseColorFactor": [1, 1, 1, 1]}}],
+        "buffers": [buffer_entry],
+        "bufferViews": [
+            {"buffer": 0, "byteOffset": 0, "byteLength": positions_size, "target": 34962},
+            {"buffer": 0, "byteOffset": positions_size, "byteLength": 24, "target": 34963},
+        ],
+        "accessors": [
+            {"bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3",
+             "min": [0, 0, 0], "max": [1, 1, 1]},
+            {"bufferView": 1, "componentType": 5123, "count": 12, "type": "SCALAR"},
+        ],
+    }
+
+
+def main():
+    write_text("tetrahedron.obj", "# a unit tetrahedron\n" +
+               "".join("v %g %g %g\n" % p for p in POSITIONS) +
+               "".join("f %d %d %d\n" % (a + 1, b + 1, c + 1) for a, b, c in TRIANGLES))
+    write_text("tetrahedron.off", "OFF\n4 4 0\n" + "".join("%g %g %g\n" % p for p in POSITIONS) +
+               "".join("3 %d %d %d\n" % t for t in TRIANGLES))
+    write_text("tetrahedron_ascii.ply", ply_header("ascii") +
+               "".join("%g %g %g\n" % p for p in POSITIONS) +
+               "".join("3 %d %d %d\n" % t for t in TRIANGLES))
+    write_bytes("tetrahedron_binary.ply", ply_header("binary_little_endian").encode() +
+                b"".join(struct.pack("<3f", *p) for p in POSITIONS) +
+                b"".join(struct.pack("<B3i", 3, *t) for t in TRIANGLES))
+
+    stl = "solid tetrahedron\n"
+    for t in TRIANGLES:
+        stl += " facet normal %g %g %g\n  outer loop\n" % face_normal(t)
+        stl += "".join("   vertex %g %g %g\n" % POSITIONS[i] for i in t)
+        stl += "  endloop\n endfacet\n"
+    write_text("tetrahedron_ascii.stl", stl + "endsolid tetrahedron\n")
+    binary_stl = b"a unit tetrahedron".ljust(80, b" ") + struct.pack("<I", len(TRIANGLES))
+    for t in TRIANGLES:
+        binary_stl += struct.pack("<3f", *face_normal(t))
+        binary_stl += b"".join(struct.pack("<3f", *POSITIONS[i]) for i in t) + b"\0\0"
+    write_bytes("tetrahedron_binary.stl", binary_stl)
+
+    buffer = (b"".join(struct.pack("<3f", *p) for p in POSITIONS) +
+              struct.pack("<12H", *[i for t in TRIANGLES for i in t]))
+    uri = "data:application/octet-stream;base64," + base64.b64encode(buffer).decode()
+    write_text("tetrahedron.gltf", json.dumps(gltf_document(buffer, uri), indent=1) + "\n")
+    # GLB: a 12-byte header, then a JSON chunk and a BIN chunk, each padded to 4 bytes.
+    json_chunk = json.dumps(gltf_document(buffer, None)).encode()
+    json_chunk += b" " * (-len(json_chunk) % 4)
+    bin_chunk = buffer + b"\0" * (-len(buffer) % 4)
+    body = (struct.pack("<II", len(json_chunk), 0x4E4F534A) + json_chunk +
+            struct.pack("<II", len(bin_chunk), 0x004E4942) + bin_chunk)
+    write_bytes("tetrahedron.glb", struct.pack("<III", 0x46546C67, 2, 12 + len(body)) + body)
+
+
+if __name__ == "__main__":
+    main()
