@@ -355,6 +355,12 @@ TriangleMesh ImportMesh(const std::string& path, const MeshImportOptions& option
     std::string reason = importer.GetErrorString();
     if (reason.find("bad_alloc") != std::string::npos) {
       reason = "it declares more data than can be allocated (absurd element count?)";
+    } else if (reason.rfind("No suitable reader found", 0) == 0) {
+      // Assimp's own text repeats the path; say what was expected instead.
+      reason = fmt::format("no importer reads it, by its extension '{}' or its content; expected a mesh "
+                           "(.ply, .obj, .stl, .off, .gltf, .glb, .fbx, .dae, .3ds or another format "
+                           "Assimp reads)",
+                           Extension(path));
     }
     throw FileError(path, "cannot read mesh: " + reason);
   }

@@ -155,6 +155,22 @@ TEST(ImportMesh, ReadsTheSameTetrahedronInEveryFormat) {
   }
 }
 
+// A file no Assimp importer takes, by name or content, says what was expected (Assimp's own
+// text names the path a second time and no format).
+TEST(ImportMesh, UnknownFormatSaysWhatWasExpected) {
+  const std::string path = OutPath("notes.xyz123");
+  WriteFileAtomically(path, "not a mesh\n");
+  try {
+    ImportMesh(path);
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              path + ": cannot read mesh: no importer reads it, by its extension '.xyz123' or its content; "
+                     "expected a mesh (.ply, .obj, .stl, .off, .gltf, .glb, .fbx, .dae, .3ds or another "
+                     "format Assimp reads)");
+  }
+}
+
 // Every file in the broken corpus gives an InputError that starts with its path.
 TEST(ImportMesh, BrokenCorpusGivesClearErrors) {
   const std::filesystem::path dir = std::filesystem::path(SL_SOURCE_DIR) / "tests/data/broken";
