@@ -4,4 +4,5 @@ sl_add_module(
   DEPS shaderlamps_core
   PRIVATE_DEPS PNG::PNG OpenEXR::OpenEXR
   TESTS color_test.cc image_io_test.cc metrics_test.cc procedural_texture_test.cc
+        texture_sampling_test.cc
 )

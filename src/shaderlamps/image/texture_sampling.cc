@@ -1,6 +1,5 @@
 #include "shaderlamps/image/texture_sampling.h"
 
-#include <algorithm>
 #include <cmath>
 
 namespace shaderlamps {
@@ -15,7 +14,7 @@ std::array<double, 3> SampleTextureBilinear(const ImageF& texture, double u, dou
   const int y0 = wrap(long(fy), h), y1 = wrap(long(fy) + 1, h);
   std::array<double, 3> result;
   for (int c = 0; c < 3; ++c) {
-    const int cc = std::min(c, texture.channels() - 1);
+    const int cc = texture.channels() < 3 ? 0 : c;  // gray, or gray + alpha: the gray
     const double top = texture.at(x0, y0, cc) * (1 - tx) + texture.at(x1, y0, cc) * tx;
     const double bottom = texture.at(x0, y1, cc) * (1 - tx) + texture.at(x1, y1, cc) * tx;
     result[c] = top * (1 - ty) + bottom * ty;

@@ -10,7 +10,8 @@
 
 namespace shaderlamps {
 
-// The first three channels at (u, v) (a 1- or 2-channel texture repeats its first channel).
+// The first three channels at (u, v). A gray (1-channel) or gray + alpha (2-channel) texture
+// gives its gray in all three; alpha is never an albedo.
 std::array<double, 3> SampleTextureBilinear(const ImageF& texture, double u, double v);
 
 }  // namespace shaderlamps

@@ -102,6 +102,18 @@ GlTexture MakeTarget(GLenum internal_format, int width, int height) {
   return texture;
 }
 
+// A material's texture as the shaders read it: rgb the albedo factor. A gray (1-channel) or
+// gray + alpha (2-channel) image gives its gray in all three, as SampleTextureBilinear does
+// on the CPU (GL alone would give gray in red and 0 in green and blue, or alpha in green).
+GlTexture UploadAlbedoTexture(const ImageF& image) {
+  GlTexture texture = UploadTexture(image, GL_RGBA32F, true, true);
+  if (image.channels() < 3) {
+    const GLint gray[4] = {GL_RED, GL_RED, GL_RED, GL_ONE};
+    glTextureParameteriv(texture.id(), GL_TEXTURE_SWIZZLE_RGBA, gray);
+  }
+  return texture;
+}
+
 // Reads a 4-channel texture back with row 0 = top, the first `channels` of each pixel: the
 // one place images are flipped from GL's order. `format` and `type` are the texture's own
 // layout (GL_RGBA or GL_RGBA_INTEGER and the texel type), so the driver copies without
@@ -425,7 +437,7 @@ ProjectorRenderer::ProjectorRenderer(const std::vector<TriangleMesh>& meshes, co
     std::vector<GlTexture> mesh_textures;
     for (const ResolvedMaterial& material : impl_->appearance.materials[m]) {
       mesh_materials.push_back(&material);
-      mesh_textures.push_back(material.texture ? UploadTexture(*material.texture, GL_RGBA32F, true, true) : GlTexture());
+      mesh_textures.push_back(material.texture ? UploadAlbedoTexture(*material.texture) : GlTexture());
     }
     impl_->materials.push_back(mesh_materials);
     impl_->textures.push_back(std::move(mesh_textures));

@@ -306,6 +306,53 @@ TEST(ProjectorRenderer, EncodedFrameOnTheGpuEqualsTheTwoStepPath) {
   EXPECT_LE(worst, 2);  // of 65535: the float target vs the uploaded RGB32F copy
 }
 
+// A gray (1-channel) or gray + alpha (2-channel) texture, as a grayscale PNG gives, shades
+// as its gray in every channel: the frames equal those of the same gray stored as rgb (the
+// rgb path is the one checked against the CPU reference above). GL alone gives gray in red
+// and 0 in green and blue, or alpha in green.
+TEST(ProjectorRenderer, GrayTexturesShadeAsTheirGrayInEveryChannel) {
+  Context();
+  const auto scene = LoadScene("palace_3proj.json");
+  // Each texture's red channel, stored with 1, 2 (alpha a ramp that must not show) or 3
+  // channels.
+  auto with_gray_textures = [&](int channels) {
+    ResolvedAppearance appearance = scene->appearance;
+    for (auto& materials : appearance.materials) {
+      for (ResolvedMaterial& material : materials) {
+        if (!material.texture) continue;
+        const ImageF& rgb = *material.texture;
+        auto gray = std::make_shared<ImageF>(rgb.width(), rgb.height(), channels);
+        for (int y = 0; y < rgb.height(); ++y) {
+          for (int x = 0; x < rgb.width(); ++x) {
+            for (int c = 0; c < channels; ++c) {
+              gray->at(x, y, c) = (channels == 2 && c == 1) ? float(x) / rgb.width() : rgb.at(x, y, 0);
+            }
+          }
+        }
+        material.texture = gray;
+      }
+    }
+    return appearance;
+  };
+  const FrameOptions options = ViewerFrameOptions(*scene);
+  auto frame = [&](const ResolvedAppearance& appearance) {
+    ProjectorRenderer renderer(scene->meshes, scene->reflectance, appearance);
+    return renderer.RenderLinearFrame(scene->camera, scene->proj_from_world, options);
+  };
+  const ImageF expected = frame(with_gray_textures(3));
+  double peak = 0;
+  for (float v : expected.values()) peak = std::max<double>(peak, v);
+  ASSERT_GT(peak, 0.05);
+  for (int channels : {1, 2}) {
+    const ImageF actual = frame(with_gray_textures(channels));
+    double worst = 0;
+    for (size_t i = 0; i < expected.values().size(); ++i) {
+      worst = std::max<double>(worst, std::abs(actual.values()[i] - expected.values()[i]));
+    }
+    EXPECT_LT(worst, 1e-6 * peak) << channels << " channels";
+  }
+}
+
 // Frames drawn with a kept view-independent part equal frames shaded from scratch (a
 // renderer keeping none), through a moving viewer, weights changed in place, a new theta_max,
 // two projector views taking turns in one slot, a distorted lens with a LUT response, and
