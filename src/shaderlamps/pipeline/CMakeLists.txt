@@ -20,5 +20,5 @@ sl_add_module(
           simulate_job.cc svg_plot.cc ${SL_EMBEDDED_EXAMPLES}
   DEPS shaderlamps_simulate shaderlamps_render shaderlamps_shading shaderlamps_blending shaderlamps_calibration
        shaderlamps_scene shaderlamps_geometry shaderlamps_image shaderlamps_core
-  TESTS blend_job_test.cc render_job_test.cc simulate_job_test.cc svg_plot_test.cc
+  TESTS blend_job_test.cc physical_scene_test.cc render_job_test.cc simulate_job_test.cc svg_plot_test.cc
 )

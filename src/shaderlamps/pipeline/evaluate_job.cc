@@ -92,9 +92,7 @@ ProjectEvaluation RunEvaluateJob(Project project, const EvaluateOptions& options
   timer.Restart();
   const std::vector<PinholeCamera> cameras = ProjectorCameras(project);
   const std::vector<Rigid3d> poses = ProjectorPoses(project);
-  std::vector<std::vector<std::string>> groups;
-  for (const TriangleMesh& mesh : scene.meshes) groups.push_back(mesh.material_names);
-  const ResolvedAppearance appearance = ResolveAppearance(project, groups);
+  const ResolvedAppearance appearance = ResolveSceneAppearance(project, scene);
   HeadlessGlContext context;
   ProjectorRenderer renderer(scene.meshes, scene.reflectance, appearance);
   std::vector<Coverage> coverages;

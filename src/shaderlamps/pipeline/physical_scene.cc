@@ -3,9 +3,9 @@
 #include <fmt/format.h>
 
 #include "shaderlamps/core/error.h"
+#include "shaderlamps/core/logging.h"
 #include "shaderlamps/geometry/builtin_objects.h"
 #include "shaderlamps/geometry/mesh_repair.h"
-#include "shaderlamps/shading/appearance.h"
 
 namespace shaderlamps {
 
@@ -24,12 +24,36 @@ PhysicalScene BuildPhysicalScene(const Project& project) {
     scene.bounds.extend(mesh.Bounds());
     scene.caster->AddMesh(mesh);
     scene.reflectance.push_back(object.reflectance);
-    scene.reflectance_textures.push_back(
-        object.reflectance_texture.empty() ? nullptr : LoadTexture(project, object.reflectance_texture));
+    std::shared_ptr<const ImageF> reflectance_texture;
+    if (!object.reflectance_texture.empty()) {
+      reflectance_texture = LoadTexture(project, object.reflectance_texture);
+      if (!mesh.has_uvs()) {
+        LogWarning("object '{}' has no texture coordinates: its reflectance_texture '{}' is ignored", object.name,
+                   object.reflectance_texture);
+        reflectance_texture = nullptr;
+      }
+    }
+    scene.reflectance_textures.push_back(std::move(reflectance_texture));
     scene.meshes.push_back(std::move(mesh));
   }
   scene.caster->Commit();
   return scene;
+}
+
+ResolvedAppearance ResolveSceneAppearance(const Project& project, const PhysicalScene& scene) {
+  std::vector<std::vector<std::string>> groups;
+  for (const TriangleMesh& mesh : scene.meshes) groups.push_back(mesh.material_names);
+  ResolvedAppearance appearance = ResolveAppearance(project, groups);
+  for (size_t m = 0; m < scene.meshes.size(); ++m) {
+    if (scene.meshes[m].has_uvs()) continue;
+    for (ResolvedMaterial& material : appearance.materials[m]) {
+      if (material.texture == nullptr) continue;
+      LogWarning("object '{}' has no texture coordinates: the texture of its material '{}' is ignored",
+                 project.objects[m].name, material.group);
+      material.texture = nullptr;
+    }
+  }
+  return appearance;
 }
 
 SimulationScene ToSimulationScene(const PhysicalScene& scene) {

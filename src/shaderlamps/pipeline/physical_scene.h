@@ -10,6 +10,7 @@
 #include "shaderlamps/blending/blend.h"
 #include "shaderlamps/geometry/ray_caster.h"
 #include "shaderlamps/scene/project.h"
+#include "shaderlamps/shading/appearance.h"
 #include "shaderlamps/simulate/simulator.h"
 
 namespace shaderlamps {
@@ -22,8 +23,15 @@ struct PhysicalScene {
   Box3d bounds;
 };
 
-// Loads and places every object. Throws InputError for unreadable meshes or textures.
+// Loads and places every object. Throws InputError for unreadable meshes or textures. A
+// reflectance texture on a mesh without texture coordinates is dropped with a warning.
 PhysicalScene BuildPhysicalScene(const Project& project);
+
+// The project's appearance for the scene's meshes: ResolveAppearance with each mesh's
+// material groups. A texture on a mesh without texture coordinates (an STL file, say) is
+// dropped with a warning naming the object and the group, so that the renderer, the CPU
+// reference and the digital twin all shade that group with the material's colour alone.
+ResolvedAppearance ResolveSceneAppearance(const Project& project, const PhysicalScene& scene);
 
 // The scene as the digital twin sees it (true reflectance textures included).
 SimulationScene ToSimulationScene(const PhysicalScene& scene);

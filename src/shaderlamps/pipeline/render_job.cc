@@ -67,9 +67,7 @@ RenderJobReport RunRenderJob(const Project& project, const RenderJobOptions& opt
   const PhysicalScene scene = BuildPhysicalScene(project);
   const std::vector<PinholeCamera> cameras = ProjectorCameras(project);
   const std::vector<Rigid3d> poses = ProjectorPoses(project);
-  std::vector<std::vector<std::string>> groups;
-  for (const TriangleMesh& mesh : scene.meshes) groups.push_back(mesh.material_names);
-  const ResolvedAppearance appearance = ResolveAppearance(project, groups);
+  const ResolvedAppearance appearance = ResolveSceneAppearance(project, scene);
 
   // The output folder first, so that one that cannot be made fails before the work.
   const std::filesystem::path dir = options.out_dir;

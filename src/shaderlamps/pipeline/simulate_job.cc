@@ -91,9 +91,7 @@ SimulateJobReport RunSimulateJob(const Project& project, const SimulateJobOption
     }
   }
   for (size_t p = 0; p < projectors.size(); ++p) projectors[p].frame = &frame_images[p];
-  std::vector<std::vector<std::string>> groups;
-  for (const TriangleMesh& mesh : scene.meshes) groups.push_back(mesh.material_names);
-  const ResolvedAppearance appearance = ResolveAppearance(project, groups);
+  const ResolvedAppearance appearance = ResolveSceneAppearance(project, scene);
 
   std::error_code ec;
   std::filesystem::create_directories(out, ec);

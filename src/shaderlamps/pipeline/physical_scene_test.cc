@@ -1,0 +1,55 @@
+#include "shaderlamps/pipeline/physical_scene.h"
+
+#include <gtest/gtest.h>
+
+#include "shaderlamps/pipeline/example_projects_for_tests.h"
+
+namespace shaderlamps {
+namespace {
+
+// A textured material or a reflectance texture on a mesh without texture coordinates (an STL
+// file) is dropped with a warning naming the object, so that every part of the pipeline shades
+// that object with the material's colour; the same textures on the vase (which has UVs) stay.
+TEST(ResolveSceneAppearance, DropsTexturesOfMeshesWithoutTextureCoordinates) {
+  Project project = SmallExample("vase_2proj.json", 64);
+  ASSERT_EQ(project.objects.size(), 1u);
+  project.objects[0].reflectance_texture = "builtin:plaster";
+  PhysicalObject tetrahedron;
+  tetrahedron.name = "tetrahedron";
+  tetrahedron.mesh_file = std::string(SL_SOURCE_DIR) + "/tests/data/valid/tetrahedron_binary.stl";
+  tetrahedron.reflectance_texture = "builtin:plaster";
+  project.objects.push_back(tetrahedron);
+
+  testing::internal::CaptureStderr();
+  const PhysicalScene scene = BuildPhysicalScene(project);
+  ASSERT_EQ(scene.meshes.size(), 2u);
+  ASSERT_TRUE(scene.meshes[0].has_uvs());
+  ASSERT_FALSE(scene.meshes[1].has_uvs());
+  ASSERT_EQ(scene.meshes[1].material_names.size(), 1u);
+  Material textured;
+  textured.group = scene.meshes[1].material_names[0];
+  textured.texture = "builtin:checker";
+  project.appearance.materials.push_back(textured);
+  const ResolvedAppearance appearance = ResolveSceneAppearance(project, scene);
+  const std::string log = testing::internal::GetCapturedStderr();
+
+  EXPECT_NE(scene.reflectance_textures[0], nullptr);
+  EXPECT_EQ(scene.reflectance_textures[1], nullptr);
+  ASSERT_EQ(appearance.materials.size(), 2u);
+  EXPECT_NE(appearance.materials[0][0].texture, nullptr) << "the vase's glaze keeps its texture";
+  ASSERT_EQ(appearance.materials[1].size(), 1u);
+  EXPECT_EQ(appearance.materials[1][0].texture, nullptr);
+  EXPECT_EQ(appearance.materials[1][0].material.albedo, textured.color);
+  EXPECT_NE(log.find("object 'tetrahedron' has no texture coordinates: its reflectance_texture 'builtin:plaster' "
+                     "is ignored"),
+            std::string::npos)
+      << log;
+  EXPECT_NE(log.find("object 'tetrahedron' has no texture coordinates: the texture of its material '" +
+                     textured.group + "' is ignored"),
+            std::string::npos)
+      << log;
+  EXPECT_EQ(log.find("vase"), std::string::npos) << log;
+}
+
+}  // namespace
+}  // namespace shaderlamps
