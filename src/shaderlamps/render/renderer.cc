@@ -105,8 +105,10 @@ GlTexture MakeTarget(GLenum internal_format, int width, int height) {
 // A material's texture as the shaders read it: rgb the albedo factor. A gray (1-channel) or
 // gray + alpha (2-channel) image gives its gray in all three, as SampleTextureBilinear does
 // on the CPU (GL alone would give gray in red and 0 in green and blue, or alpha in green).
+// Stored as half floats: 11 bits of precision, finer than an 8-bit PNG's steps in linear
+// light, at half the memory of RGBA32F (128 MB for a 4096 x 4096 texture).
 GlTexture UploadAlbedoTexture(const ImageF& image) {
-  GlTexture texture = UploadTexture(image, GL_RGBA32F, true, true);
+  GlTexture texture = UploadTexture(image, GL_RGBA16F, true, true);
   if (image.channels() < 3) {
     const GLint gray[4] = {GL_RED, GL_RED, GL_RED, GL_ONE};
     glTextureParameteriv(texture.id(), GL_TEXTURE_SWIZZLE_RGBA, gray);
