@@ -123,16 +123,23 @@ Image8 EncodeSrgb8(const ImageF& linear, double scale) {
   return EncodeSrgb8(scaled);
 }
 
-ImageF DecodeSrgb8(const Image8& encoded) {
+namespace {
+// sRGB code values of `max_code` full scale to linear; alpha channels linearly.
+template <typename T>
+ImageF DecodeSrgb(const Image<T>& encoded, double max_code) {
   ImageF out(encoded.width(), encoded.height(), encoded.channels());
   const int channels = encoded.channels();
   for (size_t i = 0; i < encoded.values().size(); ++i) {
-    const double v = encoded.values()[i] / 255.0;
+    const double v = encoded.values()[i] / max_code;
     out.values()[i] = static_cast<float>(
         IsAlphaChannel(channels, static_cast<int>(i % channels)) ? v : SrgbToLinear(v));
   }
   return out;
 }
+}  // namespace
+
+ImageF DecodeSrgb8(const Image8& encoded) { return DecodeSrgb(encoded, 255.0); }
+ImageF DecodeSrgb16(const Image16& encoded) { return DecodeSrgb(encoded, 65535.0); }
 
 Image8 RoundTo8Bit(const Image16& image) {
   Image8 out(image.width(), image.height(), image.channels());

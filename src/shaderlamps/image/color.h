@@ -30,6 +30,7 @@ Image8 EncodeSrgb8(const ImageF& linear);
 // The same after scaling the colour channels by `scale` (a preview with a chosen white).
 Image8 EncodeSrgb8(const ImageF& linear, double scale);
 ImageF DecodeSrgb8(const Image8& encoded);
+ImageF DecodeSrgb16(const Image16& encoded);  // 16-bit sRGB code values (a 16-bit PNG)
 
 // Bit depth of code values (no transfer curve). RoundTo8Bit: each 16-bit value to the nearest
 // of the 256 8-bit levels, round(v / 257); WidenTo16Bit: v * 257, what ReadPng16 makes of an

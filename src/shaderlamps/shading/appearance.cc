@@ -16,6 +16,8 @@ std::shared_ptr<const ImageF> LoadTexture(const Project& project, const std::str
   }
   const std::string path = project.Resolve(name);
   if (path.size() > 4 && path.substr(path.size() - 4) == ".exr") return std::make_shared<ImageF>(ReadExr(path));
+  // A 16-bit PNG keeps its 16 bits (smooth gradients stay smooth in linear light).
+  if (ReadPngHeader(path).bit_depth == 16) return std::make_shared<ImageF>(DecodeSrgb16(ReadPng16(path)));
   return std::make_shared<ImageF>(DecodeSrgb8(ReadPng8(path)));
 }
 

@@ -29,7 +29,8 @@ struct ResolvedAppearance {
 };
 
 // A texture named as the project file names them: "builtin:<name>" (a procedural texture of
-// `builtin_size` texels) or an image path relative to the project (EXR is linear, PNG sRGB).
+// `builtin_size` texels) or an image path relative to the project (EXR is linear, PNG sRGB at
+// its own bit depth, 8 or 16).
 // Throws InputError for unreadable files.
 std::shared_ptr<const ImageF> LoadTexture(const Project& project, const std::string& name, int builtin_size = 256);
 
