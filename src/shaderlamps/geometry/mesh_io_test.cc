@@ -1,5 +1,6 @@
 #include "shaderlamps/geometry/mesh_io.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 
@@ -126,15 +127,28 @@ TEST(ImportMesh, PlyFaceWithoutIndicesIsAnError) {
 // The same unit tetrahedron (0,0,0), (1,0,0), (0,1,0), (0,0,1), its faces outward, written in
 // every format ImportMesh reads by a program other than ours (tests/data/valid/make_tetrahedra.py,
 // Python's standard library): each reader keeps the triangles, the positions and the
-// winding (signed volume +1/6, which RepairMesh then leaves as it is).
+// winding (signed volume +1/6, which RepairMesh then leaves as it is), and where the format
+// has texture coordinates, each vertex's, with v = 0 at the image's bottom whatever the
+// file's convention (glTF counts v from the top).
 TEST(ImportMesh, ReadsTheSameTetrahedronInEveryFormat) {
   const std::filesystem::path dir = std::filesystem::path(SL_SOURCE_DIR) / "tests/data/valid";
+  const Vec3f positions[4] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  const Vec2f uvs[4] = {{0.125f, 0.25f}, {0.875f, 0.25f}, {0.125f, 0.75f}, {0.5f, 0.625f}};
   for (const char* name : {"tetrahedron_ascii.ply", "tetrahedron_binary.ply", "tetrahedron.obj",
                            "tetrahedron_ascii.stl", "tetrahedron_binary.stl", "tetrahedron.off",
                            "tetrahedron.gltf", "tetrahedron.glb"}) {
     SCOPED_TRACE(name);
     TriangleMesh mesh = ImportMesh((dir / name).string());
     ASSERT_EQ(mesh.num_triangles(), 4u);
+    const std::string ext = std::filesystem::path(name).extension().string();
+    ASSERT_EQ(mesh.has_uvs(), ext != ".stl" && ext != ".off");
+    for (size_t v = 0; v < mesh.num_vertices() && mesh.has_uvs(); ++v) {
+      const int k = int(std::find_if(positions, positions + 4,
+                                     [&](const Vec3f& p) { return (p - mesh.positions[v]).norm() < 1e-6f; }) -
+                        positions);
+      ASSERT_LT(k, 4) << "vertex " << v;
+      EXPECT_LT((mesh.uvs[v] - uvs[k]).norm(), 1e-6f) << "vertex " << v << ": " << mesh.uvs[v].transpose();
+    }
     double signed_volume = 0.0;
     for (const auto& t : mesh.triangles) {
       signed_volume += mesh.positions[t[0]].cast<double>().dot(

@@ -9,6 +9,9 @@ import struct
 
 POSITIONS = [(0, 0, 0), (1, 0, 0), (0, 1, 0), (0, 0, 1)]
 TRIANGLES = [(0, 2, 1), (0, 1, 3), (0, 3, 2), (1, 2, 3)]  # counter-clockwise seen from outside
+# Texture coordinates per vertex, v = 0 at the image's bottom (OBJ's and PLY's convention;
+# glTF counts v from the top, so it stores 1 - v). STL and OFF have none.
+UVS = [(0.125, 0.25), (0.875, 0.25), (0.125, 0.75), (0.5, 0.625)]
 
 
 def face_normal(t):
@@ -32,8 +35,9 @@ def write_bytes(name, data):
 
 def ply_header(encoding):
     return ("ply\nformat %s 1.0\ncomment a unit tetrahedron\nelement vertex 4\n"
-            "property float x\nproperty float y\nproperty float z\nelement face 4\n"
-            "property list uchar int vertex_indices\nend_header\n" % encoding)
+            "property float x\nproperty float y\nproperty float z\nproperty float s\n"
+            "property float t\nelement face 4\nproperty list uchar int vertex_indices\n"
+            "end_header\n" % encoding)
 
 
 def gltf_document(buffer, uri):
@@ -46,17 +50,20 @@ def gltf_document(buffer, uri):
         "scene": 0,
         "scenes": [{"nodes": [0]}],
         "nodes": [{"mesh": 0, "name": "tetrahedron"}],
-        "meshes": [{"primitives": [{"attributes": {"POSITION": 0}, "indices": 1, "material": 0}]}],
+        "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "TEXCOORD_0": 2}, "indices": 1,
+                                    "material": 0}]}],
         "materials": [{"name": "white", "pbrMetallicRoughness": {"baseColorFactor": [1, 1, 1, 1]}}],
         "buffers": [buffer_entry],
         "bufferViews": [
             {"buffer": 0, "byteOffset": 0, "byteLength": positions_size, "target": 34962},
             {"buffer": 0, "byteOffset": positions_size, "byteLength": 24, "target": 34963},
+            {"buffer": 0, "byteOffset": positions_size + 24, "byteLength": 4 * 8, "target": 34962},
         ],
         "accessors": [
             {"bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3",
              "min": [0, 0, 0], "max": [1, 1, 1]},
             {"bufferView": 1, "componentType": 5123, "count": 12, "type": "SCALAR"},
+            {"bufferView": 2, "componentType": 5126, "count": 4, "type": "VEC2"},
         ],
     }
 
@@ -64,14 +71,16 @@ def gltf_document(buffer, uri):
 def main():
     write_text("tetrahedron.obj", "# a unit tetrahedron\n" +
                "".join("v %g %g %g\n" % p for p in POSITIONS) +
-               "".join("f %d %d %d\n" % (a + 1, b + 1, c + 1) for a, b, c in TRIANGLES))
+               "".join("vt %g %g\n" % uv for uv in UVS) +
+               "".join("f %d/%d %d/%d %d/%d\n" % (a + 1, a + 1, b + 1, b + 1, c + 1, c + 1)
+                       for a, b, c in TRIANGLES))
     write_text("tetrahedron.off", "OFF\n4 4 0\n" + "".join("%g %g %g\n" % p for p in POSITIONS) +
                "".join("3 %d %d %d\n" % t for t in TRIANGLES))
     write_text("tetrahedron_ascii.ply", ply_header("ascii") +
-               "".join("%g %g %g\n" % p for p in POSITIONS) +
+               "".join("%g %g %g %g %g\n" % (p + uv) for p, uv in zip(POSITIONS, UVS)) +
                "".join("3 %d %d %d\n" % t for t in TRIANGLES))
     write_bytes("tetrahedron_binary.ply", ply_header("binary_little_endian").encode() +
-                b"".join(struct.pack("<3f", *p) for p in POSITIONS) +
+                b"".join(struct.pack("<5f", *(p + uv)) for p, uv in zip(POSITIONS, UVS)) +
                 b"".join(struct.pack("<B3i", 3, *t) for t in TRIANGLES))
 
     stl = "solid tetrahedron\n"
@@ -87,7 +96,8 @@ def main():
     write_bytes("tetrahedron_binary.stl", binary_stl)
 
     buffer = (b"".join(struct.pack("<3f", *p) for p in POSITIONS) +
-              struct.pack("<12H", *[i for t in TRIANGLES for i in t]))
+              struct.pack("<12H", *[i for t in TRIANGLES for i in t]) +
+              b"".join(struct.pack("<2f", u, 1 - v) for u, v in UVS))
     uri = "data:application/octet-stream;base64," + base64.b64encode(buffer).decode()
     write_text("tetrahedron.gltf", json.dumps(gltf_document(buffer, uri), indent=1) + "\n")
     # GLB: a 12-byte header, then a JSON chunk and a BIN chunk, each padded to 4 bytes.
