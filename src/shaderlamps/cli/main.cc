@@ -19,12 +19,13 @@ int main(int argc, char** argv) {
   app.add_flag("-q,--quiet", quiet, "Print only warnings and errors, no progress");
 
   InspectOptions inspect;
-  std::string up_axis = "z";
+  std::string up_axis = "auto";
   CLI::App* inspect_cmd = app.add_subcommand("inspect", "Validate and summarise a mesh or a project.json");
   inspect_cmd->add_option("path", inspect.path, "Mesh file (OBJ, PLY, STL, glTF, ...) or project .json")->required();
   inspect_cmd->add_flag("--json", inspect.json, "Print the summary as JSON");
   inspect_cmd->add_option("--unit-scale", inspect.import.unit_scale, "Scale applied to mesh coordinates (0.001 for mm)");
-  inspect_cmd->add_option("--up-axis", up_axis, "The file's up axis")->check(CLI::IsMember({"z", "y"}));
+  inspect_cmd->add_option("--up-axis", up_axis, "The file's up axis (auto: y for glTF/GLB, z otherwise)")
+      ->check(CLI::IsMember({"auto", "z", "y"}));
 
   CalibrateCommandOptions calibrate;
   CLI::App* calibrate_cmd = app.add_subcommand("calibrate", "Calibrate a projector from fiducial clicks");
@@ -78,7 +79,7 @@ int main(int argc, char** argv) {
     return app.exit(e);
   }
   SetLogLevel(quiet ? LogLevel::kWarning : verbose ? LogLevel::kDebug : LogLevel::kInfo);
-  inspect.import.up_axis = up_axis == "y" ? UpAxis::kY : UpAxis::kZ;
+  inspect.import.up_axis = up_axis == "y" ? UpAxis::kY : up_axis == "z" ? UpAxis::kZ : UpAxis::kAuto;
 
   try {
     if (*inspect_cmd) return RunInspect(inspect);

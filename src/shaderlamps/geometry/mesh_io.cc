@@ -433,7 +433,7 @@ TriangleMesh ImportMesh(const std::string& path, const MeshImportOptions& option
 
   // Convert to metres and z up: a y-up file's (x, y, z) becomes (x, -z, y).
   Rigid3d world_from_file;
-  if (options.up_axis == UpAxis::kY) {
+  if (ResolvedUpAxis(path, options.up_axis) == UpAxis::kY) {
     world_from_file = Rigid3d(Eigen::Quaterniond(Eigen::AngleAxisd(M_PI / 2, Vec3d::UnitX())), Vec3d::Zero());
   }
   mesh.Transform(world_from_file, options.unit_scale);
@@ -442,6 +442,12 @@ TriangleMesh ImportMesh(const std::string& path, const MeshImportOptions& option
   }
   mesh.Validate();
   return mesh;
+}
+
+UpAxis ResolvedUpAxis(const std::string& path, UpAxis up_axis) {
+  if (up_axis != UpAxis::kAuto) return up_axis;
+  const std::string ext = Extension(path);
+  return ext == ".gltf" || ext == ".glb" ? UpAxis::kY : UpAxis::kZ;
 }
 
 void ExportMesh(const std::string& path, const TriangleMesh& mesh) {
@@ -453,6 +459,11 @@ void ExportMesh(const std::string& path, const TriangleMesh& mesh) {
   else if (ext == ".stl") format = "stlb";
   else if (ext == ".glb") format = "glb2";
   else throw FileError(path, "unknown mesh extension, expected .ply, .obj, .stl or .glb");
+  // A z-up (x, y, z) is glTF's y-up (x, z, -y): the inverse of ImportMesh's rotation.
+  const bool y_up = ResolvedUpAxis(path, UpAxis::kAuto) == UpAxis::kY;
+  auto file_vector = [y_up](const Vec3f& v) {
+    return y_up ? aiVector3D(v.x(), v.z(), -v.y()) : aiVector3D(v.x(), v.y(), v.z());
+  };
 
   // Build an aiScene with one mesh per material group.
   auto scene = std::make_unique<aiScene>();
@@ -495,12 +506,8 @@ void ExportMesh(const std::string& path, const TriangleMesh& mesh) {
         const unsigned corner = static_cast<unsigned>(f * 3 + k);
         const int v = mesh.triangles[faces[f]][k];
         face.mIndices[k] = corner;
-        const Vec3f& p = mesh.positions[v];
-        ai->mVertices[corner] = aiVector3D(p.x(), p.y(), p.z());
-        if (mesh.has_normals()) {
-          const Vec3f& n = mesh.normals[v];
-          ai->mNormals[corner] = aiVector3D(n.x(), n.y(), n.z());
-        }
+        ai->mVertices[corner] = file_vector(mesh.positions[v]);
+        if (mesh.has_normals()) ai->mNormals[corner] = file_vector(mesh.normals[v]);
         if (mesh.has_uvs()) ai->mTextureCoords[0][corner] = aiVector3D(mesh.uvs[v].x(), mesh.uvs[v].y(), 0);
       }
     }

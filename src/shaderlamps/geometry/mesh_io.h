@@ -10,20 +10,27 @@
 
 namespace shaderlamps {
 
-enum class UpAxis { kZ, kY };
+// The axis that is up in a mesh file. kAuto is the format's own convention: +y for glTF and
+// GLB (the glTF 2.0 specification), +z for the rest (STL, PLY, OBJ and OFF define none; CAD
+// and 3D-printing tools write z up).
+enum class UpAxis { kAuto, kZ, kY };
 
 struct MeshImportOptions {
   // Multiplies positions (0.001 for files in millimetres). Must be finite and > 0.
   double unit_scale = 1.0;
-  // The axis that is up in the file; kY files (glTF, most DCC exports) are rotated to z up.
-  UpAxis up_axis = UpAxis::kZ;
+  // A y-up file is rotated to z up: its (x, y, z) becomes (x, -z, y).
+  UpAxis up_axis = UpAxis::kAuto;
 };
+
+// The up axis `options` means for the file at `path`: kAuto resolved by its extension.
+UpAxis ResolvedUpAxis(const std::string& path, UpAxis up_axis);
 
 // Throws InputError naming `path` if the file cannot be read, is not a mesh, contains no
 // triangles or contains non-finite coordinates.
 TriangleMesh ImportMesh(const std::string& path, const MeshImportOptions& options = {});
 
-// Writes atomically; the format follows the extension (.ply, .obj, .stl, .glb).
+// Writes atomically; the format follows the extension (.ply, .obj, .stl, .glb). A GLB file is
+// written y up, as glTF has it (ImportMesh with kAuto reads it back unchanged); the others z up.
 void ExportMesh(const std::string& path, const TriangleMesh& mesh);
 
 }  // namespace shaderlamps

@@ -36,6 +36,24 @@ TEST(ExportMesh, RoundTripsThroughEveryWrittenFormat) {
   }
 }
 
+// A GLB file is written y up, as glTF has it: read as it is stored (up axis z), the world's
+// height is the file's y and the world's y its -z; read by default, it is the mesh again.
+TEST(ExportMesh, GlbIsWrittenYUp) {
+  const std::string path = OutPath("tall.glb");
+  TriangleMesh mesh;
+  mesh.material_names = {"m"};
+  mesh.positions = {{0, 0, 0}, {0.5f, 0, 0}, {0, 0.25f, 2}};
+  mesh.triangles = {{0, 1, 2}};
+  mesh.material_ids = {0};
+  ExportMesh(path, mesh);
+  const TriangleMesh stored = ImportMesh(path, {.up_axis = UpAxis::kZ});
+  EXPECT_NEAR(stored.Bounds().max().y(), 2.0, 1e-6);
+  EXPECT_NEAR(stored.Bounds().min().z(), -0.25, 1e-6);
+  const TriangleMesh back = ImportMesh(path);
+  EXPECT_LT((back.Bounds().max() - Vec3d(0.5, 0.25, 2)).norm(), 1e-6);
+  EXPECT_LT(back.Bounds().min().norm(), 1e-6);
+}
+
 TEST(ImportMesh, AppliesUnitScaleAndUpAxis) {
   const std::string path = OutPath("up.ply");
   TriangleMesh mesh;
@@ -129,7 +147,8 @@ TEST(ImportMesh, PlyFaceWithoutIndicesIsAnError) {
 // Python's standard library): each reader keeps the triangles, the positions and the
 // winding (signed volume +1/6, which RepairMesh then leaves as it is), and where the format
 // has texture coordinates, each vertex's, with v = 0 at the image's bottom whatever the
-// file's convention (glTF counts v from the top).
+// file's convention (glTF counts v from the top). The glTF files are y up, as glTF has it, and
+// come in z up by default.
 TEST(ImportMesh, ReadsTheSameTetrahedronInEveryFormat) {
   const std::filesystem::path dir = std::filesystem::path(SL_SOURCE_DIR) / "tests/data/valid";
   const Vec3f positions[4] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};

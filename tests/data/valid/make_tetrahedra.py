@@ -1,14 +1,17 @@
 #!/usr/bin/env python3
-"""Writes the unit tetrahedron (0,0,0), (1,0,0), (0,1,0), (0,0,1), faces outward, in every
-mesh format shaderlamps reads, with nothing but Python's standard library: an importer test
-(geometry/mesh_io_test.cc) reads files written by a program other than ours, and scripts/fuzz
-starts its mesh target from them. Run from this folder; the output is committed."""
+"""Writes the unit tetrahedron (0,0,0), (1,0,0), (0,1,0), (0,0,1) of a z-up world, faces
+outward, in every mesh format shaderlamps reads (glTF y up, as its specification has it),
+with nothing but Python's standard library: an importer test (geometry/mesh_io_test.cc)
+reads files written by a program other than ours, and scripts/fuzz starts its mesh target
+from them. Run from this folder; the output is committed."""
 import base64
 import json
 import struct
 
 POSITIONS = [(0, 0, 0), (1, 0, 0), (0, 1, 0), (0, 0, 1)]
 TRIANGLES = [(0, 2, 1), (0, 1, 3), (0, 3, 2), (1, 2, 3)]  # counter-clockwise seen from outside
+# glTF is y up: its files store a z-up (x, y, z) as (x, z, -y).
+GLTF_POSITIONS = [(x, z, -y) for x, y, z in POSITIONS]
 # Texture coordinates per vertex, v = 0 at the image's bottom (OBJ's and PLY's convention;
 # glTF counts v from the top, so it stores 1 - v). STL and OFF have none.
 UVS = [(0.125, 0.25), (0.875, 0.25), (0.125, 0.75), (0.5, 0.625)]
@@ -61,7 +64,8 @@ def gltf_document(buffer, uri):
         ],
         "accessors": [
             {"bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3",
-             "min": [0, 0, 0], "max": [1, 1, 1]},
+             "min": [min(p[k] for p in GLTF_POSITIONS) for k in range(3)],
+             "max": [max(p[k] for p in GLTF_POSITIONS) for k in range(3)]},
             {"bufferView": 1, "componentType": 5123, "count": 12, "type": "SCALAR"},
             {"bufferView": 2, "componentType": 5126, "count": 4, "type": "VEC2"},
         ],
@@ -95,7 +99,7 @@ def main():
         binary_stl += b"".join(struct.pack("<3f", *POSITIONS[i]) for i in t) + b"\0\0"
     write_bytes("tetrahedron_binary.stl", binary_stl)
 
-    buffer = (b"".join(struct.pack("<3f", *p) for p in POSITIONS) +
+    buffer = (b"".join(struct.pack("<3f", *p) for p in GLTF_POSITIONS) +
               struct.pack("<12H", *[i for t in TRIANGLES for i in t]) +
               b"".join(struct.pack("<2f", u, 1 - v) for u, v in UVS))
     uri = "data:application/octet-stream;base64," + base64.b64encode(buffer).decode()
