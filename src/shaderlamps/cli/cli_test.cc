@@ -80,6 +80,29 @@ TEST(Inspect, ExampleProjectsAreValid) {
   }
 }
 
+// A textured material and a reflectance texture on an object whose mesh has no texture
+// coordinates (an STL file) are warned about: the jobs will ignore them.
+TEST(Inspect, WarnsOfTexturesOnAMeshWithoutTextureCoordinates) {
+  nlohmann::json project = nlohmann::json::parse(
+      shaderlamps::ReadFileToString(std::string(SL_SOURCE_DIR) + "/examples/vase_2proj.json"));
+  project["objects"] = {{{"name", "tetrahedron"},
+                         {"mesh", std::string(SL_SOURCE_DIR) + "/tests/data/valid/tetrahedron_binary.stl"},
+                         {"reflectance_texture", "builtin:plaster"}}};
+  project["appearance"]["materials"] = {{{"group", "DefaultMaterial"}, {"texture", "builtin:checker"}}};
+  const std::string path = std::string(SL_TEST_OUTPUT_DIR) + "/cli/stl_textured.json";
+  shaderlamps::WriteFileAtomically(path, project.dump(2));
+  const Result r = RunBinary("inspect " + path);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("warning: object 'tetrahedron' has no texture coordinates: the texture of its material "
+                       "'DefaultMaterial' will be ignored"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("warning: object 'tetrahedron' has no texture coordinates: its reflectance_texture will be "
+                       "ignored"),
+            std::string::npos)
+      << r.out;
+}
+
 TEST(Inspect, EveryBrokenFileGivesOneLineAndExitOne) {
   int checked = 0;
   for (const auto& entry : std::filesystem::directory_iterator(kBroken)) {

@@ -96,6 +96,23 @@ int InspectProject(const InspectOptions& options) {
                                                : *MakeBuiltinObject(object.builtin);
     mesh.Transform(object.world_from_object);
     for (const auto& g : mesh.material_names) groups.push_back(g);
+    // The render, simulate and evaluate jobs drop these (pipeline/physical_scene.h).
+    if (!mesh.has_uvs()) {
+      for (const Material& m : project.appearance.materials) {
+        if (m.texture.empty() ||
+            std::find(mesh.material_names.begin(), mesh.material_names.end(), m.group) == mesh.material_names.end()) {
+          continue;
+        }
+        warnings.push_back(fmt::format("object '{}' has no texture coordinates: the texture of its material '{}' "
+                                       "will be ignored",
+                                       object.name, m.group));
+      }
+      if (!object.reflectance_texture.empty()) {
+        warnings.push_back(fmt::format("object '{}' has no texture coordinates: its reflectance_texture will be "
+                                       "ignored",
+                                       object.name));
+      }
+    }
     j["objects"].push_back({{"name", object.name},
                             {"source", object.builtin.empty() ? object.mesh_file : "builtin:" + object.builtin},
                             {"triangles", mesh.num_triangles()},
