@@ -43,6 +43,7 @@ TEST(ExportMesh, GlbIsWrittenYUp) {
   TriangleMesh mesh;
   mesh.material_names = {"m"};
   mesh.positions = {{0, 0, 0}, {0.5f, 0, 0}, {0, 0.25f, 2}};
+  mesh.uvs = {{0.1f, 0.2f}, {0.9f, 0.2f}, {0.1f, 0.7f}};
   mesh.triangles = {{0, 1, 2}};
   mesh.material_ids = {0};
   ExportMesh(path, mesh);
@@ -52,6 +53,16 @@ TEST(ExportMesh, GlbIsWrittenYUp) {
   const TriangleMesh back = ImportMesh(path);
   EXPECT_LT((back.Bounds().max() - Vec3d(0.5, 0.25, 2)).norm(), 1e-6);
   EXPECT_LT(back.Bounds().min().norm(), 1e-6);
+  // Each vertex keeps its texture coordinates (v = 0 at the bottom both ways).
+  ASSERT_EQ(back.num_vertices(), 3u);
+  ASSERT_TRUE(back.has_uvs());
+  for (size_t v = 0; v < 3; ++v) {
+    for (size_t k = 0; k < 3; ++k) {
+      if ((back.positions[v] - mesh.positions[k]).norm() < 1e-6f) {
+        EXPECT_LT((back.uvs[v] - mesh.uvs[k]).norm(), 1e-6f) << back.uvs[v].transpose();
+      }
+    }
+  }
 }
 
 TEST(ImportMesh, AppliesUnitScaleAndUpAxis) {
