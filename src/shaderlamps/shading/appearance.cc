@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include <fmt/format.h>
+
+#include "shaderlamps/core/error.h"
 #include "shaderlamps/image/color.h"
 #include "shaderlamps/image/image_io.h"
 #include "shaderlamps/image/procedural_texture.h"
@@ -10,12 +13,34 @@
 
 namespace shaderlamps {
 
+namespace {
+
+// An EXR holds any float; a texture multiplies an albedo, so each value must be finite, at
+// least 0 and within the renderer's half-float textures (65504).
+void CheckAlbedoValues(const std::string& path, const ImageF& texture) {
+  const int channels = texture.channels();
+  for (size_t i = 0; i < texture.values().size(); ++i) {
+    const float v = texture.values()[i];
+    if (std::isfinite(v) && v >= 0.0f && v <= 65504.0f) continue;
+    const size_t pixel = i / channels;
+    throw FileError(path, fmt::format("pixel ({}, {}) channel {} is {}, expected a finite texture value in "
+                                      "[0, 65504]",
+                                      pixel % texture.width(), pixel / texture.width(), i % channels, v));
+  }
+}
+
+}  // namespace
+
 std::shared_ptr<const ImageF> LoadTexture(const Project& project, const std::string& name, int builtin_size) {
   if (name.rfind("builtin:", 0) == 0) {
     return std::make_shared<ImageF>(*MakeProceduralTexture(name.substr(8), builtin_size));
   }
   const std::string path = project.Resolve(name);
-  if (path.size() > 4 && path.substr(path.size() - 4) == ".exr") return std::make_shared<ImageF>(ReadExr(path));
+  if (path.size() > 4 && path.substr(path.size() - 4) == ".exr") {
+    auto texture = std::make_shared<ImageF>(ReadExr(path));
+    CheckAlbedoValues(path, *texture);
+    return texture;
+  }
   // A 16-bit PNG keeps its 16 bits (smooth gradients stay smooth in linear light).
   if (ReadPngHeader(path).bit_depth == 16) return std::make_shared<ImageF>(DecodeSrgb16(ReadPng16(path)));
   return std::make_shared<ImageF>(DecodeSrgb8(ReadPng8(path)));

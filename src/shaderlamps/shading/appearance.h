@@ -31,7 +31,8 @@ struct ResolvedAppearance {
 // A texture named as the project file names them: "builtin:<name>" (a procedural texture of
 // `builtin_size` texels) or an image path relative to the project (EXR is linear, PNG sRGB at
 // its own bit depth, 8 or 16).
-// Throws InputError for unreadable files.
+// Throws InputError for unreadable files and for an EXR value that is not finite, negative or
+// beyond 65504 (the renderer keeps textures as half floats), naming the pixel.
 std::shared_ptr<const ImageF> LoadTexture(const Project& project, const std::string& name, int builtin_size = 256);
 
 // `group_names[object]` are the material groups of each object's mesh. Groups without an

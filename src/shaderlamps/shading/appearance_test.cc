@@ -1,9 +1,13 @@
 #include "shaderlamps/shading/appearance.h"
 
+#include <cmath>
 #include <filesystem>
+
+#include <fmt/format.h>
 
 #include <gtest/gtest.h>
 
+#include "shaderlamps/core/error.h"
 #include "shaderlamps/image/color.h"
 #include "shaderlamps/image/image_io.h"
 
@@ -48,6 +52,31 @@ TEST(LoadTexture, DecodesPngAtItsOwnBitDepth) {
   for (int c = 0; c < 3; ++c) {
     EXPECT_NEAR(texture8->at(0, 0, c), SrgbToLinear((10 + c) / 255.0), 1e-7);
     EXPECT_NEAR(texture8->at(1, 0, c), SrgbToLinear((200 + c) / 255.0), 1e-7);
+  }
+}
+
+// An EXR texture is read as it is (linear); a value no albedo can have is an error naming
+// the file and the pixel.
+TEST(LoadTexture, ExrValuesMustBeFiniteAndNonNegative) {
+  Project project;
+  project.base_dir = OutDir().string();
+  ImageF texture(3, 2, 3);
+  for (size_t i = 0; i < texture.values().size(); ++i) texture.values()[i] = 0.1f * float(i);
+  WriteExr((OutDir() / "good.exr").string(), texture);
+  const std::shared_ptr<const ImageF> read = LoadTexture(project, "good.exr");
+  EXPECT_EQ(read->values(), texture.values());
+  for (const float bad : {std::nanf(""), -0.5f, INFINITY, 1e6f}) {
+    ImageF broken = texture;
+    broken.at(2, 1, 1) = bad;
+    const std::string path = (OutDir() / "bad.exr").string();
+    WriteExr(path, broken);
+    try {
+      LoadTexture(project, "bad.exr");
+      ADD_FAILURE() << "expected an InputError for " << bad;
+    } catch (const InputError& e) {
+      EXPECT_EQ(std::string(e.what()), path + ": pixel (2, 1) channel 1 is " + fmt::format("{}", bad) +
+                                           ", expected a finite texture value in [0, 65504]");
+    }
   }
 }
 
