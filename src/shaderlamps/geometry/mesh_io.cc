@@ -14,6 +14,7 @@
 #include <sstream>
 #include <memory>
 
+#include <assimp/BaseImporter.h>
 #include <assimp/Exporter.hpp>
 #include <assimp/Importer.hpp>
 #include <assimp/postprocess.h>
@@ -289,24 +290,50 @@ void CheckPly(const std::string& path, const std::string& text) {
   }
 }
 
-// The format whose declared counts CheckDeclaredCounts checks: PLY or OFF by the file's first
-// bytes, whatever its name (Assimp reads a file by its content when the importer of its
-// extension refuses it: a PLY named .glb reached Assimp's PLY parser unchecked, which then
-// never returned), else by the extension.
-std::string FormatToCheck(const std::string& path, const std::string& ext) {
-  std::ifstream in(path, std::ios::binary);
-  char head[4] = {0, 0, 0, 0};
-  in.read(head, sizeof(head));
-  if (in.gcount() < 4 || !std::isspace(static_cast<unsigned char>(head[3]))) return ext;
-  std::string magic(head, 3);
-  for (char& c : magic) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  if (magic == "ply") return ".ply";
-  if (magic == "off") return ".off";
-  return ext;
+// Whether an importer's extension list ("gltf glb") holds `ext` (without its dot).
+bool ListsExtension(const aiImporterDesc* info, const std::string& ext) {
+  std::istringstream list(info != nullptr && info->mFileExtensions != nullptr ? info->mFileExtensions : "");
+  std::string e;
+  while (list >> e) {
+    if (e == ext) return true;
+  }
+  return false;
 }
 
-void CheckDeclaredCounts(const std::string& path, uintmax_t file_size) {
-  const std::string ext = FormatToCheck(path, Extension(path));
+// The importer Importer::ReadFile will hand `path` to, chosen as Assimp 5.2 chooses it: the
+// one importer that lists the file's extension; of several, the first whose look at the
+// content accepts the file; if none does, or none lists the extension, the first importer of
+// all whose look at the content accepts it (null: none).
+const Assimp::BaseImporter* ImporterReadFileUses(const Assimp::Importer& importer, const std::string& path) {
+  const std::string ext = Extension(path).empty() ? "" : Extension(path).substr(1);
+  std::vector<size_t> listing;
+  for (size_t i = 0; i < importer.GetImporterCount(); ++i) {
+    if (ListsExtension(importer.GetImporterInfo(i), ext)) listing.push_back(i);
+  }
+  if (listing.size() == 1) return importer.GetImporter(listing[0]);
+  for (size_t i : listing) {
+    if (importer.GetImporter(i)->CanRead(path, importer.GetIOHandler(), true)) return importer.GetImporter(i);
+  }
+  for (size_t i = 0; i < importer.GetImporterCount(); ++i) {
+    if (importer.GetImporter(i)->CanRead(path, importer.GetIOHandler(), true)) return importer.GetImporter(i);
+  }
+  return nullptr;
+}
+
+// The format whose declared counts CheckDeclaredCounts checks: ".ply" or ".off" when Assimp's
+// PLY or OFF parser will read the file, whatever its name. Assimp reads a file by its content
+// when the importers of its extension refuse it, and its PLY parser takes any file with "ply"
+// in its first 200 bytes: a broken PLY named .glb made it hang, one named .gltf whose first
+// line was "ply\x02ply" made it crash (fuzzer finds).
+std::string FormatToCheck(const Assimp::Importer& importer, const std::string& path) {
+  const Assimp::BaseImporter* chosen = ImporterReadFileUses(importer, path);
+  if (chosen == nullptr) return "";
+  if (ListsExtension(chosen->GetInfo(), "ply")) return ".ply";
+  if (ListsExtension(chosen->GetInfo(), "off")) return ".off";
+  return "";
+}
+
+void CheckDeclaredCounts(const std::string& path, const std::string& ext, uintmax_t file_size) {
   if (ext != ".ply" && ext != ".off") return;
   if (ext == ".ply") {
     // Binary PLY layouts are walked in full; files in the gigabytes are not (Assimp's own
@@ -344,9 +371,9 @@ TriangleMesh ImportMesh(const std::string& path, const MeshImportOptions& option
   if (std::filesystem::is_directory(path, ec)) throw FileError(path, "is a directory, expected a mesh file");
   const uintmax_t file_size = std::filesystem::file_size(path, ec);
   if (file_size == 0) throw FileError(path, "is empty, expected a mesh");
-  CheckDeclaredCounts(path, file_size);
-
   Assimp::Importer importer;
+  CheckDeclaredCounts(path, FormatToCheck(importer, path), file_size);
+
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
   const aiScene* scene = importer.ReadFile(
       path, aiProcess_Triangulate | aiProcess_SortByPType |

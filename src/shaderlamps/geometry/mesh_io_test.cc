@@ -92,15 +92,20 @@ TEST(ImportMesh, ReadsAValidAsciiPlyThroughTheHeaderChecks) {
 }
 
 // A PLY under another name is checked as a PLY: Assimp reads a file by its content when the
-// importer of its extension refuses it, and its PLY parser did not return on this header
-// (a fuzzer's find: a broken PLY named .glb).
+// importers of its extension refuse it, and its PLY parser takes any file with "ply" in its
+// first 200 bytes. Fuzzer finds: it did not return on the header of a broken PLY named .glb,
+// and crashed on one named .gltf whose first line was "ply\x02ply".
 TEST(ImportMesh, PlyContentIsCheckedWhateverTheName) {
-  const std::string broken = std::string(SL_SOURCE_DIR) + "/tests/data/broken/ply_content_named_glb.glb";
-  try {
-    ImportMesh(broken);
-    ADD_FAILURE() << "expected an InputError";
-  } catch (const InputError& e) {
-    EXPECT_EQ(std::string(e.what()), broken + ": PLY header line 4: property of unknown type 'ft'");
+  const std::string dir = std::string(SL_SOURCE_DIR) + "/tests/data/broken/";
+  for (const auto& [name, message] :
+       {std::pair<std::string, std::string>{"ply_content_named_glb.glb", "PLY header line 4: property of unknown type 'ft'"},
+        {"ply_magic_named_gltf.gltf", "PLY header line 1: control character 0x02, expected text"}}) {
+    try {
+      ImportMesh(dir + name);
+      ADD_FAILURE() << "expected an InputError for " << name;
+    } catch (const InputError& e) {
+      EXPECT_EQ(std::string(e.what()), dir + name + ": " + message);
+    }
   }
   // A sound PLY under the name still reads (Assimp's choice by content).
   const std::string path = OutPath("quad_named.glb");
