@@ -61,7 +61,8 @@ CsvTable ParseCsv(const std::string& text, const std::string& file) {
   }
   CsvTable table;
   table.file = file;
-  size_t start = 0;
+  // A UTF-8 byte order mark (spreadsheets' "CSV UTF-8") is not part of the first column's name.
+  size_t start = text.rfind("\xEF\xBB\xBF", 0) == 0 ? 3 : 0;
   int line_number = 0;
   while (start < text.size()) {
     size_t end = text.find('\n', start);
@@ -72,6 +73,14 @@ CsvTable ParseCsv(const std::string& text, const std::string& file) {
     if (line.empty() || line[0] == '#') continue;
     std::vector<std::string> fields = SplitFields(line);
     if (table.header.empty()) {
+      // Spreadsheets set to a comma as the decimal mark write ';' between columns.
+      for (const char separator : {';', '\t'}) {
+        if (fields.size() == 1 && line.find(separator) != std::string::npos) {
+          throw LineError(file, line_number,
+                          fmt::format("header '{}' has its columns separated by '{}', expected commas", line,
+                                      separator == '\t' ? "\\t" : ";"));
+        }
+      }
       table.header = std::move(fields);
       table.header_line = line_number;
       continue;

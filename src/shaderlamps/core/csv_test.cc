@@ -1,5 +1,8 @@
 #include "shaderlamps/core/csv.h"
 
+#include <string>
+#include <utility>
+
 #include <gtest/gtest.h>
 
 #include "shaderlamps/core/error.h"
@@ -16,6 +19,31 @@ TEST(ParseCsv, ReadsHeaderRowsAndLineNumbers) {
   EXPECT_EQ(table.rows[0].line, 4);
   EXPECT_DOUBLE_EQ(table.GetDouble(table.rows[0], 1), 0.5);
   EXPECT_DOUBLE_EQ(table.GetDouble(table.rows[1], 1), 1e-3);
+}
+
+// A spreadsheet's "CSV UTF-8" starts with a byte order mark; its CRLF line ends are trimmed.
+TEST(ParseCsv, ByteOrderMarkAndCrlfAreNotPartOfTheFields) {
+  const CsvTable table = ParseCsv("\xEF\xBB\xBFid,x\r\nf01,0.25\r\n", "s.csv");
+  EXPECT_EQ(table.Column("id"), 0);
+  EXPECT_EQ(table.header[1], "x");
+  ASSERT_EQ(table.rows.size(), 1u);
+  EXPECT_EQ(table.rows[0].fields[0], "f01");
+  EXPECT_DOUBLE_EQ(table.GetDouble(table.rows[0], 1), 0.25);
+}
+
+// Columns separated by ';' or tabs (a spreadsheet set to a decimal comma) are named as such
+// instead of as a header without the expected columns.
+TEST(ParseCsv, OtherColumnSeparatorsAreNamed) {
+  for (const auto& [text, message] :
+       {std::pair<std::string, std::string>{"id;x;u\n1;0,5;10\n", "e.csv:1: header 'id;x;u' has its columns separated by ';', expected commas"},
+        {"# clicks\nid\tx\tu\n", "e.csv:2: header 'id\tx\tu' has its columns separated by '\\t', expected commas"}}) {
+    try {
+      ParseCsv(text, "e.csv");
+      ADD_FAILURE() << text;
+    } catch (const InputError& e) {
+      EXPECT_EQ(std::string(e.what()), message);
+    }
+  }
 }
 
 TEST(ParseCsv, BadInputNamesFileAndLine) {
