@@ -290,25 +290,39 @@ void CheckPly(const std::string& path, const std::string& text) {
   }
 }
 
-// Whether an importer's extension list ("gltf glb") holds `ext` (without its dot).
-bool ListsExtension(const aiImporterDesc* info, const std::string& ext) {
+// The extensions an importer lists ("gltf glb"), lower case, without dots.
+std::vector<std::string> ListedExtensions(const aiImporterDesc* info) {
   std::istringstream list(info != nullptr && info->mFileExtensions != nullptr ? info->mFileExtensions : "");
-  std::string e;
-  while (list >> e) {
-    if (e == ext) return true;
+  std::vector<std::string> extensions;
+  for (std::string e; list >> e;) {
+    for (char& c : e) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    extensions.push_back(e);
   }
-  return false;
+  return extensions;
+}
+
+bool ListsExtension(const aiImporterDesc* info, const std::string& ext) {
+  const std::vector<std::string> listed = ListedExtensions(info);
+  return std::find(listed.begin(), listed.end(), ext) != listed.end();
 }
 
 // The importer Importer::ReadFile will hand `path` to, chosen as Assimp 5.2 chooses it: the
-// one importer that lists the file's extension; of several, the first whose look at the
-// content accepts the file; if none does, or none lists the extension, the first importer of
-// all whose look at the content accepts it (null: none).
+// one importer listing an extension the file's name ends with (".mesh.xml" as well as
+// ".xml"); of several, the first whose look at the content accepts the file; if none does, or
+// none lists the extension, the first importer of all whose look at the content accepts it
+// (null: none). ImportMeshTest checks this against Assimp's own choice.
 const Assimp::BaseImporter* ImporterReadFileUses(const Assimp::Importer& importer, const std::string& path) {
-  const std::string ext = Extension(path).empty() ? "" : Extension(path).substr(1);
+  std::string name = std::filesystem::path(path).filename().string();
+  for (char& c : name) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   std::vector<size_t> listing;
   for (size_t i = 0; i < importer.GetImporterCount(); ++i) {
-    if (ListsExtension(importer.GetImporterInfo(i), ext)) listing.push_back(i);
+    for (const std::string& e : ListedExtensions(importer.GetImporterInfo(i))) {
+      if (name.size() > e.size() && name.compare(name.size() - e.size(), e.size(), e) == 0 &&
+          name[name.size() - e.size() - 1] == '.') {
+        listing.push_back(i);
+        break;
+      }
+    }
   }
   if (listing.size() == 1) return importer.GetImporter(listing[0]);
   for (size_t i : listing) {
@@ -469,6 +483,14 @@ TriangleMesh ImportMesh(const std::string& path, const MeshImportOptions& option
   }
   mesh.Validate();
   return mesh;
+}
+
+std::string MeshImporterFor(const std::string& path) {
+  Assimp::Importer importer;
+  const Assimp::BaseImporter* chosen = ImporterReadFileUses(importer, path);
+  return chosen != nullptr && chosen->GetInfo() != nullptr && chosen->GetInfo()->mName != nullptr
+             ? chosen->GetInfo()->mName
+             : "";
 }
 
 UpAxis ResolvedUpAxis(const std::string& path, UpAxis up_axis) {

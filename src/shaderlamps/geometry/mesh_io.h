@@ -22,6 +22,13 @@ struct MeshImportOptions {
   UpAxis up_axis = UpAxis::kAuto;
 };
 
+// The name of the Assimp importer ImportMesh hands the file at `path` to ("Stanford Polygon
+// Library (PLY) Importer"), predicted before reading as Assimp chooses it: by the name's
+// extension, then by the content when the importers of the extension refuse the file or there
+// are none. Empty if no importer would take it. ImportMesh runs its PLY and OFF checks on
+// what this predicts, whatever the file's name.
+std::string MeshImporterFor(const std::string& path);
+
 // The up axis `options` means for the file at `path`: kAuto resolved by its extension.
 UpAxis ResolvedUpAxis(const std::string& path, UpAxis up_axis);
 

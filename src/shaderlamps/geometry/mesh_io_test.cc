@@ -4,6 +4,8 @@
 #include <cmath>
 #include <filesystem>
 
+#include <assimp/Importer.hpp>
+#include <assimp/importerdesc.h>
 #include <gtest/gtest.h>
 
 #include "shaderlamps/core/atomic_file.h"
@@ -202,6 +204,33 @@ TEST(ImportMesh, ReadsTheSameTetrahedronInEveryFormat) {
     EXPECT_EQ(report.flipped_triangles, 0u);
     EXPECT_EQ(report.closed_components_turned_outward, 0u);
   }
+}
+
+// MeshImporterFor predicts the importer Assimp picks, checked against the one Assimp itself
+// records having used ("importerIndex"): for sound files under their own names and under
+// names that send Assimp to the content (another format's extension, one that two importers
+// list, none Assimp knows). Only files that Assimp reads safely are read here.
+TEST(MeshImporterFor, IsTheImporterAssimpChooses) {
+  const std::filesystem::path dir = std::filesystem::path(SL_SOURCE_DIR) / "tests/data/valid";
+  int checked = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    if (entry.path().extension() == ".py") continue;
+    const std::string content = ReadFileToString(entry.path().string());
+    for (const std::string& ext : {entry.path().extension().string(), std::string(".gltf"), std::string(".glb"),
+                                   std::string(".stl"), std::string(".dat"), std::string(".mesh.xml")}) {
+      const std::string path = OutPath(entry.path().filename().string() + "_as" + ext);
+      WriteFileAtomically(path, content);
+      SCOPED_TRACE(path);
+      const std::string predicted = MeshImporterFor(path);
+      Assimp::Importer importer;
+      importer.ReadFile(path, 0);
+      const int index = importer.GetPropertyInteger("importerIndex", -1);
+      const std::string used = index >= 0 ? importer.GetImporterInfo(index)->mName : "";
+      EXPECT_EQ(predicted, used);
+      ++checked;
+    }
+  }
+  EXPECT_EQ(checked, 8 * 6);
 }
 
 // A file no Assimp importer takes, by name or content, says what was expected (Assimp's own
