@@ -310,7 +310,7 @@ bool ListsExtension(const aiImporterDesc* info, const std::string& ext) {
 // one importer listing an extension the file's name ends with (".mesh.xml" as well as
 // ".xml"); of several, the first whose look at the content accepts the file; if none does, or
 // none lists the extension, the first importer of all whose look at the content accepts it
-// (null: none). ImportMeshTest checks this against Assimp's own choice.
+// (null: none). mesh_io_test.cc checks this against the importer Assimp records using.
 const Assimp::BaseImporter* ImporterReadFileUses(const Assimp::Importer& importer, const std::string& path) {
   std::string name = std::filesystem::path(path).filename().string();
   for (char& c : name) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
