@@ -79,7 +79,7 @@ int main(int argc, char** argv) {
     return app.exit(e);
   }
   SetLogLevel(quiet ? LogLevel::kWarning : verbose ? LogLevel::kDebug : LogLevel::kInfo);
-  inspect.import.up_axis = up_axis == "y" ? UpAxis::kY : up_axis == "z" ? UpAxis::kZ : UpAxis::kAuto;
+  inspect.import.up_axis = *UpAxisFromName(up_axis);  // checked by IsMember above
 
   try {
     if (*inspect_cmd) return RunInspect(inspect);

@@ -493,6 +493,17 @@ std::string MeshImporterFor(const std::string& path) {
              : "";
 }
 
+const char* UpAxisName(UpAxis up_axis) {
+  return up_axis == UpAxis::kY ? "y" : up_axis == UpAxis::kZ ? "z" : "auto";
+}
+
+std::optional<UpAxis> UpAxisFromName(const std::string& name) {
+  for (const UpAxis up_axis : {UpAxis::kAuto, UpAxis::kZ, UpAxis::kY}) {
+    if (name == UpAxisName(up_axis)) return up_axis;
+  }
+  return std::nullopt;
+}
+
 UpAxis ResolvedUpAxis(const std::string& path, UpAxis up_axis) {
   if (up_axis != UpAxis::kAuto) return up_axis;
   const std::string ext = Extension(path);

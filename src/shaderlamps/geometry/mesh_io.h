@@ -4,6 +4,7 @@
 // below; it never returns NaN positions. Export writes PLY, OBJ (+ .mtl), STL or GLB.
 #pragma once
 
+#include <optional>
 #include <string>
 
 #include "shaderlamps/geometry/triangle_mesh.h"
@@ -14,6 +15,10 @@ namespace shaderlamps {
 // GLB (the glTF 2.0 specification), +z for the rest (STL, PLY, OBJ and OFF define none; CAD
 // and 3D-printing tools write z up).
 enum class UpAxis { kAuto, kZ, kY };
+
+// The names project files and the command line use: "auto", "z", "y" (nullopt for others).
+const char* UpAxisName(UpAxis up_axis);
+std::optional<UpAxis> UpAxisFromName(const std::string& name);
 
 struct MeshImportOptions {
   // Multiplies positions (0.001 for files in millimetres). Must be finite and > 0.

@@ -101,9 +101,9 @@ PhysicalObject ReadObject(const JsonReader& reader, const std::string& base_dir)
     ExpectFile(reader, "mesh", base_dir);
   }
   object.import.unit_scale = Positive(reader, "unit_scale", 1.0);
-  const std::string up = reader.GetString("up_axis", "auto");
-  if (up != "auto" && up != "z" && up != "y") reader.Child("up_axis").Fail("expected \"auto\", \"z\" or \"y\"");
-  object.import.up_axis = up == "y" ? UpAxis::kY : up == "z" ? UpAxis::kZ : UpAxis::kAuto;
+  const std::optional<UpAxis> up_axis = UpAxisFromName(reader.GetString("up_axis", "auto"));
+  if (!up_axis) reader.Child("up_axis").Fail("expected \"auto\", \"z\" or \"y\"");
+  object.import.up_axis = *up_axis;
   if (reader.Has("world_from_object")) object.world_from_object = ReadRigid(reader, "world_from_object");
   object.reflectance = reader.GetDouble("reflectance", 0.8);
   if (!(object.reflectance > 0 && object.reflectance <= 1)) {
@@ -470,7 +470,7 @@ nlohmann::json ProjectToJson(const Project& project) {
     if (!o.builtin.empty()) jo["builtin"] = o.builtin;
     else jo["mesh"] = o.mesh_file;
     jo["unit_scale"] = o.import.unit_scale;
-    jo["up_axis"] = o.import.up_axis == UpAxis::kY ? "y" : o.import.up_axis == UpAxis::kZ ? "z" : "auto";
+    jo["up_axis"] = UpAxisName(o.import.up_axis);
     jo["world_from_object"] = RigidToJson(o.world_from_object);
     jo["reflectance"] = o.reflectance;
     if (!o.reflectance_texture.empty()) jo["reflectance_texture"] = o.reflectance_texture;
