@@ -41,9 +41,9 @@ std::shared_ptr<const ImageF> LoadTexture(const Project& project, const std::str
     CheckAlbedoValues(path, *texture);
     return texture;
   }
-  // A 16-bit PNG keeps its 16 bits (smooth gradients stay smooth in linear light).
-  if (ReadPngHeader(path).bit_depth == 16) return std::make_shared<ImageF>(DecodeSrgb16(ReadPng16(path)));
-  return std::make_shared<ImageF>(DecodeSrgb8(ReadPng8(path)));
+  // Read at 16 bits: a 16-bit PNG keeps them (smooth gradients stay smooth in linear light);
+  // an 8-bit one's codes come scaled by 257, which decode to the same values as code / 255.
+  return std::make_shared<ImageF>(DecodeSrgb16(ReadPng16(path)));
 }
 
 ResolvedAppearance ResolveAppearance(const Project& project,
