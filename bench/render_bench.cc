@@ -10,7 +10,7 @@
 // kept part), and a frame whose weights changed (the part redrawn and kept). Where a frame
 // shaded from scratch spends its time: the same frames with the light's shadows off, with a
 // 1024 x 1024 shadow map instead of 4096 x 4096, and with no lights at all (what is left:
-// the depth pre-pass, radiance adjustment, weights, ambient and the encoding).
+// the geometry pass, radiance adjustment, weights, ambient and the encoding).
 #include <benchmark/benchmark.h>
 
 #include <algorithm>

@@ -5,6 +5,7 @@ set(SL_SHADERS
   ${CMAKE_CURRENT_SOURCE_DIR}/shaders/depth.frag
   ${CMAKE_CURRENT_SOURCE_DIR}/shaders/encode.frag
   ${CMAKE_CURRENT_SOURCE_DIR}/shaders/frame.frag
+  ${CMAKE_CURRENT_SOURCE_DIR}/shaders/gbuffer.frag
   ${CMAKE_CURRENT_SOURCE_DIR}/shaders/fullscreen.vert
   ${CMAKE_CURRENT_SOURCE_DIR}/shaders/mesh.vert
   ${CMAKE_CURRENT_SOURCE_DIR}/shaders/present.frag

@@ -170,6 +170,9 @@ struct RenderTarget {
   }
 };
 
+// gbuffer.frag writes a pixel's material slot + 1 as a half float, exact up to 2048.
+constexpr int kMaxMaterialSlots = 2047;
+
 struct GpuGroup {
   int material_id;
   GLsizei first_index;
@@ -192,9 +195,24 @@ struct ShadowMap {
   double texel_world = 0;  // size of a texel on the scene (bounding sphere diameter / size)
 };
 
+// The frame's geometry pass outputs (gbuffer.frag) with their depth, and the framebuffers
+// of the two passes: `geometry` draws the outputs and the depth; `shade` has the depth
+// (tested, not written) and the frame's colour as output 0, attached per frame.
+struct GeometryBuffer {
+  GlTexture surface;  // RGBA32UI, packed as gbuffer.frag says
+  GlRenderbuffer depth;
+  GlFramebuffer geometry, shade;
+  GeometryBuffer(int w, int h) : surface(MakeTarget(GL_RGBA32UI, w, h)) {
+    glNamedRenderbufferStorage(depth.id(), GL_DEPTH_COMPONENT32F, w, h);
+    glNamedFramebufferTexture(geometry.id(), GL_COLOR_ATTACHMENT0, surface.id(), 0);
+    glNamedFramebufferRenderbuffer(geometry.id(), GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth.id());
+    glNamedFramebufferRenderbuffer(shade.id(), GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth.id());
+  }
+};
+
 // The view-independent part of one projector view's frame (frame.frag's D and S) with the
-// depth of its visible surface, kept while what it depends on is unchanged: the view
-// (camera and pose), theta_max, the response's maximum intensity and gain, and the weights.
+// geometry pass of its view, kept while what it depends on is unchanged: the view (camera
+// and pose), theta_max, the response's maximum intensity and gain, and the weights.
 struct FramePart {
   PinholeCamera camera;
   Mat34d proj_from_world = Mat34d::Zero();
@@ -205,22 +223,20 @@ struct FramePart {
   bool valid = false;
   uint64_t last_use = 0;
 
+  GeometryBuffer geometry;
   GlTexture lights_0, lights_1;  // RGBA32F: D and S_0; S_1..S_3 (more than one light)
-  GlRenderbuffer depth;
-  GlFramebuffer write, read;  // output colour + parts + depth; output colour + depth
+  GlFramebuffer write;           // output colour + parts + the geometry's depth
 
   FramePart(const PinholeCamera& view_camera, const Rigid3d& view_pose, int num_lights)
-      : camera(view_camera), proj_from_world(view_pose.ToMatrix3x4()) {
+      : camera(view_camera), proj_from_world(view_pose.ToMatrix3x4()), geometry(camera.width, camera.height) {
     const int w = camera.width, h = camera.height;
     lights_0 = MakeTarget(GL_RGBA32F, w, h);
     if (num_lights > 1) lights_1 = MakeTarget(GL_RGBA32F, w, h);
-    glNamedRenderbufferStorage(depth.id(), GL_DEPTH_COMPONENT32F, w, h);
     glNamedFramebufferTexture(write.id(), GL_COLOR_ATTACHMENT1, lights_0.id(), 0);
     if (num_lights > 1) glNamedFramebufferTexture(write.id(), GL_COLOR_ATTACHMENT2, lights_1.id(), 0);
     const GLenum buffers[3] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2};
     glNamedFramebufferDrawBuffers(write.id(), num_lights > 1 ? 3 : 2, buffers);
-    glNamedFramebufferRenderbuffer(write.id(), GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth.id());
-    glNamedFramebufferRenderbuffer(read.id(), GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth.id());
+    glNamedFramebufferRenderbuffer(write.id(), GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, geometry.depth.id());
   }
   bool IsOf(const PinholeCamera& view_camera, const Rigid3d& view_pose) const {
     return camera == view_camera && proj_from_world == view_pose.ToMatrix3x4();
@@ -243,12 +259,6 @@ struct FramePart {
     if (has_weights) weights = *options.weights;
     valid = true;
   }
-  // The framebuffer to draw mode 1 (write) or 2 (read) into, with `color` as output 0.
-  GLuint Framebuffer(bool write_parts, GLuint color) {
-    const GLuint framebuffer = write_parts ? write.id() : read.id();
-    glNamedFramebufferTexture(framebuffer, GL_COLOR_ATTACHMENT0, color, 0);
-    return framebuffer;
-  }
 };
 
 }  // namespace
@@ -263,6 +273,11 @@ struct ProjectorRenderer::Impl {
   GlProgram depth{{"mesh.vert"}, {"depth.frag"}};
   GlVertexArray empty_vao;
   std::vector<ShadowMap> shadow_maps;  // one per light (depth 0 if no shadows)
+  // Every (mesh, material) pair has a slot, a column of the material table (frame.frag):
+  // slot_base[m] + material id.
+  std::vector<int> slot_base;
+  GlTexture material_table;
+  bool any_specular = false;
 
   // The albedo, frame and encoding programs come in variants specialised at compile time
   // (shader.h's defines; frame.frag lists them), compiled on first use and kept: the lights'
@@ -277,19 +292,21 @@ struct ProjectorRenderer::Impl {
     return it->second;
   }
   bool HasTexture(size_t m, int material_id) const { return materials[m][material_id]->texture != nullptr; }
-  bool HasSpecular(size_t m, int material_id) const { return !materials[m][material_id]->material.specular.isZero(); }
   const GlProgram& AlbedoProgram(size_t m, int material_id) {
     return Variant({"mesh.vert"}, {"albedo.frag"}, {{"HAS_TEXTURE", HasTexture(m, material_id)}});
   }
-  const GlProgram& FrameProgram(size_t m, int material_id, bool weights, bool encode, bool lut, int part_mode) {
+  const GlProgram& GeometryProgram(size_t m, int material_id) {
+    return Variant({"mesh.vert"}, {"gbuffer.frag"}, {{"HAS_TEXTURE", HasTexture(m, material_id)}});
+  }
+  const GlProgram& FrameProgram(bool weights, bool encode, bool lut, int part_mode) {
     ShaderDefines defines = light_defines;
-    defines.insert(defines.end(), {{"HAS_TEXTURE", HasTexture(m, material_id)},
-                                   {"HAS_SPECULAR", HasSpecular(m, material_id)},
+    defines.insert(defines.end(), {{"HAS_SPECULAR", any_specular},
                                    {"HAS_WEIGHTS", weights},
                                    {"ENCODE_OUTPUT", encode},
                                    {"RESPONSE_LUT", lut},
-                                   {"PART_MODE", part_mode}});
-    return Variant({"mesh.vert"}, {"shading.glsl", "response.glsl", "frame.frag"}, defines);
+                                   {"PART_MODE", part_mode},
+                                   {"AT_FAR_PLANE", 1}});
+    return Variant({"fullscreen.vert"}, {"shading.glsl", "response.glsl", "frame.frag"}, defines);
   }
   const GlProgram& EncodeProgram(bool remap, bool lut) {
     return Variant({"fullscreen.vert"}, {"shading.glsl", "response.glsl", "encode.frag"},
@@ -308,6 +325,9 @@ struct ProjectorRenderer::Impl {
     target.Clear();
     return target;
   }
+  // The geometry buffers of frames drawn without a kept part, by size.
+  std::map<std::pair<int, int>, GeometryBuffer> geometry_buffers;
+  GeometryBuffer& ScratchGeometryBuffer(int w, int h) { return geometry_buffers.try_emplace({w, h}, w, h).first->second; }
   GlTexture weights;
   int weights_width = 0, weights_height = 0;
   GlTexture remap;
@@ -444,6 +464,28 @@ ProjectorRenderer::ProjectorRenderer(const std::vector<TriangleMesh>& meshes, co
     impl_->materials.push_back(mesh_materials);
     impl_->textures.push_back(std::move(mesh_textures));
   }
+
+  // The material table: per slot (column) the specular colour and shininess (row 0) and the
+  // mesh's reflectance (row 1).
+  int num_slots = 0;
+  for (size_t m = 0; m < meshes.size(); ++m) {
+    impl_->slot_base.push_back(num_slots);
+    num_slots += static_cast<int>(impl_->materials[m].size());
+  }
+  SL_CHECK_MSG(num_slots <= kMaxMaterialSlots, "at most {} materials (over all meshes) are rendered, found {}",
+               kMaxMaterialSlots, num_slots);
+  ImageF table(std::max(num_slots, 1), 2, 4, 0.f);
+  for (size_t m = 0; m < meshes.size(); ++m) {
+    for (size_t i = 0; i < impl_->materials[m].size(); ++i) {
+      const SurfaceMaterial& material = impl_->materials[m][i]->material;
+      const int slot = impl_->slot_base[m] + static_cast<int>(i);
+      for (int c = 0; c < 3; ++c) table.at(slot, 0, c) = static_cast<float>(material.specular[c]);
+      table.at(slot, 0, 3) = static_cast<float>(material.shininess);
+      table.at(slot, 1, 0) = static_cast<float>(reflectance[m]);
+      impl_->any_specular = impl_->any_specular || !material.specular.isZero();
+    }
+  }
+  impl_->material_table = UploadTexture(table, GL_RGBA32F, false, false, RowOrder::kTopFirst);
 
   // Shadow maps: a perspective view from a point light, an orthographic one along a
   // directional light, each framing the scene's bounding sphere.
@@ -630,44 +672,68 @@ void ProjectorRenderer::DrawLinearFrame(const PinholeCamera& camera_in, const Ri
     }
   }
   const bool lut = !options.response.lut.empty();
-  const auto program_of = [&](size_t m, const GpuGroup& g) -> const GlProgram& {
-    return impl_->FrameProgram(m, g.material_id, has_weights, encode_brightness.has_value(), lut, part_mode);
-  };
-  // The frame's uniforms, in every variant the groups use.
+  GeometryBuffer& geometry = part != nullptr ? part->geometry : impl_->ScratchGeometryBuffer(w, h);
+  glViewport(0, 0, w, h);
+  glEnable(GL_DEPTH_TEST);
+
+  // The geometry pass (a kept part comes with its own): the nearest surface per pixel.
+  if (part_mode != 2) {
+    glBindFramebuffer(GL_FRAMEBUFFER, geometry.geometry.id());
+    const float one = 1.0f;
+    glClearNamedFramebufferfv(geometry.geometry.id(), GL_DEPTH, 0, &one);
+    glDepthFunc(GL_LESS);
+    const Mat34d rows = proj_from_world.ToMatrix3x4();
+    impl_->DrawAll([&](size_t m, const GpuGroup& g) {
+      const GlProgram& program = impl_->GeometryProgram(m, g.material_id);
+      program.Use();
+      SetMatrix(program, "clip_from_world", matrices.ClipFromWorld());
+      glProgramUniform4f(program.id(), program.Location("depth_row"), float(rows(2, 0)), float(rows(2, 1)),
+                         float(rows(2, 2)), float(rows(2, 3)));
+      SetFloat(program, "slot", impl_->slot_base[m] + g.material_id);
+      impl_->BindMaterial(program, m, g.material_id, 0);
+    });
+  }
+
+  // The shading pass, once per covered pixel (frame.frag).
+  const GlProgram& program =
+      impl_->FrameProgram(has_weights, encode_brightness.has_value(), lut, part_mode);
+  program.Use();
   impl_->BindResponseLut(options.response, 6);
-  std::vector<const GlProgram*> used;
-  impl_->ForEachGroup([&](size_t m, const GpuGroup& g) {
-    const GlProgram& program = program_of(m, g);
-    if (std::find(used.begin(), used.end(), &program) != used.end()) return;
-    used.push_back(&program);
-    SetMatrix(program, "clip_from_world", matrices.ClipFromWorld());
-    SetVec3(program, "viewer_position", options.viewer_position);
-    SetVec3(program, "ambient", impl_->appearance.ambient);
-    SetVec3(program, "projector_centre", proj_from_world.InverseOrigin());
-    SetFloat(program, "cos_theta_max", std::cos(options.theta_max_deg * M_PI / 180.0));
-    SetFloat(program, "max_intensity", options.response.max_intensity);
-    SetVec3(program, "gain", options.response.gain);
-    SetInt(program, "weight_texture", 1);
-    SetInt(program, "supersampling", k);
-    SetFloat(program, "brightness", encode_brightness.value_or(1.0));
-    SetResponse(program, options.response, 6);
-    SetInt(program, "part_lights_0", 7);
-    SetInt(program, "part_lights_1", 8);
-    // Every shadow sampler gets its own unit (2..5) even when unused: a unit must not hold
-    // samplers of two types.
-    for (int i = 0; i < 4; ++i) SetInt(program, fmt::format("light_shadow_map[{}]", i), 2 + i);
-    const auto& lights = impl_->appearance.lights;
-    for (size_t i = 0; i < lights.size(); ++i) {
-      const std::string index = fmt::format("[{}]", i);
-      SetVec3(program, "light_position" + index, lights[i].position);
-      SetVec3(program, "light_direction" + index, lights[i].direction);
-      SetVec3(program, "light_intensity" + index, lights[i].intensity);
-      const ShadowMap& map = impl_->shadow_maps[i];
-      SetMatrix(program, "light_clip_from_world" + index, map.size > 0 ? map.clip_from_world : Mat4d::Identity());
-      SetFloat(program, "shadow_texel" + index, map.size > 0 ? 1.0 / map.size : 0.0);
-      SetFloat(program, "shadow_normal_offset" + index, ShadowNormalOffset(i));
-    }
-  });
+  // Window pixel (x, y) is the camera's pixel (x, h - y); its ray at unit depth in the
+  // projector frame is K^-1 (x, h - y, 1), in the world rotated by R^T.
+  Mat3d pixel_from_fragcoord;
+  pixel_from_fragcoord << 1, 0, 0, 0, -1, h, 0, 0, 1;
+  const Mat3d world_ray = proj_from_world.RotationMatrix().transpose() * camera.K().inverse() * pixel_from_fragcoord;
+  const Eigen::Matrix3f world_ray_f = world_ray.cast<float>();
+  glProgramUniformMatrix3fv(program.id(), program.Location("world_ray_from_fragcoord"), 1, GL_FALSE, world_ray_f.data());
+  SetVec3(program, "viewer_position", options.viewer_position);
+  SetVec3(program, "ambient", impl_->appearance.ambient);
+  SetVec3(program, "projector_centre", proj_from_world.InverseOrigin());
+  SetFloat(program, "cos_theta_max", std::cos(options.theta_max_deg * M_PI / 180.0));
+  SetFloat(program, "max_intensity", options.response.max_intensity);
+  SetVec3(program, "gain", options.response.gain);
+  SetInt(program, "weight_texture", 1);
+  SetInt(program, "supersampling", k);
+  SetFloat(program, "brightness", encode_brightness.value_or(1.0));
+  SetResponse(program, options.response, 6);
+  SetInt(program, "part_lights_0", 7);
+  SetInt(program, "part_lights_1", 8);
+  SetInt(program, "gbuffer_surface", 9);
+  SetInt(program, "material_table", 10);
+  // Every shadow sampler gets its own unit (2..5) even when unused: a unit must not hold
+  // samplers of two types.
+  for (int i = 0; i < 4; ++i) SetInt(program, fmt::format("light_shadow_map[{}]", i), 2 + i);
+  const auto& lights = impl_->appearance.lights;
+  for (size_t i = 0; i < lights.size(); ++i) {
+    const std::string index = fmt::format("[{}]", i);
+    SetVec3(program, "light_position" + index, lights[i].position);
+    SetVec3(program, "light_direction" + index, lights[i].direction);
+    SetVec3(program, "light_intensity" + index, lights[i].intensity);
+    const ShadowMap& map = impl_->shadow_maps[i];
+    SetMatrix(program, "light_clip_from_world" + index, map.size > 0 ? map.clip_from_world : Mat4d::Identity());
+    SetFloat(program, "shadow_texel" + index, map.size > 0 ? 1.0 / map.size : 0.0);
+    SetFloat(program, "shadow_normal_offset" + index, ShadowNormalOffset(i));
+  }
   glBindTextureUnit(1, has_weights ? impl_->weights.id() : 0);
   for (size_t i = 0; i < impl_->shadow_maps.size(); ++i) {
     const ShadowMap& map = impl_->shadow_maps[i];
@@ -675,35 +741,17 @@ void ProjectorRenderer::DrawLinearFrame(const PinholeCamera& camera_in, const Ri
   }
   glBindTextureUnit(7, part_mode == 2 ? part->lights_0.id() : 0);
   glBindTextureUnit(8, part_mode == 2 ? part->lights_1.id() : 0);
+  glBindTextureUnit(9, geometry.surface.id());
+  glBindTextureUnit(10, impl_->material_table.id());
 
-  glBindFramebuffer(GL_FRAMEBUFFER, part == nullptr ? target.framebuffer : part->Framebuffer(part_mode == 1, target.color));
-  glViewport(0, 0, w, h);
-  glEnable(GL_DEPTH_TEST);
-  // The parts need no clearing: mode 2 reads them only where the depth test passes, where
-  // mode 1 wrote them.
-  if (part_mode == 1) {
-    const float one = 1.0f;
-    glClearNamedFramebufferfv(part->write.id(), GL_DEPTH, 0, &one);
-  }
-  // Depth pre-pass: the nearest surface's depth first, colour masked, so that the frame
-  // shader then runs once per pixel (depth equal) instead of once per overlapping fragment.
-  // A kept part comes with its depth.
-  if (part_mode != 2) {
-    glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_FALSE);
-    glDepthFunc(GL_LESS);
-    impl_->depth.Use();
-    SetMatrix(impl_->depth, "clip_from_world", matrices.ClipFromWorld());
-    impl_->DrawAll([](size_t, const GpuGroup&) {});
-    glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
-  }
+  const GLuint framebuffer = part_mode == 1 ? part->write.id() : geometry.shade.id();
+  glNamedFramebufferTexture(framebuffer, GL_COLOR_ATTACHMENT0, target.color, 0);
+  glBindFramebuffer(GL_FRAMEBUFFER, framebuffer);
   glDepthMask(GL_FALSE);
-  glDepthFunc(GL_EQUAL);
-  impl_->DrawAll([&](size_t m, const GpuGroup& g) {
-    const GlProgram& program = program_of(m, g);
-    program.Use();
-    SetFloat(program, "reflectance", impl_->meshes[m].reflectance);
-    impl_->BindMaterial(program, m, g.material_id, 0);
-  });
+  glDepthFunc(GL_GREATER);  // the triangle at the far plane passes where a surface is nearer
+  glBindVertexArray(impl_->empty_vao.id());
+  glDrawArrays(GL_TRIANGLES, 0, 3);
+  glBindVertexArray(0);
   glDepthMask(GL_TRUE);
   glDepthFunc(GL_LESS);
   glBindFramebuffer(GL_FRAMEBUFFER, 0);

@@ -1,8 +1,9 @@
 // The projector renderer (paper §3-4): for one projector, a coverage pass (what each pixel
-// lights, as blending/ needs it) and the frame pass (virtual appearance with the viewer as the
-// shading view, virtual shadows from shadow maps with filtered edges, radiance adjustment,
-// blend weights), then an encoding pass (global brightness, the projector's response, lens
-// pre-distortion) to the 16-bit frame the projector shows. The formulas are shading/'s.
+// lights, as blending/ needs it) and the frame pass (deferred: a geometry pass, then per pixel
+// the virtual appearance with the viewer as the shading view, virtual shadows from shadow
+// maps with filtered edges, radiance adjustment, blend weights), then an encoding pass
+// (global brightness, the projector's response, lens pre-distortion) to the 16-bit frame the
+// projector shows. The formulas are shading/'s.
 //
 // Needs a current OpenGL 4.5 core context (HeadlessGlContext, or a window's) for its whole
 // life. Meshes are in the world frame; images come back with row 0 = top.
@@ -32,9 +33,10 @@ struct RendererOptions {
   int shadow_map_size = 4096;
   // Projector views (camera and pose) whose frame keeps its view-independent part on the GPU:
   // everything but the specular lobes (diffuse shading, shadows, radiance adjustment,
-  // weights), 16 bytes per pixel (32 with more than one light) and the depth. A frame of a
-  // kept view that differs only in the viewer position or the brightness (a tracked viewer in
-  // a live show) then draws only the lobes and the encoding; a change of the weights (compared
+  // weights), 16 bytes per pixel (32 with more than one light), with the view's geometry pass
+  // (16 bytes per pixel and the depth). A frame of a kept view that differs only in the
+  // viewer position or the brightness (a tracked viewer in a live show) then draws no
+  // geometry, only the lobes and the encoding per pixel; a change of the weights (compared
   // bit for bit), theta_max or the response's maximum intensity or gain redraws the part.
   // Least recently used views make room; 0 draws everything every frame. Not with
   // supersampling.
@@ -43,7 +45,8 @@ struct RendererOptions {
 
 class ProjectorRenderer {
  public:
-  // meshes[i] with reflectance[i]; appearance.materials[i] matches meshes[i]'s groups.
+  // meshes[i] with reflectance[i]; appearance.materials[i] matches meshes[i]'s groups. At most
+  // 4 lights and 2047 materials over all meshes (CheckError otherwise).
   ProjectorRenderer(const std::vector<TriangleMesh>& meshes, const std::vector<double>& reflectance,
                     const ResolvedAppearance& appearance, const RendererOptions& options = {});
   ~ProjectorRenderer();

@@ -2,10 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
 #include "shaderlamps/blending/coverage.h"
+#include "shaderlamps/core/check.h"
 #include "shaderlamps/geometry/builtin_objects.h"
 #include "shaderlamps/render/gl_context.h"
 #include "shaderlamps/render/shader.h"
@@ -49,6 +52,33 @@ std::unique_ptr<TestScene> LoadScene(const std::string& example) {
   p.Resize(160);
   scene->camera = *p.intrinsics;
   scene->proj_from_world = *p.proj_from_world;
+  return scene;
+}
+
+// The scene with each material group of its one object as an object of its own, with the
+// given reflectances (one per group): several meshes, each with its own materials, some with
+// specular reflection and some without.
+std::unique_ptr<TestScene> SplitByMaterial(std::unique_ptr<TestScene> scene, const std::vector<double>& reflectance) {
+  SL_CHECK_EQ(scene->meshes.size(), 1u);
+  const TriangleMesh whole = scene->meshes[0];
+  SL_CHECK_EQ(whole.material_names.size(), reflectance.size());
+  scene->meshes.clear();
+  std::vector<std::vector<std::string>> groups;
+  for (size_t g = 0; g < whole.material_names.size(); ++g) {
+    TriangleMesh part = whole;
+    part.triangles.clear();
+    part.material_ids.clear();
+    part.material_names = {whole.material_names[g]};
+    for (size_t t = 0; t < whole.triangles.size(); ++t) {
+      if (whole.material_ids[t] != static_cast<int>(g)) continue;
+      part.triangles.push_back(whole.triangles[t]);
+      part.material_ids.push_back(0);
+    }
+    groups.push_back(part.material_names);
+    scene->meshes.push_back(std::move(part));
+  }
+  scene->reflectance = reflectance;
+  scene->appearance = ResolveAppearance(scene->project, groups, 64);
   return scene;
 }
 
@@ -155,10 +185,19 @@ double ReferenceDrive(const TestScene& scene, const Coverage& c, size_t i, int c
 
 TEST(ProjectorRenderer, FramePassEqualsTheCpuReferenceAtTheCoveragePoints) {
   Context();
-  for (const char* example : {"vase_2proj.json", "palace_3proj.json"}) {
-    const auto scene = LoadScene(example);
+  // The wall and occluder as two objects (plaster without specular reflection, reflectance
+  // 0.8; checker with it, 0.45): each pixel finds its object's reflectance and material.
+  for (const std::string example : {"vase_2proj.json", "palace_3proj.json", "wall_occluder_2proj.json split"}) {
+    const bool split = example.find(" split") != std::string::npos;
+    const auto scene = split ? SplitByMaterial(LoadScene(example.substr(0, example.find(' '))), {0.8, 0.45})
+                             : LoadScene(example);
     ProjectorRenderer renderer(scene->meshes, scene->reflectance, scene->appearance);
     const Coverage coverage = renderer.RenderCoverage(scene->camera, scene->proj_from_world, 60.0);
+    if (split) {
+      std::vector<size_t> lit_per_object(scene->meshes.size(), 0);
+      for (size_t i = 0; i < coverage.lit.size(); ++i) lit_per_object[std::max(coverage.object_id[i], 0)] += coverage.lit[i];
+      for (size_t m = 0; m < lit_per_object.size(); ++m) EXPECT_GT(lit_per_object[m], 200u) << "object " << m;
+    }
     FrameOptions options = ViewerFrameOptions(*scene);
     // Blend weights that change from pixel to pixel in both directions, none of them 0, so
     // that a weight image read flipped or transposed shows at most pixels.
@@ -193,7 +232,7 @@ TEST(ProjectorRenderer, FramePassEqualsTheCpuReferenceAtTheCoveragePoints) {
     }
     const double share = double(within) / lit;
     std::printf("%s: %.2f%% of %zu lit pixels within 1/255 of the CPU reference (worst %.3f), s = %.4g\n",
-                example, 100 * share, lit, worst, s);
+                example.c_str(), 100 * share, lit, worst, s);
     EXPECT_GT(lit, 1000u);
     EXPECT_GE(share, 0.995) << example;
   }

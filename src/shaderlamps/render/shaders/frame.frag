@@ -12,24 +12,29 @@
 // A live show whose viewer moves keeps D and S (the view-independent part) per projector on
 // the GPU and redraws only the lobes.
 //
+// Deferred: gbuffer.frag has drawn the geometry (nearest surface per pixel: unit normal,
+// projector-frame depth, base colour, material slot); this pass runs once per covered pixel
+// on a full-screen triangle at the far plane, the depth test (GL_GREATER against the
+// geometry pass's depth, before the shader) leaving out the pixels no surface covers. A
+// kept part comes with its geometry pass, so a frame of a moving viewer draws no geometry.
+// The point is rebuilt from the depth along the pixel's ray (the point the geometry pass
+// interpolated, to float rounding).
+//
 // One program per variant, the renderer defining (0 or 1 unless said):
 //   NUM_LIGHTS (0..4), LIGHT_POINT_BITS, LIGHT_SHADOW_BITS  the renderer's lights, bit i for light i
-//   HAS_TEXTURE, HAS_SPECULAR                               the material group's
+//   HAS_SPECULAR                                            some material has specular reflection
 //   HAS_WEIGHTS, ENCODE_OUTPUT                              the frame's
 //   PART_MODE  0: shade everything; 1: shade everything and also write D and S (outputs 1, 2);
 //              2: read D and S (written by mode 1 for this projector view), add the lobes
 // and response.glsl's RESPONSE_LUT. A CPU driver such as llvmpipe runs both sides of every
 // branch under a mask, so what a variant leaves out costs nothing, where a uniform branch
 // would cost both sides.
-in vec3 v_position;
-in vec3 v_normal;
-in vec2 v_uv;
+layout(early_fragment_tests) in;
 
-uniform vec3 albedo;
-uniform sampler2D albedo_texture;
-uniform vec3 specular;
-uniform float shininess;
-uniform float reflectance;
+uniform usampler2D gbuffer_surface;  // gbuffer.frag's output, at the frame's resolution
+uniform sampler2D material_table;  // texel (slot, 0): specular rgb, shininess; (slot, 1): reflectance
+uniform mat3 world_ray_from_fragcoord;  // (x, y, 1) in window pixels -> ray direction at unit projector depth
+
 uniform vec3 viewer_position;
 uniform vec3 ambient;
 
@@ -59,6 +64,11 @@ layout(location = 1) out vec4 out_part_0;
 layout(location = 2) out vec4 out_part_1;
 #endif
 #endif
+
+// The pixel's surface point (world) and its material's specular terms, set first in main.
+vec3 v_position;
+vec3 specular;
+float shininess;
 
 bool LightIsPoint(int i) { return ((LIGHT_POINT_BITS >> i) & 1) != 0; }
 bool LightHasShadow(int i) { return ((LIGHT_SHADOW_BITS >> i) & 1) != 0; }
@@ -130,15 +140,39 @@ void Output(vec3 v) {
 #endif
 }
 
+// Reads the geometry pass's outputs at this pixel: sets v_position, specular and shininess,
+// returns the unit normal, the base colour, the material slot (-1 for a back face) and the
+// slot's reflectance.
+void ReadSurface(out vec3 n, out vec3 base, out int slot, out float reflectance) {
+  ivec2 pixel = ivec2(gl_FragCoord.xy);
+  uvec4 surface = texelFetch(gbuffer_surface, pixel, 0);
+  vec2 p = unpackSnorm2x16(surface.x);
+  n = vec3(p, 1.0 - abs(p.x) - abs(p.y));  // gbuffer.frag's octahedral map, inverted
+  if (n.z < 0.0) n.xy = (1.0 - abs(n.yx)) * vec2(n.x >= 0.0 ? 1.0 : -1.0, n.y >= 0.0 ? 1.0 : -1.0);
+  n = normalize(n);
+  vec2 b_slot = unpackHalf2x16(surface.w);
+  base = vec3(unpackHalf2x16(surface.z), b_slot.x);
+  slot = int(b_slot.y + 0.5) - 1;
+  v_position = projector_centre + world_ray_from_fragcoord * (vec3(gl_FragCoord.xy, 1.0) * uintBitsToFloat(surface.y));
+  vec4 material = texelFetch(material_table, ivec2(max(slot, 0), 0), 0);
+  specular = material.rgb;
+  shininess = material.a;
+  reflectance = texelFetch(material_table, ivec2(max(slot, 0), 1), 0).r;
+}
+
 #if PART_MODE == 2
 
 void main() {
   vec4 part_0 = texelFetch(part_lights_0, ivec2(gl_FragCoord.xy), 0);
   vec3 v = part_0.rgb;
 #if HAS_SPECULAR
+  vec3 n, base;
+  int slot;
+  float reflectance;
+  ReadSurface(n, base, slot, reflectance);
   vec4 part_1 = NUM_LIGHTS > 1 ? texelFetch(part_lights_1, ivec2(gl_FragCoord.xy), 0) : vec4(0.0);
   float s[kMaxLights] = float[](part_0.a, part_1.r, part_1.g, part_1.b);
-  v += Lobes(s, normalize(v_normal), normalize(viewer_position - v_position));
+  v += Lobes(s, n, normalize(viewer_position - v_position));
 #endif
   Output(v);
 }
@@ -156,10 +190,14 @@ void WriteParts(vec3 d, float s[kMaxLights]) {
 
 void main() {
   float s[kMaxLights] = float[](0.0, 0.0, 0.0, 0.0);
-  // Early outs first, cheapest first (a GPU skips the rest; a CPU driver shades every
-  // fragment anyway): back faces, blend weight 0 (another projector lights the point) and
-  // theta_p beyond theta_max give 0.
-  if (!gl_FrontFacing) {
+  // What gives 0 first, cheapest first (a GPU skips the rest; a CPU driver runs it under a
+  // mask anyway): a back face, blend weight 0 (another projector lights the point) and
+  // theta_p beyond theta_max.
+  vec3 n, base;
+  int slot;
+  float reflectance;
+  ReadSurface(n, base, slot, reflectance);
+  if (slot < 0) {
     WriteParts(vec3(0.0), s);
     Output(vec3(0.0));
     return;
@@ -171,17 +209,12 @@ void main() {
 #else
   float weight = 1.0;
 #endif
-  vec3 n = normalize(v_normal);
   float adjustment = RadianceAdjustment(v_position, n, projector_centre, reflectance, cos_theta_max);
   if (weight <= 0.0 || adjustment <= 0.0) {
     WriteParts(vec3(0.0), s);
     Output(vec3(0.0));
     return;
   }
-  vec3 base = albedo;
-#if HAS_TEXTURE
-  base *= texture(albedo_texture, v_uv).rgb;
-#endif
   float scale = weight * adjustment / max_intensity;
   vec3 diffuse = ambient * base;
   if (NUM_LIGHTS > 0) AddLight(0, n, base, scale, diffuse, s[0]);

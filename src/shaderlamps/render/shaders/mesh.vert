@@ -9,9 +9,6 @@ uniform mat4 clip_from_world;
 out vec3 v_position;
 out vec3 v_normal;
 out vec2 v_uv;
-// The same position in every program, so that the frame pass can test depth for equality
-// against its depth pre-pass.
-invariant gl_Position;
 
 void main() {
   v_position = position;
