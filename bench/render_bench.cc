@@ -7,10 +7,11 @@
 // The full pass as a live show runs it: the tracked viewer moves every frame, so the
 // specular lobes are shaded anew each time while the view-independent part is kept
 // (RendererOptions::cached_views); and, for comparison, every frame shaded from scratch (no
-// kept part), and a frame whose weights changed (the part redrawn and kept). Where a frame
-// shaded from scratch spends its time: the same frames with the light's shadows off, with a
-// 1024 x 1024 shadow map instead of 4096 x 4096, and with no lights at all (what is left:
-// the geometry pass, radiance adjustment, weights, ambient and the encoding).
+// kept part), and a frame whose weights changed (the part shaded anew from the view's kept
+// geometry pass). Where a frame shaded from scratch spends its time: the same frames with
+// the light's shadows off, with a 1024 x 1024 shadow map instead of 4096 x 4096, and with no
+// lights at all (what is left: the geometry pass, radiance adjustment, weights, ambient and
+// the encoding).
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -155,12 +156,15 @@ BENCHMARK_CAPTURE(BM_PalaceFromScratch, without_lights, Variant::kWithoutLights)
 // frame (viewer moving) one after the other, so that both see the same phase of a machine
 // whose speed drifts (this VM's does, by 10-30 % over seconds). The iteration time is the
 // full frame's; counters: bare_ms, and ratio = the sum of full frames' times over the sum
-// of bare frames'.
-void BM_PalaceRatioToBare(benchmark::State& state, Variant variant) {
+// of bare frames'. With new_weights, the weights also change every frame (a re-blend, as
+// BM_PalaceFullFramePassNewWeights).
+void BM_PalaceRatioToBare(benchmark::State& state, Variant variant, bool new_weights) {
   PalaceRig& rig = Rig(static_cast<int>(state.range(0)));
   ProjectorRenderer& full = rig.Renderer(variant);
   ProjectorRenderer& bare = rig.Renderer(Variant::kKeptPart);  // as BM_PalaceBareTexturedRender's
   FrameOptions options = FrameOptionsFor(rig);
+  ImageF weights = rig.weights;
+  options.weights = &weights;
   ImageF albedo;
   Image16 drive;
   bare.RenderAlbedo(rig.camera, rig.pose, &albedo);
@@ -174,6 +178,7 @@ void BM_PalaceRatioToBare(benchmark::State& state, Variant variant) {
     benchmark::DoNotOptimize(albedo.data());
     const Clock::time_point middle = Clock::now();
     options.viewer_position = MovingViewer(rig, ++frame);
+    if (new_weights) weights.at(0, 0) = static_cast<float>(frame % 2);
     full.RenderEncodedFrame(rig.camera, rig.pose, options, 2.0, &drive);
     benchmark::DoNotOptimize(drive.data());
     const Clock::time_point end = Clock::now();
@@ -185,12 +190,15 @@ void BM_PalaceRatioToBare(benchmark::State& state, Variant variant) {
   state.counters["bare_ms"] = 1e3 * bare_s / static_cast<double>(std::max<int64_t>(frame, 1));
   state.counters["ratio"] = bare_s > 0 ? full_s / bare_s : 0.0;
 }
-BENCHMARK_CAPTURE(BM_PalaceRatioToBare, kept_part, Variant::kKeptPart)
+BENCHMARK_CAPTURE(BM_PalaceRatioToBare, kept_part, Variant::kKeptPart, false)
     ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime()->ComputeStatistics("min", Min);
-BENCHMARK_CAPTURE(BM_PalaceRatioToBare, from_scratch, Variant::kFromScratch)
+BENCHMARK_CAPTURE(BM_PalaceRatioToBare, kept_part_new_weights, Variant::kKeptPart, true)
+    ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime()->ComputeStatistics("min", Min);
+BENCHMARK_CAPTURE(BM_PalaceRatioToBare, from_scratch, Variant::kFromScratch, false)
     ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime()->ComputeStatistics("min", Min);
 
-// Weights that change every frame (a re-blend): the part is redrawn and kept each time.
+// Weights that change every frame (a re-blend): the part is shaded anew from the view's kept
+// geometry pass and kept each time.
 void BM_PalaceFullFramePassNewWeights(benchmark::State& state) {
   PalaceRig& rig = Rig(static_cast<int>(state.range(0)));
   FrameOptions options = FrameOptionsFor(rig);

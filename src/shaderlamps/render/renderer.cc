@@ -224,6 +224,7 @@ struct FramePart {
   uint64_t last_use = 0;
 
   GeometryBuffer geometry;
+  bool geometry_drawn = false;  // the view's geometry pass, valid for the part's life once drawn
   GlTexture lights_0, lights_1;  // RGBA32F: D and S_0; S_1..S_3 (more than one light)
   GlFramebuffer write;           // output colour + parts + the geometry's depth
 
@@ -676,8 +677,9 @@ void ProjectorRenderer::DrawLinearFrame(const PinholeCamera& camera_in, const Ri
   glViewport(0, 0, w, h);
   glEnable(GL_DEPTH_TEST);
 
-  // The geometry pass (a kept part comes with its own): the nearest surface per pixel.
-  if (part_mode != 2) {
+  // The geometry pass: the nearest surface per pixel. A kept part comes with its view's,
+  // which the scene (fixed at construction) does not change.
+  if (part == nullptr || !part->geometry_drawn) {
     glBindFramebuffer(GL_FRAMEBUFFER, geometry.geometry.id());
     const float one = 1.0f;
     glClearNamedFramebufferfv(geometry.geometry.id(), GL_DEPTH, 0, &one);
@@ -692,6 +694,7 @@ void ProjectorRenderer::DrawLinearFrame(const PinholeCamera& camera_in, const Ri
       SetFloat(program, "slot", impl_->slot_base[m] + g.material_id);
       impl_->BindMaterial(program, m, g.material_id, 0);
     });
+    if (part != nullptr) part->geometry_drawn = true;
   }
 
   // The shading pass, once per covered pixel (frame.frag).

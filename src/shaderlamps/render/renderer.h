@@ -37,7 +37,8 @@ struct RendererOptions {
   // (16 bytes per pixel and the depth). A frame of a kept view that differs only in the
   // viewer position or the brightness (a tracked viewer in a live show) then draws no
   // geometry, only the lobes and the encoding per pixel; a change of the weights (compared
-  // bit for bit), theta_max or the response's maximum intensity or gain redraws the part.
+  // bit for bit), theta_max or the response's maximum intensity or gain shades the part
+  // anew from the kept geometry pass.
   // Least recently used views make room; 0 draws everything every frame. Not with
   // supersampling.
   int cached_views = 4;
