@@ -156,9 +156,21 @@ BENCHMARK_CAPTURE(BM_PalaceFromScratch, without_lights, Variant::kWithoutLights)
 // frame (viewer moving) one after the other, so that both see the same phase of a machine
 // whose speed drifts (this VM's does, by 10-30 % over seconds). The iteration time is the
 // full frame's; counters: bare_ms, and ratio = the sum of full frames' times over the sum
-// of bare frames'. With new_weights, the weights also change every frame (a re-blend, as
-// BM_PalaceFullFramePassNewWeights).
-void BM_PalaceRatioToBare(benchmark::State& state, Variant variant, bool new_weights) {
+// of bare frames'. Besides the viewer, the weights may change every frame (a re-blend, as
+// BM_PalaceFullFramePassNewWeights) or the light may move (SetLights: its shadow map drawn
+// again, the kept part shaded anew).
+enum class Change { kViewer, kWeights, kLight };
+
+// The palace's light (directional) turned by 0.01 rad per frame about the vertical.
+std::vector<VirtualLight> TurnedLights(const PalaceRig& rig, int64_t frame) {
+  std::vector<VirtualLight> lights = rig.appearance.lights;
+  for (VirtualLight& light : lights) {
+    light.direction = Eigen::AngleAxisd(0.01 * static_cast<double>(frame % 50), Vec3d::UnitZ()) * light.direction;
+  }
+  return lights;
+}
+
+void BM_PalaceRatioToBare(benchmark::State& state, Variant variant, Change change) {
   PalaceRig& rig = Rig(static_cast<int>(state.range(0)));
   ProjectorRenderer& full = rig.Renderer(variant);
   ProjectorRenderer& bare = rig.Renderer(Variant::kKeptPart);  // as BM_PalaceBareTexturedRender's
@@ -178,7 +190,8 @@ void BM_PalaceRatioToBare(benchmark::State& state, Variant variant, bool new_wei
     benchmark::DoNotOptimize(albedo.data());
     const Clock::time_point middle = Clock::now();
     options.viewer_position = MovingViewer(rig, ++frame);
-    if (new_weights) weights.at(0, 0) = static_cast<float>(frame % 2);
+    if (change == Change::kWeights) weights.at(0, 0) = static_cast<float>(frame % 2);
+    if (change == Change::kLight) full.SetLights(TurnedLights(rig, frame));
     full.RenderEncodedFrame(rig.camera, rig.pose, options, 2.0, &drive);
     benchmark::DoNotOptimize(drive.data());
     const Clock::time_point end = Clock::now();
@@ -189,12 +202,15 @@ void BM_PalaceRatioToBare(benchmark::State& state, Variant variant, bool new_wei
   }
   state.counters["bare_ms"] = 1e3 * bare_s / static_cast<double>(std::max<int64_t>(frame, 1));
   state.counters["ratio"] = bare_s > 0 ? full_s / bare_s : 0.0;
+  if (change == Change::kLight) full.SetLights(rig.appearance.lights);  // as the other benchmarks expect
 }
-BENCHMARK_CAPTURE(BM_PalaceRatioToBare, kept_part, Variant::kKeptPart, false)
+BENCHMARK_CAPTURE(BM_PalaceRatioToBare, kept_part, Variant::kKeptPart, Change::kViewer)
     ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime()->ComputeStatistics("min", Min);
-BENCHMARK_CAPTURE(BM_PalaceRatioToBare, kept_part_new_weights, Variant::kKeptPart, true)
+BENCHMARK_CAPTURE(BM_PalaceRatioToBare, kept_part_new_weights, Variant::kKeptPart, Change::kWeights)
     ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime()->ComputeStatistics("min", Min);
-BENCHMARK_CAPTURE(BM_PalaceRatioToBare, from_scratch, Variant::kFromScratch, false)
+BENCHMARK_CAPTURE(BM_PalaceRatioToBare, kept_part_moving_light, Variant::kKeptPart, Change::kLight)
+    ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime()->ComputeStatistics("min", Min);
+BENCHMARK_CAPTURE(BM_PalaceRatioToBare, from_scratch, Variant::kFromScratch, Change::kViewer)
     ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime()->ComputeStatistics("min", Min);
 
 // Weights that change every frame (a re-blend): the part is shaded anew from the view's kept

@@ -190,8 +190,10 @@ struct GpuMesh {
 
 struct ShadowMap {
   GlTexture depth;
+  GlFramebuffer framebuffer;  // with `depth` attached
+  int texture_size = 0;       // texels per side of `depth` (0: none made yet)
   Mat4d clip_from_world;
-  int size = 0;
+  int size = 0;            // texels per side; 0 for a light without shadows
   double texel_world = 0;  // size of a texel on the scene (bounding sphere diameter / size)
 };
 
@@ -225,19 +227,27 @@ struct FramePart {
 
   GeometryBuffer geometry;
   bool geometry_drawn = false;  // the view's geometry pass, valid for the part's life once drawn
-  GlTexture lights_0, lights_1;  // RGBA32F: D and S_0; S_1..S_3 (more than one light)
+  GlTexture lights_0, lights_1;  // RGBA32F: D and S_0; S_1..S_3 (made for more than one light)
+  bool has_lights_1 = false;
   GlFramebuffer write;           // output colour + parts + the geometry's depth
 
   FramePart(const PinholeCamera& view_camera, const Rigid3d& view_pose, int num_lights)
       : camera(view_camera), proj_from_world(view_pose.ToMatrix3x4()), geometry(camera.width, camera.height) {
-    const int w = camera.width, h = camera.height;
-    lights_0 = MakeTarget(GL_RGBA32F, w, h);
-    if (num_lights > 1) lights_1 = MakeTarget(GL_RGBA32F, w, h);
+    lights_0 = MakeTarget(GL_RGBA32F, camera.width, camera.height);
     glNamedFramebufferTexture(write.id(), GL_COLOR_ATTACHMENT1, lights_0.id(), 0);
-    if (num_lights > 1) glNamedFramebufferTexture(write.id(), GL_COLOR_ATTACHMENT2, lights_1.id(), 0);
+    glNamedFramebufferRenderbuffer(write.id(), GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, geometry.depth.id());
+    SetNumLights(num_lights);
+  }
+  // For the renderer's (new) lights: D and S to be shaded anew, with the textures they need.
+  void SetNumLights(int num_lights) {
+    valid = false;
+    if (num_lights > 1 && !has_lights_1) {
+      lights_1 = MakeTarget(GL_RGBA32F, camera.width, camera.height);
+      has_lights_1 = true;
+      glNamedFramebufferTexture(write.id(), GL_COLOR_ATTACHMENT2, lights_1.id(), 0);
+    }
     const GLenum buffers[3] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2};
     glNamedFramebufferDrawBuffers(write.id(), num_lights > 1 ? 3 : 2, buffers);
-    glNamedFramebufferRenderbuffer(write.id(), GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, geometry.depth.id());
   }
   bool IsOf(const PinholeCamera& view_camera, const Rigid3d& view_pose) const {
     return camera == view_camera && proj_from_world == view_pose.ToMatrix3x4();
@@ -273,7 +283,9 @@ struct ProjectorRenderer::Impl {
   GlProgram coverage{{"mesh.vert"}, {"shading.glsl", "coverage.frag"}};
   GlProgram depth{{"mesh.vert"}, {"depth.frag"}};
   GlVertexArray empty_vao;
-  std::vector<ShadowMap> shadow_maps;  // one per light (depth 0 if no shadows)
+  std::vector<ShadowMap> shadow_maps;  // one per light (size 0 if no shadows)
+  int shadow_map_size = 0;             // RendererOptions'
+
   // Every (mesh, material) pair has a slot, a column of the material table (frame.frag):
   // slot_base[m] + material id.
   std::vector<int> slot_base;
@@ -488,74 +500,91 @@ ProjectorRenderer::ProjectorRenderer(const std::vector<TriangleMesh>& meshes, co
   }
   impl_->material_table = UploadTexture(table, GL_RGBA32F, false, false, RowOrder::kTopFirst);
 
+  impl_->shadow_map_size = options.shadow_map_size;
+  SetLights(impl_->appearance.lights);
+}
+
+void ProjectorRenderer::SetLights(const std::vector<VirtualLight>& lights) {
+  SL_CHECK_MSG(lights.size() <= 4, "at most 4 virtual lights are rendered, found {}", lights.size());
+  impl_->appearance.lights = lights;
   // Shadow maps: a perspective view from a point light, an orthographic one along a
-  // directional light, each framing the scene's bounding sphere.
+  // directional light, each framing the scene's bounding sphere. A light's map (texture and
+  // framebuffer) is kept from the previous lights and drawn again.
   const Vec3d centre = impl_->bounds.center();
   const double radius = 0.5 * impl_->bounds.sizes().norm();
+  impl_->shadow_maps.resize(lights.size());
   glEnable(GL_DEPTH_TEST);
-  for (const VirtualLight& light : impl_->appearance.lights) {
-    ShadowMap map;
-    if (light.shadows) {
-      map.size = options.shadow_map_size;
-      Mat4d view, projection = Mat4d::Zero();
-      if (light.type == VirtualLight::Type::kPoint) {
-        const double distance = std::max((light.position - centre).norm(), radius * 1.01);
-        const Vec3d up = std::abs((centre - light.position).normalized().z()) > 0.99 ? Vec3d::UnitY() : Vec3d::UnitZ();
-        PinholeCamera camera;
-        camera.width = camera.height = map.size;
-        const double half_angle = std::asin(std::min(radius / distance, 0.999));
-        camera.fx = camera.fy = 0.5 * map.size / std::tan(half_angle);
-        camera.cx = camera.cy = 0.5 * map.size;
-        const GlCameraMatrices m = MakeGlCameraMatrices(camera, LookAt(light.position, centre, up),
-                                                        std::max(distance - radius, 1e-3), distance + radius);
-        map.clip_from_world = m.ClipFromWorld();
-      } else {
-        const Vec3d eye = centre - light.direction.normalized() * (2 * radius);
-        const Vec3d up = std::abs(light.direction.normalized().z()) > 0.99 ? Vec3d::UnitY() : Vec3d::UnitZ();
-        Mat4d flip = Mat4d::Identity();
-        flip(1, 1) = flip(2, 2) = -1;
-        view = flip * LookAt(eye, centre, up).ToMatrix4();
-        projection(0, 0) = projection(1, 1) = 1.0 / radius;
-        projection(2, 2) = -2.0 / (4 * radius);
-        projection(2, 3) = -1.0;  // z_e in [-4r, 0] -> [-1, 1]
-        projection(3, 3) = 1.0;
-        map.clip_from_world = projection * view;
-      }
-      map.texel_world = 2 * radius / map.size;
+  glDepthFunc(GL_LESS);
+  for (size_t i = 0; i < lights.size(); ++i) {
+    const VirtualLight& light = lights[i];
+    ShadowMap& map = impl_->shadow_maps[i];
+    if (!light.shadows) {
+      map.size = 0;
+      continue;
+    }
+    const int size = impl_->shadow_map_size;
+    Mat4d view, projection = Mat4d::Zero();
+    if (light.type == VirtualLight::Type::kPoint) {
+      const double distance = std::max((light.position - centre).norm(), radius * 1.01);
+      const Vec3d up = std::abs((centre - light.position).normalized().z()) > 0.99 ? Vec3d::UnitY() : Vec3d::UnitZ();
+      PinholeCamera camera;
+      camera.width = camera.height = size;
+      const double half_angle = std::asin(std::min(radius / distance, 0.999));
+      camera.fx = camera.fy = 0.5 * size / std::tan(half_angle);
+      camera.cx = camera.cy = 0.5 * size;
+      const GlCameraMatrices m = MakeGlCameraMatrices(camera, LookAt(light.position, centre, up),
+                                                      std::max(distance - radius, 1e-3), distance + radius);
+      map.clip_from_world = m.ClipFromWorld();
+    } else {
+      const Vec3d eye = centre - light.direction.normalized() * (2 * radius);
+      const Vec3d up = std::abs(light.direction.normalized().z()) > 0.99 ? Vec3d::UnitY() : Vec3d::UnitZ();
+      Mat4d flip = Mat4d::Identity();
+      flip(1, 1) = flip(2, 2) = -1;
+      view = flip * LookAt(eye, centre, up).ToMatrix4();
+      projection(0, 0) = projection(1, 1) = 1.0 / radius;
+      projection(2, 2) = -2.0 / (4 * radius);
+      projection(2, 3) = -1.0;  // z_e in [-4r, 0] -> [-1, 1]
+      projection(3, 3) = 1.0;
+      map.clip_from_world = projection * view;
+    }
+    map.texel_world = 2 * radius / size;
+    if (map.texture_size != size) {
       map.depth = GlTexture();
-      glTextureStorage2D(map.depth.id(), 1, GL_DEPTH_COMPONENT32F, map.size, map.size);
+      glTextureStorage2D(map.depth.id(), 1, GL_DEPTH_COMPONENT32F, size, size);
       glTextureParameteri(map.depth.id(), GL_TEXTURE_MIN_FILTER, GL_LINEAR);
       glTextureParameteri(map.depth.id(), GL_TEXTURE_MAG_FILTER, GL_LINEAR);
       glTextureParameteri(map.depth.id(), GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
       glTextureParameteri(map.depth.id(), GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
       glTextureParameteri(map.depth.id(), GL_TEXTURE_COMPARE_MODE, GL_COMPARE_REF_TO_TEXTURE);
       glTextureParameteri(map.depth.id(), GL_TEXTURE_COMPARE_FUNC, GL_LEQUAL);
-      GlFramebuffer framebuffer;
-      glNamedFramebufferTexture(framebuffer.id(), GL_DEPTH_ATTACHMENT, map.depth.id(), 0);
-      glNamedFramebufferDrawBuffer(framebuffer.id(), GL_NONE);
-      glBindFramebuffer(GL_FRAMEBUFFER, framebuffer.id());
-      glViewport(0, 0, map.size, map.size);
-      glClearDepth(1.0);
-      glClear(GL_DEPTH_BUFFER_BIT);
-      glEnable(GL_POLYGON_OFFSET_FILL);
-      glPolygonOffset(1.0f, 1.0f);  // a small slope-scaled bias; the normal offset does the rest
-      impl_->depth.Use();
-      SetMatrix(impl_->depth, "clip_from_world", map.clip_from_world);
-      impl_->DrawAll([](size_t, const GpuGroup&) {});
-      glDisable(GL_POLYGON_OFFSET_FILL);
-      glBindFramebuffer(GL_FRAMEBUFFER, 0);
+      map.framebuffer = GlFramebuffer();
+      glNamedFramebufferTexture(map.framebuffer.id(), GL_DEPTH_ATTACHMENT, map.depth.id(), 0);
+      glNamedFramebufferDrawBuffer(map.framebuffer.id(), GL_NONE);
+      map.texture_size = size;
     }
-    impl_->shadow_maps.push_back(std::move(map));
+    map.size = size;
+    glBindFramebuffer(GL_FRAMEBUFFER, map.framebuffer.id());
+    glViewport(0, 0, size, size);
+    const float one = 1.0f;
+    glClearNamedFramebufferfv(map.framebuffer.id(), GL_DEPTH, 0, &one);
+    glEnable(GL_POLYGON_OFFSET_FILL);
+    glPolygonOffset(1.0f, 1.0f);  // a small slope-scaled bias; the normal offset does the rest
+    impl_->depth.Use();
+    SetMatrix(impl_->depth, "clip_from_world", map.clip_from_world);
+    impl_->DrawAll([](size_t, const GpuGroup&) {});
+    glDisable(GL_POLYGON_OFFSET_FILL);
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
   }
-  SL_CHECK_MSG(impl_->shadow_maps.size() <= 4, "at most 4 virtual lights are rendered, found {}", impl_->shadow_maps.size());
   int point_bits = 0, shadow_bits = 0;
-  for (size_t i = 0; i < impl_->shadow_maps.size(); ++i) {
-    if (impl_->appearance.lights[i].type == VirtualLight::Type::kPoint) point_bits |= 1 << i;
+  for (size_t i = 0; i < lights.size(); ++i) {
+    if (lights[i].type == VirtualLight::Type::kPoint) point_bits |= 1 << i;
     if (impl_->shadow_maps[i].size > 0) shadow_bits |= 1 << i;
   }
-  impl_->light_defines = {{"NUM_LIGHTS", static_cast<int>(impl_->shadow_maps.size())},
+  impl_->light_defines = {{"NUM_LIGHTS", static_cast<int>(lights.size())},
                           {"LIGHT_POINT_BITS", point_bits},
                           {"LIGHT_SHADOW_BITS", shadow_bits}};
+  // The kept parts' D and S were shaded for the old lights; their geometry passes hold.
+  for (auto& part : impl_->frame_parts) part->SetNumLights(static_cast<int>(lights.size()));
 }
 
 ProjectorRenderer::~ProjectorRenderer() = default;

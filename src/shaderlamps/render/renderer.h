@@ -54,6 +54,13 @@ class ProjectorRenderer {
   ProjectorRenderer(const ProjectorRenderer&) = delete;
   ProjectorRenderer& operator=(const ProjectorRenderer&) = delete;
 
+  // Replaces the virtual lights (at most 4; any number, types, positions, intensities and
+  // shadow flags): their shadow maps are drawn again, at RendererOptions::shadow_map_size.
+  // The kept parts' view-independent shading is for the old lights, so each kept view's next
+  // frame shades it anew from its kept geometry pass (no geometry drawn but the shadow maps).
+  // A moving virtual light is a SetLights per frame.
+  void SetLights(const std::vector<VirtualLight>& lights);
+
   // The GL producer of Coverage (same fields as ComputeCoverageRayCast).
   Coverage RenderCoverage(const PinholeCamera& camera, const Rigid3d& proj_from_world, double theta_max_deg);
 

@@ -482,6 +482,78 @@ TEST(ProjectorRenderer, KeptPartFramesEqualFramesShadedFromScratch) {
   EXPECT_LE(worst_drive, 2);
 }
 
+// A renderer whose lights are replaced (SetLights) draws the frames of a renderer made with
+// the new lights, through more lights, a moved light and none, with its kept part shaded
+// anew after each change and reused again once the viewer alone moves.
+TEST(ProjectorRenderer, SetLightsDrawsTheFramesOfARendererMadeWithThoseLights) {
+  Context();
+  const auto scene = LoadScene("vase_2proj.json");
+  ASSERT_EQ(scene->appearance.lights.size(), 1u);
+  RendererOptions options_renderer;
+  options_renderer.cached_views = 1;
+  options_renderer.shadow_map_size = 1024;
+  ProjectorRenderer renderer(scene->meshes, scene->reflectance, scene->appearance, options_renderer);
+
+  const VirtualLight original = scene->appearance.lights[0];
+  VirtualLight moved = original;
+  moved.position = original.position + Vec3d(0.6, -0.4, 0.1);
+  VirtualLight directional;
+  directional.type = VirtualLight::Type::kDirectional;
+  directional.direction = Vec3d(0.3, 0.6, -0.7).normalized();
+  directional.intensity = Vec3d(0.4, 0.4, 0.5);
+  VirtualLight unshadowed;
+  unshadowed.position = Vec3d(-0.7, -0.9, 0.4);
+  unshadowed.intensity = Vec3d(0.2, 0.25, 0.2);
+  unshadowed.shadows = false;
+  const std::vector<std::pair<const char*, std::vector<VirtualLight>>> changes = {
+      {"three lights", {moved, directional, unshadowed}},
+      {"the light moved", {moved}},
+      {"no lights", {}},
+      {"the project's light", {original}}};
+
+  FrameOptions options = ViewerFrameOptions(*scene);
+  const ImageF before = renderer.RenderLinearFrame(scene->camera, scene->proj_from_world, options);
+  ImageF previous = before;
+  for (const auto& [what, lights] : changes) {
+    renderer.SetLights(lights);
+    ResolvedAppearance appearance = scene->appearance;
+    appearance.lights = lights;
+    ProjectorRenderer fresh(scene->meshes, scene->reflectance, appearance, options_renderer);
+    for (int k = 0; k < 2; ++k) {
+      options.viewer_position = scene->project.viewers[0].position + Vec3d(0.0, 0.03 * k, 0.0);
+      const ImageF expected = fresh.RenderLinearFrame(scene->camera, scene->proj_from_world, options);
+      const ImageF actual = renderer.RenderLinearFrame(scene->camera, scene->proj_from_world, options);
+      EXPECT_EQ(renderer.LastFrameReusedPart(), k == 1) << what << ", frame " << k;
+      double peak = 0, worst = 0, change = 0;
+      for (float v : expected.values()) peak = std::max(peak, double(v));
+      ASSERT_GT(peak, 0.0) << what;
+      for (size_t i = 0; i < actual.values().size(); ++i) {
+        worst = std::max(worst, std::abs(double(actual.values()[i]) - expected.values()[i]));
+        if (k == 0) change = std::max(change, std::abs(double(actual.values()[i]) - previous.values()[i]));
+      }
+      EXPECT_LE(worst, 1e-6 * peak) << what << ", frame " << k;
+      if (k == 0) {
+        EXPECT_GT(change, 0.05 * peak) << what << ": the frame should differ from the previous lights'";
+        previous = actual;
+      }
+    }
+    for (size_t l = 0; l < lights.size(); ++l) {
+      EXPECT_EQ(renderer.ShadowMapSize(l), fresh.ShadowMapSize(l)) << what;
+      EXPECT_TRUE(renderer.ShadowClipFromWorld(l).isApprox(fresh.ShadowClipFromWorld(l))) << what;
+    }
+  }
+  // Back to the project's light: the first frame again.
+  options.viewer_position = scene->project.viewers[0].position;
+  const ImageF again = renderer.RenderLinearFrame(scene->camera, scene->proj_from_world, options);
+  double worst = 0;
+  for (size_t i = 0; i < again.values().size(); ++i) {
+    worst = std::max(worst, std::abs(double(again.values()[i]) - before.values()[i]));
+  }
+  EXPECT_LE(worst, 1e-6);
+  std::vector<VirtualLight> five(5, original);
+  EXPECT_THROW(renderer.SetLights(five), CheckError);
+}
+
 TEST(GlProgram, MissingShaderIsNamed) {
   Context();
   try {
