@@ -94,11 +94,11 @@ TEST(Inspect, WarnsOfTexturesOnAMeshWithoutTextureCoordinates) {
   const Result r = RunBinary("inspect " + path);
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("warning: object 'tetrahedron' has no texture coordinates: the texture of its material "
-                       "'DefaultMaterial' will be ignored"),
+                       "'DefaultMaterial' is ignored"),
             std::string::npos)
       << r.out;
-  EXPECT_NE(r.out.find("warning: object 'tetrahedron' has no texture coordinates: its reflectance_texture will be "
-                       "ignored"),
+  EXPECT_NE(r.out.find("warning: object 'tetrahedron' has no texture coordinates: its reflectance_texture "
+                       "'builtin:plaster' is ignored"),
             std::string::npos)
       << r.out;
 }

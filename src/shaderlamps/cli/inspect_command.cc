@@ -10,6 +10,7 @@
 #include "shaderlamps/core/logging.h"
 #include "shaderlamps/geometry/builtin_objects.h"
 #include "shaderlamps/geometry/mesh_repair.h"
+#include "shaderlamps/pipeline/physical_scene.h"
 #include "shaderlamps/scene/project.h"
 
 namespace shaderlamps {
@@ -91,28 +92,14 @@ int InspectProject(const InspectOptions& options) {
   nlohmann::json j = {{"file", options.path}, {"name", project.name}, {"valid", true}};
   std::vector<std::string> warnings;
   std::vector<std::string> groups;
-  for (const PhysicalObject& object : project.objects) {
+  for (size_t o = 0; o < project.objects.size(); ++o) {
+    const PhysicalObject& object = project.objects[o];
     TriangleMesh mesh = object.builtin.empty() ? ImportMesh(project.Resolve(object.mesh_file), object.import)
                                                : *MakeBuiltinObject(object.builtin);
     mesh.Transform(object.world_from_object);
     for (const auto& g : mesh.material_names) groups.push_back(g);
-    // The render, simulate and evaluate jobs drop these (pipeline/physical_scene.h).
-    if (!mesh.has_uvs()) {
-      for (const Material& m : project.appearance.materials) {
-        if (m.texture.empty() ||
-            std::find(mesh.material_names.begin(), mesh.material_names.end(), m.group) == mesh.material_names.end()) {
-          continue;
-        }
-        warnings.push_back(fmt::format("object '{}' has no texture coordinates: the texture of its material '{}' "
-                                       "will be ignored",
-                                       object.name, m.group));
-      }
-      if (!object.reflectance_texture.empty()) {
-        warnings.push_back(fmt::format("object '{}' has no texture coordinates: its reflectance_texture will be "
-                                       "ignored",
-                                       object.name));
-      }
-    }
+    // What the render, simulate and evaluate jobs drop, in their words.
+    for (const UnusableTexture& unusable : UnusableTextures(project, o, mesh)) warnings.push_back(unusable.warning);
     j["objects"].push_back({{"name", object.name},
                             {"source", object.builtin.empty() ? object.mesh_file : "builtin:" + object.builtin},
                             {"triangles", mesh.num_triangles()},

@@ -1,5 +1,7 @@
 #include "shaderlamps/pipeline/physical_scene.h"
 
+#include <algorithm>
+
 #include <fmt/format.h>
 
 #include "shaderlamps/core/error.h"
@@ -9,10 +11,30 @@
 
 namespace shaderlamps {
 
+std::vector<UnusableTexture> UnusableTextures(const Project& project, size_t object, const TriangleMesh& mesh) {
+  std::vector<UnusableTexture> unusable;
+  if (mesh.has_uvs()) return unusable;
+  const PhysicalObject& o = project.objects.at(object);
+  for (const std::string& group : mesh.material_names) {
+    const bool textured = std::any_of(project.appearance.materials.begin(), project.appearance.materials.end(),
+                                      [&](const Material& m) { return m.group == group && !m.texture.empty(); });
+    if (!textured) continue;
+    unusable.push_back({group, fmt::format("object '{}' has no texture coordinates: the texture of its material '{}' "
+                                           "is ignored",
+                                           o.name, group)});
+  }
+  if (!o.reflectance_texture.empty()) {
+    unusable.push_back({"", fmt::format("object '{}' has no texture coordinates: its reflectance_texture '{}' is ignored",
+                                        o.name, o.reflectance_texture)});
+  }
+  return unusable;
+}
+
 PhysicalScene BuildPhysicalScene(const Project& project) {
   PhysicalScene scene;
   scene.caster = std::make_unique<RayCaster>();
-  for (const PhysicalObject& object : project.objects) {
+  for (size_t o = 0; o < project.objects.size(); ++o) {
+    const PhysicalObject& object = project.objects[o];
     TriangleMesh mesh;
     if (!object.builtin.empty()) {
       mesh = *MakeBuiltinObject(object.builtin);
@@ -27,9 +49,9 @@ PhysicalScene BuildPhysicalScene(const Project& project) {
     std::shared_ptr<const ImageF> reflectance_texture;
     if (!object.reflectance_texture.empty()) {
       reflectance_texture = LoadTexture(project, object.reflectance_texture);
-      if (!mesh.has_uvs()) {
-        LogWarning("object '{}' has no texture coordinates: its reflectance_texture '{}' is ignored", object.name,
-                   object.reflectance_texture);
+      for (const UnusableTexture& unusable : UnusableTextures(project, o, mesh)) {
+        if (!unusable.group.empty()) continue;
+        LogWarning("{}", unusable.warning);
         reflectance_texture = nullptr;
       }
     }
@@ -45,12 +67,12 @@ ResolvedAppearance ResolveSceneAppearance(const Project& project, const Physical
   for (const TriangleMesh& mesh : scene.meshes) groups.push_back(mesh.material_names);
   ResolvedAppearance appearance = ResolveAppearance(project, groups);
   for (size_t m = 0; m < scene.meshes.size(); ++m) {
-    if (scene.meshes[m].has_uvs()) continue;
-    for (ResolvedMaterial& material : appearance.materials[m]) {
-      if (material.texture == nullptr) continue;
-      LogWarning("object '{}' has no texture coordinates: the texture of its material '{}' is ignored",
-                 project.objects[m].name, material.group);
-      material.texture = nullptr;
+    for (const UnusableTexture& unusable : UnusableTextures(project, m, scene.meshes[m])) {
+      if (unusable.group.empty()) continue;
+      LogWarning("{}", unusable.warning);
+      for (ResolvedMaterial& material : appearance.materials[m]) {
+        if (material.group == unusable.group) material.texture = nullptr;
+      }
     }
   }
   return appearance;

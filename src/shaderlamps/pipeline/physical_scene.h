@@ -23,14 +23,28 @@ struct PhysicalScene {
   Box3d bounds;
 };
 
+// A texture the project puts on a mesh without texture coordinates (an STL file, say), which
+// the jobs leave out so that the renderer, the CPU reference and the digital twin all shade
+// that surface with the plain colour or reflectance: a material group's texture, or (group
+// empty) the object's reflectance_texture. `warning` says so, naming the object: the one
+// wording of the jobs' warnings and `inspect`'s.
+struct UnusableTexture {
+  std::string group;
+  std::string warning;
+};
+// Object `object` of the project with its mesh: the textures it cannot show, in the order of
+// the mesh's groups, then the reflectance texture; none when the mesh has texture coordinates.
+std::vector<UnusableTexture> UnusableTextures(const Project& project, size_t object, const TriangleMesh& mesh);
+
 // Loads and places every object. Throws InputError for unreadable meshes or textures. A
-// reflectance texture on a mesh without texture coordinates is dropped with a warning.
+// reflectance texture on a mesh without texture coordinates is dropped with its
+// UnusableTextures warning.
 PhysicalScene BuildPhysicalScene(const Project& project);
 
 // The project's appearance for the scene's meshes: ResolveAppearance with each mesh's
-// material groups. A texture on a mesh without texture coordinates (an STL file, say) is
-// dropped with a warning naming the object and the group, so that the renderer, the CPU
-// reference and the digital twin all shade that group with the material's colour alone.
+// material groups. A material's texture on a mesh without texture coordinates is dropped
+// with its UnusableTextures warning, so that the renderer, the CPU reference and the digital
+// twin all shade that group with the material's colour alone.
 ResolvedAppearance ResolveSceneAppearance(const Project& project, const PhysicalScene& scene);
 
 // The scene as the digital twin sees it (true reflectance textures included).
