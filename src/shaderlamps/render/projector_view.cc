@@ -1,6 +1,8 @@
 #include "shaderlamps/render/projector_view.h"
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 
 #include "shaderlamps/core/check.h"
 
@@ -40,6 +42,29 @@ void DepthRangeForBounds(const Rigid3d& cam_from_world, const Box3d& bounds, dou
   }
   *far = std::max(hi * 1.05, 1e-2);
   *near = std::clamp(lo * 0.9, 1e-3, *far * 0.5);
+}
+
+WindowRect WindowRectOfBounds(const PinholeCamera& camera, const Rigid3d& cam_from_world, const Box3d& bounds) {
+  const int w = camera.width, h = camera.height;
+  const WindowRect whole{0, 0, w, h};
+  if (bounds.isEmpty()) return whole;
+  // The box's projection lies in the convex hull of its corners' projections.
+  const Mat3d K = camera.K();
+  double u0 = std::numeric_limits<double>::infinity(), u1 = -u0, v0 = u0, v1 = -u0;
+  for (int corner = 0; corner < 8; ++corner) {
+    const Vec3d p = cam_from_world * bounds.corner(static_cast<Box3d::CornerType>(corner));
+    if (!(p.z() > 0)) return whole;
+    const Vec3d q = K * (p / p.z());
+    u0 = std::min(u0, q.x());
+    u1 = std::max(u1, q.x());
+    v0 = std::min(v0, q.y());
+    v1 = std::max(v1, q.y());
+  }
+  // Window row y is the camera's v = h - y.
+  const auto clamp = [](double x, int hi) { return static_cast<int>(std::clamp(x, 0.0, static_cast<double>(hi))); };
+  const int x0 = clamp(std::floor(u0) - 1, w), x1 = clamp(std::ceil(u1) + 1, w);
+  const int y0 = clamp(std::floor(h - v1) - 1, h), y1 = clamp(std::ceil(h - v0) + 1, h);
+  return {x0, y0, std::max(x1 - x0, 0), std::max(y1 - y0, 0)};
 }
 
 }  // namespace shaderlamps

@@ -25,4 +25,16 @@ GlCameraMatrices MakeGlCameraMatrices(const PinholeCamera& camera, const Rigid3d
 // least 1 mm.
 void DepthRangeForBounds(const Rigid3d& cam_from_world, const Box3d& bounds, double* near, double* far);
 
+// A rectangle of window pixels, GL origin (bottom-left), as glScissor takes it.
+struct WindowRect {
+  int x = 0, y = 0, width = 0, height = 0;
+  bool operator==(const WindowRect&) const = default;
+};
+
+// The window rectangle holding every pixel on which a point of `bounds` lands through the
+// pinhole camera (lens distortion excluded, as for the matrices above), with a pixel of margin,
+// clipped to the frame; the whole frame when a corner of the box is not in front of the
+// camera; width or height 0 when the box lands outside the frame.
+WindowRect WindowRectOfBounds(const PinholeCamera& camera, const Rigid3d& cam_from_world, const Box3d& bounds);
+
 }  // namespace shaderlamps

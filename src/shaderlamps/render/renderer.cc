@@ -781,9 +781,14 @@ void ProjectorRenderer::DrawLinearFrame(const PinholeCamera& camera_in, const Ri
   glBindFramebuffer(GL_FRAMEBUFFER, framebuffer);
   glDepthMask(GL_FALSE);
   glDepthFunc(GL_GREATER);  // the triangle at the far plane passes where a surface is nearer
+  // Scissored to where the scene can land: a CPU driver otherwise tests depth over the whole frame.
+  const WindowRect rect = WindowRectOfBounds(camera, proj_from_world, impl_->bounds);
+  glEnable(GL_SCISSOR_TEST);
+  glScissor(rect.x, rect.y, rect.width, rect.height);
   glBindVertexArray(impl_->empty_vao.id());
   glDrawArrays(GL_TRIANGLES, 0, 3);
   glBindVertexArray(0);
+  glDisable(GL_SCISSOR_TEST);
   glDepthMask(GL_TRUE);
   glDepthFunc(GL_LESS);
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
