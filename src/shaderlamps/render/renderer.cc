@@ -387,14 +387,6 @@ struct ProjectorRenderer::Impl {
     return *part;
   }
 
-  // Calls f(mesh, group) for every group, drawing nothing.
-  template <typename F>
-  void ForEachGroup(F&& f) const {
-    for (size_t m = 0; m < meshes.size(); ++m) {
-      for (const GpuGroup& g : meshes[m].groups) f(m, g);
-    }
-  }
-
   // Draws every group; `per_group(mesh, group)` sets the uniforms before each draw.
   template <typename F>
   void DrawAll(F&& per_group) {
@@ -727,8 +719,7 @@ void ProjectorRenderer::DrawLinearFrame(const PinholeCamera& camera_in, const Ri
   }
 
   // The shading pass, once per covered pixel (frame.frag).
-  const GlProgram& program =
-      impl_->FrameProgram(has_weights, encode_brightness.has_value(), lut, part_mode);
+  const GlProgram& program = impl_->FrameProgram(has_weights, encode_brightness.has_value(), lut, part_mode);
   program.Use();
   impl_->BindResponseLut(options.response, 6);
   // Window pixel (x, y) is the camera's pixel (x, h - y); its ray at unit depth in the
