@@ -161,7 +161,8 @@ BENCHMARK_CAPTURE(BM_PalaceFromScratch, without_lights, Variant::kWithoutLights)
 // again, the kept part shaded anew).
 enum class Change { kViewer, kWeights, kLight };
 
-// The palace's light (directional) turned by 0.01 rad per frame about the vertical.
+// The palace's light (directional) turned by 0.01 rad per frame about the vertical, back
+// where it started every 50 frames.
 std::vector<VirtualLight> TurnedLights(const PalaceRig& rig, int64_t frame) {
   std::vector<VirtualLight> lights = rig.appearance.lights;
   for (VirtualLight& light : lights) {

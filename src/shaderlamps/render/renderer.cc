@@ -170,8 +170,9 @@ struct RenderTarget {
   }
 };
 
-// gbuffer.frag writes a pixel's material slot + 1 as a half float, exact up to 2048.
-constexpr int kMaxMaterialSlots = 2047;
+// The material table is one texel row per kind of value, a column per slot: GL 4.5 holds
+// textures 16384 texels wide on every driver.
+constexpr int kMaxMaterialSlots = 16384;
 
 struct GpuGroup {
   int material_id;
@@ -712,7 +713,7 @@ void ProjectorRenderer::DrawLinearFrame(const PinholeCamera& camera_in, const Ri
       SetMatrix(program, "clip_from_world", matrices.ClipFromWorld());
       glProgramUniform4f(program.id(), program.Location("depth_row"), float(rows(2, 0)), float(rows(2, 1)),
                          float(rows(2, 2)), float(rows(2, 3)));
-      SetFloat(program, "slot", impl_->slot_base[m] + g.material_id);
+      glProgramUniform1ui(program.id(), program.Location("slot"), static_cast<GLuint>(impl_->slot_base[m] + g.material_id));
       impl_->BindMaterial(program, m, g.material_id, 0);
     });
     if (part != nullptr) part->geometry_drawn = true;

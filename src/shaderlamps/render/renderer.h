@@ -47,7 +47,7 @@ struct RendererOptions {
 class ProjectorRenderer {
  public:
   // meshes[i] with reflectance[i]; appearance.materials[i] matches meshes[i]'s groups. At most
-  // 4 lights and 2047 materials over all meshes (CheckError otherwise).
+  // 4 lights and 16384 materials over all meshes (CheckError otherwise).
   ProjectorRenderer(const std::vector<TriangleMesh>& meshes, const std::vector<double>& reflectance,
                     const ResolvedAppearance& appearance, const RendererOptions& options = {});
   ~ProjectorRenderer();

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include "shaderlamps/blending/coverage.h"
@@ -57,8 +58,11 @@ std::unique_ptr<TestScene> LoadScene(const std::string& example) {
 
 // The scene with each material group of its one object as an object of its own, with the
 // given reflectances (one per group): several meshes, each with its own materials, some with
-// specular reflection and some without.
-std::unique_ptr<TestScene> SplitByMaterial(std::unique_ptr<TestScene> scene, const std::vector<double>& reflectance) {
+// specular reflection and some without. The first object also lists `unused_groups` groups
+// that none of its triangles has, so that the later objects' materials come after them in
+// the renderer's material table.
+std::unique_ptr<TestScene> SplitByMaterial(std::unique_ptr<TestScene> scene, const std::vector<double>& reflectance,
+                                           int unused_groups = 0) {
   SL_CHECK_EQ(scene->meshes.size(), 1u);
   const TriangleMesh whole = scene->meshes[0];
   SL_CHECK_EQ(whole.material_names.size(), reflectance.size());
@@ -73,6 +77,9 @@ std::unique_ptr<TestScene> SplitByMaterial(std::unique_ptr<TestScene> scene, con
       if (whole.material_ids[t] != static_cast<int>(g)) continue;
       part.triangles.push_back(whole.triangles[t]);
       part.material_ids.push_back(0);
+    }
+    if (g == 0) {
+      for (int u = 0; u < unused_groups; ++u) part.material_names.push_back(fmt::format("unused {}", u));
     }
     groups.push_back(part.material_names);
     scene->meshes.push_back(std::move(part));
@@ -186,10 +193,14 @@ double ReferenceDrive(const TestScene& scene, const Coverage& c, size_t i, int c
 TEST(ProjectorRenderer, FramePassEqualsTheCpuReferenceAtTheCoveragePoints) {
   Context();
   // The wall and occluder as two objects (plaster without specular reflection, reflectance
-  // 0.8; checker with it, 0.45): each pixel finds its object's reflectance and material.
-  for (const std::string example : {"vase_2proj.json", "palace_3proj.json", "wall_occluder_2proj.json split"}) {
+  // 0.8; checker with it, 0.45): each pixel finds its object's reflectance and material, also
+  // where the checker's material comes after 3001 others (slot 3002, which a half float
+  // would round).
+  for (const std::string example : {"vase_2proj.json", "palace_3proj.json", "wall_occluder_2proj.json split",
+                                     "wall_occluder_2proj.json split after 3001"}) {
     const bool split = example.find(" split") != std::string::npos;
-    const auto scene = split ? SplitByMaterial(LoadScene(example.substr(0, example.find(' '))), {0.8, 0.45})
+    const int unused_groups = example.find(" after 3001") != std::string::npos ? 3001 : 0;
+    const auto scene = split ? SplitByMaterial(LoadScene(example.substr(0, example.find(' '))), {0.8, 0.45}, unused_groups)
                              : LoadScene(example);
     ProjectorRenderer renderer(scene->meshes, scene->reflectance, scene->appearance);
     const Coverage coverage = renderer.RenderCoverage(scene->camera, scene->proj_from_world, 60.0);
@@ -552,6 +563,15 @@ TEST(ProjectorRenderer, SetLightsDrawsTheFramesOfARendererMadeWithThoseLights) {
   EXPECT_LE(worst, 1e-6);
   std::vector<VirtualLight> five(5, original);
   EXPECT_THROW(renderer.SetLights(five), CheckError);
+}
+
+// The material table holds 16384 materials over all meshes; more is a CheckError.
+TEST(ProjectorRenderer, MoreMaterialsThanTheTableHoldsIsACheckError) {
+  Context();
+  auto scene = SplitByMaterial(LoadScene("wall_occluder_2proj.json"), {0.8, 0.45}, 16384 - 2);
+  EXPECT_NO_THROW(ProjectorRenderer(scene->meshes, scene->reflectance, scene->appearance));
+  scene = SplitByMaterial(LoadScene("wall_occluder_2proj.json"), {0.8, 0.45}, 16384 - 1);
+  EXPECT_THROW(ProjectorRenderer(scene->meshes, scene->reflectance, scene->appearance), CheckError);
 }
 
 TEST(GlProgram, MissingShaderIsNamed) {

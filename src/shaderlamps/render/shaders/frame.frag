@@ -65,8 +65,8 @@ layout(location = 2) out vec4 out_part_1;
 #endif
 #endif
 
-// The pixel's surface point (world) and its material's specular terms, set first in main.
-vec3 v_position;
+// The pixel's surface point (world frame) and its material's specular terms, set by ReadSurface.
+vec3 surface_point;
 vec3 specular;
 float shininess;
 
@@ -75,14 +75,14 @@ bool LightHasShadow(int i) { return ((LIGHT_SHADOW_BITS >> i) & 1) != 0; }
 
 // The unit direction from the fragment to light i.
 vec3 DirectionToLight(int i) {
-  return LightIsPoint(i) ? normalize(light_position[i] - v_position) : -normalize(light_direction[i]);
+  return LightIsPoint(i) ? normalize(light_position[i] - surface_point) : -normalize(light_direction[i]);
 }
 
 // Light i's irradiance E_l at the fragment (before n.l) is light_intensity[i] times this:
 // 1 / d^2 for a point light, 1 for a directional one.
 float IrradianceScale(int i) {
   if (!LightIsPoint(i)) return 1.0;
-  vec3 to_light = light_position[i] - v_position;
+  vec3 to_light = light_position[i] - surface_point;
   return 1.0 / max(dot(to_light, to_light), 1e-12);
 }
 
@@ -127,7 +127,7 @@ vec3 Lobes(float s[kMaxLights], vec3 n, vec3 to_viewer) {
 // Light i's view-independent contributions: its diffuse radiance to `diffuse`, its S_i
 // (`scale` = w * adjustment / I_max) to s_i.
 void AddLight(int i, vec3 n, vec3 base, float scale, inout vec3 diffuse, inout float s_i) {
-  float factor = LightFactor(n, DirectionToLight(i), ShadowVisibility(i, v_position, n));
+  float factor = LightFactor(n, DirectionToLight(i), ShadowVisibility(i, surface_point, n));
   diffuse += factor * IrradianceScale(i) * light_intensity[i] * (base / kPi);
   s_i = scale * factor * IrradianceScale(i);
 }
@@ -140,7 +140,7 @@ void Output(vec3 v) {
 #endif
 }
 
-// Reads the geometry pass's outputs at this pixel: sets v_position, specular and shininess,
+// Reads the geometry pass's outputs at this pixel: sets surface_point, specular and shininess,
 // returns the unit normal, the base colour, the material slot (-1 for a back face) and the
 // slot's reflectance.
 void ReadSurface(out vec3 n, out vec3 base, out int slot, out float reflectance) {
@@ -150,10 +150,9 @@ void ReadSurface(out vec3 n, out vec3 base, out int slot, out float reflectance)
   n = vec3(p, 1.0 - abs(p.x) - abs(p.y));  // gbuffer.frag's octahedral map, inverted
   if (n.z < 0.0) n.xy = (1.0 - abs(n.yx)) * vec2(n.x >= 0.0 ? 1.0 : -1.0, n.y >= 0.0 ? 1.0 : -1.0);
   n = normalize(n);
-  vec2 b_slot = unpackHalf2x16(surface.w);
-  base = vec3(unpackHalf2x16(surface.z), b_slot.x);
-  slot = int(b_slot.y + 0.5) - 1;
-  v_position = projector_centre + world_ray_from_fragcoord * (vec3(gl_FragCoord.xy, 1.0) * uintBitsToFloat(surface.y));
+  base = vec3(unpackHalf2x16(surface.z), unpackHalf2x16(surface.w & 0xffffu).x);
+  slot = int(surface.w >> 16) - 1;
+  surface_point = projector_centre + world_ray_from_fragcoord * (vec3(gl_FragCoord.xy, 1.0) * uintBitsToFloat(surface.y));
   vec4 material = texelFetch(material_table, ivec2(max(slot, 0), 0), 0);
   specular = material.rgb;
   shininess = material.a;
@@ -172,7 +171,7 @@ void main() {
   ReadSurface(n, base, slot, reflectance);
   vec4 part_1 = NUM_LIGHTS > 1 ? texelFetch(part_lights_1, ivec2(gl_FragCoord.xy), 0) : vec4(0.0);
   float s[kMaxLights] = float[](part_0.a, part_1.r, part_1.g, part_1.b);
-  v += Lobes(s, n, normalize(viewer_position - v_position));
+  v += Lobes(s, n, normalize(viewer_position - surface_point));
 #endif
   Output(v);
 }
@@ -209,7 +208,7 @@ void main() {
 #else
   float weight = 1.0;
 #endif
-  float adjustment = RadianceAdjustment(v_position, n, projector_centre, reflectance, cos_theta_max);
+  float adjustment = RadianceAdjustment(surface_point, n, projector_centre, reflectance, cos_theta_max);
   if (weight <= 0.0 || adjustment <= 0.0) {
     WriteParts(vec3(0.0), s);
     Output(vec3(0.0));
@@ -225,7 +224,7 @@ void main() {
   WriteParts(d, s);
   vec3 v = d;
 #if HAS_SPECULAR
-  v += Lobes(s, n, normalize(viewer_position - v_position));
+  v += Lobes(s, n, normalize(viewer_position - surface_point));
 #endif
   Output(v);
 }

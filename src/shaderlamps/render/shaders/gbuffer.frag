@@ -10,12 +10,12 @@ in vec2 v_uv;
 
 uniform vec3 albedo;
 uniform sampler2D albedo_texture;
-uniform float slot;      // the group's column of the material table
+uniform uint slot;       // the group's column of the material table
 uniform vec4 depth_row;  // row 2 of proj_from_world: z in the projector frame
 
 // x: the normal, octahedral, two 16-bit snorms; y: the depth (float bits); z: base r, g
-// (half floats); w: base b, slot + 1 (half floats; 0 for a back face). Read by frame.frag's
-// ReadSurface.
+// (half floats); w: base b (half float, low 16 bits), slot + 1 (high 16 bits; 0 for a back
+// face). Read by frame.frag's ReadSurface.
 layout(location = 0) out uvec4 out_surface;
 
 // The octahedral map of a unit vector to [-1, 1]^2.
@@ -33,5 +33,5 @@ void main() {
 #endif
   out_surface = uvec4(packSnorm2x16(OctahedralFromUnit(normalize(v_normal))),
                       floatBitsToUint(dot(depth_row, vec4(v_position, 1.0))), packHalf2x16(base.rg),
-                      packHalf2x16(vec2(base.b, gl_FrontFacing ? slot + 1.0 : 0.0)));
+                      (packHalf2x16(vec2(base.b, 0.0)) & 0xffffu) | ((gl_FrontFacing ? slot + 1u : 0u) << 16));
 }
