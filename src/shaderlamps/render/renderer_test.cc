@@ -403,14 +403,9 @@ TEST(ProjectorRenderer, GrayTexturesShadeAsTheirGrayInEveryChannel) {
   }
 }
 
-// Frames drawn with a kept view-independent part equal frames shaded from scratch (a
-// renderer keeping none), through a moving viewer, weights changed in place, a new theta_max,
-// two projector views taking turns in one slot, a distorted lens with a LUT response, and
-// three lights (point and directional, with and without shadows, so that both part textures
-// are used).
-TEST(ProjectorRenderer, KeptPartFramesEqualFramesShadedFromScratch) {
-  Context();
-  auto scene = LoadScene("vase_2proj.json");
+// Two lights to add to an example's one: a directional light with shadows and a point light
+// without, so that frames have every kind of light.
+std::vector<VirtualLight> TwoMoreLights() {
   VirtualLight directional;
   directional.type = VirtualLight::Type::kDirectional;
   directional.direction = Vec3d(0.3, 0.6, -0.7).normalized();
@@ -419,8 +414,18 @@ TEST(ProjectorRenderer, KeptPartFramesEqualFramesShadedFromScratch) {
   unshadowed.position = Vec3d(-0.7, -0.9, 0.4);
   unshadowed.intensity = Vec3d(0.2, 0.25, 0.2);
   unshadowed.shadows = false;
-  scene->appearance.lights.push_back(directional);
-  scene->appearance.lights.push_back(unshadowed);
+  return {directional, unshadowed};
+}
+
+// Frames drawn with a kept view-independent part equal frames shaded from scratch (a
+// renderer keeping none), through a moving viewer, weights changed in place, a new theta_max,
+// two projector views taking turns in one slot, a distorted lens with a LUT response, and
+// three lights (point and directional, with and without shadows, so that both part textures
+// are used).
+TEST(ProjectorRenderer, KeptPartFramesEqualFramesShadedFromScratch) {
+  Context();
+  auto scene = LoadScene("vase_2proj.json");
+  for (const VirtualLight& light : TwoMoreLights()) scene->appearance.lights.push_back(light);
   RendererOptions options_kept;
   options_kept.cached_views = 1;
   options_kept.shadow_map_size = 1024;
@@ -508,16 +513,9 @@ TEST(ProjectorRenderer, SetLightsDrawsTheFramesOfARendererMadeWithThoseLights) {
   const VirtualLight original = scene->appearance.lights[0];
   VirtualLight moved = original;
   moved.position = original.position + Vec3d(0.6, -0.4, 0.1);
-  VirtualLight directional;
-  directional.type = VirtualLight::Type::kDirectional;
-  directional.direction = Vec3d(0.3, 0.6, -0.7).normalized();
-  directional.intensity = Vec3d(0.4, 0.4, 0.5);
-  VirtualLight unshadowed;
-  unshadowed.position = Vec3d(-0.7, -0.9, 0.4);
-  unshadowed.intensity = Vec3d(0.2, 0.25, 0.2);
-  unshadowed.shadows = false;
+  const std::vector<VirtualLight> more = TwoMoreLights();
   const std::vector<std::pair<const char*, std::vector<VirtualLight>>> changes = {
-      {"three lights", {moved, directional, unshadowed}},
+      {"three lights", {moved, more[0], more[1]}},
       {"the light moved", {moved}},
       {"no lights", {}},
       {"the project's light", {original}}};
