@@ -157,9 +157,9 @@ BENCHMARK_CAPTURE(BM_PalaceFromScratch, without_lights, Variant::kWithoutLights)
 // whose speed drifts (this VM's does, by 10-30 % over seconds). The iteration time is the
 // full frame's; counters: bare_ms, and ratio = the sum of full frames' times over the sum
 // of bare frames'. Besides the viewer, the weights may change every frame (a re-blend, as
-// BM_PalaceFullFramePassNewWeights) or the light may move (SetLights: its shadow map drawn
-// again, the kept part shaded anew).
-enum class Change { kViewer, kWeights, kLight };
+// BM_PalaceFullFramePassNewWeights), the light may move (SetLights: its shadow map drawn
+// again, the kept part shaded anew) or dim (SetLights: the kept part shaded anew).
+enum class Change { kViewer, kWeights, kLight, kLightIntensity };
 
 // The palace's light (directional) turned by 0.01 rad per frame about the vertical, back
 // where it started every 50 frames.
@@ -168,6 +168,13 @@ std::vector<VirtualLight> TurnedLights(const PalaceRig& rig, int64_t frame) {
   for (VirtualLight& light : lights) {
     light.direction = Eigen::AngleAxisd(0.01 * static_cast<double>(frame % 50), Vec3d::UnitZ()) * light.direction;
   }
+  return lights;
+}
+
+// The palace's light dimmed by 1 % of its intensity per frame, back to full every 50 frames.
+std::vector<VirtualLight> DimmedLights(const PalaceRig& rig, int64_t frame) {
+  std::vector<VirtualLight> lights = rig.appearance.lights;
+  for (VirtualLight& light : lights) light.intensity *= 1.0 - 0.01 * static_cast<double>(frame % 50);
   return lights;
 }
 
@@ -193,6 +200,7 @@ void BM_PalaceRatioToBare(benchmark::State& state, Variant variant, Change chang
     options.viewer_position = MovingViewer(rig, ++frame);
     if (change == Change::kWeights) weights.at(0, 0) = static_cast<float>(frame % 2);
     if (change == Change::kLight) full.SetLights(TurnedLights(rig, frame));
+    if (change == Change::kLightIntensity) full.SetLights(DimmedLights(rig, frame));
     full.RenderEncodedFrame(rig.camera, rig.pose, options, 2.0, &drive);
     benchmark::DoNotOptimize(drive.data());
     const Clock::time_point end = Clock::now();
@@ -203,13 +211,17 @@ void BM_PalaceRatioToBare(benchmark::State& state, Variant variant, Change chang
   }
   state.counters["bare_ms"] = 1e3 * bare_s / static_cast<double>(std::max<int64_t>(frame, 1));
   state.counters["ratio"] = bare_s > 0 ? full_s / bare_s : 0.0;
-  if (change == Change::kLight) full.SetLights(rig.appearance.lights);  // as the other benchmarks expect
+  if (change == Change::kLight || change == Change::kLightIntensity) {
+    full.SetLights(rig.appearance.lights);  // as the other benchmarks expect
+  }
 }
 BENCHMARK_CAPTURE(BM_PalaceRatioToBare, kept_part, Variant::kKeptPart, Change::kViewer)
     ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime()->ComputeStatistics("min", Min);
 BENCHMARK_CAPTURE(BM_PalaceRatioToBare, kept_part_new_weights, Variant::kKeptPart, Change::kWeights)
     ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime()->ComputeStatistics("min", Min);
 BENCHMARK_CAPTURE(BM_PalaceRatioToBare, kept_part_moving_light, Variant::kKeptPart, Change::kLight)
+    ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime()->ComputeStatistics("min", Min);
+BENCHMARK_CAPTURE(BM_PalaceRatioToBare, kept_part_dimming_light, Variant::kKeptPart, Change::kLightIntensity)
     ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime()->ComputeStatistics("min", Min);
 BENCHMARK_CAPTURE(BM_PalaceRatioToBare, from_scratch, Variant::kFromScratch, Change::kViewer)
     ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime()->ComputeStatistics("min", Min);

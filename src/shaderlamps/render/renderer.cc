@@ -193,6 +193,9 @@ struct ShadowMap {
   GlTexture depth;
   GlFramebuffer framebuffer;  // with `depth` attached
   int texture_size = 0;       // texels per side of `depth` (0: none made yet)
+  // The light `depth` was last drawn for (its type, position and direction are what the map
+  // depends on), if it was.
+  std::optional<VirtualLight> drawn_for;
   Mat4d clip_from_world;
   int size = 0;            // texels per side; 0 for a light without shadows
   double texel_world = 0;  // size of a texel on the scene (bounding sphere diameter / size)
@@ -502,7 +505,7 @@ void ProjectorRenderer::SetLights(const std::vector<VirtualLight>& lights) {
   impl_->appearance.lights = lights;
   // Shadow maps: a perspective view from a point light, an orthographic one along a
   // directional light, each framing the scene's bounding sphere. A light's map (texture and
-  // framebuffer) is kept from the previous lights and drawn again.
+  // framebuffer) is kept from the previous lights, and drawn again where the light moved.
   const Vec3d centre = impl_->bounds.center();
   const double radius = 0.5 * impl_->bounds.sizes().norm();
   impl_->shadow_maps.resize(lights.size());
@@ -516,6 +519,11 @@ void ProjectorRenderer::SetLights(const std::vector<VirtualLight>& lights) {
       continue;
     }
     const int size = impl_->shadow_map_size;
+    // A light that changed only its intensity keeps its map.
+    if (map.size == size && map.drawn_for && map.drawn_for->type == light.type &&
+        map.drawn_for->position == light.position && map.drawn_for->direction == light.direction) {
+      continue;
+    }
     Mat4d view, projection = Mat4d::Zero();
     if (light.type == VirtualLight::Type::kPoint) {
       const double distance = std::max((light.position - centre).norm(), radius * 1.01);
@@ -567,6 +575,7 @@ void ProjectorRenderer::SetLights(const std::vector<VirtualLight>& lights) {
     impl_->DrawAll([](size_t, const GpuGroup&) {});
     glDisable(GL_POLYGON_OFFSET_FILL);
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    map.drawn_for = light;
   }
   int point_bits = 0, shadow_bits = 0;
   for (size_t i = 0; i < lights.size(); ++i) {

@@ -55,7 +55,8 @@ class ProjectorRenderer {
   ProjectorRenderer& operator=(const ProjectorRenderer&) = delete;
 
   // Replaces the virtual lights (at most 4; any number, types, positions, intensities and
-  // shadow flags): their shadow maps are drawn again, at RendererOptions::shadow_map_size.
+  // shadow flags): the shadow maps of lights that moved (or are new) are drawn again, at
+  // RendererOptions::shadow_map_size; a light whose intensity alone changed keeps its map.
   // The kept parts' view-independent shading is for the old lights, so each kept view's next
   // frame shades it anew from its kept geometry pass (no geometry drawn but the shadow maps).
   // A moving virtual light is a SetLights per frame.

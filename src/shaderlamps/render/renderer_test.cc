@@ -499,7 +499,8 @@ TEST(ProjectorRenderer, KeptPartFramesEqualFramesShadedFromScratch) {
 }
 
 // A renderer whose lights are replaced (SetLights) draws the frames of a renderer made with
-// the new lights, through more lights, a moved light and none, with its kept part shaded
+// the new lights, through more lights, a light dimmed (its shadow map kept), a moved light
+// and none, with its kept part shaded
 // anew after each change and reused again once the viewer alone moves.
 TEST(ProjectorRenderer, SetLightsDrawsTheFramesOfARendererMadeWithThoseLights) {
   Context();
@@ -514,8 +515,11 @@ TEST(ProjectorRenderer, SetLightsDrawsTheFramesOfARendererMadeWithThoseLights) {
   VirtualLight moved = original;
   moved.position = original.position + Vec3d(0.6, -0.4, 0.1);
   const std::vector<VirtualLight> more = TwoMoreLights();
+  VirtualLight dimmed = moved;
+  dimmed.intensity = moved.intensity.cwiseProduct(Vec3d(0.5, 0.3, 0.4));
   const std::vector<std::pair<const char*, std::vector<VirtualLight>>> changes = {
       {"three lights", {moved, more[0], more[1]}},
+      {"three lights, dimmed and coloured", {dimmed, more[0], more[1]}},
       {"the light moved", {moved}},
       {"no lights", {}},
       {"the project's light", {original}}};
