@@ -674,7 +674,7 @@ Coverage ProjectorRenderer::RenderCoverage(const PinholeCamera& camera, const Ri
 }
 
 void ProjectorRenderer::DrawLinearFrame(const PinholeCamera& camera_in, const Rigid3d& proj_from_world,
-                                        const FrameOptions& options, int k, const DrawTarget& target,
+                                        const FrameOptions& options, int k, unsigned target_color,
                                         std::optional<double> encode_brightness) {
   const PinholeCamera camera = camera_in.Scaled(k, k * camera_in.width, k * camera_in.height);
   const int w = camera.width, h = camera.height;
@@ -778,7 +778,7 @@ void ProjectorRenderer::DrawLinearFrame(const PinholeCamera& camera_in, const Ri
   glBindTextureUnit(10, impl_->material_table.id());
 
   const GLuint framebuffer = part_mode == 1 ? part->write.id() : geometry.shade.id();
-  glNamedFramebufferTexture(framebuffer, GL_COLOR_ATTACHMENT0, target.color, 0);
+  glNamedFramebufferTexture(framebuffer, GL_COLOR_ATTACHMENT0, target_color, 0);
   glBindFramebuffer(GL_FRAMEBUFFER, framebuffer);
   glDepthMask(GL_FALSE);
   glDepthFunc(GL_GREATER);  // the triangle at the far plane passes where a surface is nearer
@@ -800,7 +800,7 @@ ImageF ProjectorRenderer::RenderLinearFrame(const PinholeCamera& camera_in, cons
   const int k = std::max(1, options.supersampling);
   const int w = camera_in.width * k, h = camera_in.height * k;
   RenderTarget& target = impl_->ClearedTarget(GL_RGBA32F, w, h);
-  DrawLinearFrame(camera_in, proj_from_world, options, k, {target.color.id(), target.framebuffer.id()}, std::nullopt);
+  DrawLinearFrame(camera_in, proj_from_world, options, k, target.color.id(), std::nullopt);
   ImageF rgba;
   ReadTexture<float>(target.color, w, h, k == 1 ? 3 : 4, GL_RGBA, GL_FLOAT, &impl_->staging_float, &rgba);
   if (k == 1) return rgba;
@@ -827,13 +827,13 @@ void ProjectorRenderer::RenderEncodedFrame(const PinholeCamera& camera, const Ri
   if (camera.distortion.IsZero()) {
     // One pass: the frame shader encodes its own output.
     RenderTarget& target = impl_->ClearedTarget(GL_RGBA16, camera.width, camera.height);
-    DrawLinearFrame(camera, proj_from_world, options, 1, {target.color.id(), target.framebuffer.id()}, brightness);
+    DrawLinearFrame(camera, proj_from_world, options, 1, target.color.id(), brightness);
     ReadTexture<uint16_t>(target.color, camera.width, camera.height, 3, GL_RGBA, GL_UNSIGNED_SHORT, &impl_->staging_16,
                           frame);
     return;
   }
   RenderTarget& target = impl_->ClearedTarget(GL_RGBA32F, camera.width, camera.height);
-  DrawLinearFrame(camera, proj_from_world, options, 1, {target.color.id(), target.framebuffer.id()}, std::nullopt);
+  DrawLinearFrame(camera, proj_from_world, options, 1, target.color.id(), std::nullopt);
   // The encoding samples the linear frame between texels where it pre-distorts for the
   // lens, so with filtering; the kept target goes back to nearest for its other uses.
   glTextureParameteri(target.color.id(), GL_TEXTURE_MIN_FILTER, GL_LINEAR);

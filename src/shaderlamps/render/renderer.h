@@ -103,17 +103,12 @@ class ProjectorRenderer {
   void RenderAlbedo(const PinholeCamera& camera, const Rigid3d& proj_from_world, ImageF* albedo);
 
  private:
-  // Where a frame is drawn: a colour texture and a framebuffer with it as colour 0 and a
-  // depth buffer, both cleared.
-  struct DrawTarget {
-    unsigned color;
-    unsigned framebuffer;
-  };
-  // Draws the frame pass into `target` at k x the camera's resolution: linear values, or
-  // drive values encoded with this brightness. With a kept view-independent part
-  // (RendererOptions::cached_views) it draws into the part's framebuffers with `target.color`.
+  // Draws the frame pass into the colour texture `target_color` (cleared to 0, k x the
+  // camera's resolution): linear values, or drive values encoded with this brightness. The
+  // passes draw with their own framebuffers (the view's kept part's, or a geometry buffer
+  // kept per size), `target_color` as output 0.
   void DrawLinearFrame(const PinholeCamera& camera, const Rigid3d& proj_from_world, const FrameOptions& options,
-                       int k, const DrawTarget& target, std::optional<double> encode_brightness);
+                       int k, unsigned target_color, std::optional<double> encode_brightness);
   // The encoding pass reading the linear frame from a GL texture name.
   void EncodeTexture(unsigned source_texture, const PinholeCamera& camera, double brightness,
                      const ProjectorResponse& response, Image16* frame);
