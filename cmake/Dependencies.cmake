@@ -27,6 +27,12 @@ if(SL_BUILD_TESTS)
   find_package(GTest REQUIRED)
   # The window tests read what an X server shows (Xlib, found above) and run under Xvfb.
   find_program(SL_XVFB_RUN xvfb-run REQUIRED)
+  # The shader tests check every variant with glslang, the GLSL reference compiler.
+  find_program(SL_GLSLANG_VALIDATOR glslangValidator)
+  if(NOT SL_GLSLANG_VALIDATOR)
+    message(FATAL_ERROR "glslangValidator not found (the shader tests need it): "
+                        "run scripts/install-deps, or install glslang-tools")
+  endif()
 endif()
 if(SL_BUILD_BENCH)
   find_package(benchmark REQUIRED)

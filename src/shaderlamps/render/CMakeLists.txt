@@ -27,9 +27,13 @@ sl_add_module(
   SOURCES gl_context.cc gl_window.cc projector_view.cc renderer.cc shader.cc ${SL_EMBEDDED_SHADERS}
   DEPS shaderlamps_blending shaderlamps_shading shaderlamps_geometry shaderlamps_image shaderlamps_core
   PRIVATE_DEPS PkgConfig::EPOXY PkgConfig::GLFW
-  TESTS projector_view_test.cc renderer_test.cc
+  TESTS projector_view_test.cc renderer_test.cc shader_test.cc
   TEST_DEPS PkgConfig::EPOXY
 )
+if(SL_BUILD_TESTS)
+  # shader_test.cc checks every shader variant with glslang, the GLSL reference compiler.
+  target_compile_definitions(shaderlamps_render_test PRIVATE SL_GLSLANG_VALIDATOR="${SL_GLSLANG_VALIDATOR}")
+endif()
 
 # The window tests need a display: one ctest entry that runs them under Xvfb (a 24-bit
 # screen; the server's built-in fonts, so that no font package is needed; -noreset, as

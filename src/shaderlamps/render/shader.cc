@@ -70,13 +70,7 @@ std::string WithDefines(const std::string& text, const ShaderDefines& defines) {
 
 GLuint Compile(GLenum stage, const std::vector<std::string>& files, const ShaderDefines& defines,
                const std::vector<EmbeddedFile>& sources) {
-  std::vector<std::string> texts;
-  for (size_t i = 0; i < files.size(); ++i) {
-    // Every file after the first numbers its lines from i * kLinesPerFile + 1.
-    std::string text = i > 0 ? fmt::format("#line {} {}\n", i * kLinesPerFile + 1, i) : std::string();
-    text.append(i == 0 ? WithDefines(Find(files[i], sources), defines) : std::string(Find(files[i], sources)));
-    texts.push_back(std::move(text));
-  }
+  const std::vector<std::string> texts = StageSources(files, defines, sources);
   std::vector<const char*> pointers;
   for (const std::string& t : texts) pointers.push_back(t.c_str());
   const GLuint shader = glCreateShader(stage);
@@ -93,6 +87,18 @@ GLuint Compile(GLenum stage, const std::vector<std::string>& files, const Shader
 }
 
 }  // namespace
+
+std::vector<std::string> StageSources(const std::vector<std::string>& files, const ShaderDefines& defines,
+                                      const std::vector<EmbeddedFile>& sources) {
+  std::vector<std::string> texts;
+  for (size_t i = 0; i < files.size(); ++i) {
+    // Every file after the first numbers its lines from i * kLinesPerFile + 1.
+    std::string text = i > 0 ? fmt::format("#line {} {}\n", i * kLinesPerFile + 1, i) : std::string();
+    text.append(i == 0 ? WithDefines(Find(files[i], sources), defines) : std::string(Find(files[i], sources)));
+    texts.push_back(std::move(text));
+  }
+  return texts;
+}
 
 GlProgram::GlProgram(const std::vector<std::string>& vertex_files, const std::vector<std::string>& fragment_files,
                      const ShaderDefines& defines, const std::vector<EmbeddedFile>& sources) {

@@ -21,6 +21,12 @@ const std::vector<EmbeddedFile>& EmbeddedShaderSources();
 // line (line numbers in errors stay those of the files).
 using ShaderDefines = std::vector<std::pair<std::string, int>>;
 
+// The source strings of one stage as GlProgram gives them to GL: the files in order, the
+// definitions after the first file's #version line, #line directives that number each later
+// file's lines from i * 100000 + 1. Throws std::runtime_error if a file is not among `sources`.
+std::vector<std::string> StageSources(const std::vector<std::string>& files, const ShaderDefines& defines,
+                                      const std::vector<EmbeddedFile>& sources = EmbeddedShaderSources());
+
 class GlProgram {
  public:
   // Throws std::runtime_error "frame.frag:12: error: ..." on compile or link errors, or if a
