@@ -186,15 +186,13 @@ struct GpuMesh {
   GlBuffer vertices, indices;
   std::vector<GpuGroup> groups;
   std::vector<int> original_triangle;  // sorted index -> mesh triangle index
-  double reflectance = 0.8;
 };
 
 struct ShadowMap {
   GlTexture depth;
   GlFramebuffer framebuffer;  // with `depth` attached
-  int texture_size = 0;       // texels per side of `depth` (0: none made yet)
   // The light `depth` was last drawn for (its type, position and direction are what the map
-  // depends on), if it was.
+  // depends on); none before the map is made.
   std::optional<VirtualLight> drawn_for;
   Mat4d clip_from_world;
   int size = 0;            // texels per side; 0 for a light without shadows
@@ -405,11 +403,11 @@ struct ProjectorRenderer::Impl {
     glBindVertexArray(0);
   }
 
+  // A material group's albedo and texture (the other material values are the material
+  // table's).
   void BindMaterial(const GlProgram& program, size_t m, int material_id, GLuint unit) {
     const ResolvedMaterial* material = materials[m][material_id];
     SetVec3(program, "albedo", material->material.albedo);
-    SetVec3(program, "specular", material->material.specular);
-    SetFloat(program, "shininess", material->material.shininess);
     SetInt(program, "albedo_texture", static_cast<int>(unit));
     glBindTextureUnit(unit, material->texture != nullptr ? textures[m][material_id].id() : 0);
   }
@@ -428,7 +426,6 @@ ProjectorRenderer::ProjectorRenderer(const std::vector<TriangleMesh>& meshes, co
     mesh.Validate();
     impl_->bounds.extend(mesh.Bounds());
     GpuMesh gpu;
-    gpu.reflectance = reflectance[m];
     // Interleaved position, normal, uv.
     std::vector<float> vertices;
     vertices.reserve(mesh.num_vertices() * 8);
@@ -519,9 +516,10 @@ void ProjectorRenderer::SetLights(const std::vector<VirtualLight>& lights) {
       continue;
     }
     const int size = impl_->shadow_map_size;
+    map.size = size;
     // A light that changed only its intensity keeps its map.
-    if (map.size == size && map.drawn_for && map.drawn_for->type == light.type &&
-        map.drawn_for->position == light.position && map.drawn_for->direction == light.direction) {
+    if (map.drawn_for && map.drawn_for->type == light.type && map.drawn_for->position == light.position &&
+        map.drawn_for->direction == light.direction) {
       continue;
     }
     Mat4d view, projection = Mat4d::Zero();
@@ -549,7 +547,7 @@ void ProjectorRenderer::SetLights(const std::vector<VirtualLight>& lights) {
       map.clip_from_world = projection * view;
     }
     map.texel_world = 2 * radius / size;
-    if (map.texture_size != size) {
+    if (!map.drawn_for) {
       map.depth = GlTexture();
       glTextureStorage2D(map.depth.id(), 1, GL_DEPTH_COMPONENT32F, size, size);
       glTextureParameteri(map.depth.id(), GL_TEXTURE_MIN_FILTER, GL_LINEAR);
@@ -561,9 +559,7 @@ void ProjectorRenderer::SetLights(const std::vector<VirtualLight>& lights) {
       map.framebuffer = GlFramebuffer();
       glNamedFramebufferTexture(map.framebuffer.id(), GL_DEPTH_ATTACHMENT, map.depth.id(), 0);
       glNamedFramebufferDrawBuffer(map.framebuffer.id(), GL_NONE);
-      map.texture_size = size;
     }
-    map.size = size;
     glBindFramebuffer(GL_FRAMEBUFFER, map.framebuffer.id());
     glViewport(0, 0, size, size);
     const float one = 1.0f;
