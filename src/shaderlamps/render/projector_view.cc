@@ -44,6 +44,12 @@ void DepthRangeForBounds(const Rigid3d& cam_from_world, const Box3d& bounds, dou
   *near = std::clamp(lo * 0.9, 1e-3, *far * 0.5);
 }
 
+Mat3d WorldRayFromWindow(const PinholeCamera& camera, const Rigid3d& cam_from_world) {
+  Mat3d pixel_from_window;
+  pixel_from_window << 1, 0, 0, 0, -1, camera.height, 0, 0, 1;
+  return cam_from_world.RotationMatrix().transpose() * camera.K().inverse() * pixel_from_window;
+}
+
 WindowRect WindowRectOfBounds(const PinholeCamera& camera, const Rigid3d& cam_from_world, const Box3d& bounds) {
   const int w = camera.width, h = camera.height;
   const WindowRect whole{0, 0, w, h};

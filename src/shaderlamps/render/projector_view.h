@@ -25,6 +25,12 @@ GlCameraMatrices MakeGlCameraMatrices(const PinholeCamera& camera, const Rigid3d
 // least 1 mm.
 void DepthRangeForBounds(const Rigid3d& cam_from_world, const Box3d& bounds, double* near, double* far);
 
+// The matrix taking window position (x, y, 1) (GL origin, pixel centres at + 0.5) to the
+// world direction of the camera's ray through it, scaled to unit depth along the optical
+// axis: the point at camera-frame depth z is the camera centre + z * (matrix * (x, y, 1)).
+// Window (x, y) is the camera's pixel (x, height - y); lens distortion excluded.
+Mat3d WorldRayFromWindow(const PinholeCamera& camera, const Rigid3d& cam_from_world);
+
 // A rectangle of window pixels, GL origin (bottom-left), as glScissor takes it.
 struct WindowRect {
   int x = 0, y = 0, width = 0, height = 0;

@@ -54,6 +54,32 @@ TEST(DepthRangeForBounds, EnclosesTheBox) {
   }
 }
 
+// A point seen at window position (u, height - v) and camera depth z is rebuilt from the
+// window ray, as frame.frag rebuilds the surface point from the geometry pass's depth.
+TEST(WorldRayFromWindow, RebuildsThePointFromItsWindowPositionAndDepth) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1, 1);
+  PinholeCamera camera;
+  camera.width = 320;
+  camera.height = 240;
+  camera.fx = 420;
+  camera.fy = 410;
+  camera.skew = 3.0;
+  camera.cx = 150;
+  camera.cy = 230;  // lens shift
+  const Rigid3d cam_from_world = LookAt(Vec3d(0.3, -2.0, 0.8), Vec3d(0, 0, 0.2), Vec3d::UnitZ());
+  const Mat3d world_ray = WorldRayFromWindow(camera, cam_from_world);
+  const Vec3d centre = cam_from_world.InverseOrigin();
+  for (int k = 0; k < 200; ++k) {
+    const Vec3d point(0.5 * u(rng), 0.5 * u(rng), 0.2 + 0.4 * u(rng));
+    const Vec3d in_cam = cam_from_world * point;
+    const auto pixel = camera.Project(in_cam);
+    ASSERT_TRUE(pixel.has_value());
+    const Vec3d window(pixel->x(), camera.height - pixel->y(), 1.0);
+    EXPECT_LT((centre + in_cam.z() * (world_ray * window) - point).norm(), 1e-9);
+  }
+}
+
 // Every pixel a point of the box lands on lies in the rectangle, which is the projected
 // corners' extent and a pixel or two more; a box around the camera gives the whole frame, a
 // box beside the view an empty rectangle.

@@ -728,12 +728,7 @@ void ProjectorRenderer::DrawLinearFrame(const PinholeCamera& camera_in, const Ri
   const GlProgram& program = impl_->FrameProgram(has_weights, encode_brightness.has_value(), lut, part_mode);
   program.Use();
   impl_->BindResponseLut(options.response, 6);
-  // Window pixel (x, y) is the camera's pixel (x, h - y); its ray at unit depth in the
-  // projector frame is K^-1 (x, h - y, 1), in the world rotated by R^T.
-  Mat3d pixel_from_fragcoord;
-  pixel_from_fragcoord << 1, 0, 0, 0, -1, h, 0, 0, 1;
-  const Mat3d world_ray = proj_from_world.RotationMatrix().transpose() * camera.K().inverse() * pixel_from_fragcoord;
-  const Eigen::Matrix3f world_ray_f = world_ray.cast<float>();
+  const Eigen::Matrix3f world_ray_f = WorldRayFromWindow(camera, proj_from_world).cast<float>();
   glProgramUniformMatrix3fv(program.id(), program.Location("world_ray_from_fragcoord"), 1, GL_FALSE, world_ray_f.data());
   SetVec3(program, "viewer_position", options.viewer_position);
   SetVec3(program, "ambient", impl_->appearance.ambient);
