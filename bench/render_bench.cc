@@ -11,7 +11,8 @@
 // geometry pass). Where a frame shaded from scratch spends its time: the same frames with
 // the light's shadows off, with a 1024 x 1024 shadow map instead of 4096 x 4096, and with no
 // lights at all (what is left: the geometry pass, radiance adjustment, weights, ambient and
-// the encoding).
+// the encoding). Smaller shadow maps against the width of their shadow edges in projector
+// pixels (edge_px).
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -30,15 +31,39 @@ namespace {
 double Min(const std::vector<double>& v) { return *std::min_element(v.begin(), v.end()); }
 
 // The renderers the benchmarks compare, each made on first use (a renderer with shadows
-// holds a 4096 x 4096 shadow map per light).
+// holds a 4096 x 4096 shadow map per light unless said).
 enum class Variant {
-  kKeptPart,        // the default options: the view-independent part kept per view
-  kFromScratch,     // cached_views = 0: every frame shaded from scratch
-  kWithoutShadows,  // from scratch, the light without shadows
-  kShadowMap1024,   // from scratch, a 1024 x 1024 shadow map
-  kWithoutLights,   // from scratch, no lights
+  kKeptPart,              // the default options: the view-independent part kept per view
+  kKeptPartShadowMap2048,  // the same with a 2048 x 2048 shadow map
+  kKeptPartShadowMap1024,  // the same with a 1024 x 1024 shadow map
+  kFromScratch,           // cached_views = 0: every frame shaded from scratch
+  kWithoutShadows,        // from scratch, the light without shadows
+  kShadowMap2048,         // from scratch, a 2048 x 2048 shadow map
+  kShadowMap1024,         // from scratch, a 1024 x 1024 shadow map
+  kWithoutLights,         // from scratch, no lights
   kCount,
 };
+
+struct VariantOptions {
+  bool kept_part = false;
+  int shadow_map_size = RendererOptions().shadow_map_size;
+  bool shadows = true, lights = true;
+};
+
+VariantOptions OptionsOf(Variant variant) {
+  switch (variant) {
+    case Variant::kKeptPart: return {.kept_part = true};
+    case Variant::kKeptPartShadowMap2048: return {.kept_part = true, .shadow_map_size = 2048};
+    case Variant::kKeptPartShadowMap1024: return {.kept_part = true, .shadow_map_size = 1024};
+    case Variant::kFromScratch: return {};
+    case Variant::kWithoutShadows: return {.shadows = false};
+    case Variant::kShadowMap2048: return {.shadow_map_size = 2048};
+    case Variant::kShadowMap1024: return {.shadow_map_size = 1024};
+    case Variant::kWithoutLights: return {.lights = false};
+    case Variant::kCount: break;
+  }
+  return {};
+}
 
 struct PalaceRig {
   HeadlessGlContext context;
@@ -49,20 +74,30 @@ struct PalaceRig {
   PinholeCamera camera;
   Rigid3d pose;
   ImageF weights;
+  double pixel_on_scene = 0;  // the median size of a projector pixel on the palace, metres
 
   ProjectorRenderer& Renderer(Variant variant) {
     std::unique_ptr<ProjectorRenderer>& renderer = renderers[static_cast<int>(variant)];
     if (renderer) return *renderer;
+    const VariantOptions variant_options = OptionsOf(variant);
     ResolvedAppearance variant_appearance = appearance;
     RendererOptions options;
-    if (variant != Variant::kKeptPart) options.cached_views = 0;
-    if (variant == Variant::kWithoutShadows) {
-      for (VirtualLight& light : variant_appearance.lights) light.shadows = false;
-    }
-    if (variant == Variant::kShadowMap1024) options.shadow_map_size = 1024;
-    if (variant == Variant::kWithoutLights) variant_appearance.lights.clear();
+    if (!variant_options.kept_part) options.cached_views = 0;
+    options.shadow_map_size = variant_options.shadow_map_size;
+    for (VirtualLight& light : variant_appearance.lights) light.shadows = variant_options.shadows;
+    if (!variant_options.lights) variant_appearance.lights.clear();
     renderer = std::make_unique<ProjectorRenderer>(meshes, std::vector<double>{0.8}, variant_appearance, options);
     return *renderer;
+  }
+
+  // The width of a filtered shadow edge of `variant`'s map in projector pixels on the palace
+  // (the 3 x 3 texel tent of frame.frag's ShadowVisibility, its texels framing the scene's
+  // bounding sphere).
+  double ShadowEdgePixels(Variant variant) const {
+    Box3d bounds;
+    for (const TriangleMesh& mesh : meshes) bounds.extend(mesh.Bounds());
+    const double texel = bounds.sizes().norm() / OptionsOf(variant).shadow_map_size;
+    return 3.0 * texel / pixel_on_scene;
   }
 };
 
@@ -81,6 +116,13 @@ PalaceRig& Rig(int width) {
     rig->camera = *projector.intrinsics;
     rig->pose = *projector.proj_from_world;
     rig->weights = ImageF(rig->camera.width, rig->camera.height, 1, 0.5f);
+    const Coverage coverage = rig->Renderer(Variant::kKeptPart).RenderCoverage(rig->camera, rig->pose, 60.0);
+    std::vector<double> depths;
+    for (const float depth : coverage.depth) {
+      if (std::isfinite(depth)) depths.push_back(depth);
+    }
+    std::nth_element(depths.begin(), depths.begin() + depths.size() / 2, depths.end());
+    rig->pixel_on_scene = depths[depths.size() / 2] / rig->camera.fx;
     current = width;
   }
   return *rig;
@@ -214,6 +256,7 @@ void BM_PalaceRatioToBare(benchmark::State& state, Variant variant, Change chang
   if (change == Change::kLight || change == Change::kLightIntensity) {
     full.SetLights(rig.appearance.lights);  // as the other benchmarks expect
   }
+  if (OptionsOf(variant).shadows && OptionsOf(variant).lights) state.counters["edge_px"] = rig.ShadowEdgePixels(variant);
 }
 BENCHMARK_CAPTURE(BM_PalaceRatioToBare, kept_part, Variant::kKeptPart, Change::kViewer)
     ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime()->ComputeStatistics("min", Min);
@@ -224,6 +267,16 @@ BENCHMARK_CAPTURE(BM_PalaceRatioToBare, kept_part_moving_light, Variant::kKeptPa
 BENCHMARK_CAPTURE(BM_PalaceRatioToBare, kept_part_dimming_light, Variant::kKeptPart, Change::kLightIntensity)
     ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime()->ComputeStatistics("min", Min);
 BENCHMARK_CAPTURE(BM_PalaceRatioToBare, from_scratch, Variant::kFromScratch, Change::kViewer)
+    ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime()->ComputeStatistics("min", Min);
+// What a smaller shadow map (RendererOptions::shadow_map_size, a project's
+// render.shadow_map_size) saves where it is drawn or read, against its wider edges (edge_px).
+BENCHMARK_CAPTURE(BM_PalaceRatioToBare, kept_part_moving_light_map_2048, Variant::kKeptPartShadowMap2048, Change::kLight)
+    ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime()->ComputeStatistics("min", Min);
+BENCHMARK_CAPTURE(BM_PalaceRatioToBare, kept_part_moving_light_map_1024, Variant::kKeptPartShadowMap1024, Change::kLight)
+    ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime()->ComputeStatistics("min", Min);
+BENCHMARK_CAPTURE(BM_PalaceRatioToBare, from_scratch_map_2048, Variant::kShadowMap2048, Change::kViewer)
+    ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime()->ComputeStatistics("min", Min);
+BENCHMARK_CAPTURE(BM_PalaceRatioToBare, from_scratch_map_1024, Variant::kShadowMap1024, Change::kViewer)
     ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime()->ComputeStatistics("min", Min);
 
 // Weights that change every frame (a re-blend): the part is shaded anew from the view's kept

@@ -19,6 +19,12 @@
 
 namespace shaderlamps {
 
+RendererOptions RendererOptionsFor(const Project& project) {
+  RendererOptions options;
+  options.shadow_map_size = project.render.shadow_map_size;
+  return options;
+}
+
 ViewerFrames RenderViewerFrames(ProjectorRenderer& renderer, const Project& project,
                                 const std::vector<PinholeCamera>& cameras, const std::vector<Rigid3d>& poses,
                                 const BlendResult& weights, const Vec3d& viewer_position,
@@ -80,7 +86,7 @@ RenderJobReport RunRenderJob(const Project& project, const RenderJobOptions& opt
   RenderJobReport report;
   HeadlessGlContext context;
   report.gl_description = context.Description();
-  ProjectorRenderer renderer(scene.meshes, scene.reflectance, appearance);
+  ProjectorRenderer renderer(scene.meshes, scene.reflectance, appearance, RendererOptionsFor(project));
 
   // Step 1: coverage of every projector (GL).
   ProgressReporter progress("render: coverage, weights, frames", 3);
@@ -128,6 +134,7 @@ RenderJobReport RunRenderJob(const Project& project, const RenderJobOptions& opt
     nlohmann::json summary = {{"brightness", report.brightness}, {"automatic_brightness", report.automatic_brightness},
                               {"clip_percentile", project.render.clip_percentile},
                               {"frame_bits", project.render.frame_bits}, {"dither", project.render.dither},
+                              {"shadow_map_size", project.render.shadow_map_size},
                               {"gl", report.gl_description},
                               {"coverage_seconds", report.coverage_seconds}, {"blend_seconds", report.blend_seconds},
                               {"frame_seconds", report.frame_seconds}, {"viewer", {viewer.x(), viewer.y(), viewer.z()}}};

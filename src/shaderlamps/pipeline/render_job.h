@@ -47,6 +47,11 @@ struct RenderJobReport {
 RenderJobReport RunRenderJob(const Project& project, const RenderJobOptions& options);
 
 class ProjectorRenderer;
+struct RendererOptions;
+
+// The renderer options a project asks for (render.shadow_map_size). Shared by the render and
+// evaluate jobs.
+RendererOptions RendererOptionsFor(const Project& project);
 
 struct ViewerFrames {
   double brightness = 1.0;      // the global s used

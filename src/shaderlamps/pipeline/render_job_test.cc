@@ -137,5 +137,33 @@ TEST(RunRenderJob, EightBitFramesAreTheSixteenBitFramesRoundedOrDithered) {
   }
 }
 
+// The project's render.shadow_map_size reaches the renderer: a coarse map widens the
+// palace's filtered shadow edges (frames differ there, and only near them: the palace's lit
+// pixels away from them are the same), and render.json records the size.
+TEST(RunRenderJob, ProjectShadowMapSizeIsRendered) {
+  Project project = SmallExample("palace_3proj.json", 160);
+  RenderJobOptions options;
+  options.write_files = false;
+  const RenderJobReport fine = RunRenderJob(project, options);
+  project.render.shadow_map_size = 64;
+  options.write_files = true;
+  options.out_dir = std::string(SL_TEST_OUTPUT_DIR) + "/render_job/palace_shadow_map_64";
+  options.brightness = fine.brightness;  // the same s, so that the frames compare value for value
+  const RenderJobReport coarse = RunRenderJob(project, options);
+  ASSERT_EQ(coarse.frames.size(), fine.frames.size());
+  size_t differ = 0, lit = 0;
+  for (size_t p = 0; p < fine.frames.size(); ++p) {
+    const Image16& a = fine.frames[p].frame;
+    const Image16& b = coarse.frames[p].frame;
+    for (size_t i = 0; i < a.values().size(); ++i) differ += std::abs(int(a.values()[i]) - int(b.values()[i])) > 2 * 257;
+    lit += fine.frames[p].lit_pixels;
+  }
+  std::printf("palace, 64^2 against 4096^2 shadow maps: %zu of %zu lit values more than 2/255 apart\n", differ, 3 * lit);
+  EXPECT_GT(differ, 3 * lit / 200);
+  EXPECT_LT(differ, 3 * lit / 2);
+  const nlohmann::json json = ReadJsonFile(options.out_dir + "/render.json");
+  EXPECT_EQ(JsonReader(json, "render.json").GetInt("shadow_map_size"), 64);
+}
+
 }  // namespace
 }  // namespace shaderlamps

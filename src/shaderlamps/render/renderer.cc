@@ -493,6 +493,11 @@ ProjectorRenderer::ProjectorRenderer(const std::vector<TriangleMesh>& meshes, co
   }
   impl_->material_table = UploadTexture(table, GL_RGBA32F, false, false, RowOrder::kTopFirst);
 
+  GLint max_texture_size = 0;
+  glGetIntegerv(GL_MAX_TEXTURE_SIZE, &max_texture_size);
+  SL_CHECK_MSG(options.shadow_map_size >= 1 && options.shadow_map_size <= max_texture_size,
+               "shadow maps of 1..{} texels per side are rendered (GL_MAX_TEXTURE_SIZE), asked for {}",
+               max_texture_size, options.shadow_map_size);
   impl_->shadow_map_size = options.shadow_map_size;
   SetLights(impl_->appearance.lights);
 }

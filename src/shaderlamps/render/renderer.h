@@ -29,7 +29,8 @@ struct FrameOptions {
 };
 
 struct RendererOptions {
-  // Texels per side of each light's shadow map, which frames the scene's bounding sphere.
+  // Texels per side of each light's shadow map, which frames the scene's bounding sphere
+  // (1..GL_MAX_TEXTURE_SIZE, CheckError otherwise; a project's render.shadow_map_size).
   int shadow_map_size = 4096;
   // Projector views (camera and pose) whose frame keeps its view-independent part on the GPU:
   // everything but the specular lobes (diffuse shading, shadows, radiance adjustment,

@@ -576,6 +576,20 @@ TEST(ProjectorRenderer, MoreMaterialsThanTheTableHoldsIsACheckError) {
   EXPECT_THROW(ProjectorRenderer(scene->meshes, scene->reflectance, scene->appearance), CheckError);
 }
 
+TEST(ProjectorRenderer, ShadowMapLargerThanGlTexturesIsACheckError) {
+  Context();
+  const auto scene = LoadScene("wall_occluder_2proj.json");
+  GLint max_texture_size = 0;
+  glGetIntegerv(GL_MAX_TEXTURE_SIZE, &max_texture_size);
+  RendererOptions options;
+  for (const int size : {0, max_texture_size + 1}) {
+    options.shadow_map_size = size;
+    EXPECT_THROW(ProjectorRenderer(scene->meshes, scene->reflectance, scene->appearance, options), CheckError) << size;
+  }
+  options.shadow_map_size = 1;
+  EXPECT_NO_THROW(ProjectorRenderer(scene->meshes, scene->reflectance, scene->appearance, options));
+}
+
 TEST(GlProgram, MissingShaderIsNamed) {
   Context();
   try {

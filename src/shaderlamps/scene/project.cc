@@ -392,6 +392,12 @@ Project ProjectFromJson(const nlohmann::json& json, const std::string& file, con
     if (bits != 8 && bits != 16) render->Child("frame_bits").Fail(fmt::format("expected 8 or 16 bits per channel, found {}", bits));
     r.frame_bits = static_cast<int>(bits);
     r.dither = render->GetBool("dither", r.dither);
+    const int64_t map_size = render->GetInt("shadow_map_size", r.shadow_map_size);
+    if (map_size < kMinShadowMapSize || map_size > kMaxShadowMapSize) {
+      render->Child("shadow_map_size")
+          .Fail(fmt::format("expected {}..{} texels per side, found {}", kMinShadowMapSize, kMaxShadowMapSize, map_size));
+    }
+    r.shadow_map_size = static_cast<int>(map_size);
     render->Finish();
   }
   if (auto blend = root.OptionalChild("blend")) {
@@ -512,7 +518,8 @@ nlohmann::json ProjectToJson(const Project& project) {
                            {"clip_percentile", project.render.clip_percentile},
                            {"supersampling", project.render.supersampling},
                            {"frame_bits", project.render.frame_bits},
-                           {"dither", project.render.dither}};
+                           {"dither", project.render.dither},
+                           {"shadow_map_size", project.render.shadow_map_size}};
   if (project.render.brightness) render["brightness"] = *project.render.brightness;
   else render["brightness"] = "auto";
   j["render"] = render;

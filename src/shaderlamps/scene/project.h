@@ -99,6 +99,11 @@ struct Viewer {
   Rigid3d CamFromWorld() const;
 };
 
+// The shadow map sizes a project may ask for (RenderOptions::shadow_map_size): at most 8192
+// texels per side, 256 MB of GPU memory per light.
+inline constexpr int kMinShadowMapSize = 64;
+inline constexpr int kMaxShadowMapSize = 8192;
+
 struct RenderOptions {
   double theta_max_deg = 60.0;        // paper §4.2: surfaces more oblique than this are unlit
   std::optional<double> brightness;   // global scale s; empty = automatic
@@ -110,6 +115,10 @@ struct RenderOptions {
   // With 8-bit frames: ordered dithering (image/color.h DitherTo8Bit) instead of rounding,
   // so that smooth gradients show fine noise instead of bands.
   bool dither = true;
+  // Texels per side of each virtual light's shadow map (it frames the scene's bounding
+  // sphere): the filtered shadow edge is about 3 texels wide on the scene. Smaller maps draw
+  // faster where a light moves and blur the edges (docs/performance.md).
+  int shadow_map_size = 4096;
 };
 
 struct BlendOptions {

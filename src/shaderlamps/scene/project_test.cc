@@ -50,11 +50,13 @@ bool NearlyEqual(const nlohmann::json& a, const nlohmann::json& b) {
 
 TEST(WriteProject, RoundTrips) {
   for (const char* name : {"vase_2proj.json", "palace_3proj.json", "wall_occluder_2proj.json"}) {
-    const Project project = ReadProject(kExamples + name);
+    Project project = ReadProject(kExamples + name);
+    project.render.shadow_map_size = 2048;  // a setting none of the examples makes
     const std::string path = OutPath(name);
     WriteProject(path, project);
     const Project again = ReadProject(path);
     EXPECT_TRUE(NearlyEqual(ProjectToJson(again), ProjectToJson(project))) << name;
+    EXPECT_EQ(again.render.shadow_map_size, 2048) << name;
   }
 }
 
@@ -91,6 +93,12 @@ TEST(ProjectFromJson, ImpossibleValuesNameThePath) {
             "p.json: at /render/frame_bits: expected 8 or 16 bits per channel, found 10");
   EXPECT_EQ(ErrorFor(R"({"schema_version": 1, "objects": [{"builtin": "vase"}], "render": {"frame_bits": 8, "dither": false}})"),
             "no error");
+  EXPECT_EQ(ErrorFor(R"({"schema_version": 1, "objects": [{"builtin": "vase"}], "render": {"shadow_map_size": 32}})"),
+            "p.json: at /render/shadow_map_size: expected 64..8192 texels per side, found 32");
+  EXPECT_EQ(ErrorFor(R"({"schema_version": 1, "objects": [{"builtin": "vase"}], "render": {"shadow_map_size": 16384}})"),
+            "p.json: at /render/shadow_map_size: expected 64..8192 texels per side, found 16384");
+  EXPECT_EQ(ErrorFor(R"({"schema_version": 1, "objects": [{"builtin": "vase"}], "render": {"shadow_map_size": 1024.5}})"),
+            "p.json: at /render/shadow_map_size: expected an integer, found a number");
   EXPECT_EQ(ErrorFor(R"({"schema_version": 1, "objects": [{"builtin": "vase"}], "render": {"dither": 1}})"),
             "p.json: at /render/dither: expected true or false, found a number");
   EXPECT_EQ(ErrorFor(R"({"schema_version": 2, "objects": []})"),
