@@ -20,7 +20,7 @@
 #include "shaderlamps/core/logging.h"
 #include "shaderlamps/render/gl_context.h"
 #include "shaderlamps/render/gl_objects.h"
-#include "shaderlamps/render/shader.h"
+#include "shaderlamps/render/program_variants.h"
 
 namespace shaderlamps {
 namespace {
@@ -150,7 +150,7 @@ void GlWindow::Present(const Image16& frame) {
     glTextureParameteri(impl_->frame->id(), GL_TEXTURE_MIN_FILTER, GL_NEAREST);  // complete as an integer texture
     glTextureParameteri(impl_->frame->id(), GL_TEXTURE_MAG_FILTER, GL_NEAREST);
     if (impl_->dither) {
-      if (!impl_->present) impl_->present.emplace(std::vector<std::string>{"fullscreen.vert"}, std::vector<std::string>{"present.frag"});
+      if (!impl_->present) impl_->present.emplace(CompileProgram(PresentProgramVariant()));
       if (!impl_->empty_vao) impl_->empty_vao.emplace();
     } else {
       impl_->frame_framebuffer.emplace();

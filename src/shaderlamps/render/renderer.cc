@@ -17,6 +17,7 @@
 #include "shaderlamps/core/check.h"
 #include "shaderlamps/render/gl.h"
 #include "shaderlamps/render/gl_objects.h"
+#include "shaderlamps/render/program_variants.h"
 #include "shaderlamps/render/projector_view.h"
 #include "shaderlamps/render/shader.h"
 
@@ -282,8 +283,8 @@ struct ProjectorRenderer::Impl {
   std::vector<std::vector<GlTexture>> textures;  // per mesh, per material (id 0 if none)
   ResolvedAppearance appearance;
   Box3d bounds;
-  GlProgram coverage{{"mesh.vert"}, {"shading.glsl", "coverage.frag"}};
-  GlProgram depth{{"mesh.vert"}, {"depth.frag"}};
+  GlProgram coverage = CompileProgram(CoverageProgramVariant());
+  GlProgram depth = CompileProgram(ShadowDepthProgramVariant());
   GlVertexArray empty_vao;
   std::vector<ShadowMap> shadow_maps;  // one per light (size 0 if no shadows)
   int shadow_map_size = 0;             // RendererOptions'
@@ -294,39 +295,28 @@ struct ProjectorRenderer::Impl {
   GlTexture material_table;
   bool any_specular = false;
 
-  // The albedo, frame and encoding programs come in variants specialised at compile time
-  // (shader.h's defines; frame.frag lists them), compiled on first use and kept: the lights'
-  // definitions are the renderer's, the rest are chosen per material group and frame.
-  ShaderDefines light_defines;
+  // The albedo, geometry, frame and encoding programs come in variants specialised at
+  // compile time (program_variants.h), compiled on first use and kept: the lights' are the
+  // renderer's, the rest are chosen per material group and frame.
+  LightSetVariant light_set;
   std::map<std::pair<std::string, ShaderDefines>, GlProgram> variants;
-  const GlProgram& Variant(const std::vector<std::string>& vertex_files, const std::vector<std::string>& fragment_files,
-                           const ShaderDefines& defines) {
-    auto key = std::make_pair(fragment_files.back(), defines);
+  const GlProgram& Variant(const ProgramVariant& variant) {
+    auto key = std::make_pair(variant.fragment_files.back(), variant.defines);
     auto it = variants.find(key);
-    if (it == variants.end()) it = variants.emplace(key, GlProgram(vertex_files, fragment_files, defines)).first;
+    if (it == variants.end()) it = variants.emplace(key, CompileProgram(variant)).first;
     return it->second;
   }
   bool HasTexture(size_t m, int material_id) const { return materials[m][material_id]->texture != nullptr; }
   const GlProgram& AlbedoProgram(size_t m, int material_id) {
-    return Variant({"mesh.vert"}, {"albedo.frag"}, {{"HAS_TEXTURE", HasTexture(m, material_id)}});
+    return Variant(AlbedoProgramVariant(HasTexture(m, material_id)));
   }
   const GlProgram& GeometryProgram(size_t m, int material_id) {
-    return Variant({"mesh.vert"}, {"gbuffer.frag"}, {{"HAS_TEXTURE", HasTexture(m, material_id)}});
+    return Variant(GeometryProgramVariant(HasTexture(m, material_id)));
   }
   const GlProgram& FrameProgram(bool weights, bool encode, bool lut, int part_mode) {
-    ShaderDefines defines = light_defines;
-    defines.insert(defines.end(), {{"HAS_SPECULAR", any_specular},
-                                   {"HAS_WEIGHTS", weights},
-                                   {"ENCODE_OUTPUT", encode},
-                                   {"RESPONSE_LUT", lut},
-                                   {"PART_MODE", part_mode},
-                                   {"AT_FAR_PLANE", 1}});
-    return Variant({"fullscreen.vert"}, {"shading.glsl", "response.glsl", "frame.frag"}, defines);
+    return Variant(FrameProgramVariant(light_set, any_specular, weights, encode, lut, part_mode));
   }
-  const GlProgram& EncodeProgram(bool remap, bool lut) {
-    return Variant({"fullscreen.vert"}, {"shading.glsl", "response.glsl", "encode.frag"},
-                   {{"HAS_REMAP", remap}, {"RESPONSE_LUT", lut}});
-  }
+  const GlProgram& EncodeProgram(bool remap, bool lut) { return Variant(EncodeProgramVariant(remap, lut)); }
 
   // GL objects kept from frame to frame (a live show renders the same projectors every
   // frame; creating and freeing them per frame costs more than drawing on a CPU driver):
@@ -583,9 +573,7 @@ void ProjectorRenderer::SetLights(const std::vector<VirtualLight>& lights) {
     if (lights[i].type == VirtualLight::Type::kPoint) point_bits |= 1 << i;
     if (impl_->shadow_maps[i].size > 0) shadow_bits |= 1 << i;
   }
-  impl_->light_defines = {{"NUM_LIGHTS", static_cast<int>(lights.size())},
-                          {"LIGHT_POINT_BITS", point_bits},
-                          {"LIGHT_SHADOW_BITS", shadow_bits}};
+  impl_->light_set = {static_cast<int>(lights.size()), point_bits, shadow_bits};
   // The kept parts' D and S were shaded for the old lights; their geometry passes hold.
   for (auto& part : impl_->frame_parts) part->SetNumLights(static_cast<int>(lights.size()));
 }

@@ -1,4 +1,4 @@
-#include "shaderlamps/render/shader.h"
+#include "shaderlamps/render/program_variants.h"
 
 #include <cstdio>
 #include <cstdlib>
@@ -15,50 +15,11 @@
 namespace shaderlamps {
 namespace {
 
-struct Program {
-  std::vector<std::string> vertex, fragment;
-  ShaderDefines defines;
-};
-
-// The programs the renderer and the window compile, over the definitions they choose from
-// (render/renderer.cc's Variant calls, render/gl_window.cc's present program): every frame.frag
-// variant for no light, one shadowed point light, two lights of both kinds with and without
-// shadows, and four.
-std::vector<Program> Programs() {
-  std::vector<Program> programs;
-  const std::vector<ShaderDefines> lights = {
-      {{"NUM_LIGHTS", 0}, {"LIGHT_POINT_BITS", 0}, {"LIGHT_SHADOW_BITS", 0}},
-      {{"NUM_LIGHTS", 1}, {"LIGHT_POINT_BITS", 1}, {"LIGHT_SHADOW_BITS", 1}},
-      {{"NUM_LIGHTS", 2}, {"LIGHT_POINT_BITS", 1}, {"LIGHT_SHADOW_BITS", 2}},
-      {{"NUM_LIGHTS", 4}, {"LIGHT_POINT_BITS", 5}, {"LIGHT_SHADOW_BITS", 11}}};
-  for (const ShaderDefines& light : lights) {
-    for (int bits = 0; bits < 16; ++bits) {
-      for (int part_mode = 0; part_mode < 3; ++part_mode) {
-        ShaderDefines defines = light;
-        defines.insert(defines.end(), {{"HAS_SPECULAR", bits & 1},
-                                       {"HAS_WEIGHTS", (bits >> 1) & 1},
-                                       {"ENCODE_OUTPUT", (bits >> 2) & 1},
-                                       {"RESPONSE_LUT", (bits >> 3) & 1},
-                                       {"PART_MODE", part_mode},
-                                       {"AT_FAR_PLANE", 1}});
-        programs.push_back({{"fullscreen.vert"}, {"shading.glsl", "response.glsl", "frame.frag"}, defines});
-      }
-    }
-  }
-  for (int texture = 0; texture < 2; ++texture) {
-    programs.push_back({{"mesh.vert"}, {"gbuffer.frag"}, {{"HAS_TEXTURE", texture}}});
-    programs.push_back({{"mesh.vert"}, {"albedo.frag"}, {{"HAS_TEXTURE", texture}}});
-  }
-  for (int remap = 0; remap < 2; ++remap) {
-    for (int lut = 0; lut < 2; ++lut) {
-      programs.push_back({{"fullscreen.vert"}, {"shading.glsl", "response.glsl", "encode.frag"},
-                          {{"HAS_REMAP", remap}, {"RESPONSE_LUT", lut}}});
-    }
-  }
-  programs.push_back({{"mesh.vert"}, {"shading.glsl", "coverage.frag"}, {}});
-  programs.push_back({{"mesh.vert"}, {"depth.frag"}, {}});
-  programs.push_back({{"fullscreen.vert"}, {"present.frag"}, {}});
-  return programs;
+// The programs the renderer and the window compile (program_variants.h), with every frame
+// pass variant for no light, one shadowed point light, two lights of both kinds with and
+// without shadows, and four.
+std::vector<ProgramVariant> Programs() {
+  return EveryProgramVariant({{0, 0, 0}, {1, 1, 1}, {2, 1, 2}, {4, 5, 11}});
 }
 
 // A stage's source strings as one text.
@@ -98,12 +59,12 @@ TEST(Shaders, EveryVariantPassesTheGlslReferenceCompiler) {
     index += fmt::format("{}: {}\n", file.filename().string(), what);
     return stage_files.emplace(text, file).first->second;
   };
-  for (const Program& program : Programs()) {
-    std::string what = program.vertex.back() + " + " + program.fragment.back();
+  for (const ProgramVariant& program : Programs()) {
+    std::string what = program.vertex_files.back() + " + " + program.fragment_files.back();
     for (const auto& [name, value] : program.defines) what += fmt::format(" {}={}", name, value);
-    const auto vert = file_of(Joined(StageSources(program.vertex, program.defines)), "vert", what);
-    const auto frag = file_of(Joined(StageSources(program.fragment, program.defines)), "frag", what);
-    first_of_kind.try_emplace(program.fragment.back(), vert, frag);
+    const auto vert = file_of(Joined(StageSources(program.vertex_files, program.defines)), "vert", what);
+    const auto frag = file_of(Joined(StageSources(program.fragment_files, program.defines)), "frag", what);
+    first_of_kind.try_emplace(program.fragment_files.back(), vert, frag);
   }
   const std::filesystem::path log = dir / "log.txt";
   const int status = RunGlslang(files, false, log);

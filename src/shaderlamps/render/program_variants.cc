@@ -1,0 +1,64 @@
+#include "shaderlamps/render/program_variants.h"
+
+namespace shaderlamps {
+
+GlProgram CompileProgram(const ProgramVariant& variant) {
+  return GlProgram(variant.vertex_files, variant.fragment_files, variant.defines);
+}
+
+ProgramVariant AlbedoProgramVariant(bool has_texture) {
+  return {{"mesh.vert"}, {"albedo.frag"}, {{"HAS_TEXTURE", has_texture}}};
+}
+
+ProgramVariant GeometryProgramVariant(bool has_texture) {
+  return {{"mesh.vert"}, {"gbuffer.frag"}, {{"HAS_TEXTURE", has_texture}}};
+}
+
+ProgramVariant FrameProgramVariant(const LightSetVariant& lights, bool specular, bool weights, bool encode, bool lut,
+                                   int part_mode) {
+  return {{"fullscreen.vert"},
+          {"shading.glsl", "response.glsl", "frame.frag"},
+          {{"NUM_LIGHTS", lights.num_lights},
+           {"LIGHT_POINT_BITS", lights.point_bits},
+           {"LIGHT_SHADOW_BITS", lights.shadow_bits},
+           {"HAS_SPECULAR", specular},
+           {"HAS_WEIGHTS", weights},
+           {"ENCODE_OUTPUT", encode},
+           {"RESPONSE_LUT", lut},
+           {"PART_MODE", part_mode},
+           {"AT_FAR_PLANE", 1}}};
+}
+
+ProgramVariant EncodeProgramVariant(bool remap, bool lut) {
+  return {{"fullscreen.vert"}, {"shading.glsl", "response.glsl", "encode.frag"}, {{"HAS_REMAP", remap}, {"RESPONSE_LUT", lut}}};
+}
+
+ProgramVariant CoverageProgramVariant() { return {{"mesh.vert"}, {"shading.glsl", "coverage.frag"}, {}}; }
+
+ProgramVariant ShadowDepthProgramVariant() { return {{"mesh.vert"}, {"depth.frag"}, {}}; }
+
+ProgramVariant PresentProgramVariant() { return {{"fullscreen.vert"}, {"present.frag"}, {}}; }
+
+std::vector<ProgramVariant> EveryProgramVariant(const std::vector<LightSetVariant>& light_sets) {
+  std::vector<ProgramVariant> variants;
+  for (const LightSetVariant& lights : light_sets) {
+    for (int bits = 0; bits < 16; ++bits) {
+      for (int part_mode = 0; part_mode < 3; ++part_mode) {
+        variants.push_back(FrameProgramVariant(lights, bits & 1, (bits >> 1) & 1, (bits >> 2) & 1, (bits >> 3) & 1, part_mode));
+      }
+    }
+  }
+  for (const bool texture : {false, true}) {
+    variants.push_back(GeometryProgramVariant(texture));
+    variants.push_back(AlbedoProgramVariant(texture));
+  }
+  for (const bool remap : {false, true}) {
+    for (const bool lut : {false, true}) variants.push_back(EncodeProgramVariant(remap, lut));
+  }
+  variants.push_back(CoverageProgramVariant());
+  variants.push_back(ShadowDepthProgramVariant());
+  variants.push_back(PresentProgramVariant());
+  return variants;
+}
+
+}  // namespace shaderlamps

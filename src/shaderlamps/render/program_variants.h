@@ -1,0 +1,53 @@
+// The GLSL programs of the renderer and the window, as variants (shader.h): each kind's stage
+// files and preprocessor definitions are made by one function here, so that what
+// ProjectorRenderer and GlWindow compile and what the check of every variant by the GLSL
+// reference compiler (shader_test.cc) compiles are the same programs. The shader files list
+// what each definition means (frame.frag's header for the frame pass).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "shaderlamps/render/shader.h"
+
+namespace shaderlamps {
+
+struct ProgramVariant {
+  std::vector<std::string> vertex_files, fragment_files;  // stage files in order (shader.h)
+  ShaderDefines defines;
+};
+
+// A GL program of the variant (GlProgram's errors).
+GlProgram CompileProgram(const ProgramVariant& variant);
+
+// The renderer's virtual lights as the frame pass sees them: how many (0..4), and bit i set
+// for light i where it is a point light or casts shadows.
+struct LightSetVariant {
+  int num_lights = 0;
+  int point_bits = 0;
+  int shadow_bits = 0;
+};
+
+// The bare textured render (albedo.frag) of a material group with or without a texture.
+ProgramVariant AlbedoProgramVariant(bool has_texture);
+// The frame's geometry pass (gbuffer.frag) of a material group.
+ProgramVariant GeometryProgramVariant(bool has_texture);
+// The frame's shading pass (frame.frag): the renderer's lights, whether some material has a
+// specular colour, and the frame's weights, encoding in the same pass, response LUT and part
+// mode (0..2).
+ProgramVariant FrameProgramVariant(const LightSetVariant& lights, bool specular, bool weights, bool encode, bool lut,
+                                   int part_mode);
+// The encoding pass (encode.frag): lens pre-distortion or not, response LUT or gamma.
+ProgramVariant EncodeProgramVariant(bool remap, bool lut);
+// The coverage pass (coverage.frag).
+ProgramVariant CoverageProgramVariant();
+// The shadow maps' depth-only pass (depth.frag).
+ProgramVariant ShadowDepthProgramVariant();
+// GlWindow's presentation of a frame with dithering to the window's bits (present.frag).
+ProgramVariant PresentProgramVariant();
+
+// Every variant of every kind, the frame pass's for each of `light_sets` (the 341 sets of up
+// to four lights would make 16368 frame programs).
+std::vector<ProgramVariant> EveryProgramVariant(const std::vector<LightSetVariant>& light_sets);
+
+}  // namespace shaderlamps
