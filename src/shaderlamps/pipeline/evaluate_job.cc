@@ -94,7 +94,7 @@ ProjectEvaluation RunEvaluateJob(Project project, const EvaluateOptions& options
   const std::vector<Rigid3d> poses = ProjectorPoses(project);
   const ResolvedAppearance appearance = ResolveSceneAppearance(project, scene);
   HeadlessGlContext context;
-  ProjectorRenderer renderer(scene.meshes, scene.reflectance, appearance, RendererOptionsFor(project));
+  ProjectorRenderer renderer(scene.meshes, scene.reflectance, appearance, RendererOptionsFor(project, scene, cameras, poses));
   std::vector<Coverage> coverages;
   for (size_t p = 0; p < cameras.size(); ++p) {
     coverages.push_back(renderer.RenderCoverage(cameras[p], poses[p], project.render.theta_max_deg));

@@ -1,10 +1,14 @@
 #include "shaderlamps/pipeline/render_job.h"
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
+#include <limits>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "shaderlamps/core/check.h"
 #include "shaderlamps/core/error.h"
 #include "shaderlamps/core/json.h"
 #include "shaderlamps/core/progress.h"
@@ -19,9 +23,43 @@
 
 namespace shaderlamps {
 
-RendererOptions RendererOptionsFor(const Project& project) {
+int AutomaticShadowMapSize(const PhysicalScene& scene, const std::vector<PinholeCamera>& cameras,
+                           const std::vector<Rigid3d>& poses) {
+  SL_CHECK_EQ(cameras.size(), poses.size());
+  constexpr int kGridX = 32, kGridY = 24;
+  double finest_pixel = std::numeric_limits<double>::infinity();  // world size of a projector pixel
+  for (size_t p = 0; p < cameras.size(); ++p) {
+    const PinholeCamera& camera = cameras[p];
+    const Rigid3d world_from_proj = poses[p].Inverse();
+    std::vector<Ray> rays;
+    for (int j = 0; j < kGridY; ++j) {
+      for (int i = 0; i < kGridX; ++i) {
+        const Vec2d pixel((i + 0.5) * camera.width / kGridX, (j + 0.5) * camera.height / kGridY);
+        Ray ray;
+        ray.origin = world_from_proj.translation.cast<float>();
+        ray.direction = (world_from_proj.rotation * camera.Unproject(pixel)).cast<float>();  // unit depth
+        rays.push_back(ray);
+      }
+    }
+    std::vector<RayHit> hits(rays.size());
+    scene.caster->IntersectBatch(rays, hits);
+    std::vector<double> depths;
+    for (const RayHit& hit : hits) {
+      if (hit.hit) depths.push_back(hit.t);
+    }
+    if (depths.empty()) continue;
+    std::nth_element(depths.begin(), depths.begin() + depths.size() / 2, depths.end());
+    finest_pixel = std::min(finest_pixel, depths[depths.size() / 2] / camera.fx);
+  }
+  if (!std::isfinite(finest_pixel)) return kMaxShadowMapSize;
+  return std::clamp(ShadowMapSizeForEdgeWidth(scene.bounds, finest_pixel), kMinShadowMapSize, kMaxShadowMapSize);
+}
+
+RendererOptions RendererOptionsFor(const Project& project, const PhysicalScene& scene,
+                                   const std::vector<PinholeCamera>& cameras, const std::vector<Rigid3d>& poses) {
   RendererOptions options;
-  options.shadow_map_size = project.render.shadow_map_size;
+  options.shadow_map_size = project.render.shadow_map_size ? *project.render.shadow_map_size
+                                                           : AutomaticShadowMapSize(scene, cameras, poses);
   return options;
 }
 
@@ -86,7 +124,9 @@ RenderJobReport RunRenderJob(const Project& project, const RenderJobOptions& opt
   RenderJobReport report;
   HeadlessGlContext context;
   report.gl_description = context.Description();
-  ProjectorRenderer renderer(scene.meshes, scene.reflectance, appearance, RendererOptionsFor(project));
+  const RendererOptions renderer_options = RendererOptionsFor(project, scene, cameras, poses);
+  report.shadow_map_size = renderer_options.shadow_map_size;
+  ProjectorRenderer renderer(scene.meshes, scene.reflectance, appearance, renderer_options);
 
   // Step 1: coverage of every projector (GL).
   ProgressReporter progress("render: coverage, weights, frames", 3);
@@ -134,7 +174,8 @@ RenderJobReport RunRenderJob(const Project& project, const RenderJobOptions& opt
     nlohmann::json summary = {{"brightness", report.brightness}, {"automatic_brightness", report.automatic_brightness},
                               {"clip_percentile", project.render.clip_percentile},
                               {"frame_bits", project.render.frame_bits}, {"dither", project.render.dither},
-                              {"shadow_map_size", project.render.shadow_map_size},
+                              {"shadow_map_size", report.shadow_map_size},
+                              {"automatic_shadow_map_size", !project.render.shadow_map_size.has_value()},
                               {"gl", report.gl_description},
                               {"coverage_seconds", report.coverage_seconds}, {"blend_seconds", report.blend_seconds},
                               {"frame_seconds", report.frame_seconds}, {"viewer", {viewer.x(), viewer.y(), viewer.z()}}};

@@ -40,6 +40,7 @@ struct RenderJobReport {
   double brightness = 1.0;  // the global s used
   bool automatic_brightness = true;
   std::vector<ProjectorFrame> frames;
+  int shadow_map_size = 0;  // texels per side of the lights' shadow maps (the project's, or automatic)
   double coverage_seconds = 0, blend_seconds = 0, frame_seconds = 0;
   std::string gl_description;
 };
@@ -47,11 +48,22 @@ struct RenderJobReport {
 RenderJobReport RunRenderJob(const Project& project, const RenderJobOptions& options);
 
 class ProjectorRenderer;
+struct PhysicalScene;
 struct RendererOptions;
 
-// The renderer options a project asks for (render.shadow_map_size). Shared by the render and
-// evaluate jobs.
-RendererOptions RendererOptionsFor(const Project& project);
+// The shadow map size for render.shadow_map_size "auto": the filtered shadow edge
+// (render/renderer.h ShadowEdgeWidth) one projector pixel wide where the finest projector
+// meets the scene, a pixel's size there taken as the median depth over rays through a 32 x 24
+// grid of its pixels (Embree) divided by its focal length; within kMinShadowMapSize..
+// kMaxShadowMapSize, the largest where no projector sees the scene. Finer maps would draw
+// and read more texels for edges sharper than a projector pixel shows (and alias them).
+int AutomaticShadowMapSize(const PhysicalScene& scene, const std::vector<PinholeCamera>& cameras,
+                           const std::vector<Rigid3d>& poses);
+
+// The renderer options a project asks for (render.shadow_map_size, automatic for the
+// projectors when not set). Shared by the render and evaluate jobs.
+RendererOptions RendererOptionsFor(const Project& project, const PhysicalScene& scene,
+                                   const std::vector<PinholeCamera>& cameras, const std::vector<Rigid3d>& poses);
 
 struct ViewerFrames {
   double brightness = 1.0;      // the global s used

@@ -4,16 +4,23 @@
 // goldens.
 #include "shaderlamps/pipeline/render_job.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <limits>
+#include <vector>
 
 #include <gtest/gtest.h>
 
 #include "shaderlamps/pipeline/example_projects_for_tests.h"
 
 #include "shaderlamps/core/json.h"
+#include "shaderlamps/geometry/rigid3.h"
 #include "shaderlamps/image/color.h"
 #include "shaderlamps/image/image_io.h"
+#include "shaderlamps/pipeline/physical_scene.h"
+#include "shaderlamps/render/gl_context.h"
+#include "shaderlamps/render/renderer.h"
 
 namespace shaderlamps {
 namespace {
@@ -137,14 +144,16 @@ TEST(RunRenderJob, EightBitFramesAreTheSixteenBitFramesRoundedOrDithered) {
   }
 }
 
-// The project's render.shadow_map_size reaches the renderer: a coarse map widens the
-// palace's filtered shadow edges (frames differ there, and only near them: the palace's lit
+// The project's render.shadow_map_size reaches the renderer (automatic without one): a coarse
+// map widens the palace's filtered shadow edges (frames differ there, and only near them: the palace's lit
 // pixels away from them are the same), and render.json records the size.
 TEST(RunRenderJob, ProjectShadowMapSizeIsRendered) {
   Project project = SmallExample("palace_3proj.json", 160);
   RenderJobOptions options;
   options.write_files = false;
   const RenderJobReport fine = RunRenderJob(project, options);
+  const PhysicalScene scene = BuildPhysicalScene(project);
+  EXPECT_EQ(fine.shadow_map_size, AutomaticShadowMapSize(scene, ProjectorCameras(project), ProjectorPoses(project)));
   project.render.shadow_map_size = 64;
   options.write_files = true;
   options.out_dir = std::string(SL_TEST_OUTPUT_DIR) + "/render_job/palace_shadow_map_64";
@@ -158,11 +167,56 @@ TEST(RunRenderJob, ProjectShadowMapSizeIsRendered) {
     for (size_t i = 0; i < a.values().size(); ++i) differ += std::abs(int(a.values()[i]) - int(b.values()[i])) > 2 * 257;
     lit += fine.frames[p].lit_pixels;
   }
-  std::printf("palace, 64^2 against 4096^2 shadow maps: %zu of %zu lit values more than 2/255 apart\n", differ, 3 * lit);
+  std::printf("palace, 64^2 against automatic (%d^2) shadow maps: %zu of %zu lit values more than 2/255 apart\n", fine.shadow_map_size, differ, 3 * lit);
   EXPECT_GT(differ, 3 * lit / 200);
   EXPECT_LT(differ, 3 * lit / 2);
   const nlohmann::json json = ReadJsonFile(options.out_dir + "/render.json");
   EXPECT_EQ(JsonReader(json, "render.json").GetInt("shadow_map_size"), 64);
+}
+
+// The automatic shadow map size puts the filtered shadow edge at one pixel of the finest
+// projector, checked against a second path: the median depth of the GL coverage pass over all
+// of each projector's pixels (the size's own estimate casts rays through a grid of them).
+TEST(AutomaticShadowMapSize, MakesTheShadowEdgeOnePixelOfTheFinestProjector) {
+  HeadlessGlContext context;
+  std::vector<int> sizes;
+  for (const int width : {160, 320}) {
+    const Project project = SmallExample("palace_3proj.json", width);
+    const PhysicalScene scene = BuildPhysicalScene(project);
+    const std::vector<PinholeCamera> cameras = ProjectorCameras(project);
+    const std::vector<Rigid3d> poses = ProjectorPoses(project);
+    const int size = AutomaticShadowMapSize(scene, cameras, poses);
+    ProjectorRenderer renderer(scene.meshes, scene.reflectance, ResolveSceneAppearance(project, scene));
+    double finest_pixel = std::numeric_limits<double>::infinity();
+    for (size_t p = 0; p < cameras.size(); ++p) {
+      const Coverage coverage = renderer.RenderCoverage(cameras[p], poses[p], project.render.theta_max_deg);
+      std::vector<float> depths;
+      for (const float depth : coverage.depth) {
+        if (std::isfinite(depth)) depths.push_back(depth);
+      }
+      ASSERT_FALSE(depths.empty());
+      std::nth_element(depths.begin(), depths.begin() + depths.size() / 2, depths.end());
+      finest_pixel = std::min(finest_pixel, depths[depths.size() / 2] / cameras[p].fx);
+    }
+    const double edge_pixels = ShadowEdgeWidth(scene.bounds, size) / finest_pixel;
+    std::printf("palace, projectors %d pixels wide: automatic shadow map %d^2, edge %.3f pixels\n", width, size, edge_pixels);
+    EXPECT_GT(edge_pixels, 0.9) << width;
+    EXPECT_LT(edge_pixels, 1.1) << width;
+    sizes.push_back(size);
+  }
+  EXPECT_NEAR(double(sizes[1]) / sizes[0], 2.0, 0.02);  // twice the resolution, half the pixel
+
+  // No projector sees the scene: the largest map; a projector very near it: the largest too.
+  const Project project = SmallExample("palace_3proj.json", 160);
+  const PhysicalScene scene = BuildPhysicalScene(project);
+  PinholeCamera camera = ProjectorCameras(project)[0];
+  const Vec3d centre = scene.bounds.center();
+  const Vec3d away = centre + Vec3d(0, 0, 100);
+  EXPECT_EQ(AutomaticShadowMapSize(scene, {camera}, {LookAt(away, away + Vec3d(0, 0, 1), Vec3d::UnitY())}),
+            kMaxShadowMapSize);
+  camera.fx *= 1000;
+  camera.fy *= 1000;
+  EXPECT_EQ(AutomaticShadowMapSize(scene, {camera}, {ProjectorPoses(project)[0]}), kMaxShadowMapSize);
 }
 
 }  // namespace

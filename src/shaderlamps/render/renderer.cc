@@ -403,6 +403,19 @@ struct ProjectorRenderer::Impl {
   }
 };
 
+namespace {
+constexpr double kShadowEdgeTexels = 3.0;  // frame.frag's ShadowVisibility: a tent over 3 x 3 texels
+}  // namespace
+
+double ShadowEdgeWidth(const Box3d& bounds, int size) {
+  return kShadowEdgeTexels * bounds.sizes().norm() / size;
+}
+
+int ShadowMapSizeForEdgeWidth(const Box3d& bounds, double edge_width) {
+  SL_CHECK_GT(edge_width, 0.0);
+  return static_cast<int>(std::ceil(kShadowEdgeTexels * bounds.sizes().norm() / edge_width));
+}
+
 ProjectorRenderer::ProjectorRenderer(const std::vector<TriangleMesh>& meshes, const std::vector<double>& reflectance,
                                      const ResolvedAppearance& appearance, const RendererOptions& options)
     : impl_(std::make_unique<Impl>()) {

@@ -30,7 +30,8 @@ struct FrameOptions {
 
 struct RendererOptions {
   // Texels per side of each light's shadow map, which frames the scene's bounding sphere
-  // (1..GL_MAX_TEXTURE_SIZE, CheckError otherwise; a project's render.shadow_map_size).
+  // (1..GL_MAX_TEXTURE_SIZE, CheckError otherwise; a project's render.shadow_map_size, or
+  // pipeline's automatic size for the projectors).
   int shadow_map_size = 4096;
   // Projector views (camera and pose) whose frame keeps its view-independent part on the GPU:
   // everything but the specular lobes (diffuse shading, shadows, radiance adjustment,
@@ -44,6 +45,13 @@ struct RendererOptions {
   // supersampling.
   int cached_views = 4;
 };
+
+// A shadow map's texels frame the scene's bounding sphere (`bounds`' diagonal) and
+// frame.frag's filter (a tent over 3 x 3 texels) spreads a shadow's edge over 3 texels: the
+// edge's width on the scene for a map of `size` texels per side, and the size whose edge is
+// `edge_width` wide (rounded up).
+double ShadowEdgeWidth(const Box3d& bounds, int size);
+int ShadowMapSizeForEdgeWidth(const Box3d& bounds, double edge_width);
 
 class ProjectorRenderer {
  public:

@@ -392,12 +392,17 @@ Project ProjectFromJson(const nlohmann::json& json, const std::string& file, con
     if (bits != 8 && bits != 16) render->Child("frame_bits").Fail(fmt::format("expected 8 or 16 bits per channel, found {}", bits));
     r.frame_bits = static_cast<int>(bits);
     r.dither = render->GetBool("dither", r.dither);
-    const int64_t map_size = render->GetInt("shadow_map_size", r.shadow_map_size);
-    if (map_size < kMinShadowMapSize || map_size > kMaxShadowMapSize) {
-      render->Child("shadow_map_size")
-          .Fail(fmt::format("expected {}..{} texels per side, found {}", kMinShadowMapSize, kMaxShadowMapSize, map_size));
+    if (render->Has("shadow_map_size")) {
+      const JsonReader size = render->Child("shadow_map_size");
+      const std::string expected = fmt::format("expected \"auto\" or {}..{} texels per side", kMinShadowMapSize, kMaxShadowMapSize);
+      if (size.IsString()) {
+        if (size.AsString() != "auto") size.Fail(expected + ", found \"" + size.AsString() + "\"");
+      } else {
+        const int64_t texels = size.AsInt();
+        if (texels < kMinShadowMapSize || texels > kMaxShadowMapSize) size.Fail(fmt::format("{}, found {}", expected, texels));
+        r.shadow_map_size = static_cast<int>(texels);
+      }
     }
-    r.shadow_map_size = static_cast<int>(map_size);
     render->Finish();
   }
   if (auto blend = root.OptionalChild("blend")) {
@@ -519,7 +524,8 @@ nlohmann::json ProjectToJson(const Project& project) {
                            {"supersampling", project.render.supersampling},
                            {"frame_bits", project.render.frame_bits},
                            {"dither", project.render.dither},
-                           {"shadow_map_size", project.render.shadow_map_size}};
+                           {"shadow_map_size", project.render.shadow_map_size ? nlohmann::json(*project.render.shadow_map_size)
+                                                                              : nlohmann::json("auto")}};
   if (project.render.brightness) render["brightness"] = *project.render.brightness;
   else render["brightness"] = "auto";
   j["render"] = render;

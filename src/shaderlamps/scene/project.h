@@ -116,9 +116,10 @@ struct RenderOptions {
   // so that smooth gradients show fine noise instead of bands.
   bool dither = true;
   // Texels per side of each virtual light's shadow map (it frames the scene's bounding
-  // sphere): the filtered shadow edge is about 3 texels wide on the scene. Smaller maps draw
-  // faster where a light moves and blur the edges (docs/performance.md).
-  int shadow_map_size = 4096;
+  // sphere; the filtered shadow edge is 3 texels wide on the scene). Empty = automatic: the
+  // edge about one pixel of the finest projector wide (pipeline/render_job.h). Smaller maps
+  // draw faster where a light moves and blur the edges (docs/performance.md).
+  std::optional<int> shadow_map_size;
 };
 
 struct BlendOptions {

@@ -51,12 +51,13 @@ bool NearlyEqual(const nlohmann::json& a, const nlohmann::json& b) {
 TEST(WriteProject, RoundTrips) {
   for (const char* name : {"vase_2proj.json", "palace_3proj.json", "wall_occluder_2proj.json"}) {
     Project project = ReadProject(kExamples + name);
-    project.render.shadow_map_size = 2048;  // a setting none of the examples makes
+    const bool set_size = std::string(name) == "palace_3proj.json";
+    if (set_size) project.render.shadow_map_size = 2048;  // a setting none of the examples makes
     const std::string path = OutPath(name);
     WriteProject(path, project);
     const Project again = ReadProject(path);
     EXPECT_TRUE(NearlyEqual(ProjectToJson(again), ProjectToJson(project))) << name;
-    EXPECT_EQ(again.render.shadow_map_size, 2048) << name;
+    EXPECT_EQ(again.render.shadow_map_size, set_size ? std::optional<int>(2048) : std::nullopt) << name;
   }
 }
 
@@ -94,9 +95,13 @@ TEST(ProjectFromJson, ImpossibleValuesNameThePath) {
   EXPECT_EQ(ErrorFor(R"({"schema_version": 1, "objects": [{"builtin": "vase"}], "render": {"frame_bits": 8, "dither": false}})"),
             "no error");
   EXPECT_EQ(ErrorFor(R"({"schema_version": 1, "objects": [{"builtin": "vase"}], "render": {"shadow_map_size": 32}})"),
-            "p.json: at /render/shadow_map_size: expected 64..8192 texels per side, found 32");
+            "p.json: at /render/shadow_map_size: expected \"auto\" or 64..8192 texels per side, found 32");
   EXPECT_EQ(ErrorFor(R"({"schema_version": 1, "objects": [{"builtin": "vase"}], "render": {"shadow_map_size": 16384}})"),
-            "p.json: at /render/shadow_map_size: expected 64..8192 texels per side, found 16384");
+            "p.json: at /render/shadow_map_size: expected \"auto\" or 64..8192 texels per side, found 16384");
+  EXPECT_EQ(ErrorFor(R"({"schema_version": 1, "objects": [{"builtin": "vase"}], "render": {"shadow_map_size": "big"}})"),
+            "p.json: at /render/shadow_map_size: expected \"auto\" or 64..8192 texels per side, found \"big\"");
+  EXPECT_EQ(ErrorFor(R"({"schema_version": 1, "objects": [{"builtin": "vase"}], "render": {"shadow_map_size": "auto"}})"),
+            "no error");
   EXPECT_EQ(ErrorFor(R"({"schema_version": 1, "objects": [{"builtin": "vase"}], "render": {"shadow_map_size": 1024.5}})"),
             "p.json: at /render/shadow_map_size: expected an integer, found a number");
   EXPECT_EQ(ErrorFor(R"({"schema_version": 1, "objects": [{"builtin": "vase"}], "render": {"dither": 1}})"),
