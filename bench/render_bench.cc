@@ -90,14 +90,11 @@ struct PalaceRig {
     return *renderer;
   }
 
-  // The width of a filtered shadow edge of `variant`'s map in projector pixels on the palace
-  // (the 3 x 3 texel tent of frame.frag's ShadowVisibility, its texels framing the scene's
-  // bounding sphere).
+  // The width of a filtered shadow edge of `variant`'s map in projector pixels on the palace.
   double ShadowEdgePixels(Variant variant) const {
     Box3d bounds;
     for (const TriangleMesh& mesh : meshes) bounds.extend(mesh.Bounds());
-    const double texel = bounds.sizes().norm() / OptionsOf(variant).shadow_map_size;
-    return 3.0 * texel / pixel_on_scene;
+    return ShadowEdgeWidth(bounds, OptionsOf(variant).shadow_map_size) / pixel_on_scene;
   }
 };
 

@@ -264,6 +264,7 @@ TEST(Render, WritesFramesAndReportsBrightness) {
   const Result r = RunBinary("render " + std::string(SL_SOURCE_DIR) + "/examples/wall_occluder_2proj.json --out " + out);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("global brightness s = "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("(automatic, edges one pixel of the finest projector)"), std::string::npos) << r.out;
   for (const char* name : {"left", "right"}) {
     EXPECT_TRUE(std::filesystem::exists(out + "/frame_" + name + ".png"));
     EXPECT_TRUE(std::filesystem::exists(out + "/linear_" + name + ".exr"));

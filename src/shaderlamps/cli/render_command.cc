@@ -36,6 +36,12 @@ int RunRender(const RenderCommandOptions& options) {
   const RenderJobReport report = RunRenderJob(project, job);
   std::printf("global brightness s = %.6g (%s)\n", report.brightness,
               report.automatic_brightness ? fmt::format("automatic, {}th percentile fits", project.render.clip_percentile).c_str() : "set");
+  const bool any_shadows = std::any_of(project.appearance.lights.begin(), project.appearance.lights.end(),
+                                       [](const VirtualLight& light) { return light.shadows; });
+  if (any_shadows) {
+    std::printf("shadow maps %d x %d texels (%s)\n", report.shadow_map_size, report.shadow_map_size,
+                project.render.shadow_map_size ? "set" : "automatic, edges one pixel of the finest projector");
+  }
   std::printf("%-16s %12s %16s\n", "projector", "lit pixels", "clipped pixels");
   for (const ProjectorFrame& f : report.frames) {
     std::printf("%-16s %12zu %9zu (%.2f%%)\n", f.name.c_str(), f.lit_pixels, f.clipped_pixels,
