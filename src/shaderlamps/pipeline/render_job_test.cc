@@ -145,8 +145,8 @@ TEST(RunRenderJob, EightBitFramesAreTheSixteenBitFramesRoundedOrDithered) {
 }
 
 // The project's render.shadow_map_size reaches the renderer (automatic without one): a coarse
-// map widens the palace's filtered shadow edges (frames differ there, and only near them: the palace's lit
-// pixels away from them are the same), and render.json records the size.
+// map widens the palace's filtered shadow edges, so frames differ there (and not on most of
+// the lit values), and render.json records the size.
 TEST(RunRenderJob, ProjectShadowMapSizeIsRendered) {
   Project project = SmallExample("palace_3proj.json", 160);
   RenderJobOptions options;
@@ -167,7 +167,8 @@ TEST(RunRenderJob, ProjectShadowMapSizeIsRendered) {
     for (size_t i = 0; i < a.values().size(); ++i) differ += std::abs(int(a.values()[i]) - int(b.values()[i])) > 2 * 257;
     lit += fine.frames[p].lit_pixels;
   }
-  std::printf("palace, 64^2 against automatic (%d^2) shadow maps: %zu of %zu lit values more than 2/255 apart\n", fine.shadow_map_size, differ, 3 * lit);
+  std::printf("palace, 64^2 against automatic (%d^2) shadow maps: %zu of %zu lit values more than 2/255 apart\n",
+              fine.shadow_map_size, differ, 3 * lit);
   EXPECT_GT(differ, 3 * lit / 200);
   EXPECT_LT(differ, 3 * lit / 2);
   const nlohmann::json json = ReadJsonFile(options.out_dir + "/render.json");
@@ -206,7 +207,8 @@ TEST(AutomaticShadowMapSize, MakesTheShadowEdgeOnePixelOfTheFinestProjector) {
   }
   EXPECT_NEAR(double(sizes[1]) / sizes[0], 2.0, 0.02);  // twice the resolution, half the pixel
 
-  // No projector sees the scene: the largest map; a projector very near it: the largest too.
+  // No projector sees the scene: the largest map; a projector whose pixels are tiny on it (a
+  // long lens): the largest too, not more.
   const Project project = SmallExample("palace_3proj.json", 160);
   const PhysicalScene scene = BuildPhysicalScene(project);
   PinholeCamera camera = ProjectorCameras(project)[0];

@@ -413,7 +413,8 @@ double ShadowEdgeWidth(const Box3d& bounds, int size) {
 
 int ShadowMapSizeForEdgeWidth(const Box3d& bounds, double edge_width) {
   SL_CHECK_GT(edge_width, 0.0);
-  return static_cast<int>(std::ceil(kShadowEdgeTexels * bounds.sizes().norm() / edge_width));
+  const double size = std::ceil(kShadowEdgeTexels * bounds.sizes().norm() / edge_width);
+  return static_cast<int>(std::min(size, double(std::numeric_limits<int>::max())));
 }
 
 ProjectorRenderer::ProjectorRenderer(const std::vector<TriangleMesh>& meshes, const std::vector<double>& reflectance,

@@ -49,7 +49,7 @@ struct RendererOptions {
 // A shadow map's texels frame the scene's bounding sphere (`bounds`' diagonal) and
 // frame.frag's filter (a tent over 3 x 3 texels) spreads a shadow's edge over 3 texels: the
 // edge's width on the scene for a map of `size` texels per side, and the size whose edge is
-// `edge_width` wide (rounded up).
+// `edge_width` wide (rounded up, at most INT_MAX).
 double ShadowEdgeWidth(const Box3d& bounds, int size);
 int ShadowMapSizeForEdgeWidth(const Box3d& bounds, double edge_width);
 
