@@ -87,8 +87,9 @@ GlTexture UploadResponseLut(const ProjectorResponse& response) {
 // Sets the uniforms of response.glsl in `program` (a variant with RESPONSE_LUT equal to
 // !response.lut.empty()), the LUT on texture unit `unit`.
 void SetResponse(const GlProgram& program, const ProjectorResponse& response, GLuint unit) {
-  SetFloat(program, "gamma", response.gamma);
+  SetFloat(program, "inverse_gamma", 1.0 / response.gamma);
   SetFloat(program, "black_level", response.black_level);
+  SetFloat(program, "inverse_black_range", 1.0 / (1.0 - response.black_level));
   SetInt(program, "lut_size", static_cast<int>(response.lut.size()));
   SetInt(program, "lut", static_cast<int>(unit));
 }
@@ -741,8 +742,8 @@ void ProjectorRenderer::DrawLinearFrame(const PinholeCamera& camera_in, const Ri
   SetVec3(program, "ambient", impl_->appearance.ambient);
   SetVec3(program, "projector_centre", proj_from_world.InverseOrigin());
   SetFloat(program, "cos_theta_max", std::cos(options.theta_max_deg * M_PI / 180.0));
-  SetFloat(program, "max_intensity", options.response.max_intensity);
-  SetVec3(program, "gain", options.response.gain);
+  SetFloat(program, "inverse_max_intensity", 1.0 / options.response.max_intensity);
+  SetVec3(program, "inverse_gain", options.response.gain.cwiseInverse());
   SetInt(program, "weight_texture", 1);
   SetInt(program, "supersampling", k);
   SetFloat(program, "brightness", encode_brightness.value_or(1.0));
@@ -758,8 +759,9 @@ void ProjectorRenderer::DrawLinearFrame(const PinholeCamera& camera_in, const Ri
   for (size_t i = 0; i < lights.size(); ++i) {
     const std::string index = fmt::format("[{}]", i);
     SetVec3(program, "light_position" + index, lights[i].position);
-    SetVec3(program, "light_direction" + index, lights[i].direction);
+    SetVec3(program, "direction_to_light" + index, -lights[i].direction.normalized());
     SetVec3(program, "light_intensity" + index, lights[i].intensity);
+    SetVec3(program, "lobe_intensity" + index, lights[i].intensity.cwiseQuotient(options.response.gain));
     const ShadowMap& map = impl_->shadow_maps[i];
     SetMatrix(program, "light_clip_from_world" + index, map.size > 0 ? map.clip_from_world : Mat4d::Identity());
     SetFloat(program, "shadow_texel" + index, map.size > 0 ? 1.0 / map.size : 0.0);

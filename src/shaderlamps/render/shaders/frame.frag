@@ -40,8 +40,9 @@ uniform vec3 ambient;
 
 const int kMaxLights = 4;
 uniform vec3 light_position[kMaxLights];
-uniform vec3 light_direction[kMaxLights];
+uniform vec3 direction_to_light[kMaxLights];  // a directional light's: unit, against the direction it travels
 uniform vec3 light_intensity[kMaxLights];
+uniform vec3 lobe_intensity[kMaxLights];  // light_intensity / gain
 uniform mat4 light_clip_from_world[kMaxLights];
 uniform sampler2DShadow light_shadow_map[kMaxLights];
 uniform float shadow_texel[kMaxLights];
@@ -49,8 +50,8 @@ uniform float shadow_normal_offset[kMaxLights];  // world units, about 1.5 shado
 
 uniform vec3 projector_centre;
 uniform float cos_theta_max;
-uniform float max_intensity;
-uniform vec3 gain;
+uniform float inverse_max_intensity;  // 1 / the response's maximum intensity
+uniform vec3 inverse_gain;            // 1 / the response's gain
 uniform int supersampling;
 uniform sampler2D weight_texture;  // the weight image's rows top first (row y at texel row y)
 uniform float brightness;  // s, with ENCODE_OUTPUT
@@ -75,7 +76,7 @@ bool LightHasShadow(int i) { return ((LIGHT_SHADOW_BITS >> i) & 1) != 0; }
 
 // The unit direction from the fragment to light i.
 vec3 DirectionToLight(int i) {
-  return LightIsPoint(i) ? normalize(light_position[i] - surface_point) : -normalize(light_direction[i]);
+  return LightIsPoint(i) ? normalize(light_position[i] - surface_point) : direction_to_light[i];
 }
 
 // Light i's irradiance E_l at the fragment (before n.l) is light_intensity[i] times this:
@@ -106,7 +107,7 @@ float ShadowVisibility(int i, vec3 point, vec3 normal) {
 // Light i's specular term of v for its view-independent factor S_i (0 without specular).
 vec3 LobeTerm(int i, float s_i, vec3 n, vec3 to_viewer) {
 #if HAS_SPECULAR
-  return s_i * (specular * light_intensity[i] / gain) * SpecularLobe(n, to_viewer, DirectionToLight(i), shininess);
+  return s_i * (specular * lobe_intensity[i]) * SpecularLobe(n, to_viewer, DirectionToLight(i), shininess);
 #else
   return vec3(0.0);
 #endif
@@ -214,13 +215,13 @@ void main() {
     Output(vec3(0.0));
     return;
   }
-  float scale = weight * adjustment / max_intensity;
+  float scale = weight * adjustment * inverse_max_intensity;
   vec3 diffuse = ambient * base;
   if (NUM_LIGHTS > 0) AddLight(0, n, base, scale, diffuse, s[0]);
   if (NUM_LIGHTS > 1) AddLight(1, n, base, scale, diffuse, s[1]);
   if (NUM_LIGHTS > 2) AddLight(2, n, base, scale, diffuse, s[2]);
   if (NUM_LIGHTS > 3) AddLight(3, n, base, scale, diffuse, s[3]);
-  vec3 d = scale * diffuse / gain;
+  vec3 d = scale * diffuse * inverse_gain;
   WriteParts(d, s);
   vec3 v = d;
 #if HAS_SPECULAR

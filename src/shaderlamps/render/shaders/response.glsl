@@ -3,17 +3,18 @@
 // Used by the encoding pass and by the frame pass when it encodes in the same pass. The
 // program defines RESPONSE_LUT: 1 for a per-channel LUT, 0 for a gamma curve.
 uniform float black_level;
+uniform float inverse_black_range;  // 1 / (1 - black_level)
 #if RESPONSE_LUT
 uniform int lut_size;
 uniform sampler2D lut;  // lut_size x 1, RGB emitted fractions at drive i / (lut_size - 1)
 #else
-uniform float gamma;
+uniform float inverse_gamma;  // 1 / gamma
 #endif
 
 float Encode(float v, int c) {
-  float r = clamp((v - black_level) / (1.0 - black_level), 0.0, 1.0);
+  float r = clamp((v - black_level) * inverse_black_range, 0.0, 1.0);
 #if !RESPONSE_LUT
-  return pow(r, 1.0 / gamma);
+  return pow(r, inverse_gamma);
 #else
   float first = texelFetch(lut, ivec2(0, 0), 0)[c];
   float last = texelFetch(lut, ivec2(lut_size - 1, 0), 0)[c];
