@@ -153,22 +153,26 @@ void ReadTexture(const GlTexture& texture, int width, int height, int channels, 
   }
 }
 
-// A colour texture of one format with a depth buffer.
+// A colour texture of one format, with a depth buffer where the pass drawing into it tests
+// depth itself (the bare render; the frame passes draw with their geometry buffer's depth).
 struct RenderTarget {
   GlTexture color;
-  GlRenderbuffer depth;
+  std::optional<GlRenderbuffer> depth;
   GlFramebuffer framebuffer;
-  RenderTarget(GLenum format, int w, int h) : color(MakeTarget(format, w, h)) {
-    glNamedRenderbufferStorage(depth.id(), GL_DEPTH_COMPONENT32F, w, h);
+  RenderTarget(GLenum format, int w, int h, bool with_depth) : color(MakeTarget(format, w, h)) {
     glNamedFramebufferTexture(framebuffer.id(), GL_COLOR_ATTACHMENT0, color.id(), 0);
-    glNamedFramebufferRenderbuffer(framebuffer.id(), GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth.id());
+    if (with_depth) {
+      depth.emplace();
+      glNamedRenderbufferStorage(depth->id(), GL_DEPTH_COMPONENT32F, w, h);
+      glNamedFramebufferRenderbuffer(framebuffer.id(), GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth->id());
+    }
   }
   // Colour to zero, depth to far.
   void Clear() {
     const float zero[4] = {0, 0, 0, 0};
     const float one = 1.0f;
     glClearNamedFramebufferfv(framebuffer.id(), GL_COLOR, 0, zero);
-    glClearNamedFramebufferfv(framebuffer.id(), GL_DEPTH, 0, &one);
+    if (depth) glClearNamedFramebufferfv(framebuffer.id(), GL_DEPTH, 0, &one);
   }
 };
 
@@ -324,10 +328,10 @@ struct ProjectorRenderer::Impl {
   // render targets by format and size (RGBA32F linear frames, RGBA16 drive values), the
   // weight texture (re-uploaded for frames that shade the view-independent part, its storage
   // kept), the lens pre-distortion map of the last distorted camera, the last response LUT.
-  std::map<std::tuple<GLenum, int, int>, RenderTarget> targets;
-  // The kept target of this format and size, cleared.
-  RenderTarget& ClearedTarget(GLenum format, int w, int h) {
-    RenderTarget& target = targets.try_emplace({format, w, h}, format, w, h).first->second;
+  std::map<std::tuple<GLenum, int, int, bool>, RenderTarget> targets;
+  // The kept target of this format and size, with or without a depth buffer, cleared.
+  RenderTarget& ClearedTarget(GLenum format, int w, int h, bool with_depth = false) {
+    RenderTarget& target = targets.try_emplace({format, w, h, with_depth}, format, w, h, with_depth).first->second;
     target.Clear();
     return target;
   }
@@ -917,7 +921,7 @@ void ProjectorRenderer::RenderAlbedo(const PinholeCamera& camera, const Rigid3d&
   double near = 0, far = 0;
   DepthRangeForBounds(proj_from_world, impl_->bounds, &near, &far);
   const GlCameraMatrices matrices = MakeGlCameraMatrices(camera, proj_from_world, near, far);
-  RenderTarget& target = impl_->ClearedTarget(GL_RGBA32F, w, h);
+  RenderTarget& target = impl_->ClearedTarget(GL_RGBA32F, w, h, /*with_depth=*/true);
   glBindFramebuffer(GL_FRAMEBUFFER, target.framebuffer.id());
   glViewport(0, 0, w, h);
   glEnable(GL_DEPTH_TEST);
