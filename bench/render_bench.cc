@@ -21,6 +21,8 @@
 #include <vector>
 
 #include "shaderlamps/geometry/builtin_objects.h"
+#include "shaderlamps/pipeline/physical_scene.h"
+#include "shaderlamps/pipeline/render_job.h"
 #include "shaderlamps/render/gl_context.h"
 #include "shaderlamps/render/renderer.h"
 #include "shaderlamps/scene/project.h"
@@ -41,12 +43,14 @@ enum class Variant {
   kShadowMap2048,         // from scratch, a 2048 x 2048 shadow map
   kShadowMap1024,         // from scratch, a 1024 x 1024 shadow map
   kWithoutLights,         // from scratch, no lights
+  kKeptPartAutomaticMap,    // kept part, the shadow map the render job sizes for the projector
+  kFromScratchAutomaticMap,  // from scratch, the same map
   kCount,
 };
 
 struct VariantOptions {
   bool kept_part = false;
-  int shadow_map_size = RendererOptions().shadow_map_size;
+  int shadow_map_size = RendererOptions().shadow_map_size;  // 0: AutomaticShadowMapSize for the rig's projector
   bool shadows = true, lights = true;
 };
 
@@ -60,6 +64,8 @@ VariantOptions OptionsOf(Variant variant) {
     case Variant::kShadowMap2048: return {.shadow_map_size = 2048};
     case Variant::kShadowMap1024: return {.shadow_map_size = 1024};
     case Variant::kWithoutLights: return {.lights = false};
+    case Variant::kKeptPartAutomaticMap: return {.kept_part = true, .shadow_map_size = 0};
+    case Variant::kFromScratchAutomaticMap: return {.shadow_map_size = 0};
     case Variant::kCount: break;
   }
   return {};
@@ -75,6 +81,7 @@ struct PalaceRig {
   Rigid3d pose;
   ImageF weights;
   double pixel_on_scene = 0;  // the median size of a projector pixel on the palace, metres
+  int automatic_map_size = 0;  // pipeline's AutomaticShadowMapSize for the projector
 
   ProjectorRenderer& Renderer(Variant variant) {
     std::unique_ptr<ProjectorRenderer>& renderer = renderers[static_cast<int>(variant)];
@@ -83,7 +90,7 @@ struct PalaceRig {
     ResolvedAppearance variant_appearance = appearance;
     RendererOptions options;
     if (!variant_options.kept_part) options.cached_views = 0;
-    options.shadow_map_size = variant_options.shadow_map_size;
+    options.shadow_map_size = variant_options.shadow_map_size > 0 ? variant_options.shadow_map_size : automatic_map_size;
     for (VirtualLight& light : variant_appearance.lights) light.shadows = variant_options.shadows;
     if (!variant_options.lights) variant_appearance.lights.clear();
     renderer = std::make_unique<ProjectorRenderer>(meshes, std::vector<double>{0.8}, variant_appearance, options);
@@ -94,7 +101,8 @@ struct PalaceRig {
   double ShadowEdgePixels(Variant variant) const {
     Box3d bounds;
     for (const TriangleMesh& mesh : meshes) bounds.extend(mesh.Bounds());
-    return ShadowEdgeWidth(bounds, OptionsOf(variant).shadow_map_size) / pixel_on_scene;
+    const int size = OptionsOf(variant).shadow_map_size;
+    return ShadowEdgeWidth(bounds, size > 0 ? size : automatic_map_size) / pixel_on_scene;
   }
 };
 
@@ -120,6 +128,12 @@ PalaceRig& Rig(int width) {
     }
     std::nth_element(depths.begin(), depths.begin() + depths.size() / 2, depths.end());
     rig->pixel_on_scene = depths[depths.size() / 2] / rig->camera.fx;
+    Project one_projector = rig->project;
+    one_projector.projectors = {projector};
+    rig->automatic_map_size = AutomaticShadowMapSize(BuildPhysicalScene(one_projector), {rig->camera}, {rig->pose});
+    for (const Variant variant : {Variant::kKeptPartAutomaticMap, Variant::kFromScratchAutomaticMap}) {
+      rig->renderers[static_cast<int>(variant)].reset();  // made again with this width's size
+    }
     current = width;
   }
   return *rig;
@@ -254,6 +268,7 @@ void BM_PalaceRatioToBare(benchmark::State& state, Variant variant, Change chang
     full.SetLights(rig.appearance.lights);  // as the other benchmarks expect
   }
   if (OptionsOf(variant).shadows && OptionsOf(variant).lights) state.counters["edge_px"] = rig.ShadowEdgePixels(variant);
+  if (OptionsOf(variant).shadow_map_size == 0) state.counters["map_size"] = rig.automatic_map_size;
 }
 BENCHMARK_CAPTURE(BM_PalaceRatioToBare, kept_part, Variant::kKeptPart, Change::kViewer)
     ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime()->ComputeStatistics("min", Min);
@@ -270,6 +285,13 @@ BENCHMARK_CAPTURE(BM_PalaceRatioToBare, from_scratch, Variant::kFromScratch, Cha
 BENCHMARK_CAPTURE(BM_PalaceRatioToBare, kept_part_moving_light_map_2048, Variant::kKeptPartShadowMap2048, Change::kLight)
     ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime()->ComputeStatistics("min", Min);
 BENCHMARK_CAPTURE(BM_PalaceRatioToBare, kept_part_moving_light_map_1024, Variant::kKeptPartShadowMap1024, Change::kLight)
+    ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime()->ComputeStatistics("min", Min);
+// The shadow map the render and evaluate jobs choose (render.shadow_map_size "auto").
+BENCHMARK_CAPTURE(BM_PalaceRatioToBare, kept_part_automatic_map, Variant::kKeptPartAutomaticMap, Change::kViewer)
+    ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime()->ComputeStatistics("min", Min);
+BENCHMARK_CAPTURE(BM_PalaceRatioToBare, kept_part_moving_light_automatic_map, Variant::kKeptPartAutomaticMap, Change::kLight)
+    ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime()->ComputeStatistics("min", Min);
+BENCHMARK_CAPTURE(BM_PalaceRatioToBare, from_scratch_automatic_map, Variant::kFromScratchAutomaticMap, Change::kViewer)
     ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime()->ComputeStatistics("min", Min);
 BENCHMARK_CAPTURE(BM_PalaceRatioToBare, from_scratch_map_2048, Variant::kShadowMap2048, Change::kViewer)
     ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime()->ComputeStatistics("min", Min);
