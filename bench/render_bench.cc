@@ -97,12 +97,13 @@ struct PalaceRig {
     return *renderer;
   }
 
-  // The width of a filtered shadow edge of `variant`'s map in projector pixels on the palace.
+  // The width of a filtered shadow edge of `variant`'s map in projector pixels on the palace
+  // (its one light).
   double ShadowEdgePixels(Variant variant) const {
     Box3d bounds;
     for (const TriangleMesh& mesh : meshes) bounds.extend(mesh.Bounds());
     const int size = OptionsOf(variant).shadow_map_size;
-    return ShadowEdgeWidth(bounds, size > 0 ? size : automatic_map_size) / pixel_on_scene;
+    return ShadowEdgeWidth(bounds, appearance.lights.at(0), size > 0 ? size : automatic_map_size) / pixel_on_scene;
   }
 };
 
@@ -130,7 +131,8 @@ PalaceRig& Rig(int width) {
     rig->pixel_on_scene = depths[depths.size() / 2] / rig->camera.fx;
     Project one_projector = rig->project;
     one_projector.projectors = {projector};
-    rig->automatic_map_size = AutomaticShadowMapSize(BuildPhysicalScene(one_projector), {rig->camera}, {rig->pose});
+    rig->automatic_map_size = AutomaticShadowMapSize(BuildPhysicalScene(one_projector), rig->appearance.lights, {rig->camera},
+                                                     {rig->pose});
     for (const Variant variant : {Variant::kKeptPartAutomaticMap, Variant::kFromScratchAutomaticMap}) {
       rig->renderers[static_cast<int>(variant)].reset();  // made again with this width's size
     }

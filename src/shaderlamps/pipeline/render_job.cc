@@ -23,8 +23,8 @@
 
 namespace shaderlamps {
 
-int AutomaticShadowMapSize(const PhysicalScene& scene, const std::vector<PinholeCamera>& cameras,
-                           const std::vector<Rigid3d>& poses) {
+int AutomaticShadowMapSize(const PhysicalScene& scene, const std::vector<VirtualLight>& lights,
+                           const std::vector<PinholeCamera>& cameras, const std::vector<Rigid3d>& poses) {
   SL_CHECK_EQ(cameras.size(), poses.size());
   constexpr int kGridX = 32, kGridY = 24;
   double finest_pixel = std::numeric_limits<double>::infinity();  // world size of a projector pixel
@@ -52,14 +52,18 @@ int AutomaticShadowMapSize(const PhysicalScene& scene, const std::vector<Pinhole
     finest_pixel = std::min(finest_pixel, depths[depths.size() / 2] / camera.fx);
   }
   if (!std::isfinite(finest_pixel)) return kMaxShadowMapSize;
-  return std::clamp(ShadowMapSizeForEdgeWidth(scene.bounds, finest_pixel), kMinShadowMapSize, kMaxShadowMapSize);
+  int size = kMinShadowMapSize;
+  for (const VirtualLight& light : lights) {
+    if (light.shadows) size = std::max(size, std::min(ShadowMapSizeForEdgeWidth(scene.bounds, light, finest_pixel), kMaxShadowMapSize));
+  }
+  return size;
 }
 
 RendererOptions RendererOptionsFor(const Project& project, const PhysicalScene& scene,
                                    const std::vector<PinholeCamera>& cameras, const std::vector<Rigid3d>& poses) {
   RendererOptions options;
   options.shadow_map_size = project.render.shadow_map_size ? *project.render.shadow_map_size
-                                                           : AutomaticShadowMapSize(scene, cameras, poses);
+                                                           : AutomaticShadowMapSize(scene, project.appearance.lights, cameras, poses);
   return options;
 }
 

@@ -153,7 +153,8 @@ TEST(RunRenderJob, ProjectShadowMapSizeIsRendered) {
   options.write_files = false;
   const RenderJobReport fine = RunRenderJob(project, options);
   const PhysicalScene scene = BuildPhysicalScene(project);
-  EXPECT_EQ(fine.shadow_map_size, AutomaticShadowMapSize(scene, ProjectorCameras(project), ProjectorPoses(project)));
+  EXPECT_EQ(fine.shadow_map_size,
+            AutomaticShadowMapSize(scene, project.appearance.lights, ProjectorCameras(project), ProjectorPoses(project)));
   project.render.shadow_map_size = 64;
   options.write_files = true;
   options.out_dir = std::string(SL_TEST_OUTPUT_DIR) + "/render_job/palace_shadow_map_64";
@@ -177,48 +178,58 @@ TEST(RunRenderJob, ProjectShadowMapSizeIsRendered) {
 
 // The automatic shadow map size puts the filtered shadow edge at one pixel of the finest
 // projector, checked against a second path: the median depth of the GL coverage pass over all
-// of each projector's pixels (the size's own estimate casts rays through a grid of them).
+// of each projector's pixels (the size's own estimate casts rays through a grid of them); for
+// the palace's directional light and the vase's and the wall's point lights.
 TEST(AutomaticShadowMapSize, MakesTheShadowEdgeOnePixelOfTheFinestProjector) {
   HeadlessGlContext context;
-  std::vector<int> sizes;
-  for (const int width : {160, 320}) {
-    const Project project = SmallExample("palace_3proj.json", width);
-    const PhysicalScene scene = BuildPhysicalScene(project);
-    const std::vector<PinholeCamera> cameras = ProjectorCameras(project);
-    const std::vector<Rigid3d> poses = ProjectorPoses(project);
-    const int size = AutomaticShadowMapSize(scene, cameras, poses);
-    ProjectorRenderer renderer(scene.meshes, scene.reflectance, ResolveSceneAppearance(project, scene));
-    double finest_pixel = std::numeric_limits<double>::infinity();
-    for (size_t p = 0; p < cameras.size(); ++p) {
-      const Coverage coverage = renderer.RenderCoverage(cameras[p], poses[p], project.render.theta_max_deg);
-      std::vector<float> depths;
-      for (const float depth : coverage.depth) {
-        if (std::isfinite(depth)) depths.push_back(depth);
+  for (const char* example : {"palace_3proj.json", "vase_2proj.json", "wall_occluder_2proj.json"}) {
+    std::vector<int> sizes;
+    for (const int width : {160, 320}) {
+      const Project project = SmallExample(example, width);
+      const PhysicalScene scene = BuildPhysicalScene(project);
+      const std::vector<PinholeCamera> cameras = ProjectorCameras(project);
+      const std::vector<Rigid3d> poses = ProjectorPoses(project);
+      const int size = AutomaticShadowMapSize(scene, project.appearance.lights, cameras, poses);
+      ProjectorRenderer renderer(scene.meshes, scene.reflectance, ResolveSceneAppearance(project, scene));
+      double finest_pixel = std::numeric_limits<double>::infinity();
+      for (size_t p = 0; p < cameras.size(); ++p) {
+        const Coverage coverage = renderer.RenderCoverage(cameras[p], poses[p], project.render.theta_max_deg);
+        std::vector<float> depths;
+        for (const float depth : coverage.depth) {
+          if (std::isfinite(depth)) depths.push_back(depth);
+        }
+        ASSERT_FALSE(depths.empty());
+        std::nth_element(depths.begin(), depths.begin() + depths.size() / 2, depths.end());
+        finest_pixel = std::min(finest_pixel, depths[depths.size() / 2] / cameras[p].fx);
       }
-      ASSERT_FALSE(depths.empty());
-      std::nth_element(depths.begin(), depths.begin() + depths.size() / 2, depths.end());
-      finest_pixel = std::min(finest_pixel, depths[depths.size() / 2] / cameras[p].fx);
+      ASSERT_EQ(project.appearance.lights.size(), 1u) << example;
+      const double edge_pixels = ShadowEdgeWidth(scene.bounds, project.appearance.lights[0], size) / finest_pixel;
+      std::printf("%s, projectors %d pixels wide: automatic shadow map %d^2, edge %.3f pixels\n", example, width,
+                  size, edge_pixels);
+      EXPECT_GT(edge_pixels, 0.9) << example << " " << width;
+      EXPECT_LT(edge_pixels, 1.1) << example << " " << width;
+      sizes.push_back(size);
     }
-    const double edge_pixels = ShadowEdgeWidth(scene.bounds, size) / finest_pixel;
-    std::printf("palace, projectors %d pixels wide: automatic shadow map %d^2, edge %.3f pixels\n", width, size, edge_pixels);
-    EXPECT_GT(edge_pixels, 0.9) << width;
-    EXPECT_LT(edge_pixels, 1.1) << width;
-    sizes.push_back(size);
+    EXPECT_NEAR(double(sizes[1]) / sizes[0], 2.0, 0.02) << example;  // twice the resolution, half the pixel
   }
-  EXPECT_NEAR(double(sizes[1]) / sizes[0], 2.0, 0.02);  // twice the resolution, half the pixel
 
   // No projector sees the scene: the largest map; a projector whose pixels are tiny on it (a
-  // long lens): the largest too, not more.
-  const Project project = SmallExample("palace_3proj.json", 160);
+  // long lens): the largest too, not more; no light casting shadows: the smallest.
+  Project project = SmallExample("palace_3proj.json", 160);
   const PhysicalScene scene = BuildPhysicalScene(project);
+  const std::vector<VirtualLight>& lights = project.appearance.lights;
   PinholeCamera camera = ProjectorCameras(project)[0];
-  const Vec3d centre = scene.bounds.center();
-  const Vec3d away = centre + Vec3d(0, 0, 100);
-  EXPECT_EQ(AutomaticShadowMapSize(scene, {camera}, {LookAt(away, away + Vec3d(0, 0, 1), Vec3d::UnitY())}),
+  const Rigid3d pose = ProjectorPoses(project)[0];
+  const Vec3d away = scene.bounds.center() + Vec3d(0, 0, 100);
+  EXPECT_EQ(AutomaticShadowMapSize(scene, lights, {camera}, {LookAt(away, away + Vec3d(0, 0, 1), Vec3d::UnitY())}),
             kMaxShadowMapSize);
+  EXPECT_EQ(AutomaticShadowMapSize(scene, {}, {camera}, {pose}), kMinShadowMapSize);
+  std::vector<VirtualLight> unshadowed = lights;
+  unshadowed[0].shadows = false;
+  EXPECT_EQ(AutomaticShadowMapSize(scene, unshadowed, {camera}, {pose}), kMinShadowMapSize);
   camera.fx *= 1000;
   camera.fy *= 1000;
-  EXPECT_EQ(AutomaticShadowMapSize(scene, {camera}, {ProjectorPoses(project)[0]}), kMaxShadowMapSize);
+  EXPECT_EQ(AutomaticShadowMapSize(scene, lights, {camera}, {pose}), kMaxShadowMapSize);
 }
 
 }  // namespace

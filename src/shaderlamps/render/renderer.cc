@@ -202,7 +202,7 @@ struct ShadowMap {
   std::optional<VirtualLight> drawn_for;
   Mat4d clip_from_world;
   int size = 0;            // texels per side; 0 for a light without shadows
-  double texel_world = 0;  // size of a texel on the scene (bounding sphere diameter / size)
+  double texel_world = 0;  // ShadowTexelWidth: a texel's width on the scene at its centre
 };
 
 // The frame's geometry pass outputs (gbuffer.frag) with their depth, and the framebuffers
@@ -409,16 +409,42 @@ struct ProjectorRenderer::Impl {
 };
 
 namespace {
-constexpr double kShadowEdgeTexels = 3.0;  // frame.frag's ShadowVisibility: a tent over 3 x 3 texels
-}  // namespace
 
-double ShadowEdgeWidth(const Box3d& bounds, int size) {
-  return kShadowEdgeTexels * bounds.sizes().norm() / size;
+constexpr double kShadowEdgeTexels = 3.0;  // frame.frag's ShadowVisibility: a tent over 3 x 3 texels
+
+// The cone a point light's shadow map frames around the scene's bounding sphere: the
+// distance it is made for (at least just outside the sphere) and its half angle.
+struct PointLightCone {
+  double distance = 0, half_angle = 0;
+};
+PointLightCone ConeOf(const VirtualLight& light, const Vec3d& centre, double radius) {
+  PointLightCone cone;
+  cone.distance = std::max((light.position - centre).norm(), radius * 1.01);
+  cone.half_angle = std::asin(std::min(radius / cone.distance, 0.999));
+  return cone;
 }
 
-int ShadowMapSizeForEdgeWidth(const Box3d& bounds, double edge_width) {
+// ShadowTexelWidth times the map's size.
+double TexelWidthTimesSize(const Box3d& bounds, const VirtualLight& light) {
+  const double radius = 0.5 * bounds.sizes().norm();
+  if (light.type != VirtualLight::Type::kPoint) return 2 * radius;
+  const double depth = std::max((light.position - bounds.center()).norm(), radius);
+  return 2 * depth * std::tan(ConeOf(light, bounds.center(), radius).half_angle);
+}
+
+}  // namespace
+
+double ShadowTexelWidth(const Box3d& bounds, const VirtualLight& light, int size) {
+  return TexelWidthTimesSize(bounds, light) / size;
+}
+
+double ShadowEdgeWidth(const Box3d& bounds, const VirtualLight& light, int size) {
+  return kShadowEdgeTexels * ShadowTexelWidth(bounds, light, size);
+}
+
+int ShadowMapSizeForEdgeWidth(const Box3d& bounds, const VirtualLight& light, double edge_width) {
   SL_CHECK_GT(edge_width, 0.0);
-  const double size = std::ceil(kShadowEdgeTexels * bounds.sizes().norm() / edge_width);
+  const double size = std::ceil(kShadowEdgeTexels * TexelWidthTimesSize(bounds, light) / edge_width);
   return static_cast<int>(std::min(size, double(std::numeric_limits<int>::max())));
 }
 
@@ -538,15 +564,14 @@ void ProjectorRenderer::SetLights(const std::vector<VirtualLight>& lights) {
     }
     Mat4d view, projection = Mat4d::Zero();
     if (light.type == VirtualLight::Type::kPoint) {
-      const double distance = std::max((light.position - centre).norm(), radius * 1.01);
+      const PointLightCone cone = ConeOf(light, centre, radius);
       const Vec3d up = std::abs((centre - light.position).normalized().z()) > 0.99 ? Vec3d::UnitY() : Vec3d::UnitZ();
       PinholeCamera camera;
       camera.width = camera.height = size;
-      const double half_angle = std::asin(std::min(radius / distance, 0.999));
-      camera.fx = camera.fy = 0.5 * size / std::tan(half_angle);
+      camera.fx = camera.fy = 0.5 * size / std::tan(cone.half_angle);
       camera.cx = camera.cy = 0.5 * size;
       const GlCameraMatrices m = MakeGlCameraMatrices(camera, LookAt(light.position, centre, up),
-                                                      std::max(distance - radius, 1e-3), distance + radius);
+                                                      std::max(cone.distance - radius, 1e-3), cone.distance + radius);
       map.clip_from_world = m.ClipFromWorld();
     } else {
       const Vec3d eye = centre - light.direction.normalized() * (2 * radius);
@@ -560,7 +585,7 @@ void ProjectorRenderer::SetLights(const std::vector<VirtualLight>& lights) {
       projection(3, 3) = 1.0;
       map.clip_from_world = projection * view;
     }
-    map.texel_world = 2 * radius / size;
+    map.texel_world = ShadowTexelWidth(impl_->bounds, light, size);
     if (!map.drawn_for) {
       map.depth = GlTexture();
       glTextureStorage2D(map.depth.id(), 1, GL_DEPTH_COMPONENT32F, size, size);

@@ -46,12 +46,16 @@ struct RendererOptions {
   int cached_views = 4;
 };
 
-// A shadow map's texels frame the scene's bounding sphere (`bounds`' diagonal) and
-// frame.frag's filter (a tent over 3 x 3 texels) spreads a shadow's edge over 3 texels: the
-// edge's width on the scene for a map of `size` texels per side, and the size whose edge is
-// `edge_width` wide (rounded up, at most INT_MAX).
-double ShadowEdgeWidth(const Box3d& bounds, int size);
-int ShadowMapSizeForEdgeWidth(const Box3d& bounds, double edge_width);
+// A light's shadow map frames the scene's bounding sphere (`bounds`' centre and half
+// diagonal): orthographically along a directional light, as a cone from a point light.
+// ShadowTexelWidth: the width on the scene of one texel of a map of `size` texels per side,
+// at the sphere's centre (for a point light at its distance from the light, at least the
+// radius). frame.frag's filter (a tent over 3 x 3 texels) spreads a shadow's edge over 3 of
+// them: ShadowEdgeWidth; ShadowMapSizeForEdgeWidth is the size whose edge is `edge_width`
+// wide there (rounded up, at most INT_MAX).
+double ShadowTexelWidth(const Box3d& bounds, const VirtualLight& light, int size);
+double ShadowEdgeWidth(const Box3d& bounds, const VirtualLight& light, int size);
+int ShadowMapSizeForEdgeWidth(const Box3d& bounds, const VirtualLight& light, double edge_width);
 
 class ProjectorRenderer {
  public:

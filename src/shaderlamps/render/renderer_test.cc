@@ -576,6 +576,44 @@ TEST(ProjectorRenderer, MoreMaterialsThanTheTableHoldsIsACheckError) {
   EXPECT_THROW(ProjectorRenderer(scene->meshes, scene->reflectance, scene->appearance), CheckError);
 }
 
+// ShadowTexelWidth against the light's clip transform the renderer draws its map with: the
+// world step at the scene's centre, across the light's view, that moves the point by one
+// texel (2 / size in normalised device coordinates); a point light (the vase's, and one
+// moved near the wall) and a directional one (the palace's). The normal offset is 3 texels.
+TEST(ProjectorRenderer, ShadowTexelWidthIsATexelOfTheMapAtTheSceneCentre) {
+  Context();
+  for (const char* example : {"vase_2proj.json", "wall_occluder_2proj.json", "palace_3proj.json"}) {
+    const auto scene = LoadScene(example);
+    ResolvedAppearance appearance = scene->appearance;
+    ASSERT_EQ(appearance.lights.size(), 1u) << example;
+    Box3d bounds;
+    for (const TriangleMesh& mesh : scene->meshes) bounds.extend(mesh.Bounds());
+    const Vec3d centre = bounds.center();
+    if (std::string(example) == "wall_occluder_2proj.json") {
+      // Just outside the bounding sphere: the cone's half angle near its limit.
+      appearance.lights[0].position = centre + 0.6 * bounds.sizes().norm() * Vec3d(0.3, -0.9, 0.3).normalized();
+    }
+    RendererOptions options;
+    options.shadow_map_size = 512;
+    const ProjectorRenderer renderer(scene->meshes, scene->reflectance, appearance, options);
+    const VirtualLight& light = appearance.lights[0];
+    const Vec3d view = light.type == VirtualLight::Type::kPoint ? (centre - light.position).normalized()
+                                                                : light.direction.normalized();
+    const Vec3d across = view.cross(Vec3d(0.3, 0.4, 0.5)).normalized();
+    const Mat4d clip_from_world = renderer.ShadowClipFromWorld(0);
+    const auto ndc = [&](const Vec3d& p) {
+      const Vec4d clip = clip_from_world * p.homogeneous();
+      return Vec2d(clip.head<2>() / clip.w());
+    };
+    const double step = 1e-4 * bounds.sizes().norm();
+    const double texel = step * (2.0 / 512) / (ndc(centre + step * across) - ndc(centre)).norm();
+    EXPECT_NEAR(ShadowTexelWidth(bounds, light, 512) / texel, 1.0, 1e-3) << example;
+    EXPECT_NEAR(ShadowEdgeWidth(bounds, light, 512) / texel, 3.0, 3e-3) << example;
+    EXPECT_NEAR(renderer.ShadowNormalOffset(0) / texel, 3.0, 3e-3) << example;
+    EXPECT_EQ(ShadowMapSizeForEdgeWidth(bounds, light, ShadowEdgeWidth(bounds, light, 512)), 512) << example;
+  }
+}
+
 TEST(ProjectorRenderer, ShadowMapLargerThanGlTexturesIsACheckError) {
   Context();
   const auto scene = LoadScene("wall_occluder_2proj.json");
