@@ -18,8 +18,9 @@ uniform vec4 depth_row;  // row 2 of proj_from_world: z in the projector frame
 // face). Read by frame.frag's ReadSurface.
 layout(location = 0) out uvec4 out_surface;
 
-// The octahedral map of a unit vector to [-1, 1]^2.
-vec2 OctahedralFromUnit(vec3 n) {
+// The octahedral map of a direction to [-1, 1]^2 (n need not be unit: the map divides by its
+// L1 norm, so the interpolated vertex normal goes in as it is).
+vec2 OctahedralFromDirection(vec3 n) {
   n /= abs(n.x) + abs(n.y) + abs(n.z);
   vec2 p = n.xy;
   if (n.z < 0.0) p = (1.0 - abs(p.yx)) * vec2(p.x >= 0.0 ? 1.0 : -1.0, p.y >= 0.0 ? 1.0 : -1.0);
@@ -31,7 +32,7 @@ void main() {
 #if HAS_TEXTURE
   base *= texture(albedo_texture, v_uv).rgb;
 #endif
-  out_surface = uvec4(packSnorm2x16(OctahedralFromUnit(normalize(v_normal))),
+  out_surface = uvec4(packSnorm2x16(OctahedralFromDirection(v_normal)),
                       floatBitsToUint(dot(depth_row, vec4(v_position, 1.0))), packHalf2x16(base.rg),
                       (packHalf2x16(vec2(base.b, 0.0)) & 0xffffu) | ((gl_FrontFacing ? slot + 1u : 0u) << 16));
 }
