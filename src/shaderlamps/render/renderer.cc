@@ -424,10 +424,34 @@ PointLightCone ConeOf(const VirtualLight& light, const Vec3d& centre, double rad
   return cone;
 }
 
+// A directional light's shadow view: GL eye coordinates looking along the light at the
+// scene's centre from 2 r before it, and the half side of the square about the centre that
+// holds the scene's bounds' eight corners (tighter than the bounding sphere's radius).
+struct DirectionalShadowView {
+  Mat4d view_from_world;
+  double half_extent = 0;
+};
+DirectionalShadowView ViewOf(const VirtualLight& light, const Box3d& bounds) {
+  const Vec3d centre = bounds.center();
+  const double radius = 0.5 * bounds.sizes().norm();
+  const Vec3d eye = centre - light.direction.normalized() * (2 * radius);
+  const Vec3d up = std::abs(light.direction.normalized().z()) > 0.99 ? Vec3d::UnitY() : Vec3d::UnitZ();
+  Mat4d flip = Mat4d::Identity();
+  flip(1, 1) = flip(2, 2) = -1;
+  DirectionalShadowView view;
+  view.view_from_world = flip * LookAt(eye, centre, up).ToMatrix4();
+  for (int c = 0; c < 8; ++c) {
+    const Vec4d corner = view.view_from_world * bounds.corner(static_cast<Box3d::CornerType>(c)).homogeneous();
+    view.half_extent = std::max({view.half_extent, std::abs(corner.x()), std::abs(corner.y())});
+  }
+  view.half_extent = std::max(view.half_extent, 1e-9 * radius);  // a point-like scene
+  return view;
+}
+
 // ShadowTexelWidth times the map's size.
 double TexelWidthTimesSize(const Box3d& bounds, const VirtualLight& light) {
   const double radius = 0.5 * bounds.sizes().norm();
-  if (light.type != VirtualLight::Type::kPoint) return 2 * radius;
+  if (light.type != VirtualLight::Type::kPoint) return 2 * ViewOf(light, bounds).half_extent;
   const double depth = std::max((light.position - bounds.center()).norm(), radius);
   return 2 * depth * std::tan(ConeOf(light, bounds.center(), radius).half_angle);
 }
@@ -540,8 +564,8 @@ ProjectorRenderer::ProjectorRenderer(const std::vector<TriangleMesh>& meshes, co
 void ProjectorRenderer::SetLights(const std::vector<VirtualLight>& lights) {
   SL_CHECK_MSG(lights.size() <= 4, "at most 4 virtual lights are rendered, found {}", lights.size());
   impl_->appearance.lights = lights;
-  // Shadow maps: a perspective view from a point light, an orthographic one along a
-  // directional light, each framing the scene's bounding sphere. A light's map (texture and
+  // Shadow maps: a perspective view from a point light framing the scene's bounding sphere,
+  // an orthographic one along a directional light framing the scene's bounds. A light's map (texture and
   // framebuffer) is kept from the previous lights, and drawn again where the light moved.
   const Vec3d centre = impl_->bounds.center();
   const double radius = 0.5 * impl_->bounds.sizes().norm();
@@ -574,12 +598,9 @@ void ProjectorRenderer::SetLights(const std::vector<VirtualLight>& lights) {
                                                       std::max(cone.distance - radius, 1e-3), cone.distance + radius);
       map.clip_from_world = m.ClipFromWorld();
     } else {
-      const Vec3d eye = centre - light.direction.normalized() * (2 * radius);
-      const Vec3d up = std::abs(light.direction.normalized().z()) > 0.99 ? Vec3d::UnitY() : Vec3d::UnitZ();
-      Mat4d flip = Mat4d::Identity();
-      flip(1, 1) = flip(2, 2) = -1;
-      view = flip * LookAt(eye, centre, up).ToMatrix4();
-      projection(0, 0) = projection(1, 1) = 1.0 / radius;
+      const DirectionalShadowView shadow_view = ViewOf(light, impl_->bounds);
+      view = shadow_view.view_from_world;
+      projection(0, 0) = projection(1, 1) = 1.0 / shadow_view.half_extent;
       projection(2, 2) = -2.0 / (4 * radius);
       projection(2, 3) = -1.0;  // z_e in [-4r, 0] -> [-1, 1]
       projection(3, 3) = 1.0;

@@ -29,7 +29,7 @@ struct FrameOptions {
 };
 
 struct RendererOptions {
-  // Texels per side of each light's shadow map, which frames the scene's bounding sphere
+  // Texels per side of each light's shadow map, which frames the scene (ShadowTexelWidth)
   // (1..GL_MAX_TEXTURE_SIZE, CheckError otherwise; a project's render.shadow_map_size, or
   // pipeline's automatic size for the projectors).
   int shadow_map_size = 4096;
@@ -46,8 +46,9 @@ struct RendererOptions {
   int cached_views = 4;
 };
 
-// A light's shadow map frames the scene's bounding sphere (`bounds`' centre and half
-// diagonal): orthographically along a directional light, as a cone from a point light.
+// A light's shadow map frames the scene: a point light's as a cone about the scene's bounding
+// sphere (`bounds`' centre and half diagonal), a directional light's orthographically, the
+// square about the centre that holds `bounds`' corners.
 // ShadowTexelWidth: the width on the scene of one texel of a map of `size` texels per side,
 // at the sphere's centre (for a point light at its distance from the light, at least the
 // radius). frame.frag's filter (a tent over 3 x 3 texels) spreads a shadow's edge over 3 of

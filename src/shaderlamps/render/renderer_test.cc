@@ -614,6 +614,28 @@ TEST(ProjectorRenderer, ShadowTexelWidthIsATexelOfTheMapAtTheSceneCentre) {
   }
 }
 
+// A directional light's map frames the scene's bounds tightly: every corner of the bounds
+// lands inside the map and the farthest on its edge; its depth range holds them too.
+TEST(ProjectorRenderer, DirectionalShadowMapFramesTheBounds) {
+  Context();
+  const auto scene = LoadScene("palace_3proj.json");
+  ASSERT_EQ(scene->appearance.lights.at(0).type, VirtualLight::Type::kDirectional);
+  RendererOptions options;
+  options.shadow_map_size = 256;
+  const ProjectorRenderer renderer(scene->meshes, scene->reflectance, scene->appearance, options);
+  Box3d bounds;
+  for (const TriangleMesh& mesh : scene->meshes) bounds.extend(mesh.Bounds());
+  double farthest = 0;
+  for (int c = 0; c < 8; ++c) {
+    const Vec4d clip = renderer.ShadowClipFromWorld(0) * bounds.corner(static_cast<Box3d::CornerType>(c)).homogeneous();
+    const Vec3d ndc = clip.head<3>() / clip.w();
+    EXPECT_LE(ndc.head<2>().cwiseAbs().maxCoeff(), 1.0 + 1e-9) << c;
+    EXPECT_LT(std::abs(ndc.z()), 1.0) << c;
+    farthest = std::max(farthest, ndc.head<2>().cwiseAbs().maxCoeff());
+  }
+  EXPECT_NEAR(farthest, 1.0, 1e-9);
+}
+
 TEST(ProjectorRenderer, ShadowMapLargerThanGlTexturesIsACheckError) {
   Context();
   const auto scene = LoadScene("wall_occluder_2proj.json");

@@ -115,8 +115,8 @@ struct RenderOptions {
   // With 8-bit frames: ordered dithering (image/color.h DitherTo8Bit) instead of rounding,
   // so that smooth gradients show fine noise instead of bands.
   bool dither = true;
-  // Texels per side of each virtual light's shadow map (it frames the scene's bounding
-  // sphere; the filtered shadow edge is 3 texels wide on the scene). Empty = automatic: the
+  // Texels per side of each virtual light's shadow map (it frames the scene: render/renderer.h
+  // ShadowTexelWidth; the filtered shadow edge is 3 texels wide on it). Empty = automatic: the
   // edge about one pixel of the finest projector wide (pipeline/render_job.h). Smaller maps
   // draw faster where a light moves and blur the edges (docs/performance.md).
   std::optional<int> shadow_map_size;
