@@ -29,9 +29,9 @@ struct FrameOptions {
 };
 
 struct RendererOptions {
-  // Texels per side of each light's shadow map, which frames the scene (ShadowTexelWidth)
-  // (1..GL_MAX_TEXTURE_SIZE, CheckError otherwise; a project's render.shadow_map_size, or
-  // pipeline's automatic size for the projectors).
+  // Texels per side of each light's shadow map (1..GL_MAX_TEXTURE_SIZE, CheckError
+  // otherwise), which frames the scene as ShadowTexelWidth says. The jobs pass a project's
+  // render.shadow_map_size or pipeline's automatic size for the projectors.
   int shadow_map_size = 4096;
   // Projector views (camera and pose) whose frame keeps its view-independent part on the GPU:
   // everything but the specular lobes (diffuse shading, shadows, radiance adjustment,
