@@ -278,6 +278,16 @@ TEST(Render, WritesFramesAndReportsBrightness) {
   const Result twelve = RunBinary("render " + std::string(SL_SOURCE_DIR) + "/examples/wall_occluder_2proj.json --frame-bits 12 --out " + out);
   EXPECT_EQ(twelve.exit_code, 1);
   EXPECT_EQ(twelve.err, "error: --frame-bits: expected 8 or 16, found 12\n");
+  // The light moved among the objects (low in front of the box): its shadows from a cube map.
+  nlohmann::json among = shaderlamps::ReadJsonFile(std::string(SL_SOURCE_DIR) + "/examples/wall_occluder_2proj.json");
+  among["appearance"]["lights"][0]["position"] = {0.25, -0.6, 0.15};
+  const std::string among_file = CliDir() + "/wall_light_among.json";
+  shaderlamps::WriteJsonFile(among_file, among);
+  const Result cube = RunBinary("render " + among_file + " --out " + out + "_among");
+  ASSERT_EQ(cube.exit_code, 0) << cube.err;
+  EXPECT_NE(cube.out.find("light 0 is among the objects: a cube map, 6 faces of "), std::string::npos) << cube.out;
+  EXPECT_EQ(r.out.find("among the objects"), std::string::npos) << r.out;
+  EXPECT_EQ(shaderlamps::ReadJsonFile(out + "_among/render.json")["cube_shadow_lights"], nlohmann::json::array({0}));
 }
 
 TEST(Simulate, ReadsTheRenderedFramesAndWritesMetrics) {

@@ -41,6 +41,10 @@ int RunRender(const RenderCommandOptions& options) {
   if (any_shadows) {
     std::printf("shadow maps %d x %d texels (%s)\n", report.shadow_map_size, report.shadow_map_size,
                 project.render.shadow_map_size ? "set" : "automatic, edges one pixel of the finest projector");
+    for (const int light : report.cube_shadow_lights) {
+      std::printf("light %d is among the objects: a cube map, 6 faces of %d x %d texels\n", light,
+                  report.shadow_map_size, report.shadow_map_size);
+    }
   }
   std::printf("%-16s %12s %16s\n", "projector", "lit pixels", "clipped pixels");
   for (const ProjectorFrame& f : report.frames) {

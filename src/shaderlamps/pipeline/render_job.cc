@@ -131,6 +131,9 @@ RenderJobReport RunRenderJob(const Project& project, const RenderJobOptions& opt
   const RendererOptions renderer_options = RendererOptionsFor(project, scene, cameras, poses);
   report.shadow_map_size = renderer_options.shadow_map_size;
   ProjectorRenderer renderer(scene.meshes, scene.reflectance, appearance, renderer_options);
+  for (size_t i = 0; i < appearance.lights.size(); ++i) {
+    if (renderer.ShadowMapFaces(i) == 6) report.cube_shadow_lights.push_back(static_cast<int>(i));
+  }
 
   // Step 1: coverage of every projector (GL).
   ProgressReporter progress("render: coverage, weights, frames", 3);
@@ -180,6 +183,7 @@ RenderJobReport RunRenderJob(const Project& project, const RenderJobOptions& opt
                               {"frame_bits", project.render.frame_bits}, {"dither", project.render.dither},
                               {"shadow_map_size", report.shadow_map_size},
                               {"automatic_shadow_map_size", !project.render.shadow_map_size.has_value()},
+                              {"cube_shadow_lights", report.cube_shadow_lights},
                               {"gl", report.gl_description},
                               {"coverage_seconds", report.coverage_seconds}, {"blend_seconds", report.blend_seconds},
                               {"frame_seconds", report.frame_seconds}, {"viewer", {viewer.x(), viewer.y(), viewer.z()}}};

@@ -41,6 +41,9 @@ struct RenderJobReport {
   bool automatic_brightness = true;
   std::vector<ProjectorFrame> frames;
   int shadow_map_size = 0;  // texels per side of the lights' shadow maps (the project's, or automatic)
+  // The lights (indices into the appearance's) whose shadow map is a cube map, six faces of
+  // shadow_map_size² (render/renderer.h ShadowMapIsCube: point lights among the objects).
+  std::vector<int> cube_shadow_lights;
   double coverage_seconds = 0, blend_seconds = 0, frame_seconds = 0;
   std::string gl_description;
 };

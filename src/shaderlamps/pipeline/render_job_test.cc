@@ -179,13 +179,17 @@ TEST(RunRenderJob, ProjectShadowMapSizeIsRendered) {
 // The automatic shadow map size puts the filtered shadow edge at one pixel of the finest
 // projector, checked against a second path: the median depth of the GL coverage pass over all
 // of each projector's pixels (the size's own estimate casts rays through a grid of them); for
-// the palace's directional light and the vase's and the wall's point lights.
+// the palace's directional light and the vase's and the wall's point lights, and a point light
+// among the wall scene's objects (a cube map, its edge at the bounding radius from the light).
 TEST(AutomaticShadowMapSize, MakesTheShadowEdgeOnePixelOfTheFinestProjector) {
   HeadlessGlContext context;
-  for (const char* example : {"palace_3proj.json", "vase_2proj.json", "wall_occluder_2proj.json"}) {
+  for (const std::string example : {"palace_3proj.json", "vase_2proj.json", "wall_occluder_2proj.json",
+                                    "wall_occluder_2proj.json, the light among the objects"}) {
     std::vector<int> sizes;
     for (const int width : {160, 320}) {
-      const Project project = SmallExample(example, width);
+      Project project = SmallExample(example.substr(0, example.find(',')), width);
+      const bool among = example.find("among") != std::string::npos;
+      if (among) project.appearance.lights.at(0).position = Vec3d(0.25, -0.6, 0.15);
       const PhysicalScene scene = BuildPhysicalScene(project);
       const std::vector<PinholeCamera> cameras = ProjectorCameras(project);
       const std::vector<Rigid3d> poses = ProjectorPoses(project);
@@ -203,8 +207,9 @@ TEST(AutomaticShadowMapSize, MakesTheShadowEdgeOnePixelOfTheFinestProjector) {
         finest_pixel = std::min(finest_pixel, depths[depths.size() / 2] / cameras[p].fx);
       }
       ASSERT_EQ(project.appearance.lights.size(), 1u) << example;
+      EXPECT_EQ(ShadowMapIsCube(scene.bounds, project.appearance.lights[0]), among) << example;
       const double edge_pixels = ShadowEdgeWidth(scene.bounds, project.appearance.lights[0], size) / finest_pixel;
-      std::printf("%s, projectors %d pixels wide: automatic shadow map %d^2, edge %.3f pixels\n", example, width,
+      std::printf("%s, projectors %d pixels wide: automatic shadow map %d^2, edge %.3f pixels\n", example.c_str(), width,
                   size, edge_pixels);
       EXPECT_GT(edge_pixels, 0.9) << example << " " << width;
       EXPECT_LT(edge_pixels, 1.1) << example << " " << width;

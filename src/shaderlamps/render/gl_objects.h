@@ -39,6 +39,7 @@ inline void DeleteVertexArray(GLuint id) { glDeleteVertexArrays(1, &id); }
 inline void CreateFramebuffer(GLuint* id) { glCreateFramebuffers(1, id); }
 inline void DeleteFramebuffer(GLuint id) { glDeleteFramebuffers(1, &id); }
 inline void CreateTexture2D(GLuint* id) { glCreateTextures(GL_TEXTURE_2D, 1, id); }
+inline void CreateTexture2DArray(GLuint* id) { glCreateTextures(GL_TEXTURE_2D_ARRAY, 1, id); }
 inline void DeleteTexture(GLuint id) { glDeleteTextures(1, &id); }
 inline void CreateRenderbuffer(GLuint* id) { glCreateRenderbuffers(1, id); }
 inline void DeleteRenderbuffer(GLuint id) { glDeleteRenderbuffers(1, &id); }
@@ -50,6 +51,7 @@ using GlBuffer = GlObject<gl_internal::CreateBuffer, gl_internal::DeleteBuffer>;
 using GlVertexArray = GlObject<gl_internal::CreateVertexArray, gl_internal::DeleteVertexArray>;
 using GlFramebuffer = GlObject<gl_internal::CreateFramebuffer, gl_internal::DeleteFramebuffer>;
 using GlTexture = GlObject<gl_internal::CreateTexture2D, gl_internal::DeleteTexture>;
+using GlTextureArray = GlObject<gl_internal::CreateTexture2DArray, gl_internal::DeleteTexture>;
 using GlRenderbuffer = GlObject<gl_internal::CreateRenderbuffer, gl_internal::DeleteRenderbuffer>;
 
 }  // namespace shaderlamps

@@ -195,14 +195,22 @@ struct GpuMesh {
 };
 
 struct ShadowMap {
+  // The depth of one view (`depth`) or of a cube map's six faces (`cube_depth`'s layers:
+  // face 2 a + (0 for +axis a, 1 for -axis a), as CubeFaceViewFromWorld orients them).
   GlTexture depth;
-  GlFramebuffer framebuffer;  // with `depth` attached
-  // The light `depth` was last drawn for (its type, position and direction are what the map
+  GlTextureArray cube_depth;
+  GlFramebuffer framebuffer;  // the depth texture (its layer, for a cube map) drawn into
+  // The light the map was last drawn for (its type, position and direction are what the map
   // depends on); none before the map is made.
   std::optional<VirtualLight> drawn_for;
-  Mat4d clip_from_world;
+  bool depth_made = false, cube_depth_made = false;  // their storage allocated
+  std::vector<Mat4d> clip_from_world;  // one per face
   int size = 0;            // texels per side; 0 for a light without shadows
   double texel_world = 0;  // ShadowTexelWidth: a texel's width on the scene at its centre
+  // A cube map's: each face's tan(half field of view), a little over 1 (the guard band), and
+  // its window depth as depth_a + depth_b / (distance along the face's axis).
+  double face_tan = 1, depth_a = 0, depth_b = 0;
+  bool cube() const { return clip_from_world.size() == 6; }
 };
 
 // The frame's geometry pass outputs (gbuffer.frag) with their depth, and the framebuffers
@@ -411,16 +419,20 @@ struct ProjectorRenderer::Impl {
 namespace {
 
 constexpr double kShadowEdgeTexels = 3.0;  // frame.frag's ShadowVisibility: a tent over 3 x 3 texels
+// A point light's cone about the scene's bounding sphere at most this wide each side of its
+// axis; a light nearer the sphere's centre has a cube map (ShadowMapIsCube).
+constexpr double kMaxConeHalfAngle = 60.0 * M_PI / 180.0;
 
-// The cone a point light's shadow map frames around the scene's bounding sphere: the
-// distance it is made for (at least just outside the sphere) and its half angle.
+// The cone a point light's shadow map frames around the scene's bounding sphere, for a light
+// without a cube map (ShadowMapIsCube: at least r / sin(kMaxConeHalfAngle) from the centre):
+// the light's distance from the centre and the cone's half angle.
 struct PointLightCone {
   double distance = 0, half_angle = 0;
 };
 PointLightCone ConeOf(const VirtualLight& light, const Vec3d& centre, double radius) {
   PointLightCone cone;
-  cone.distance = std::max((light.position - centre).norm(), radius * 1.01);
-  cone.half_angle = std::asin(std::min(radius / cone.distance, 0.999));
+  cone.distance = (light.position - centre).norm();
+  cone.half_angle = std::asin(radius / cone.distance);
   return cone;
 }
 
@@ -448,18 +460,53 @@ DirectionalShadowView ViewOf(const VirtualLight& light, const Box3d& bounds) {
   return view;
 }
 
-// ShadowTexelWidth times the map's size.
-double TexelWidthTimesSize(const Box3d& bounds, const VirtualLight& light) {
+// A cube map's guard band: texels on each side of a face beyond its 90 degrees, as many as
+// the filter reaches past the lookup point (the bilinear footprints of taps half a texel
+// away); none for maps too small to spare them.
+constexpr int kCubeGuardTexels = 2, kMinGuardedCubeSize = 8;
+int CubeGuardTexels(int size) { return size >= kMinGuardedCubeSize ? kCubeGuardTexels : 0; }
+
+// ShadowTexelWidth times the texels a map of `size` spends on the scene's view (`size` less
+// a cube map's guard bands).
+double TexelWidthTimesViewTexels(const Box3d& bounds, const VirtualLight& light) {
   const double radius = 0.5 * bounds.sizes().norm();
   if (light.type != VirtualLight::Type::kPoint) return 2 * ViewOf(light, bounds).half_extent;
   const double depth = std::max((light.position - bounds.center()).norm(), radius);
+  if (ShadowMapIsCube(bounds, light)) return 2 * depth;  // tan 45 degrees
   return 2 * depth * std::tan(ConeOf(light, bounds.center(), radius).half_angle);
+}
+
+int ViewTexels(const Box3d& bounds, const VirtualLight& light, int size) {
+  return ShadowMapIsCube(bounds, light) ? size - 2 * CubeGuardTexels(size) : size;
+}
+
+// Cube map face `face`'s GL eye coordinates about the light (looking along its axis a = face /
+// 2, towards + for an even face): eye x, y, z = (-sign d_{a+1}, d_{a+2}, -sign d_a) for the
+// direction d from the light, so that -z_eye, the clip w, is |d_a| where the face holds d.
+// frame.frag's CubeShadowCoord mirrors it.
+Mat4d CubeFaceViewFromWorld(const Vec3d& light_position, int face) {
+  const int axis = face / 2;
+  const double sign = face % 2 == 0 ? 1.0 : -1.0;
+  Mat3d rotation;
+  rotation.row(0) = -sign * Vec3d::Unit((axis + 1) % 3);
+  rotation.row(1) = Vec3d::Unit((axis + 2) % 3);
+  rotation.row(2) = -sign * Vec3d::Unit(axis);
+  Mat4d view = Mat4d::Identity();
+  view.topLeftCorner<3, 3>() = rotation;
+  view.topRightCorner<3, 1>() = -rotation * light_position;
+  return view;
 }
 
 }  // namespace
 
+bool ShadowMapIsCube(const Box3d& bounds, const VirtualLight& light) {
+  if (light.type != VirtualLight::Type::kPoint) return false;
+  const double radius = 0.5 * bounds.sizes().norm();
+  return (light.position - bounds.center()).norm() * std::sin(kMaxConeHalfAngle) <= radius;
+}
+
 double ShadowTexelWidth(const Box3d& bounds, const VirtualLight& light, int size) {
-  return TexelWidthTimesSize(bounds, light) / size;
+  return TexelWidthTimesViewTexels(bounds, light) / std::max(ViewTexels(bounds, light, size), 1);
 }
 
 double ShadowEdgeWidth(const Box3d& bounds, const VirtualLight& light, int size) {
@@ -468,7 +515,10 @@ double ShadowEdgeWidth(const Box3d& bounds, const VirtualLight& light, int size)
 
 int ShadowMapSizeForEdgeWidth(const Box3d& bounds, const VirtualLight& light, double edge_width) {
   SL_CHECK_GT(edge_width, 0.0);
-  const double size = std::ceil(kShadowEdgeTexels * TexelWidthTimesSize(bounds, light) / edge_width);
+  const double texels = kShadowEdgeTexels * TexelWidthTimesViewTexels(bounds, light) / edge_width;
+  double size = std::ceil(texels * (1 - 1e-12));  // a size's own edge width gives that size back
+  // A cube map's guard bands on top, where the map is large enough to have them.
+  if (ShadowMapIsCube(bounds, light) && size + 2 * kCubeGuardTexels >= kMinGuardedCubeSize) size += 2 * kCubeGuardTexels;
   return static_cast<int>(std::min(size, double(std::numeric_limits<int>::max())));
 }
 
@@ -586,8 +636,25 @@ void ProjectorRenderer::SetLights(const std::vector<VirtualLight>& lights) {
         map.drawn_for->direction == light.direction) {
       continue;
     }
-    Mat4d view, projection = Mat4d::Zero();
-    if (light.type == VirtualLight::Type::kPoint) {
+    map.clip_from_world.clear();
+    if (ShadowMapIsCube(impl_->bounds, light)) {
+      // Six faces about the light, from just off it to the farthest corner of the bounds.
+      double far = 0;
+      for (int c = 0; c < 8; ++c) {
+        far = std::max(far, (impl_->bounds.corner(static_cast<Box3d::CornerType>(c)) - light.position).norm());
+      }
+      far = std::max(1.01 * far, 1e-6 * radius);
+      const double near = 1e-3 * far;
+      map.face_tan = double(size) / (size - 2 * CubeGuardTexels(size));
+      Mat4d projection = Mat4d::Zero();
+      projection(0, 0) = projection(1, 1) = 1.0 / map.face_tan;
+      projection(2, 2) = -(far + near) / (far - near);
+      projection(2, 3) = -2 * far * near / (far - near);
+      projection(3, 2) = -1.0;
+      map.depth_a = far / (far - near);  // window depth 0.5 ndc z + 0.5 at clip w = m: depth_a + depth_b / m
+      map.depth_b = -far * near / (far - near);
+      for (int face = 0; face < 6; ++face) map.clip_from_world.push_back(projection * CubeFaceViewFromWorld(light.position, face));
+    } else if (light.type == VirtualLight::Type::kPoint) {
       const PointLightCone cone = ConeOf(light, centre, radius);
       const Vec3d up = std::abs((centre - light.position).normalized().z()) > 0.99 ? Vec3d::UnitY() : Vec3d::UnitZ();
       PinholeCamera camera;
@@ -596,49 +663,62 @@ void ProjectorRenderer::SetLights(const std::vector<VirtualLight>& lights) {
       camera.cx = camera.cy = 0.5 * size;
       const GlCameraMatrices m = MakeGlCameraMatrices(camera, LookAt(light.position, centre, up),
                                                       std::max(cone.distance - radius, 1e-3), cone.distance + radius);
-      map.clip_from_world = m.ClipFromWorld();
+      map.clip_from_world.push_back(m.ClipFromWorld());
     } else {
       const DirectionalShadowView shadow_view = ViewOf(light, impl_->bounds);
-      view = shadow_view.view_from_world;
+      Mat4d projection = Mat4d::Zero();
       projection(0, 0) = projection(1, 1) = 1.0 / shadow_view.half_extent;
       projection(2, 2) = -2.0 / (4 * radius);
       projection(2, 3) = -1.0;  // z_e in [-4r, 0] -> [-1, 1]
       projection(3, 3) = 1.0;
-      map.clip_from_world = projection * view;
+      map.clip_from_world.push_back(projection * shadow_view.view_from_world);
     }
     map.texel_world = ShadowTexelWidth(impl_->bounds, light, size);
-    if (!map.drawn_for) {
-      map.depth = GlTexture();
-      glTextureStorage2D(map.depth.id(), 1, GL_DEPTH_COMPONENT32F, size, size);
-      glTextureParameteri(map.depth.id(), GL_TEXTURE_MIN_FILTER, GL_LINEAR);
-      glTextureParameteri(map.depth.id(), GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-      glTextureParameteri(map.depth.id(), GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-      glTextureParameteri(map.depth.id(), GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
-      glTextureParameteri(map.depth.id(), GL_TEXTURE_COMPARE_MODE, GL_COMPARE_REF_TO_TEXTURE);
-      glTextureParameteri(map.depth.id(), GL_TEXTURE_COMPARE_FUNC, GL_LEQUAL);
-      map.framebuffer = GlFramebuffer();
-      glNamedFramebufferTexture(map.framebuffer.id(), GL_DEPTH_ATTACHMENT, map.depth.id(), 0);
-      glNamedFramebufferDrawBuffer(map.framebuffer.id(), GL_NONE);
+    const bool made = map.cube() ? map.cube_depth_made : map.depth_made;
+    if (!made) {
+      const GLuint texture = map.cube() ? map.cube_depth.id() : map.depth.id();
+      if (map.cube()) {
+        glTextureStorage3D(texture, 1, GL_DEPTH_COMPONENT32F, size, size, 6);
+      } else {
+        glTextureStorage2D(texture, 1, GL_DEPTH_COMPONENT32F, size, size);
+      }
+      glTextureParameteri(texture, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+      glTextureParameteri(texture, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+      glTextureParameteri(texture, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+      glTextureParameteri(texture, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+      glTextureParameteri(texture, GL_TEXTURE_COMPARE_MODE, GL_COMPARE_REF_TO_TEXTURE);
+      glTextureParameteri(texture, GL_TEXTURE_COMPARE_FUNC, GL_LEQUAL);
+      (map.cube() ? map.cube_depth_made : map.depth_made) = true;
     }
-    glBindFramebuffer(GL_FRAMEBUFFER, map.framebuffer.id());
+    glNamedFramebufferDrawBuffer(map.framebuffer.id(), GL_NONE);
     glViewport(0, 0, size, size);
-    const float one = 1.0f;
-    glClearNamedFramebufferfv(map.framebuffer.id(), GL_DEPTH, 0, &one);
     glEnable(GL_POLYGON_OFFSET_FILL);
     glPolygonOffset(1.0f, 1.0f);  // a small slope-scaled bias; the normal offset does the rest
     impl_->depth.Use();
-    SetMatrix(impl_->depth, "clip_from_world", map.clip_from_world);
-    impl_->DrawAll([](size_t, const GpuGroup&) {});
+    for (size_t face = 0; face < map.clip_from_world.size(); ++face) {
+      if (map.cube()) {
+        glNamedFramebufferTextureLayer(map.framebuffer.id(), GL_DEPTH_ATTACHMENT, map.cube_depth.id(), 0,
+                                       static_cast<GLint>(face));
+      } else {
+        glNamedFramebufferTexture(map.framebuffer.id(), GL_DEPTH_ATTACHMENT, map.depth.id(), 0);
+      }
+      glBindFramebuffer(GL_FRAMEBUFFER, map.framebuffer.id());
+      const float one = 1.0f;
+      glClearNamedFramebufferfv(map.framebuffer.id(), GL_DEPTH, 0, &one);
+      SetMatrix(impl_->depth, "clip_from_world", map.clip_from_world[face]);
+      impl_->DrawAll([](size_t, const GpuGroup&) {});
+    }
     glDisable(GL_POLYGON_OFFSET_FILL);
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
     map.drawn_for = light;
   }
-  int point_bits = 0, shadow_bits = 0;
+  LightSetVariant& set = impl_->light_set;
+  set = {static_cast<int>(lights.size()), 0, 0, 0};
   for (size_t i = 0; i < lights.size(); ++i) {
-    if (lights[i].type == VirtualLight::Type::kPoint) point_bits |= 1 << i;
-    if (impl_->shadow_maps[i].size > 0) shadow_bits |= 1 << i;
+    if (lights[i].type == VirtualLight::Type::kPoint) set.point_bits |= 1 << i;
+    if (impl_->shadow_maps[i].size > 0) set.shadow_bits |= 1 << i;
+    if (impl_->shadow_maps[i].size > 0 && impl_->shadow_maps[i].cube()) set.cube_bits |= 1 << i;
   }
-  impl_->light_set = {static_cast<int>(lights.size()), point_bits, shadow_bits};
   // The kept parts' D and S were shaded for the old lights; their geometry passes hold.
   for (auto& part : impl_->frame_parts) part->SetNumLights(static_cast<int>(lights.size()));
 }
@@ -802,9 +882,12 @@ void ProjectorRenderer::DrawLinearFrame(const PinholeCamera& camera_in, const Ri
   SetInt(program, "part_lights_1", 8);
   SetInt(program, "gbuffer_surface", 9);
   SetInt(program, "material_table", 10);
-  // Every shadow sampler gets its own unit (2..5) even when unused: a unit must not hold
-  // samplers of two types.
-  for (int i = 0; i < 4; ++i) SetInt(program, fmt::format("light_shadow_map[{}]", i), 2 + i);
+  // Every shadow sampler gets its own unit (2..5, cube maps 11..14) even when unused: a unit
+  // must not hold samplers of two types.
+  for (int i = 0; i < 4; ++i) {
+    SetInt(program, fmt::format("light_shadow_map[{}]", i), 2 + i);
+    SetInt(program, fmt::format("light_cube_shadow_map[{}]", i), 11 + i);
+  }
   const auto& lights = impl_->appearance.lights;
   for (size_t i = 0; i < lights.size(); ++i) {
     const std::string index = fmt::format("[{}]", i);
@@ -813,14 +896,19 @@ void ProjectorRenderer::DrawLinearFrame(const PinholeCamera& camera_in, const Ri
     SetVec3(program, "light_intensity" + index, lights[i].intensity);
     SetVec3(program, "lobe_intensity" + index, lights[i].intensity.cwiseQuotient(options.response.gain));
     const ShadowMap& map = impl_->shadow_maps[i];
-    SetMatrix(program, "light_clip_from_world" + index, map.size > 0 ? map.clip_from_world : Mat4d::Identity());
+    const bool one_view = map.size > 0 && !map.cube();
+    SetMatrix(program, "light_clip_from_world" + index, one_view ? map.clip_from_world[0] : Mat4d::Identity());
+    SetFloat(program, "cube_face_tan" + index, map.face_tan);
+    glProgramUniform2f(program.id(), program.Location("cube_face_depth" + index), static_cast<float>(map.depth_a),
+                       static_cast<float>(map.depth_b));
     SetFloat(program, "shadow_texel" + index, map.size > 0 ? 1.0 / map.size : 0.0);
     SetFloat(program, "shadow_normal_offset" + index, ShadowNormalOffset(i));
   }
   glBindTextureUnit(1, has_weights ? impl_->weights.id() : 0);
   for (size_t i = 0; i < impl_->shadow_maps.size(); ++i) {
     const ShadowMap& map = impl_->shadow_maps[i];
-    glBindTextureUnit(static_cast<GLuint>(2 + i), map.size > 0 ? map.depth.id() : 0);
+    glBindTextureUnit(static_cast<GLuint>(2 + i), map.size > 0 && !map.cube() ? map.depth.id() : 0);
+    glBindTextureUnit(static_cast<GLuint>(11 + i), map.size > 0 && map.cube() ? map.cube_depth.id() : 0);
   }
   glBindTextureUnit(7, part_mode == 2 ? part->lights_0.id() : 0);
   glBindTextureUnit(8, part_mode == 2 ? part->lights_1.id() : 0);
@@ -954,7 +1042,14 @@ double ProjectorRenderer::ShadowNormalOffset(size_t light) const {
 
 int ProjectorRenderer::ShadowMapSize(size_t light) const { return impl_->shadow_maps.at(light).size; }
 
-Mat4d ProjectorRenderer::ShadowClipFromWorld(size_t light) const { return impl_->shadow_maps.at(light).clip_from_world; }
+int ProjectorRenderer::ShadowMapFaces(size_t light) const {
+  const ShadowMap& map = impl_->shadow_maps.at(light);
+  return map.size > 0 ? static_cast<int>(map.clip_from_world.size()) : 0;
+}
+
+Mat4d ProjectorRenderer::ShadowClipFromWorld(size_t light, int face) const {
+  return impl_->shadow_maps.at(light).clip_from_world.at(face);
+}
 
 ImageF ProjectorRenderer::RenderAlbedo(const PinholeCamera& camera, const Rigid3d& proj_from_world) {
   ImageF albedo;

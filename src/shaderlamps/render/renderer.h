@@ -29,8 +29,8 @@ struct FrameOptions {
 };
 
 struct RendererOptions {
-  // Texels per side of each light's shadow map (1..GL_MAX_TEXTURE_SIZE, CheckError
-  // otherwise), which frames the scene as ShadowTexelWidth says. The jobs pass a project's
+  // Texels per side of each light's shadow map, of each face of a cube map
+  // (1..GL_MAX_TEXTURE_SIZE, CheckError otherwise), which frames the scene as ShadowTexelWidth says. The jobs pass a project's
   // render.shadow_map_size or pipeline's automatic size for the projectors.
   int shadow_map_size = 4096;
   // Projector views (camera and pose) whose frame keeps its view-independent part on the GPU:
@@ -48,12 +48,18 @@ struct RendererOptions {
 
 // A light's shadow map frames the scene: a point light's as a cone about the scene's bounding
 // sphere (`bounds`' centre and half diagonal), a directional light's orthographically, the
-// square about the centre that holds `bounds`' corners.
+// square about the centre that holds `bounds`' corners. A point light among the objects
+// (ShadowMapIsCube: so near the sphere's centre that the cone would be wider than 120
+// degrees, or inside the sphere) has a cube map instead: six square faces about the light,
+// each a 90-degree view along a world axis widened by a guard band of 2 texels per side (so
+// that the filter's taps near a face's edge read that face), `size` texels per side each.
 // ShadowTexelWidth: the width on the scene of one texel of a map of `size` texels per side,
 // at the sphere's centre (for a point light at its distance from the light, at least the
-// radius). frame.frag's filter (a tent over 3 x 3 texels) spreads a shadow's edge over 3 of
-// them: ShadowEdgeWidth; ShadowMapSizeForEdgeWidth is the size whose edge is `edge_width`
-// wide there (rounded up, at most INT_MAX).
+// radius; for a cube map along a face's axis at that distance). frame.frag's filter (a tent
+// over 3 x 3 texels) spreads a shadow's edge over 3 of them: ShadowEdgeWidth;
+// ShadowMapSizeForEdgeWidth is the size whose edge is `edge_width` wide there (rounded up, at
+// most INT_MAX).
+bool ShadowMapIsCube(const Box3d& bounds, const VirtualLight& light);
 double ShadowTexelWidth(const Box3d& bounds, const VirtualLight& light, int size);
 double ShadowEdgeWidth(const Box3d& bounds, const VirtualLight& light, int size);
 int ShadowMapSizeForEdgeWidth(const Box3d& bounds, const VirtualLight& light, double edge_width);
@@ -106,11 +112,15 @@ class ProjectorRenderer {
   // The world distance a shadow lookup moves a point along its normal for light `i` (0 for a
   // light without shadows). CPU shadow tests that should agree with the renderer use the same.
   double ShadowNormalOffset(size_t light) const;
-  // Light `i`'s shadow map: texels per side (0 without shadows) and the clip transform it
-  // was rendered with (GL conventions: depth compared in window space [0, 1], GL_LEQUAL,
-  // filtered as frame.frag's ShadowVisibility says). For CPU references of the filter.
+  // Light `i`'s shadow map: texels per side (0 without shadows), its faces (1, or 6 for a
+  // cube map: ShadowMapIsCube) and the clip transform each face was rendered with (GL
+  // conventions: depth compared in window space [0, 1], GL_LEQUAL, filtered as frame.frag's
+  // ShadowVisibility says). A point's face in a cube map is the one whose clip w (its
+  // distance from the light along the face's axis) is largest. For CPU references of the
+  // filter.
   int ShadowMapSize(size_t light) const;
-  Mat4d ShadowClipFromWorld(size_t light) const;
+  int ShadowMapFaces(size_t light) const;
+  Mat4d ShadowClipFromWorld(size_t light, int face = 0) const;
 
   // The bare textured render (albedo only), for the benchmark's baseline.
   ImageF RenderAlbedo(const PinholeCamera& camera, const Rigid3d& proj_from_world);

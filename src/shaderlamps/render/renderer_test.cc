@@ -89,6 +89,47 @@ std::unique_ptr<TestScene> SplitByMaterial(std::unique_ptr<TestScene> scene, con
   return scene;
 }
 
+// A floor (the wall of wall_occluder laid flat: 1 m x 0.7 m, its top at z = 0) with four vases
+// standing on it about the origin, seen from above and in front by a 160 x 120 projector.
+std::unique_ptr<TestScene> VasesOnAFloor() {
+  auto scene = std::make_unique<TestScene>();
+  scene->project = ReadProject(std::string(SL_SOURCE_DIR) + "/examples/wall_occluder_2proj.json");
+  const TriangleMesh wall_and_box = *MakeBuiltinObject("wall_occluder");
+  TriangleMesh floor = wall_and_box;
+  floor.triangles.clear();
+  floor.material_ids.clear();
+  for (size_t t = 0; t < wall_and_box.triangles.size(); ++t) {
+    if (wall_and_box.material_names[wall_and_box.material_ids[t]] != "plaster") continue;
+    floor.triangles.push_back(wall_and_box.triangles[t]);
+    floor.material_ids.push_back(wall_and_box.material_ids[t]);
+  }
+  // x stays; y, z -> z, -y (the wall's front, y = 0, becomes the top), then centred on y.
+  Mat3d lay_flat;
+  lay_flat << 1, 0, 0, 0, 0, 1, 0, -1, 0;
+  floor.Transform(Rigid3d(lay_flat, Vec3d(0, -0.35, 0)));
+  scene->meshes.push_back(std::move(floor));
+  for (const Vec2d& at : {Vec2d(-0.25, -0.15), Vec2d(0.25, -0.15), Vec2d(-0.25, 0.15), Vec2d(0.25, 0.15)}) {
+    TriangleMesh vase = *MakeBuiltinObject("vase");
+    vase.Transform(Rigid3d(Mat3d::Identity(), Vec3d(at.x(), at.y(), 0)));
+    scene->meshes.push_back(std::move(vase));
+  }
+  std::vector<std::vector<std::string>> groups;
+  for (const TriangleMesh& mesh : scene->meshes) {
+    scene->caster.AddMesh(mesh);
+    groups.push_back(mesh.material_names);
+    scene->reflectance.push_back(0.8);
+  }
+  scene->caster.Commit();
+  scene->appearance = ResolveAppearance(scene->project, groups, 64);
+  scene->camera.width = 160;
+  scene->camera.height = 120;
+  scene->camera.fx = scene->camera.fy = 130;
+  scene->camera.cx = 80;
+  scene->camera.cy = 60;
+  scene->proj_from_world = LookAt(Vec3d(0, -0.9, 1.3), Vec3d::Zero(), Vec3d::UnitZ());
+  return scene;
+}
+
 // Frame options for the project's first viewer (the shading view) and first projector's
 // response.
 FrameOptions ViewerFrameOptions(const TestScene& scene) {
@@ -130,13 +171,21 @@ TEST(ProjectorRenderer, CoveragePassAgreesWithTheCpuRayCaster) {
 // ray through the texel centre meets (Embree, where GL rasterises), compared GL_LEQUAL with
 // the point's depth, moved along its normal by the renderer's offset; 2 x 2 taps half a
 // texel apart, each the bilinear blend of its four texels' comparisons (clamped to the
-// edge). The depth map's polygon offset is not modelled: the normal offset dominates.
+// edge). A cube map's face is the one with the largest clip w, its taps read that face. The
+// depth map's polygon offset is not modelled: the normal offset dominates.
 double ReferenceShadowVisibility(const TestScene& scene, const ProjectorRenderer& renderer, size_t light,
                                  const Vec3d& point, const Vec3d& normal) {
   const int size = renderer.ShadowMapSize(light);
-  const Mat4d clip_from_world = renderer.ShadowClipFromWorld(light);
+  const Vec3d moved = point + renderer.ShadowNormalOffset(light) * normal;
+  Mat4d clip_from_world = renderer.ShadowClipFromWorld(light, 0);
+  for (int face = 1; face < renderer.ShadowMapFaces(light); ++face) {
+    const Mat4d face_clip_from_world = renderer.ShadowClipFromWorld(light, face);
+    if ((face_clip_from_world * moved.homogeneous()).w() > (clip_from_world * moved.homogeneous()).w()) {
+      clip_from_world = face_clip_from_world;
+    }
+  }
   const Mat4d world_from_clip = clip_from_world.inverse();
-  const Vec4d clip = clip_from_world * (point + renderer.ShadowNormalOffset(light) * normal).homogeneous();
+  const Vec4d clip = clip_from_world * moved.homogeneous();
   const Vec3d coord = (clip.head<3>() / clip.w()) * 0.5 + Vec3d::Constant(0.5);
   if ((coord.array() < 0.0).any() || (coord.array() > 1.0).any()) return 1.0;
   auto texel_depth = [&](int tx, int ty) {
@@ -196,12 +245,25 @@ TEST(ProjectorRenderer, FramePassEqualsTheCpuReferenceAtTheCoveragePoints) {
   // 0.8; checker with it, 0.45): each pixel finds its object's reflectance and material, also
   // where the checker's material comes after 3001 others (slot 3002, which a half float
   // would round).
+  // The vases on a floor have a point light among them, whose shadows come from a cube map.
   for (const std::string example : {"vase_2proj.json", "palace_3proj.json", "wall_occluder_2proj.json split",
-                                     "wall_occluder_2proj.json split after 3001"}) {
+                                     "wall_occluder_2proj.json split after 3001", "vases on a floor"}) {
     const bool split = example.find(" split") != std::string::npos;
     const int unused_groups = example.find(" after 3001") != std::string::npos ? 3001 : 0;
-    const auto scene = split ? SplitByMaterial(LoadScene(example.substr(0, example.find(' '))), {0.8, 0.45}, unused_groups)
-                             : LoadScene(example);
+    std::unique_ptr<TestScene> scene;
+    if (example == "vases on a floor") {
+      scene = VasesOnAFloor();
+      VirtualLight light;
+      light.type = VirtualLight::Type::kPoint;
+      light.position = Vec3d(0.05, -0.03, 0.1);
+      light.intensity = Vec3d(0.05, 0.045, 0.04);
+      light.shadows = true;
+      scene->appearance.lights = {light};
+      scene->appearance.ambient = Vec3d::Constant(0.02);
+    } else {
+      scene = split ? SplitByMaterial(LoadScene(example.substr(0, example.find(' '))), {0.8, 0.45}, unused_groups)
+                    : LoadScene(example);
+    }
     ProjectorRenderer renderer(scene->meshes, scene->reflectance, scene->appearance);
     const Coverage coverage = renderer.RenderCoverage(scene->camera, scene->proj_from_world, 60.0);
     if (split) {
@@ -517,10 +579,17 @@ TEST(ProjectorRenderer, SetLightsDrawsTheFramesOfARendererMadeWithThoseLights) {
   const std::vector<VirtualLight> more = TwoMoreLights();
   VirtualLight dimmed = moved;
   dimmed.intensity = moved.intensity.cwiseProduct(Vec3d(0.5, 0.3, 0.4));
+  Box3d bounds;
+  for (const TriangleMesh& mesh : scene->meshes) bounds.extend(mesh.Bounds());
+  VirtualLight among = original;  // beside the vase's neck: a cube map
+  among.position = bounds.center() + Vec3d(0.1, -0.1, 0.12);
+  among.intensity = 0.05 * original.intensity;
+  ASSERT_TRUE(ShadowMapIsCube(bounds, among));
   const std::vector<std::pair<const char*, std::vector<VirtualLight>>> changes = {
       {"three lights", {moved, more[0], more[1]}},
       {"three lights, dimmed and coloured", {dimmed, more[0], more[1]}},
       {"the light moved", {moved}},
+      {"the light moved among the objects", {among}},
       {"no lights", {}},
       {"the project's light", {original}}};
 
@@ -552,7 +621,10 @@ TEST(ProjectorRenderer, SetLightsDrawsTheFramesOfARendererMadeWithThoseLights) {
     }
     for (size_t l = 0; l < lights.size(); ++l) {
       EXPECT_EQ(renderer.ShadowMapSize(l), fresh.ShadowMapSize(l)) << what;
-      EXPECT_TRUE(renderer.ShadowClipFromWorld(l).isApprox(fresh.ShadowClipFromWorld(l))) << what;
+      ASSERT_EQ(renderer.ShadowMapFaces(l), fresh.ShadowMapFaces(l)) << what;
+      for (int face = 0; face < renderer.ShadowMapFaces(l); ++face) {
+        EXPECT_TRUE(renderer.ShadowClipFromWorld(l, face).isApprox(fresh.ShadowClipFromWorld(l, face))) << what;
+      }
     }
   }
   // Back to the project's light: the first frame again.
@@ -614,6 +686,75 @@ TEST(ProjectorRenderer, ShadowTexelWidthIsATexelOfTheMapAtTheSceneCentre) {
   }
 }
 
+// A cube map's faces: every direction from the light lands on the face with the largest clip
+// w inside the face's 90 degrees (the guard band of 2 texels per side left over), in front of
+// the near plane and short of the far one for the scene's corners; a texel along each face's
+// axis at the bounding radius is ShadowTexelWidth.
+TEST(ProjectorRenderer, CubeShadowMapFacesCoverEveryDirectionWithAGuardBand) {
+  Context();
+  const auto scene = VasesOnAFloor();
+  Box3d bounds;
+  for (const TriangleMesh& mesh : scene->meshes) bounds.extend(mesh.Bounds());
+  const double radius = 0.5 * bounds.sizes().norm();
+  ResolvedAppearance appearance = scene->appearance;
+  VirtualLight light;
+  light.type = VirtualLight::Type::kPoint;
+  light.position = Vec3d(0.05, -0.03, 0.1);
+  light.shadows = true;
+  appearance.lights = {light};
+  ASSERT_TRUE(ShadowMapIsCube(bounds, light));
+  RendererOptions options;
+  options.shadow_map_size = 256;
+  const ProjectorRenderer renderer(scene->meshes, scene->reflectance, appearance, options);
+  ASSERT_EQ(renderer.ShadowMapFaces(0), 6);
+  const double inner = (256.0 - 4) / 256;  // the faces' 90 degrees in NDC
+  std::vector<Vec3d> directions;
+  for (int i = 0; i < 2000; ++i) {
+    // A spiral over the sphere, and the face diagonals and axes.
+    const double z = 1 - 2 * (i + 0.5) / 2000, phi = i * 2.399963229728653;
+    directions.push_back(Vec3d(std::sqrt(1 - z * z) * std::cos(phi), std::sqrt(1 - z * z) * std::sin(phi), z));
+  }
+  for (int c = 0; c < 8; ++c) directions.push_back(Vec3d(c & 1 ? 1 : -1, c & 2 ? 1 : -1, c & 4 ? 1 : -1).normalized());
+  for (int a = 0; a < 6; ++a) directions.push_back((a % 2 ? -1.0 : 1.0) * Vec3d::Unit(a / 2));
+  std::vector<int> per_face(6, 0);
+  for (const Vec3d& direction : directions) {
+    int best = 0;
+    double best_w = -1;
+    for (int face = 0; face < 6; ++face) {
+      const double w = (renderer.ShadowClipFromWorld(0, face) * (light.position + direction).homogeneous()).w();
+      if (w > best_w) best = face, best_w = w;
+    }
+    ++per_face[best];
+    const Vec4d clip = renderer.ShadowClipFromWorld(0, best) * (light.position + 0.5 * radius * direction).homogeneous();
+    EXPECT_LE((clip.head<2>() / clip.w()).cwiseAbs().maxCoeff(), inner + 1e-9) << direction.transpose();
+    EXPECT_NEAR(best_w, direction.cwiseAbs().maxCoeff(), 1e-12);  // clip w: the distance along the face's axis
+  }
+  for (int face = 0; face < 6; ++face) EXPECT_GT(per_face[face], 250) << face;
+  for (int c = 0; c < 8; ++c) {
+    const Vec3d corner = bounds.corner(static_cast<Box3d::CornerType>(c));
+    for (int face = 0; face < 6; ++face) {
+      const Vec4d clip = renderer.ShadowClipFromWorld(0, face) * corner.homogeneous();
+      if (clip.w() < (corner - light.position).cwiseAbs().maxCoeff() - 1e-12) continue;  // not its face
+      EXPECT_LT(std::abs(clip.z() / clip.w()), 1.0) << c;
+    }
+  }
+  for (int face = 0; face < 6; ++face) {
+    const Vec3d axis = (face % 2 ? -1.0 : 1.0) * Vec3d::Unit(face / 2);
+    const Vec3d at = light.position + radius * axis, across = axis.cross(Vec3d(0.3, 0.4, 0.5)).normalized();
+    const auto ndc = [&](const Vec3d& p) {
+      const Vec4d clip = renderer.ShadowClipFromWorld(0, face) * p.homogeneous();
+      return Vec2d(clip.head<2>() / clip.w());
+    };
+    const double step = 1e-4 * radius;
+    const double texel = step * (2.0 / 256) / (ndc(at + step * across) - ndc(at)).norm();
+    EXPECT_NEAR(ShadowTexelWidth(bounds, light, 256) / texel, 1.0, 1e-3) << face;
+  }
+  EXPECT_NEAR(renderer.ShadowNormalOffset(0), ShadowEdgeWidth(bounds, light, 256), 1e-12);
+  for (const int size : {256, 2013, 8}) {
+    EXPECT_EQ(ShadowMapSizeForEdgeWidth(bounds, light, ShadowEdgeWidth(bounds, light, size)), size) << size;
+  }
+}
+
 // A directional light's map frames the scene's bounds tightly: every corner of the bounds
 // lands inside the map and the farthest on its edge; its depth range holds them too.
 TEST(ProjectorRenderer, DirectionalShadowMapFramesTheBounds) {
@@ -634,6 +775,79 @@ TEST(ProjectorRenderer, DirectionalShadowMapFramesTheBounds) {
     farthest = std::max(farthest, ndc.head<2>().cwiseAbs().maxCoeff());
   }
   EXPECT_NEAR(farthest, 1.0, 1e-9);
+}
+
+// A point light among the objects, where no single view from the light frames the scene:
+// the frame's shadows against shadow rays (Embree, an independent path) from the coverage
+// points to the light. Low among the vases on the floor (their shadows fall all round it), at
+// the scene's centre, and in the wall scene in the gap between the wall and the box and low
+// in front of the box. The renderer's visibility is the frame with shadows over the frame
+// without (no ambient light, no specular reflection: the ratio is LightFactor's visibility).
+TEST(ProjectorRenderer, PointLightAmongTheObjectsShadowsAsShadowRaysSay) {
+  Context();
+  struct Case {
+    std::unique_ptr<TestScene> scene;
+    Vec3d light_position;
+    size_t min_in_shadow;
+  };
+  std::vector<Case> cases;
+  cases.push_back({VasesOnAFloor(), Vec3d(0.05, -0.03, 0.1), 500});
+  cases.push_back({VasesOnAFloor(), Vec3d(0, 0, 0.16), 500});  // the bounds' centre
+  cases.push_back({LoadScene("wall_occluder_2proj.json"), Vec3d(0.0, -0.185, 0.35), 0});  // the bounds' centre
+  cases.push_back({LoadScene("wall_occluder_2proj.json"), Vec3d(0.0, -0.1, 0.5), 0});
+  cases.push_back({LoadScene("wall_occluder_2proj.json"), Vec3d(0.25, -0.6, 0.15), 1000});
+  for (const Case& c : cases) {
+    const TestScene& scene = *c.scene;
+    Box3d bounds;
+    for (const TriangleMesh& mesh : scene.meshes) bounds.extend(mesh.Bounds());
+    ResolvedAppearance appearance = scene.appearance;
+    appearance.ambient = Vec3d::Zero();
+    for (auto& object : appearance.materials) {
+      for (ResolvedMaterial& material : object) material.material.specular = Vec3d::Zero();
+    }
+    VirtualLight light;
+    light.type = VirtualLight::Type::kPoint;
+    light.position = c.light_position;
+    light.intensity = Vec3d::Ones();
+    light.shadows = true;
+    appearance.lights = {light};
+    ASSERT_TRUE(ShadowMapIsCube(bounds, light)) << light.position.transpose();
+    RendererOptions renderer_options;
+    renderer_options.shadow_map_size = 1024;
+    ProjectorRenderer renderer(scene.meshes, scene.reflectance, appearance, renderer_options);
+    EXPECT_EQ(renderer.ShadowMapFaces(0), 6);
+    const FrameOptions options = ViewerFrameOptions(scene);
+    const Coverage coverage = renderer.RenderCoverage(scene.camera, scene.proj_from_world, 60.0);
+    const ImageF shadowed = renderer.RenderLinearFrame(scene.camera, scene.proj_from_world, options);
+    light.shadows = false;
+    renderer.SetLights({light});
+    const ImageF unshadowed = renderer.RenderLinearFrame(scene.camera, scene.proj_from_world, options);
+    size_t counted = 0, agree = 0, in_shadow = 0;
+    for (int y = 0; y < scene.camera.height; ++y) {
+      for (int x = 0; x < scene.camera.width; ++x) {
+        const size_t i = coverage.Index(x, y);
+        if (!coverage.lit[i] || unshadowed.at(x, y, 0) <= 0.0f) continue;
+        const Vec3d point = coverage.point_in_world[i].cast<double>();
+        const Vec3d normal = coverage.normal_in_world[i].cast<double>();
+        if (normal.dot((light.position - point).normalized()) < 0.05) continue;  // grazing light
+        Ray ray;
+        ray.origin = (point + 1e-5 * normal).cast<float>();
+        ray.direction = (light.position - point).cast<float>();
+        ray.t_far = 1.0f - 1e-5f;
+        const double by_ray = scene.caster.Occluded(ray) ? 0.0 : 1.0;
+        const double rendered = shadowed.at(x, y, 0) / unshadowed.at(x, y, 0);
+        ++counted;
+        in_shadow += by_ray == 0.0;
+        agree += std::abs(rendered - by_ray) < 0.5;
+      }
+    }
+    const double share = double(agree) / counted;
+    std::printf("light at (%.3f, %.3f, %.3f): %.2f%% of %zu lit pixels agree with the shadow rays (%zu in shadow)\n",
+                light.position.x(), light.position.y(), light.position.z(), 100 * share, counted, in_shadow);
+    EXPECT_GT(counted, 1000u);
+    EXPECT_GE(in_shadow, c.min_in_shadow);
+    EXPECT_GE(share, 0.99) << light.position.transpose();
+  }
 }
 
 TEST(ProjectorRenderer, ShadowMapLargerThanGlTexturesIsACheckError) {

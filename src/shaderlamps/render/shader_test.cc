@@ -17,9 +17,10 @@ namespace {
 
 // The programs the renderer and the window compile (program_variants.h), with every frame
 // pass variant for no light, one shadowed point light, two lights of both kinds with and
-// without shadows, and four.
+// without shadows, four, and three with a cube map, a directional light's map and a point
+// light's cone.
 std::vector<ProgramVariant> Programs() {
-  return EveryProgramVariant({{0, 0, 0}, {1, 1, 1}, {2, 1, 2}, {4, 5, 11}});
+  return EveryProgramVariant({{0, 0, 0, 0}, {1, 1, 1, 0}, {2, 1, 2, 0}, {4, 5, 11, 0}, {3, 5, 7, 1}});
 }
 
 // A stage's source strings as one text.

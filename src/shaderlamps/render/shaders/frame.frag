@@ -21,7 +21,9 @@
 // interpolated, to float rounding).
 //
 // One program per variant, the renderer defining (0 or 1 unless said):
-//   NUM_LIGHTS (0..4), LIGHT_POINT_BITS, LIGHT_SHADOW_BITS  the renderer's lights, bit i for light i
+//   NUM_LIGHTS (0..4), LIGHT_POINT_BITS, LIGHT_SHADOW_BITS, LIGHT_CUBE_BITS
+//                                                           the renderer's lights, bit i for light i
+//                                                           (cube: its shadows from a cube map)
 //   HAS_SPECULAR                                            some material has specular reflection
 //   HAS_WEIGHTS, ENCODE_OUTPUT                              the frame's
 //   PART_MODE  0: shade everything; 1: shade everything and also write D and S (outputs 1, 2);
@@ -45,8 +47,11 @@ uniform vec3 light_intensity[kMaxLights];
 uniform vec3 lobe_intensity[kMaxLights];  // light_intensity / gain
 uniform mat4 light_clip_from_world[kMaxLights];
 uniform sampler2DShadow light_shadow_map[kMaxLights];
+uniform sampler2DArrayShadow light_cube_shadow_map[kMaxLights];  // a cube map's six faces as layers
+uniform float cube_face_tan[kMaxLights];   // a cube map face's tan(half field of view)
+uniform vec2 cube_face_depth[kMaxLights];  // its window depth: x + y / (distance along the face's axis)
 uniform float shadow_texel[kMaxLights];
-uniform float shadow_normal_offset[kMaxLights];  // world units, about 1.5 shadow texels
+uniform float shadow_normal_offset[kMaxLights];  // world units (ProjectorRenderer::ShadowNormalOffset)
 
 uniform vec3 projector_centre;
 uniform float cos_theta_max;
@@ -73,6 +78,7 @@ float shininess;
 
 bool LightIsPoint(int i) { return ((LIGHT_POINT_BITS >> i) & 1) != 0; }
 bool LightHasShadow(int i) { return ((LIGHT_SHADOW_BITS >> i) & 1) != 0; }
+bool LightHasCubeShadow(int i) { return ((LIGHT_CUBE_BITS >> i) & 1) != 0; }
 
 // The unit direction from the fragment to light i.
 vec3 DirectionToLight(int i) {
@@ -87,17 +93,49 @@ float IrradianceScale(int i) {
   return 1.0 / max(dot(to_light, to_light), 1e-12);
 }
 
+// Light i's cube map at world point p: the face the direction d from the light falls in
+// (the one whose axis a has the largest |d_a|), the point's coordinates on it, the face as the
+// layer and the point's window depth, as renderer.cc's CubeFaceViewFromWorld and the face's
+// projection map them (eye x, y = -sign d_{a+1}, d_{a+2}; clip w = |d_a|).
+vec4 CubeShadowCoord(int i, vec3 p) {
+  vec3 d = p - light_position[i];
+  vec3 a = abs(d);
+  vec3 q;  // eye x, eye y, |d_a|
+  float face;
+  if (a.x >= a.y && a.x >= a.z) {
+    q = vec3(d.x >= 0.0 ? -d.y : d.y, d.z, a.x);
+    face = d.x >= 0.0 ? 0.0 : 1.0;
+  } else if (a.y >= a.z) {
+    q = vec3(d.y >= 0.0 ? -d.z : d.z, d.x, a.y);
+    face = d.y >= 0.0 ? 2.0 : 3.0;
+  } else {
+    q = vec3(d.z >= 0.0 ? -d.x : d.x, d.y, a.z);
+    face = d.z >= 0.0 ? 4.0 : 5.0;
+  }
+  return vec4(0.5 + 0.5 * q.xy / (cube_face_tan[i] * q.z), face, cube_face_depth[i].x + cube_face_depth[i].y / q.z);
+}
+
 // Percentage-closer filtering: 2 x 2 hardware-bilinear comparison taps half a texel apart,
 // a tent filter over 3 x 3 texels (soft, filtered shadow edges at a quarter of the lookups
 // of a 3 x 3 tap kernel). Normal-offset lookup: the point is moved along the normal by a
-// few texels so that a sloped surface does not shadow itself between the taps (acne).
+// few texels so that a sloped surface does not shadow itself between the taps (acne). A
+// cube map's taps stay on the point's face: its guard band holds what they reach past the
+// face's 90 degrees.
 float ShadowVisibility(int i, vec3 point, vec3 normal) {
   if (!LightHasShadow(i)) return 1.0;
-  vec4 clip = light_clip_from_world[i] * vec4(point + shadow_normal_offset[i] * normal, 1.0);
+  vec3 moved = point + shadow_normal_offset[i] * normal;
+  float h = 0.5 * shadow_texel[i];
+  if (LightHasCubeShadow(i)) {
+    vec4 c = CubeShadowCoord(i, moved);
+    return 0.25 * (texture(light_cube_shadow_map[i], vec4(c.xy + vec2(-h, -h), c.zw)) +
+                   texture(light_cube_shadow_map[i], vec4(c.xy + vec2(h, -h), c.zw)) +
+                   texture(light_cube_shadow_map[i], vec4(c.xy + vec2(-h, h), c.zw)) +
+                   texture(light_cube_shadow_map[i], vec4(c.xy + vec2(h, h), c.zw)));
+  }
+  vec4 clip = light_clip_from_world[i] * vec4(moved, 1.0);
   vec3 ndc = clip.xyz / clip.w;
   vec3 coord = ndc * 0.5 + 0.5;
   if (any(lessThan(coord, vec3(0.0))) || any(greaterThan(coord, vec3(1.0)))) return 1.0;
-  float h = 0.5 * shadow_texel[i];
   return 0.25 * (texture(light_shadow_map[i], vec3(coord.xy + vec2(-h, -h), coord.z)) +
                  texture(light_shadow_map[i], vec3(coord.xy + vec2(h, -h), coord.z)) +
                  texture(light_shadow_map[i], vec3(coord.xy + vec2(-h, h), coord.z)) +
