@@ -45,6 +45,8 @@ enum class Variant {
   kWithoutLights,         // from scratch, no lights
   kKeptPartAutomaticMap,    // kept part, the shadow map the render job sizes for the projector
   kFromScratchAutomaticMap,  // from scratch, the same map
+  kLampMap2048,          // from scratch, the light a lamp among the objects (a cube map of 2048² faces)
+  kKeptPartLampMap2048,  // the same lamp, the kept part
   kCount,
 };
 
@@ -52,7 +54,19 @@ struct VariantOptions {
   bool kept_part = false;
   int shadow_map_size = RendererOptions().shadow_map_size;  // 0: AutomaticShadowMapSize for the rig's projector
   bool shadows = true, lights = true;
+  bool lamp = false;  // the palace's light replaced by Lamp()
 };
+
+// A point light among the palace's objects: on the plinth between the hall and the +x edge,
+// 6 cm above it, as bright there as the directional light it replaces (a cube shadow map).
+VirtualLight Lamp() {
+  VirtualLight lamp;
+  lamp.type = VirtualLight::Type::kPoint;
+  lamp.position = Vec3d(0.24, -0.1, 0.1);
+  lamp.intensity = 0.04 * Vec3d(1.0, 0.92, 0.8);
+  lamp.shadows = true;
+  return lamp;
+}
 
 VariantOptions OptionsOf(Variant variant) {
   switch (variant) {
@@ -66,6 +80,8 @@ VariantOptions OptionsOf(Variant variant) {
     case Variant::kWithoutLights: return {.lights = false};
     case Variant::kKeptPartAutomaticMap: return {.kept_part = true, .shadow_map_size = 0};
     case Variant::kFromScratchAutomaticMap: return {.shadow_map_size = 0};
+    case Variant::kLampMap2048: return {.shadow_map_size = 2048, .lamp = true};
+    case Variant::kKeptPartLampMap2048: return {.kept_part = true, .shadow_map_size = 2048, .lamp = true};
     case Variant::kCount: break;
   }
   return {};
@@ -91,6 +107,7 @@ struct PalaceRig {
     RendererOptions options;
     if (!variant_options.kept_part) options.cached_views = 0;
     options.shadow_map_size = variant_options.shadow_map_size > 0 ? variant_options.shadow_map_size : automatic_map_size;
+    if (variant_options.lamp) variant_appearance.lights = {Lamp()};
     for (VirtualLight& light : variant_appearance.lights) light.shadows = variant_options.shadows;
     if (!variant_options.lights) variant_appearance.lights.clear();
     renderer = std::make_unique<ProjectorRenderer>(meshes, std::vector<double>{0.8}, variant_appearance, options);
@@ -103,7 +120,8 @@ struct PalaceRig {
     Box3d bounds;
     for (const TriangleMesh& mesh : meshes) bounds.extend(mesh.Bounds());
     const int size = OptionsOf(variant).shadow_map_size;
-    return ShadowEdgeWidth(bounds, appearance.lights.at(0), size > 0 ? size : automatic_map_size) / pixel_on_scene;
+    const VirtualLight light = OptionsOf(variant).lamp ? Lamp() : appearance.lights.at(0);
+    return ShadowEdgeWidth(bounds, light, size > 0 ? size : automatic_map_size) / pixel_on_scene;
   }
 };
 
@@ -216,12 +234,13 @@ BENCHMARK_CAPTURE(BM_PalaceFromScratch, without_lights, Variant::kWithoutLights)
 // again, the kept part shaded anew) or dim (SetLights: the kept part shaded anew).
 enum class Change { kViewer, kWeights, kLight, kLightIntensity };
 
-// The palace's light (directional) turned by 0.01 rad per frame about the vertical, back
-// where it started every 50 frames.
-std::vector<VirtualLight> TurnedLights(const PalaceRig& rig, int64_t frame) {
-  std::vector<VirtualLight> lights = rig.appearance.lights;
+// `lights` turned by 0.01 rad per frame about the palace's vertical axis (a directional
+// light's direction, a point light's position), back where they started every 50 frames.
+std::vector<VirtualLight> TurnedLights(std::vector<VirtualLight> lights, int64_t frame) {
+  const Eigen::AngleAxisd turn(0.01 * static_cast<double>(frame % 50), Vec3d::UnitZ());
   for (VirtualLight& light : lights) {
-    light.direction = Eigen::AngleAxisd(0.01 * static_cast<double>(frame % 50), Vec3d::UnitZ()) * light.direction;
+    light.direction = turn * light.direction;
+    light.position = turn * light.position;
   }
   return lights;
 }
@@ -237,6 +256,7 @@ void BM_PalaceRatioToBare(benchmark::State& state, Variant variant, Change chang
   PalaceRig& rig = Rig(static_cast<int>(state.range(0)));
   ProjectorRenderer& full = rig.Renderer(variant);
   ProjectorRenderer& bare = rig.Renderer(Variant::kKeptPart);  // as BM_PalaceBareTexturedRender's
+  const std::vector<VirtualLight> lights = OptionsOf(variant).lamp ? std::vector<VirtualLight>{Lamp()} : rig.appearance.lights;
   FrameOptions options = FrameOptionsFor(rig);
   ImageF weights = rig.weights;
   options.weights = &weights;
@@ -254,7 +274,7 @@ void BM_PalaceRatioToBare(benchmark::State& state, Variant variant, Change chang
     const Clock::time_point middle = Clock::now();
     options.viewer_position = MovingViewer(rig, ++frame);
     if (change == Change::kWeights) weights.at(0, 0) = static_cast<float>(frame % 2);
-    if (change == Change::kLight) full.SetLights(TurnedLights(rig, frame));
+    if (change == Change::kLight) full.SetLights(TurnedLights(lights, frame));
     if (change == Change::kLightIntensity) full.SetLights(DimmedLights(rig, frame));
     full.RenderEncodedFrame(rig.camera, rig.pose, options, 2.0, &drive);
     benchmark::DoNotOptimize(drive.data());
@@ -267,7 +287,7 @@ void BM_PalaceRatioToBare(benchmark::State& state, Variant variant, Change chang
   state.counters["bare_ms"] = 1e3 * bare_s / static_cast<double>(std::max<int64_t>(frame, 1));
   state.counters["ratio"] = bare_s > 0 ? full_s / bare_s : 0.0;
   if (change == Change::kLight || change == Change::kLightIntensity) {
-    full.SetLights(rig.appearance.lights);  // as the other benchmarks expect
+    full.SetLights(lights);  // as the other benchmarks expect
   }
   if (OptionsOf(variant).shadows && OptionsOf(variant).lights) state.counters["edge_px"] = rig.ShadowEdgePixels(variant);
   if (OptionsOf(variant).shadow_map_size == 0) state.counters["map_size"] = rig.automatic_map_size;
@@ -298,6 +318,12 @@ BENCHMARK_CAPTURE(BM_PalaceRatioToBare, from_scratch_automatic_map, Variant::kFr
 BENCHMARK_CAPTURE(BM_PalaceRatioToBare, from_scratch_map_2048, Variant::kShadowMap2048, Change::kViewer)
     ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime()->ComputeStatistics("min", Min);
 BENCHMARK_CAPTURE(BM_PalaceRatioToBare, from_scratch_map_1024, Variant::kShadowMap1024, Change::kViewer)
+    ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime()->ComputeStatistics("min", Min);
+// A lamp among the objects: its cube map's six faces drawn where it moves, one face read per
+// pixel (beside from_scratch_map_2048 and kept_part_moving_light_map_2048).
+BENCHMARK_CAPTURE(BM_PalaceRatioToBare, from_scratch_lamp_map_2048, Variant::kLampMap2048, Change::kViewer)
+    ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime()->ComputeStatistics("min", Min);
+BENCHMARK_CAPTURE(BM_PalaceRatioToBare, kept_part_moving_lamp_map_2048, Variant::kKeptPartLampMap2048, Change::kLight)
     ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime()->ComputeStatistics("min", Min);
 
 // Weights that change every frame (a re-blend): the part is shaded anew from the view's kept
