@@ -422,6 +422,14 @@ constexpr double kShadowEdgeTexels = 3.0;  // frame.frag's ShadowVisibility: a t
 // A point light's cone about the scene's bounding sphere at most this wide each side of its
 // axis; a light nearer the sphere's centre has a cube map (ShadowMapIsCube).
 constexpr double kMaxConeHalfAngle = 60.0 * M_PI / 180.0;
+// A directional light's or a cone's depth is 16-bit, half the memory and cache traffic of a
+// float (a frame shaded from scratch reads the map at every pixel): at any size up to 8192
+// its steps are under 0.1 of the normal offset on the examples' scenes and 0.3 at the far
+// side of the widest cone (its near plane 0.15 bounding radii from the light), measured by
+// ShadowDepthStepsAreFarBelowTheNormalOffset. A cube map's faces reach from 1e-3 of the far
+// distance, which needs float depth (0.14 there).
+constexpr GLenum kOneViewShadowDepthFormat = GL_DEPTH_COMPONENT16;
+constexpr GLenum kCubeShadowDepthFormat = GL_DEPTH_COMPONENT32F;
 
 // The cone a point light's shadow map frames around the scene's bounding sphere, for a light
 // without a cube map (ShadowMapIsCube: at least r / sin(kMaxConeHalfAngle) from the centre):
@@ -678,9 +686,9 @@ void ProjectorRenderer::SetLights(const std::vector<VirtualLight>& lights) {
     if (!made) {
       const GLuint texture = map.cube() ? map.cube_depth.id() : map.depth.id();
       if (map.cube()) {
-        glTextureStorage3D(texture, 1, GL_DEPTH_COMPONENT32F, size, size, 6);
+        glTextureStorage3D(texture, 1, kCubeShadowDepthFormat, size, size, 6);
       } else {
-        glTextureStorage2D(texture, 1, GL_DEPTH_COMPONENT32F, size, size);
+        glTextureStorage2D(texture, 1, kOneViewShadowDepthFormat, size, size);
       }
       glTextureParameteri(texture, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
       glTextureParameteri(texture, GL_TEXTURE_MAG_FILTER, GL_LINEAR);

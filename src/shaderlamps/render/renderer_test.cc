@@ -755,6 +755,81 @@ TEST(ProjectorRenderer, CubeShadowMapFacesCoverEveryDirectionWithAGuardBand) {
   }
 }
 
+// The shadow maps' depth steps (16-bit for one view, float for a cube map: renderer.cc's
+// formats) against the normal offset (3 texels, ShadowEdgeWidth) of the finest map (8192²,
+// the smallest offset), where a step is widest: the far side of the depth range along the
+// light's view through the scene's centre (for a cube map, the farthest corner of the
+// bounds). Rounding to a step then moves a depth by at most a quarter of the offset: the
+// offset, not the format, decides acne.
+TEST(ProjectorRenderer, ShadowDepthStepsAreFarBelowTheNormalOffset) {
+  Context();
+  struct Case {
+    std::unique_ptr<TestScene> scene;
+    std::string what;
+    double radii_from_centre;  // > 0: the light moved to this many bounding radii from the centre
+  };
+  std::vector<Case> cases;
+  cases.push_back({LoadScene("palace_3proj.json"), "palace, directional", 0});
+  cases.push_back({LoadScene("vase_2proj.json"), "vase, point", 0});
+  cases.push_back({LoadScene("wall_occluder_2proj.json"), "wall, point", 0});
+  cases.push_back({LoadScene("wall_occluder_2proj.json"), "wall, the widest cone", 1.001 / std::sin(M_PI / 3)});
+  cases.push_back({VasesOnAFloor(), "vases on a floor, a cube map", 0});
+  for (const Case& c : cases) {
+    Box3d bounds;
+    for (const TriangleMesh& mesh : c.scene->meshes) bounds.extend(mesh.Bounds());
+    const Vec3d centre = bounds.center();
+    const double radius = 0.5 * bounds.sizes().norm();
+    ResolvedAppearance appearance = c.scene->appearance;
+    if (appearance.lights.empty()) appearance.lights.emplace_back();
+    VirtualLight& light = appearance.lights[0];
+    if (c.what.find("cube") != std::string::npos) {
+      light.type = VirtualLight::Type::kPoint;
+      light.position = Vec3d(0.05, -0.03, 0.1);
+    }
+    if (c.radii_from_centre > 0) light.position = centre + c.radii_from_centre * radius * (light.position - centre).normalized();
+    light.shadows = true;
+    RendererOptions options;  // the depth range does not depend on the size: a small map
+    options.shadow_map_size = 256;
+    const ProjectorRenderer renderer(c.scene->meshes, c.scene->reflectance, appearance, options);
+    const bool cube = renderer.ShadowMapFaces(0) == 6;
+    ASSERT_EQ(cube, c.what.find("cube") != std::string::npos) << c.what;
+    Vec3d far_point, towards_light;
+    if (light.type == VirtualLight::Type::kDirectional) {
+      towards_light = -light.direction.normalized();
+      far_point = centre - radius * towards_light;
+    } else if (!cube) {
+      towards_light = (light.position - centre).normalized();
+      far_point = centre - radius * towards_light;
+    } else {
+      far_point = centre;
+      for (int k = 0; k < 8; ++k) {
+        const Vec3d corner = bounds.corner(static_cast<Box3d::CornerType>(k));
+        if ((corner - light.position).norm() > (far_point - light.position).norm()) far_point = corner;
+      }
+      towards_light = (light.position - far_point).normalized();
+    }
+    int face = 0;
+    for (int f = 1; f < renderer.ShadowMapFaces(0); ++f) {
+      if ((renderer.ShadowClipFromWorld(0, f) * far_point.homogeneous()).w() >
+          (renderer.ShadowClipFromWorld(0, face) * far_point.homogeneous()).w()) {
+        face = f;
+      }
+    }
+    const auto window_depth = [&](const Vec3d& p) {
+      const Vec4d clip = renderer.ShadowClipFromWorld(0, face) * p.homogeneous();
+      return 0.5 * clip.z() / clip.w() + 0.5;
+    };
+    const double step = 1e-4 * radius;
+    const double depth_per_metre = (window_depth(far_point) - window_depth(far_point + step * towards_light)) / step;
+    const double quantum = cube ? std::ldexp(1.0, -23) : 1.0 / 65535;
+    EXPECT_NEAR(renderer.ShadowNormalOffset(0), ShadowEdgeWidth(bounds, light, 256), 1e-12) << c.what;
+    const double ratio = quantum / depth_per_metre / ShadowEdgeWidth(bounds, light, 8192);  // the offset at 8192²
+    std::printf("%s: a depth step at the far side is %.4f of the normal offset\n", c.what.c_str(), ratio);
+    EXPECT_GT(depth_per_metre, 0.0) << c.what;
+    EXPECT_LT(ratio, 0.5) << c.what;
+  }
+}
+
 // A directional light's map frames the scene's bounds tightly: every corner of the bounds
 // lands inside the map and the farthest on its edge; its depth range holds them too.
 TEST(ProjectorRenderer, DirectionalShadowMapFramesTheBounds) {
