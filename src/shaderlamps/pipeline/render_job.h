@@ -54,8 +54,8 @@ class ProjectorRenderer;
 struct PhysicalScene;
 struct RendererOptions;
 
-// The shadow map size for render.shadow_map_size "auto": each shadowed light's filtered edge
-// (render/renderer.h ShadowEdgeWidth, at the scene's centre; a cube map's at the bounding
+// The shadow map size for render.shadow_map_size "auto": each shadowed light's narrowest
+// filtered edge (render/renderer.h ShadowEdgeWidth, at the scene's centre; a cube map's at the bounding
 // radius from the light) one projector pixel wide where the finest projector meets the
 // scene, a pixel's size there taken as the median depth over rays through a 32 x 24 grid of
 // its pixels (Embree) divided by its focal length; the largest over the lights, within

@@ -418,7 +418,12 @@ struct ProjectorRenderer::Impl {
 
 namespace {
 
-constexpr double kShadowEdgeTexels = 3.0;  // frame.frag's ShadowVisibility: a tent over 3 x 3 texels
+// frame.frag's ShadowVisibility (2 x 2 bilinear comparison taps half a texel apart, a tent
+// over 3 x 3 texels) turns from lit to shadowed over 2 texels across an edge that runs along
+// the map's rows or columns, up to 2 sqrt 2 across a diagonal one: an edge is at least this
+// wide. A lookup moves its point 3 texels along the normal.
+constexpr double kShadowEdgeTexels = 2.0;
+constexpr double kShadowNormalOffsetTexels = 3.0;
 // A point light's cone about the scene's bounding sphere at most this wide each side of its
 // axis; a light nearer the sphere's centre has a cube map (ShadowMapIsCube).
 constexpr double kMaxConeHalfAngle = 60.0 * M_PI / 180.0;
@@ -1045,7 +1050,7 @@ bool ProjectorRenderer::LastFrameReusedPart() const { return impl_->last_frame_r
 
 double ProjectorRenderer::ShadowNormalOffset(size_t light) const {
   const ShadowMap& map = impl_->shadow_maps.at(light);
-  return map.size > 0 ? 3.0 * map.texel_world : 0.0;
+  return map.size > 0 ? kShadowNormalOffsetTexels * map.texel_world : 0.0;
 }
 
 int ProjectorRenderer::ShadowMapSize(size_t light) const { return impl_->shadow_maps.at(light).size; }

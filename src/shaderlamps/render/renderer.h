@@ -56,9 +56,10 @@ struct RendererOptions {
 // ShadowTexelWidth: the width on the scene of one texel of a map of `size` texels per side,
 // at the sphere's centre (for a point light at its distance from the light, at least the
 // radius; for a cube map along a face's axis at that distance). frame.frag's filter (a tent
-// over 3 x 3 texels) spreads a shadow's edge over 3 of them: ShadowEdgeWidth;
-// ShadowMapSizeForEdgeWidth is the size whose edge is `edge_width` wide there (rounded up, at
-// most INT_MAX).
+// over 3 x 3 texels) turns from lit to shadowed over 2 texels across an edge along the map's
+// rows or columns, up to 2 sqrt 2 across a diagonal one: ShadowEdgeWidth is the narrowest,
+// 2 texels; ShadowMapSizeForEdgeWidth is the size whose narrowest edge is `edge_width` wide
+// there (rounded up, at most INT_MAX).
 bool ShadowMapIsCube(const Box3d& bounds, const VirtualLight& light);
 double ShadowTexelWidth(const Box3d& bounds, const VirtualLight& light, int size);
 double ShadowEdgeWidth(const Box3d& bounds, const VirtualLight& light, int size);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -89,30 +90,33 @@ std::unique_ptr<TestScene> SplitByMaterial(std::unique_ptr<TestScene> scene, con
   return scene;
 }
 
-// A floor (the wall of wall_occluder laid flat: 1 m x 0.7 m, its top at z = 0) with four vases
-// standing on it about the origin, seen from above and in front by a 160 x 120 projector.
-std::unique_ptr<TestScene> VasesOnAFloor() {
+// wall_occluder's triangles of one material group ("plaster": the wall, "checker": the box).
+TriangleMesh WallOccluderPart(const std::string& group) {
+  const TriangleMesh whole = *MakeBuiltinObject("wall_occluder");
+  TriangleMesh part = whole;
+  part.triangles.clear();
+  part.material_ids.clear();
+  for (size_t t = 0; t < whole.triangles.size(); ++t) {
+    if (whole.material_names[whole.material_ids[t]] != group) continue;
+    part.triangles.push_back(whole.triangles[t]);
+    part.material_ids.push_back(whole.material_ids[t]);
+  }
+  return part;
+}
+
+// A floor (the wall of wall_occluder laid flat: 1 m x 0.7 m, its top at z = 0, centred on the
+// origin) with `objects` on or above it, seen by a 160 x 120 projector (`camera`, `pose`).
+std::unique_ptr<TestScene> FloorScene(std::vector<TriangleMesh> objects, const PinholeCamera& camera,
+                                      const Rigid3d& pose) {
   auto scene = std::make_unique<TestScene>();
   scene->project = ReadProject(std::string(SL_SOURCE_DIR) + "/examples/wall_occluder_2proj.json");
-  const TriangleMesh wall_and_box = *MakeBuiltinObject("wall_occluder");
-  TriangleMesh floor = wall_and_box;
-  floor.triangles.clear();
-  floor.material_ids.clear();
-  for (size_t t = 0; t < wall_and_box.triangles.size(); ++t) {
-    if (wall_and_box.material_names[wall_and_box.material_ids[t]] != "plaster") continue;
-    floor.triangles.push_back(wall_and_box.triangles[t]);
-    floor.material_ids.push_back(wall_and_box.material_ids[t]);
-  }
+  TriangleMesh floor = WallOccluderPart("plaster");
   // x stays; y, z -> z, -y (the wall's front, y = 0, becomes the top), then centred on y.
   Mat3d lay_flat;
   lay_flat << 1, 0, 0, 0, 0, 1, 0, -1, 0;
   floor.Transform(Rigid3d(lay_flat, Vec3d(0, -0.35, 0)));
   scene->meshes.push_back(std::move(floor));
-  for (const Vec2d& at : {Vec2d(-0.25, -0.15), Vec2d(0.25, -0.15), Vec2d(-0.25, 0.15), Vec2d(0.25, 0.15)}) {
-    TriangleMesh vase = *MakeBuiltinObject("vase");
-    vase.Transform(Rigid3d(Mat3d::Identity(), Vec3d(at.x(), at.y(), 0)));
-    scene->meshes.push_back(std::move(vase));
-  }
+  for (TriangleMesh& object : objects) scene->meshes.push_back(std::move(object));
   std::vector<std::vector<std::string>> groups;
   for (const TriangleMesh& mesh : scene->meshes) {
     scene->caster.AddMesh(mesh);
@@ -121,13 +125,29 @@ std::unique_ptr<TestScene> VasesOnAFloor() {
   }
   scene->caster.Commit();
   scene->appearance = ResolveAppearance(scene->project, groups, 64);
-  scene->camera.width = 160;
-  scene->camera.height = 120;
-  scene->camera.fx = scene->camera.fy = 130;
-  scene->camera.cx = 80;
-  scene->camera.cy = 60;
-  scene->proj_from_world = LookAt(Vec3d(0, -0.9, 1.3), Vec3d::Zero(), Vec3d::UnitZ());
+  scene->camera = camera;
+  scene->proj_from_world = pose;
   return scene;
+}
+
+PinholeCamera SmallCamera(double focal) {
+  PinholeCamera camera;
+  camera.width = 160;
+  camera.height = 120;
+  camera.fx = camera.fy = focal;
+  camera.cx = 80;
+  camera.cy = 60;
+  return camera;
+}
+
+// Four vases standing on the floor about the origin, seen from above and in front.
+std::unique_ptr<TestScene> VasesOnAFloor() {
+  std::vector<TriangleMesh> vases;
+  for (const Vec2d& at : {Vec2d(-0.25, -0.15), Vec2d(0.25, -0.15), Vec2d(-0.25, 0.15), Vec2d(0.25, 0.15)}) {
+    vases.push_back(*MakeBuiltinObject("vase"));
+    vases.back().Transform(Rigid3d(Mat3d::Identity(), Vec3d(at.x(), at.y(), 0)));
+  }
+  return FloorScene(std::move(vases), SmallCamera(130), LookAt(Vec3d(0, -0.9, 1.3), Vec3d::Zero(), Vec3d::UnitZ()));
 }
 
 // Frame options for the project's first viewer (the shading view) and first projector's
@@ -680,7 +700,7 @@ TEST(ProjectorRenderer, ShadowTexelWidthIsATexelOfTheMapAtTheSceneCentre) {
     const double step = 1e-4 * bounds.sizes().norm();
     const double texel = step * (2.0 / 512) / (ndc(centre + step * across) - ndc(centre)).norm();
     EXPECT_NEAR(ShadowTexelWidth(bounds, light, 512) / texel, 1.0, 1e-3) << example;
-    EXPECT_NEAR(ShadowEdgeWidth(bounds, light, 512) / texel, 3.0, 3e-3) << example;
+    EXPECT_NEAR(ShadowEdgeWidth(bounds, light, 512) / texel, 2.0, 2e-3) << example;
     EXPECT_NEAR(renderer.ShadowNormalOffset(0) / texel, 3.0, 3e-3) << example;
     EXPECT_EQ(ShadowMapSizeForEdgeWidth(bounds, light, ShadowEdgeWidth(bounds, light, 512)), 512) << example;
   }
@@ -749,14 +769,14 @@ TEST(ProjectorRenderer, CubeShadowMapFacesCoverEveryDirectionWithAGuardBand) {
     const double texel = step * (2.0 / 256) / (ndc(at + step * across) - ndc(at)).norm();
     EXPECT_NEAR(ShadowTexelWidth(bounds, light, 256) / texel, 1.0, 1e-3) << face;
   }
-  EXPECT_NEAR(renderer.ShadowNormalOffset(0), ShadowEdgeWidth(bounds, light, 256), 1e-12);
+  EXPECT_NEAR(renderer.ShadowNormalOffset(0), 3 * ShadowTexelWidth(bounds, light, 256), 1e-12);
   for (const int size : {256, 2013, 8}) {
     EXPECT_EQ(ShadowMapSizeForEdgeWidth(bounds, light, ShadowEdgeWidth(bounds, light, size)), size) << size;
   }
 }
 
 // The shadow maps' depth steps (16-bit for one view, float for a cube map: renderer.cc's
-// formats) against the normal offset (3 texels, ShadowEdgeWidth) of the finest map (8192²,
+// formats) against the normal offset (3 texels) of the finest map (8192²,
 // the smallest offset), where a step is widest: the far side of the depth range along the
 // light's view through the scene's centre (for a cube map, the farthest corner of the
 // bounds). Rounding to a step then moves a depth by at most a quarter of the offset: the
@@ -822,12 +842,87 @@ TEST(ProjectorRenderer, ShadowDepthStepsAreFarBelowTheNormalOffset) {
     const double step = 1e-4 * radius;
     const double depth_per_metre = (window_depth(far_point) - window_depth(far_point + step * towards_light)) / step;
     const double quantum = cube ? std::ldexp(1.0, -23) : 1.0 / 65535;
-    EXPECT_NEAR(renderer.ShadowNormalOffset(0), ShadowEdgeWidth(bounds, light, 256), 1e-12) << c.what;
-    const double ratio = quantum / depth_per_metre / ShadowEdgeWidth(bounds, light, 8192);  // the offset at 8192²
+    const double offset = renderer.ShadowNormalOffset(0) * ShadowTexelWidth(bounds, light, 8192) /
+                          ShadowTexelWidth(bounds, light, 256);  // 3 texels of an 8192² map
+    const double ratio = quantum / depth_per_metre / offset;
     std::printf("%s: a depth step at the far side is %.4f of the normal offset\n", c.what.c_str(), ratio);
     EXPECT_GT(depth_per_metre, 0.0) << c.what;
     EXPECT_LT(ratio, 0.5) << c.what;
   }
+}
+
+// The filtered shadow edge measured in a frame: wall_occluder's box floating 0.25 m above the
+// floor, a directional light slanting along x (its map's columns along the world's y, so the
+// shadow's edges along x run along the map's rows), a coarse 64² map, the projector looking
+// straight down (a pixel 0.75 cm on the floor, a texel about 2 cm). Across each edge, down
+// the columns that see the floor beside the box, visibility (the frame with shadows over the
+// frame without) goes from 0 to 1 over ShadowEdgeWidth: the last pixel still dark and the
+// first fully lit lie between that width and that width plus two pixels apart.
+TEST(ProjectorRenderer, ShadowEdgeIsShadowEdgeWidthWideInTheFrame) {
+  Context();
+  TriangleMesh box = WallOccluderPart("checker");  // x -0.1..0.1, y -0.4..-0.2, z 0..0.3
+  box.Transform(Rigid3d(Mat3d::Identity(), Vec3d(0, 0.3, 0.25)));
+  const auto scene = FloorScene({box}, SmallCamera(200), LookAt(Vec3d(0, 0, 1.5), Vec3d::Zero(), Vec3d::UnitY()));
+  Box3d bounds;
+  for (const TriangleMesh& mesh : scene->meshes) bounds.extend(mesh.Bounds());
+  ResolvedAppearance appearance = scene->appearance;
+  appearance.ambient = Vec3d::Zero();
+  for (auto& object : appearance.materials) {
+    for (ResolvedMaterial& material : object) material.material.specular = Vec3d::Zero();
+  }
+  VirtualLight light;
+  light.type = VirtualLight::Type::kDirectional;
+  light.direction = Vec3d(0.5, 0, -1);
+  light.intensity = Vec3d::Ones();
+  light.shadows = true;
+  appearance.lights = {light};
+  RendererOptions options;
+  options.shadow_map_size = 64;
+  ProjectorRenderer renderer(scene->meshes, scene->reflectance, appearance, options);
+  const FrameOptions frame_options = ViewerFrameOptions(*scene);
+  const Coverage coverage = renderer.RenderCoverage(scene->camera, scene->proj_from_world, 60.0);
+  const ImageF shadowed = renderer.RenderLinearFrame(scene->camera, scene->proj_from_world, frame_options);
+  light.shadows = false;
+  renderer.SetLights({light});
+  const ImageF unshadowed = renderer.RenderLinearFrame(scene->camera, scene->proj_from_world, frame_options);
+  const double edge = ShadowEdgeWidth(bounds, light, 64);
+  std::vector<double> widths;
+  double pixel = 0;
+  for (int x = 0; x < scene->camera.width; ++x) {
+    // The column's floor points and visibilities, rows in order of the world's y.
+    std::vector<std::pair<double, double>> y_and_visibility;
+    for (int y = 0; y < scene->camera.height; ++y) {
+      const size_t i = coverage.Index(x, y);
+      if (!coverage.lit[i] || coverage.object_id[i] != 0 || unshadowed.at(x, y, 0) <= 0.0f) continue;
+      const Vec3f p = coverage.point_in_world[i];
+      if (p.x() < 0.17 || p.x() > 0.33) continue;  // beside the box, inside its shadow's x extent
+      y_and_visibility.push_back({p.y(), shadowed.at(x, y, 0) / unshadowed.at(x, y, 0)});
+    }
+    std::sort(y_and_visibility.begin(), y_and_visibility.end());
+    for (size_t k = 1; k + 1 < y_and_visibility.size(); ++k) {
+      pixel = std::max(pixel, y_and_visibility[k].first - y_and_visibility[k - 1].first);
+    }
+    // Each edge: from the last dark point to the first lit one beyond it, both ways.
+    for (const double side : {-1.0, 1.0}) {
+      std::optional<double> dark, lit;
+      for (const auto& [y, v] : y_and_visibility) {
+        if (side * y < 0) continue;
+        if (v < 0.005 && (!dark || side * y > side * *dark)) dark = y;
+      }
+      if (!dark) continue;
+      for (const auto& [y, v] : y_and_visibility) {
+        if (side * y > side * *dark && v > 0.995 && (!lit || side * y < side * *lit)) lit = y;
+      }
+      if (lit) widths.push_back(std::abs(*lit - *dark));
+    }
+  }
+  ASSERT_GE(widths.size(), 20u);
+  std::sort(widths.begin(), widths.end());
+  const double median = widths[widths.size() / 2];
+  std::printf("shadow edge: %zu crossings, %.4f m median from dark to lit (ShadowEdgeWidth %.4f m, pixel %.4f m)\n",
+              widths.size(), median, edge, pixel);
+  EXPECT_GE(median, edge - 0.1 * pixel);
+  EXPECT_LE(median, edge + 2 * pixel);
 }
 
 // A directional light's map frames the scene's bounds tightly: every corner of the bounds
