@@ -55,13 +55,13 @@ struct PhysicalScene;
 struct RendererOptions;
 
 // The shadow map size for render.shadow_map_size "auto": each shadowed light's narrowest
-// filtered edge (render/renderer.h ShadowEdgeWidth, at the scene's centre; a cube map's at the bounding
-// radius from the light) one projector pixel wide where the finest projector meets the
-// scene, a pixel's size there taken as the median depth over rays through a 32 x 24 grid of
-// its pixels (Embree) divided by its focal length; the largest over the lights, within
-// kMinShadowMapSize..kMaxShadowMapSize (the largest where no projector sees the scene, the
-// smallest where no light casts shadows). Finer maps would draw and read more texels for
-// edges sharper than a projector pixel shows (and alias them).
+// filtered edge (render/renderer.h ShadowEdgeWidth, at the scene's centre; a cube map's at
+// the bounding radius from the light) one projector pixel wide where the finest projector
+// meets the scene, a pixel's size there taken as the median depth over rays through a
+// 32 x 24 grid of its pixels (Embree) divided by its focal length; the largest over the
+// lights, within kMinShadowMapSize..kMaxShadowMapSize (the largest where no projector sees
+// the scene, the smallest where no light casts shadows). Finer maps would draw and read more
+// texels for edges sharper than a projector pixel shows (and alias them).
 int AutomaticShadowMapSize(const PhysicalScene& scene, const std::vector<VirtualLight>& lights,
                            const std::vector<PinholeCamera>& cameras, const std::vector<Rigid3d>& poses);
 
