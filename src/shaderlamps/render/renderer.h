@@ -30,8 +30,9 @@ struct FrameOptions {
 
 struct RendererOptions {
   // Texels per side of each light's shadow map, of each face of a cube map
-  // (1..GL_MAX_TEXTURE_SIZE, CheckError otherwise), which frames the scene as ShadowTexelWidth says. The jobs pass a project's
-  // render.shadow_map_size or pipeline's automatic size for the projectors.
+  // (1..GL_MAX_TEXTURE_SIZE, CheckError otherwise), which frames the scene as
+  // ShadowTexelWidth says. The jobs pass a project's render.shadow_map_size or pipeline's
+  // automatic size for the projectors.
   int shadow_map_size = 4096;
   // Projector views (camera and pose) whose frame keeps its view-independent part on the GPU:
   // everything but the specular lobes (diffuse shading, shadows, radiance adjustment,

@@ -271,7 +271,9 @@ TEST(ProjectorRenderer, FramePassEqualsTheCpuReferenceAtTheCoveragePoints) {
     const bool split = example.find(" split") != std::string::npos;
     const int unused_groups = example.find(" after 3001") != std::string::npos ? 3001 : 0;
     std::unique_ptr<TestScene> scene;
+    RendererOptions renderer_options;
     if (example == "vases on a floor") {
+      renderer_options.shadow_map_size = 1024;  // six faces
       scene = VasesOnAFloor();
       VirtualLight light;
       light.type = VirtualLight::Type::kPoint;
@@ -284,7 +286,7 @@ TEST(ProjectorRenderer, FramePassEqualsTheCpuReferenceAtTheCoveragePoints) {
       scene = split ? SplitByMaterial(LoadScene(example.substr(0, example.find(' '))), {0.8, 0.45}, unused_groups)
                     : LoadScene(example);
     }
-    ProjectorRenderer renderer(scene->meshes, scene->reflectance, scene->appearance);
+    ProjectorRenderer renderer(scene->meshes, scene->reflectance, scene->appearance, renderer_options);
     const Coverage coverage = renderer.RenderCoverage(scene->camera, scene->proj_from_world, 60.0);
     if (split) {
       std::vector<size_t> lit_per_object(scene->meshes.size(), 0);

@@ -118,10 +118,10 @@ vec4 CubeShadowCoord(int i, vec3 p) {
 // Percentage-closer filtering: 2 x 2 hardware-bilinear comparison taps half a texel apart,
 // a tent filter over 3 x 3 texels (soft, filtered shadow edges at a quarter of the lookups
 // of a 3 x 3 tap kernel): lit to shadowed over 2 texels across an edge along the map's rows
-// or columns, 2 sqrt 2 across a diagonal one. Normal-offset lookup: the point is moved along the normal by a
-// few texels so that a sloped surface does not shadow itself between the taps (acne). A
-// cube map's taps stay on the point's face: its guard band holds what they reach past the
-// face's 90 degrees.
+// or columns, 2 sqrt 2 across a diagonal one. Normal-offset lookup: the point is moved along
+// the normal by a few texels so that a sloped surface does not shadow itself between the
+// taps (acne). A cube map's taps stay on the point's face: its guard band holds what they
+// reach past the face's 90 degrees.
 float ShadowVisibility(int i, vec3 point, vec3 normal) {
   if (!LightHasShadow(i)) return 1.0;
   vec3 moved = point + shadow_normal_offset[i] * normal;
