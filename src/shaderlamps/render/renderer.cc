@@ -206,7 +206,9 @@ struct ShadowMap {
   bool depth_made = false, cube_depth_made = false;  // their storage allocated
   std::vector<Mat4d> clip_from_world;  // one per face
   int size = 0;            // texels per side; 0 for a light without shadows
-  double texel_world = 0;  // ShadowTexelWidth: a texel's width on the scene at its centre
+  // The normal offset per unit of clip w (kShadowNormalOffsetTexels texels at w = 1): a
+  // point light's texels, and so its offset, grow with the depth along its view.
+  double normal_offset_per_w = 0;
   // A cube map's: each face's tan(half field of view), a little over 1 (the guard band), and
   // its window depth as depth_a + depth_b / (distance along the face's axis).
   double face_tan = 1, depth_a = 0, depth_b = 0;
@@ -429,10 +431,10 @@ constexpr double kShadowNormalOffsetTexels = 3.0;
 constexpr double kMaxConeHalfAngle = 60.0 * M_PI / 180.0;
 // A directional light's or a cone's depth is 16-bit, half the memory and cache traffic of a
 // float (a frame shaded from scratch reads the map at every pixel): at any size up to 8192
-// its steps are under 0.1 of the normal offset on the examples' scenes and 0.3 at the far
+// its steps are under 0.1 of the normal offset on the examples' scenes and 0.16 at the far
 // side of the widest cone (its near plane 0.15 bounding radii from the light), measured by
 // ShadowDepthStepsAreFarBelowTheNormalOffset. A cube map's faces reach from 1e-3 of the far
-// distance, which needs float depth (0.14 there).
+// distance, which needs float depth (0.16 there).
 constexpr GLenum kOneViewShadowDepthFormat = GL_DEPTH_COMPONENT16;
 constexpr GLenum kCubeShadowDepthFormat = GL_DEPTH_COMPONENT32F;
 
@@ -479,12 +481,20 @@ DirectionalShadowView ViewOf(const VirtualLight& light, const Box3d& bounds) {
 constexpr int kCubeGuardTexels = 2, kMinGuardedCubeSize = 8;
 int CubeGuardTexels(int size) { return size >= kMinGuardedCubeSize ? kCubeGuardTexels : 0; }
 
+// The depth along a point light's view (its clip w) at which ShadowTexelWidth measures a
+// texel: the scene's centre's, at least the bounding radius; 1 for a directional light,
+// whose clip w is 1 everywhere.
+double TexelDepth(const Box3d& bounds, const VirtualLight& light) {
+  if (light.type != VirtualLight::Type::kPoint) return 1.0;
+  return std::max((light.position - bounds.center()).norm(), 0.5 * bounds.sizes().norm());
+}
+
 // ShadowTexelWidth times the texels a map of `size` spends on the scene's view (`size` less
 // a cube map's guard bands).
 double TexelWidthTimesViewTexels(const Box3d& bounds, const VirtualLight& light) {
   const double radius = 0.5 * bounds.sizes().norm();
   if (light.type != VirtualLight::Type::kPoint) return 2 * ViewOf(light, bounds).half_extent;
-  const double depth = std::max((light.position - bounds.center()).norm(), radius);
+  const double depth = TexelDepth(bounds, light);
   if (ShadowMapIsCube(bounds, light)) return 2 * depth;  // tan 45 degrees
   return 2 * depth * std::tan(ConeOf(light, bounds.center(), radius).half_angle);
 }
@@ -686,7 +696,8 @@ void ProjectorRenderer::SetLights(const std::vector<VirtualLight>& lights) {
       projection(3, 3) = 1.0;
       map.clip_from_world.push_back(projection * shadow_view.view_from_world);
     }
-    map.texel_world = ShadowTexelWidth(impl_->bounds, light, size);
+    map.normal_offset_per_w =
+        kShadowNormalOffsetTexels * ShadowTexelWidth(impl_->bounds, light, size) / TexelDepth(impl_->bounds, light);
     const bool made = map.cube() ? map.cube_depth_made : map.depth_made;
     if (!made) {
       const GLuint texture = map.cube() ? map.cube_depth.id() : map.depth.id();
@@ -915,7 +926,7 @@ void ProjectorRenderer::DrawLinearFrame(const PinholeCamera& camera_in, const Ri
     glProgramUniform2f(program.id(), program.Location("cube_face_depth" + index), static_cast<float>(map.depth_a),
                        static_cast<float>(map.depth_b));
     SetFloat(program, "shadow_texel" + index, map.size > 0 ? 1.0 / map.size : 0.0);
-    SetFloat(program, "shadow_normal_offset" + index, ShadowNormalOffset(i));
+    SetFloat(program, "shadow_normal_offset" + index, map.size > 0 ? map.normal_offset_per_w : 0.0);
   }
   glBindTextureUnit(1, has_weights ? impl_->weights.id() : 0);
   for (size_t i = 0; i < impl_->shadow_maps.size(); ++i) {
@@ -1048,9 +1059,12 @@ void ProjectorRenderer::EncodeTexture(unsigned source_texture, const PinholeCame
 
 bool ProjectorRenderer::LastFrameReusedPart() const { return impl_->last_frame_reused_part; }
 
-double ProjectorRenderer::ShadowNormalOffset(size_t light) const {
+double ProjectorRenderer::ShadowNormalOffset(size_t light, const Vec3d& point) const {
   const ShadowMap& map = impl_->shadow_maps.at(light);
-  return map.size > 0 ? kShadowNormalOffsetTexels * map.texel_world : 0.0;
+  if (map.size == 0) return 0.0;
+  double w = 0;  // the point's face's (the largest)
+  for (const Mat4d& clip_from_world : map.clip_from_world) w = std::max(w, (clip_from_world * point.homogeneous()).w());
+  return map.normal_offset_per_w * w;
 }
 
 int ProjectorRenderer::ShadowMapSize(size_t light) const { return impl_->shadow_maps.at(light).size; }

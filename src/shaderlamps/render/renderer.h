@@ -111,9 +111,12 @@ class ProjectorRenderer {
   // view-independent part (RendererOptions::cached_views) instead of shading it.
   bool LastFrameReusedPart() const;
 
-  // The world distance a shadow lookup moves a point along its normal for light `i` (0 for a
-  // light without shadows). CPU shadow tests that should agree with the renderer use the same.
-  double ShadowNormalOffset(size_t light) const;
+  // The world distance a shadow lookup moves `point` along its normal for light `i` (0 for a
+  // light without shadows): 3 texels of the map where the point is, so for a point light in
+  // proportion to the point's depth along the light's view (its clip w; for a cube map its
+  // face's), for a directional light the same everywhere. CPU shadow tests that should agree
+  // with the renderer use the same.
+  double ShadowNormalOffset(size_t light, const Vec3d& point) const;
   // Light `i`'s shadow map: texels per side (0 without shadows), its faces (1, or 6 for a
   // cube map: ShadowMapIsCube) and the clip transform each face was rendered with (GL
   // conventions: depth compared in window space [0, 1], GL_LEQUAL, filtered as frame.frag's

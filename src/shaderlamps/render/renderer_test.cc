@@ -196,7 +196,7 @@ TEST(ProjectorRenderer, CoveragePassAgreesWithTheCpuRayCaster) {
 double ReferenceShadowVisibility(const TestScene& scene, const ProjectorRenderer& renderer, size_t light,
                                  const Vec3d& point, const Vec3d& normal) {
   const int size = renderer.ShadowMapSize(light);
-  const Vec3d moved = point + renderer.ShadowNormalOffset(light) * normal;
+  const Vec3d moved = point + renderer.ShadowNormalOffset(light, point) * normal;
   Mat4d clip_from_world = renderer.ShadowClipFromWorld(light, 0);
   for (int face = 1; face < renderer.ShadowMapFaces(light); ++face) {
     const Mat4d face_clip_from_world = renderer.ShadowClipFromWorld(light, face);
@@ -703,7 +703,7 @@ TEST(ProjectorRenderer, ShadowTexelWidthIsATexelOfTheMapAtTheSceneCentre) {
     const double texel = step * (2.0 / 512) / (ndc(centre + step * across) - ndc(centre)).norm();
     EXPECT_NEAR(ShadowTexelWidth(bounds, light, 512) / texel, 1.0, 1e-3) << example;
     EXPECT_NEAR(ShadowEdgeWidth(bounds, light, 512) / texel, 2.0, 2e-3) << example;
-    EXPECT_NEAR(renderer.ShadowNormalOffset(0) / texel, 3.0, 3e-3) << example;
+    EXPECT_NEAR(renderer.ShadowNormalOffset(0, centre) / texel, 3.0, 3e-3) << example;
     EXPECT_EQ(ShadowMapSizeForEdgeWidth(bounds, light, ShadowEdgeWidth(bounds, light, 512)), 512) << example;
   }
 }
@@ -771,7 +771,13 @@ TEST(ProjectorRenderer, CubeShadowMapFacesCoverEveryDirectionWithAGuardBand) {
     const double texel = step * (2.0 / 256) / (ndc(at + step * across) - ndc(at)).norm();
     EXPECT_NEAR(ShadowTexelWidth(bounds, light, 256) / texel, 1.0, 1e-3) << face;
   }
-  EXPECT_NEAR(renderer.ShadowNormalOffset(0), 3 * ShadowTexelWidth(bounds, light, 256), 1e-12);
+  for (int face = 0; face < 6; ++face) {  // 3 texels at the radius, half as much at half of it
+    const Vec3d axis = (face % 2 ? -1.0 : 1.0) * Vec3d::Unit(face / 2);
+    EXPECT_NEAR(renderer.ShadowNormalOffset(0, light.position + radius * axis), 3 * ShadowTexelWidth(bounds, light, 256),
+                1e-12);
+    EXPECT_NEAR(renderer.ShadowNormalOffset(0, light.position + 0.5 * radius * (axis + 0.3 * axis.cross(Vec3d(1, 2, 3)))),
+                1.5 * ShadowTexelWidth(bounds, light, 256), 1e-12);
+  }
   for (const int size : {256, 2013, 8}) {
     EXPECT_EQ(ShadowMapSizeForEdgeWidth(bounds, light, ShadowEdgeWidth(bounds, light, size)), size) << size;
   }
@@ -844,8 +850,8 @@ TEST(ProjectorRenderer, ShadowDepthStepsAreFarBelowTheNormalOffset) {
     const double step = 1e-4 * radius;
     const double depth_per_metre = (window_depth(far_point) - window_depth(far_point + step * towards_light)) / step;
     const double quantum = cube ? std::ldexp(1.0, -23) : 1.0 / 65535;
-    const double offset = renderer.ShadowNormalOffset(0) * ShadowTexelWidth(bounds, light, 8192) /
-                          ShadowTexelWidth(bounds, light, 256);  // 3 texels of an 8192² map
+    const double offset = renderer.ShadowNormalOffset(0, far_point) * ShadowTexelWidth(bounds, light, 8192) /
+                          ShadowTexelWidth(bounds, light, 256);  // 3 texels of an 8192² map there
     const double ratio = quantum / depth_per_metre / offset;
     std::printf("%s: a depth step at the far side is %.4f of the normal offset\n", c.what.c_str(), ratio);
     EXPECT_GT(depth_per_metre, 0.0) << c.what;

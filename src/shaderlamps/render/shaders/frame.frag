@@ -51,7 +51,7 @@ uniform sampler2DArrayShadow light_cube_shadow_map[kMaxLights];  // a cube map's
 uniform float cube_face_tan[kMaxLights];   // a cube map face's tan(half field of view)
 uniform vec2 cube_face_depth[kMaxLights];  // its window depth: x + y / (distance along the face's axis)
 uniform float shadow_texel[kMaxLights];
-uniform float shadow_normal_offset[kMaxLights];  // world units (ProjectorRenderer::ShadowNormalOffset)
+uniform float shadow_normal_offset[kMaxLights];  // per unit of clip w (ProjectorRenderer::ShadowNormalOffset)
 
 uniform vec3 projector_centre;
 uniform float cos_theta_max;
@@ -124,16 +124,19 @@ vec4 CubeShadowCoord(int i, vec3 p) {
 // reach past the face's 90 degrees.
 float ShadowVisibility(int i, vec3 point, vec3 normal) {
   if (!LightHasShadow(i)) return 1.0;
-  vec3 moved = point + shadow_normal_offset[i] * normal;
   float h = 0.5 * shadow_texel[i];
+  // The offset is 3 texels where the point is: in proportion to its clip w (1 everywhere for
+  // a directional light; a point light's texels grow with the depth along its view).
   if (LightHasCubeShadow(i)) {
-    vec4 c = CubeShadowCoord(i, moved);
+    vec3 a = abs(point - light_position[i]);
+    vec4 c = CubeShadowCoord(i, point + shadow_normal_offset[i] * max(a.x, max(a.y, a.z)) * normal);
     return 0.25 * (texture(light_cube_shadow_map[i], vec4(c.xy + vec2(-h, -h), c.zw)) +
                    texture(light_cube_shadow_map[i], vec4(c.xy + vec2(h, -h), c.zw)) +
                    texture(light_cube_shadow_map[i], vec4(c.xy + vec2(-h, h), c.zw)) +
                    texture(light_cube_shadow_map[i], vec4(c.xy + vec2(h, h), c.zw)));
   }
-  vec4 clip = light_clip_from_world[i] * vec4(moved, 1.0);
+  vec4 clip = light_clip_from_world[i] * vec4(point, 1.0);
+  clip += (shadow_normal_offset[i] * clip.w) * (light_clip_from_world[i] * vec4(normal, 0.0));
   vec3 ndc = clip.xyz / clip.w;
   vec3 coord = ndc * 0.5 + 0.5;
   if (any(lessThan(coord, vec3(0.0))) || any(greaterThan(coord, vec3(1.0)))) return 1.0;
