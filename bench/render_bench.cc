@@ -114,8 +114,8 @@ struct PalaceRig {
     return *renderer;
   }
 
-  // The width of a filtered shadow edge of `variant`'s map in projector pixels on the palace
-  // (its one light).
+  // The width of a filtered shadow edge of `variant`'s map (the narrowest: ShadowEdgeWidth)
+  // in projector pixels on the palace (its one light).
   double ShadowEdgePixels(Variant variant) const {
     Box3d bounds;
     for (const TriangleMesh& mesh : meshes) bounds.extend(mesh.Bounds());
