@@ -256,7 +256,8 @@ void BM_PalaceRatioToBare(benchmark::State& state, Variant variant, Change chang
   PalaceRig& rig = Rig(static_cast<int>(state.range(0)));
   ProjectorRenderer& full = rig.Renderer(variant);
   ProjectorRenderer& bare = rig.Renderer(Variant::kKeptPart);  // as BM_PalaceBareTexturedRender's
-  const std::vector<VirtualLight> lights = OptionsOf(variant).lamp ? std::vector<VirtualLight>{Lamp()} : rig.appearance.lights;
+  const std::vector<VirtualLight> lights =
+      OptionsOf(variant).lamp ? std::vector<VirtualLight>{Lamp()} : rig.appearance.lights;
   FrameOptions options = FrameOptionsFor(rig);
   ImageF weights = rig.weights;
   options.weights = &weights;

@@ -209,7 +209,8 @@ TEST(AutomaticShadowMapSize, MakesTheShadowEdgeOnePixelOfTheFinestProjector) {
       ASSERT_EQ(project.appearance.lights.size(), 1u) << example;
       EXPECT_EQ(ShadowMapIsCube(scene.bounds, project.appearance.lights[0]), among) << example;
       const double edge_pixels = ShadowEdgeWidth(scene.bounds, project.appearance.lights[0], size) / finest_pixel;
-      std::printf("%s, projectors %d pixels wide: automatic shadow map %d^2, edge %.3f pixels\n", example.c_str(), width,
+      std::printf("%s, projectors %d pixels wide: automatic shadow map %d^2, edge %.3f pixels\n", example.c_str(),
+                  width,
                   size, edge_pixels);
       EXPECT_GT(edge_pixels, 0.9) << example << " " << width;
       EXPECT_LT(edge_pixels, 1.1) << example << " " << width;

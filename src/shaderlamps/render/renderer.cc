@@ -541,7 +541,9 @@ int ShadowMapSizeForEdgeWidth(const Box3d& bounds, const VirtualLight& light, do
   const double texels = kShadowEdgeTexels * TexelWidthTimesViewTexels(bounds, light) / edge_width;
   double size = std::ceil(texels * (1 - 1e-12));  // a size's own edge width gives that size back
   // A cube map's guard bands on top, where the map is large enough to have them.
-  if (ShadowMapIsCube(bounds, light) && size + 2 * kCubeGuardTexels >= kMinGuardedCubeSize) size += 2 * kCubeGuardTexels;
+  if (ShadowMapIsCube(bounds, light) && size + 2 * kCubeGuardTexels >= kMinGuardedCubeSize) {
+    size += 2 * kCubeGuardTexels;
+  }
   return static_cast<int>(std::min(size, double(std::numeric_limits<int>::max())));
 }
 
@@ -676,7 +678,9 @@ void ProjectorRenderer::SetLights(const std::vector<VirtualLight>& lights) {
       projection(3, 2) = -1.0;
       map.depth_a = far / (far - near);  // window depth 0.5 ndc z + 0.5 at clip w = m: depth_a + depth_b / m
       map.depth_b = -far * near / (far - near);
-      for (int face = 0; face < 6; ++face) map.clip_from_world.push_back(projection * CubeFaceViewFromWorld(light.position, face));
+      for (int face = 0; face < 6; ++face) {
+        map.clip_from_world.push_back(projection * CubeFaceViewFromWorld(light.position, face));
+      }
     } else if (light.type == VirtualLight::Type::kPoint) {
       const PointLightCone cone = ConeOf(light, centre, radius);
       const Vec3d up = std::abs((centre - light.position).normalized().z()) > 0.99 ? Vec3d::UnitY() : Vec3d::UnitZ();

@@ -747,7 +747,8 @@ TEST(ProjectorRenderer, CubeShadowMapFacesCoverEveryDirectionWithAGuardBand) {
       if (w > best_w) best = face, best_w = w;
     }
     ++per_face[best];
-    const Vec4d clip = renderer.ShadowClipFromWorld(0, best) * (light.position + 0.5 * radius * direction).homogeneous();
+    const Vec3d point = light.position + 0.5 * radius * direction;
+    const Vec4d clip = renderer.ShadowClipFromWorld(0, best) * point.homogeneous();
     EXPECT_LE((clip.head<2>() / clip.w()).cwiseAbs().maxCoeff(), inner + 1e-9) << direction.transpose();
     EXPECT_NEAR(best_w, direction.cwiseAbs().maxCoeff(), 1e-12);  // clip w: the distance along the face's axis
   }
@@ -773,10 +774,10 @@ TEST(ProjectorRenderer, CubeShadowMapFacesCoverEveryDirectionWithAGuardBand) {
   }
   for (int face = 0; face < 6; ++face) {  // 3 texels at the radius, half as much at half of it
     const Vec3d axis = (face % 2 ? -1.0 : 1.0) * Vec3d::Unit(face / 2);
-    EXPECT_NEAR(renderer.ShadowNormalOffset(0, light.position + radius * axis), 3 * ShadowTexelWidth(bounds, light, 256),
-                1e-12);
-    EXPECT_NEAR(renderer.ShadowNormalOffset(0, light.position + 0.5 * radius * (axis + 0.3 * axis.cross(Vec3d(1, 2, 3)))),
-                1.5 * ShadowTexelWidth(bounds, light, 256), 1e-12);
+    const double texel = ShadowTexelWidth(bounds, light, 256);
+    EXPECT_NEAR(renderer.ShadowNormalOffset(0, light.position + radius * axis), 3 * texel, 1e-12);
+    const Vec3d halfway = light.position + 0.5 * radius * (axis + 0.3 * axis.cross(Vec3d(1, 2, 3)));
+    EXPECT_NEAR(renderer.ShadowNormalOffset(0, halfway), 1.5 * texel, 1e-12);
   }
   for (const int size : {256, 2013, 8}) {
     EXPECT_EQ(ShadowMapSizeForEdgeWidth(bounds, light, ShadowEdgeWidth(bounds, light, size)), size) << size;
@@ -784,10 +785,9 @@ TEST(ProjectorRenderer, CubeShadowMapFacesCoverEveryDirectionWithAGuardBand) {
 }
 
 // The shadow maps' depth steps (16-bit for one view, float for a cube map: renderer.cc's
-// formats) against the normal offset (3 texels) of the finest map (8192²,
-// the smallest offset), where a step is widest: the far side of the depth range along the
-// light's view through the scene's centre (for a cube map, the farthest corner of the
-// bounds). Rounding to a step then moves a depth by at most a quarter of the offset: the
+// formats) against the normal offset (3 texels) of the finest map (8192², the smallest
+// offset), where a step is widest: the far side of the depth range along the light's view
+// through the scene's centre (for a cube map, the farthest corner of the bounds). Rounding to a step then moves a depth by at most a quarter of the offset: the
 // offset, not the format, decides acne.
 TEST(ProjectorRenderer, ShadowDepthStepsAreFarBelowTheNormalOffset) {
   Context();
@@ -814,7 +814,9 @@ TEST(ProjectorRenderer, ShadowDepthStepsAreFarBelowTheNormalOffset) {
       light.type = VirtualLight::Type::kPoint;
       light.position = Vec3d(0.05, -0.03, 0.1);
     }
-    if (c.radii_from_centre > 0) light.position = centre + c.radii_from_centre * radius * (light.position - centre).normalized();
+    if (c.radii_from_centre > 0) {
+      light.position = centre + c.radii_from_centre * radius * (light.position - centre).normalized();
+    }
     light.shadows = true;
     RendererOptions options;  // the depth range does not depend on the size: a small map
     options.shadow_map_size = 256;
