@@ -787,8 +787,9 @@ TEST(ProjectorRenderer, CubeShadowMapFacesCoverEveryDirectionWithAGuardBand) {
 // The shadow maps' depth steps (16-bit for one view, float for a cube map: renderer.cc's
 // formats) against the normal offset (3 texels) of the finest map (8192², the smallest
 // offset), where a step is widest: the far side of the depth range along the light's view
-// through the scene's centre (for a cube map, the farthest corner of the bounds). Rounding to a step then moves a depth by at most a quarter of the offset: the
-// offset, not the format, decides acne.
+// through the scene's centre (for a cube map, the farthest corner of the bounds). Rounding
+// to a step then moves a depth by at most a quarter of the offset: the offset, not the
+// format, decides acne.
 TEST(ProjectorRenderer, ShadowDepthStepsAreFarBelowTheNormalOffset) {
   Context();
   struct Case {
