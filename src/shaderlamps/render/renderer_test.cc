@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -57,6 +58,20 @@ std::unique_ptr<TestScene> LoadScene(const std::string& example) {
   return scene;
 }
 
+// `whole`'s triangles of material group `group`, as a mesh with that one group.
+TriangleMesh GroupOf(const TriangleMesh& whole, size_t group) {
+  TriangleMesh part = whole;
+  part.triangles.clear();
+  part.material_ids.clear();
+  part.material_names = {whole.material_names.at(group)};
+  for (size_t t = 0; t < whole.triangles.size(); ++t) {
+    if (whole.material_ids[t] != static_cast<int>(group)) continue;
+    part.triangles.push_back(whole.triangles[t]);
+    part.material_ids.push_back(0);
+  }
+  return part;
+}
+
 // The scene with each material group of its one object as an object of its own, with the
 // given reflectances (one per group): several meshes, each with its own materials, some with
 // specular reflection and some without. The first object also lists `unused_groups` groups
@@ -70,15 +85,7 @@ std::unique_ptr<TestScene> SplitByMaterial(std::unique_ptr<TestScene> scene, con
   scene->meshes.clear();
   std::vector<std::vector<std::string>> groups;
   for (size_t g = 0; g < whole.material_names.size(); ++g) {
-    TriangleMesh part = whole;
-    part.triangles.clear();
-    part.material_ids.clear();
-    part.material_names = {whole.material_names[g]};
-    for (size_t t = 0; t < whole.triangles.size(); ++t) {
-      if (whole.material_ids[t] != static_cast<int>(g)) continue;
-      part.triangles.push_back(whole.triangles[t]);
-      part.material_ids.push_back(0);
-    }
+    TriangleMesh part = GroupOf(whole, g);
     if (g == 0) {
       for (int u = 0; u < unused_groups; ++u) part.material_names.push_back(fmt::format("unused {}", u));
     }
@@ -93,15 +100,9 @@ std::unique_ptr<TestScene> SplitByMaterial(std::unique_ptr<TestScene> scene, con
 // wall_occluder's triangles of one material group ("plaster": the wall, "checker": the box).
 TriangleMesh WallOccluderPart(const std::string& group) {
   const TriangleMesh whole = *MakeBuiltinObject("wall_occluder");
-  TriangleMesh part = whole;
-  part.triangles.clear();
-  part.material_ids.clear();
-  for (size_t t = 0; t < whole.triangles.size(); ++t) {
-    if (whole.material_names[whole.material_ids[t]] != group) continue;
-    part.triangles.push_back(whole.triangles[t]);
-    part.material_ids.push_back(whole.material_ids[t]);
-  }
-  return part;
+  const auto found = std::find(whole.material_names.begin(), whole.material_names.end(), group);
+  SL_CHECK(found != whole.material_names.end());
+  return GroupOf(whole, static_cast<size_t>(found - whole.material_names.begin()));
 }
 
 // A floor (the wall of wall_occluder laid flat: 1 m x 0.7 m, its top at z = 0, centred on the
@@ -150,6 +151,16 @@ std::unique_ptr<TestScene> VasesOnAFloor() {
   return FloorScene(std::move(vases), SmallCamera(130), LookAt(Vec3d(0, -0.9, 1.3), Vec3d::Zero(), Vec3d::UnitZ()));
 }
 
+// A lamp low among VasesOnAFloor's vases, casting shadows (a cube map: ShadowMapIsCube).
+VirtualLight LampAmongTheVases() {
+  VirtualLight lamp;
+  lamp.type = VirtualLight::Type::kPoint;
+  lamp.position = Vec3d(0.05, -0.03, 0.1);
+  lamp.intensity = Vec3d(0.05, 0.045, 0.04);
+  lamp.shadows = true;
+  return lamp;
+}
+
 // Frame options for the project's first viewer (the shading view) and first projector's
 // response.
 FrameOptions ViewerFrameOptions(const TestScene& scene) {
@@ -157,6 +168,43 @@ FrameOptions ViewerFrameOptions(const TestScene& scene) {
   options.viewer_position = scene.project.viewers[0].position;
   options.response = scene.project.projectors[0].response;
   return options;
+}
+
+// The renderer's visibility of `light` (its shadows on) at each pixel of the scene's projector:
+// the frame with the light's shadows over the frame without, the scene's materials without
+// ambient light and specular reflection (so that the ratio is LightFactor's visibility); NaN
+// where the frame without is 0. With the coverage pass and the light's shadow map faces.
+struct LightVisibility {
+  Coverage coverage;
+  ImageF visibility;  // 1 channel
+  int faces = 0;
+};
+LightVisibility RenderLightVisibility(const TestScene& scene, VirtualLight light, int shadow_map_size) {
+  ResolvedAppearance appearance = scene.appearance;
+  appearance.ambient = Vec3d::Zero();
+  for (auto& object : appearance.materials) {
+    for (ResolvedMaterial& material : object) material.material.specular = Vec3d::Zero();
+  }
+  light.shadows = true;
+  appearance.lights = {light};
+  RendererOptions options;
+  options.shadow_map_size = shadow_map_size;
+  ProjectorRenderer renderer(scene.meshes, scene.reflectance, appearance, options);
+  const FrameOptions frame_options = ViewerFrameOptions(scene);
+  LightVisibility result;
+  result.faces = renderer.ShadowMapFaces(0);
+  result.coverage = renderer.RenderCoverage(scene.camera, scene.proj_from_world, 60.0);
+  const ImageF shadowed = renderer.RenderLinearFrame(scene.camera, scene.proj_from_world, frame_options);
+  light.shadows = false;
+  renderer.SetLights({light});
+  const ImageF unshadowed = renderer.RenderLinearFrame(scene.camera, scene.proj_from_world, frame_options);
+  result.visibility = ImageF(scene.camera.width, scene.camera.height, 1, std::numeric_limits<float>::quiet_NaN());
+  for (int y = 0; y < scene.camera.height; ++y) {
+    for (int x = 0; x < scene.camera.width; ++x) {
+      if (unshadowed.at(x, y, 0) > 0.0f) result.visibility.at(x, y) = shadowed.at(x, y, 0) / unshadowed.at(x, y, 0);
+    }
+  }
+  return result;
 }
 
 TEST(ProjectorRenderer, CoveragePassAgreesWithTheCpuRayCaster) {
@@ -186,24 +234,31 @@ TEST(ProjectorRenderer, CoveragePassAgreesWithTheCpuRayCaster) {
   }
 }
 
+// The face of light `light`'s shadow map that holds `point`: the one whose clip w (the
+// distance along its axis) is largest (renderer.h); 0 for a map of one view.
+int ShadowFaceOf(const ProjectorRenderer& renderer, size_t light, const Vec3d& point) {
+  int best = 0;
+  for (int face = 1; face < renderer.ShadowMapFaces(light); ++face) {
+    if ((renderer.ShadowClipFromWorld(light, face) * point.homogeneous()).w() >
+        (renderer.ShadowClipFromWorld(light, best) * point.homogeneous()).w()) {
+      best = face;
+    }
+  }
+  return best;
+}
+
 // An independent CPU version of the renderer's filtered shadow test (frame.frag's
 // ShadowVisibility): the light's depth map at a texel is the depth of the first surface a
 // ray through the texel centre meets (Embree, where GL rasterises), compared GL_LEQUAL with
 // the point's depth, moved along its normal by the renderer's offset; 2 x 2 taps half a
 // texel apart, each the bilinear blend of its four texels' comparisons (clamped to the
-// edge). A cube map's face is the one with the largest clip w, its taps read that face. The
-// depth map's polygon offset is not modelled: the normal offset dominates.
+// edge). A cube map's face is the one with the largest clip w (ShadowFaceOf), its taps read
+// that face. The depth map's polygon offset is not modelled: the normal offset dominates.
 double ReferenceShadowVisibility(const TestScene& scene, const ProjectorRenderer& renderer, size_t light,
                                  const Vec3d& point, const Vec3d& normal) {
   const int size = renderer.ShadowMapSize(light);
   const Vec3d moved = point + renderer.ShadowNormalOffset(light, point) * normal;
-  Mat4d clip_from_world = renderer.ShadowClipFromWorld(light, 0);
-  for (int face = 1; face < renderer.ShadowMapFaces(light); ++face) {
-    const Mat4d face_clip_from_world = renderer.ShadowClipFromWorld(light, face);
-    if ((face_clip_from_world * moved.homogeneous()).w() > (clip_from_world * moved.homogeneous()).w()) {
-      clip_from_world = face_clip_from_world;
-    }
-  }
+  const Mat4d clip_from_world = renderer.ShadowClipFromWorld(light, ShadowFaceOf(renderer, light, moved));
   const Mat4d world_from_clip = clip_from_world.inverse();
   const Vec4d clip = clip_from_world * moved.homogeneous();
   const Vec3d coord = (clip.head<3>() / clip.w()) * 0.5 + Vec3d::Constant(0.5);
@@ -275,12 +330,7 @@ TEST(ProjectorRenderer, FramePassEqualsTheCpuReferenceAtTheCoveragePoints) {
     if (example == "vases on a floor") {
       renderer_options.shadow_map_size = 1024;  // six faces
       scene = VasesOnAFloor();
-      VirtualLight light;
-      light.type = VirtualLight::Type::kPoint;
-      light.position = Vec3d(0.05, -0.03, 0.1);
-      light.intensity = Vec3d(0.05, 0.045, 0.04);
-      light.shadows = true;
-      scene->appearance.lights = {light};
+      scene->appearance.lights = {LampAmongTheVases()};
       scene->appearance.ambient = Vec3d::Constant(0.02);
     } else {
       scene = split ? SplitByMaterial(LoadScene(example.substr(0, example.find(' '))), {0.8, 0.45}, unused_groups)
@@ -719,10 +769,7 @@ TEST(ProjectorRenderer, CubeShadowMapFacesCoverEveryDirectionWithAGuardBand) {
   for (const TriangleMesh& mesh : scene->meshes) bounds.extend(mesh.Bounds());
   const double radius = 0.5 * bounds.sizes().norm();
   ResolvedAppearance appearance = scene->appearance;
-  VirtualLight light;
-  light.type = VirtualLight::Type::kPoint;
-  light.position = Vec3d(0.05, -0.03, 0.1);
-  light.shadows = true;
+  const VirtualLight light = LampAmongTheVases();
   appearance.lights = {light};
   ASSERT_TRUE(ShadowMapIsCube(bounds, light));
   RendererOptions options;
@@ -740,12 +787,8 @@ TEST(ProjectorRenderer, CubeShadowMapFacesCoverEveryDirectionWithAGuardBand) {
   for (int a = 0; a < 6; ++a) directions.push_back((a % 2 ? -1.0 : 1.0) * Vec3d::Unit(a / 2));
   std::vector<int> per_face(6, 0);
   for (const Vec3d& direction : directions) {
-    int best = 0;
-    double best_w = -1;
-    for (int face = 0; face < 6; ++face) {
-      const double w = (renderer.ShadowClipFromWorld(0, face) * (light.position + direction).homogeneous()).w();
-      if (w > best_w) best = face, best_w = w;
-    }
+    const int best = ShadowFaceOf(renderer, 0, light.position + direction);
+    const double best_w = (renderer.ShadowClipFromWorld(0, best) * (light.position + direction).homogeneous()).w();
     ++per_face[best];
     const Vec3d point = light.position + 0.5 * radius * direction;
     const Vec4d clip = renderer.ShadowClipFromWorld(0, best) * point.homogeneous();
@@ -811,10 +854,7 @@ TEST(ProjectorRenderer, ShadowDepthStepsAreFarBelowTheNormalOffset) {
     ResolvedAppearance appearance = c.scene->appearance;
     if (appearance.lights.empty()) appearance.lights.emplace_back();
     VirtualLight& light = appearance.lights[0];
-    if (c.what.find("cube") != std::string::npos) {
-      light.type = VirtualLight::Type::kPoint;
-      light.position = Vec3d(0.05, -0.03, 0.1);
-    }
+    if (c.what.find("cube") != std::string::npos) light = LampAmongTheVases();
     if (c.radii_from_centre > 0) {
       light.position = centre + c.radii_from_centre * radius * (light.position - centre).normalized();
     }
@@ -839,13 +879,7 @@ TEST(ProjectorRenderer, ShadowDepthStepsAreFarBelowTheNormalOffset) {
       }
       towards_light = (light.position - far_point).normalized();
     }
-    int face = 0;
-    for (int f = 1; f < renderer.ShadowMapFaces(0); ++f) {
-      if ((renderer.ShadowClipFromWorld(0, f) * far_point.homogeneous()).w() >
-          (renderer.ShadowClipFromWorld(0, face) * far_point.homogeneous()).w()) {
-        face = f;
-      }
-    }
+    const int face = ShadowFaceOf(renderer, 0, far_point);
     const auto window_depth = [&](const Vec3d& p) {
       const Vec4d clip = renderer.ShadowClipFromWorld(0, face) * p.homogeneous();
       return 0.5 * clip.z() / clip.w() + 0.5;
@@ -876,26 +910,12 @@ TEST(ProjectorRenderer, ShadowEdgeIsShadowEdgeWidthWideInTheFrame) {
   const auto scene = FloorScene({box}, SmallCamera(200), LookAt(Vec3d(0, 0, 1.5), Vec3d::Zero(), Vec3d::UnitY()));
   Box3d bounds;
   for (const TriangleMesh& mesh : scene->meshes) bounds.extend(mesh.Bounds());
-  ResolvedAppearance appearance = scene->appearance;
-  appearance.ambient = Vec3d::Zero();
-  for (auto& object : appearance.materials) {
-    for (ResolvedMaterial& material : object) material.material.specular = Vec3d::Zero();
-  }
   VirtualLight light;
   light.type = VirtualLight::Type::kDirectional;
   light.direction = Vec3d(0.5, 0, -1);
   light.intensity = Vec3d::Ones();
-  light.shadows = true;
-  appearance.lights = {light};
-  RendererOptions options;
-  options.shadow_map_size = 64;
-  ProjectorRenderer renderer(scene->meshes, scene->reflectance, appearance, options);
-  const FrameOptions frame_options = ViewerFrameOptions(*scene);
-  const Coverage coverage = renderer.RenderCoverage(scene->camera, scene->proj_from_world, 60.0);
-  const ImageF shadowed = renderer.RenderLinearFrame(scene->camera, scene->proj_from_world, frame_options);
-  light.shadows = false;
-  renderer.SetLights({light});
-  const ImageF unshadowed = renderer.RenderLinearFrame(scene->camera, scene->proj_from_world, frame_options);
+  const LightVisibility rendered = RenderLightVisibility(*scene, light, 64);
+  const Coverage& coverage = rendered.coverage;
   const double edge = ShadowEdgeWidth(bounds, light, 64);
   std::vector<double> widths;
   double pixel = 0;
@@ -904,10 +924,10 @@ TEST(ProjectorRenderer, ShadowEdgeIsShadowEdgeWidthWideInTheFrame) {
     std::vector<std::pair<double, double>> y_and_visibility;
     for (int y = 0; y < scene->camera.height; ++y) {
       const size_t i = coverage.Index(x, y);
-      if (!coverage.lit[i] || coverage.object_id[i] != 0 || unshadowed.at(x, y, 0) <= 0.0f) continue;
+      if (!coverage.lit[i] || coverage.object_id[i] != 0 || std::isnan(rendered.visibility.at(x, y))) continue;
       const Vec3f p = coverage.point_in_world[i];
       if (p.x() < 0.17 || p.x() > 0.33) continue;  // beside the box, inside its shadow's x extent
-      y_and_visibility.push_back({p.y(), shadowed.at(x, y, 0) / unshadowed.at(x, y, 0)});
+      y_and_visibility.push_back({p.y(), rendered.visibility.at(x, y)});
     }
     std::sort(y_and_visibility.begin(), y_and_visibility.end());
     for (size_t k = 1; k + 1 < y_and_visibility.size(); ++k) {
@@ -972,7 +992,7 @@ TEST(ProjectorRenderer, PointLightAmongTheObjectsShadowsAsShadowRaysSay) {
     size_t min_in_shadow;
   };
   std::vector<Case> cases;
-  cases.push_back({VasesOnAFloor(), Vec3d(0.05, -0.03, 0.1), 500});
+  cases.push_back({VasesOnAFloor(), LampAmongTheVases().position, 500});
   cases.push_back({VasesOnAFloor(), Vec3d(0, 0, 0.16), 500});  // the bounds' centre
   cases.push_back({LoadScene("wall_occluder_2proj.json"), Vec3d(0.0, -0.185, 0.35), 0});  // the bounds' centre
   cases.push_back({LoadScene("wall_occluder_2proj.json"), Vec3d(0.0, -0.1, 0.5), 0});
@@ -981,33 +1001,20 @@ TEST(ProjectorRenderer, PointLightAmongTheObjectsShadowsAsShadowRaysSay) {
     const TestScene& scene = *c.scene;
     Box3d bounds;
     for (const TriangleMesh& mesh : scene.meshes) bounds.extend(mesh.Bounds());
-    ResolvedAppearance appearance = scene.appearance;
-    appearance.ambient = Vec3d::Zero();
-    for (auto& object : appearance.materials) {
-      for (ResolvedMaterial& material : object) material.material.specular = Vec3d::Zero();
-    }
     VirtualLight light;
     light.type = VirtualLight::Type::kPoint;
     light.position = c.light_position;
     light.intensity = Vec3d::Ones();
     light.shadows = true;
-    appearance.lights = {light};
     ASSERT_TRUE(ShadowMapIsCube(bounds, light)) << light.position.transpose();
-    RendererOptions renderer_options;
-    renderer_options.shadow_map_size = 1024;
-    ProjectorRenderer renderer(scene.meshes, scene.reflectance, appearance, renderer_options);
-    EXPECT_EQ(renderer.ShadowMapFaces(0), 6);
-    const FrameOptions options = ViewerFrameOptions(scene);
-    const Coverage coverage = renderer.RenderCoverage(scene.camera, scene.proj_from_world, 60.0);
-    const ImageF shadowed = renderer.RenderLinearFrame(scene.camera, scene.proj_from_world, options);
-    light.shadows = false;
-    renderer.SetLights({light});
-    const ImageF unshadowed = renderer.RenderLinearFrame(scene.camera, scene.proj_from_world, options);
+    const LightVisibility rendered = RenderLightVisibility(scene, light, 1024);
+    EXPECT_EQ(rendered.faces, 6);
+    const Coverage& coverage = rendered.coverage;
     size_t counted = 0, agree = 0, in_shadow = 0;
     for (int y = 0; y < scene.camera.height; ++y) {
       for (int x = 0; x < scene.camera.width; ++x) {
         const size_t i = coverage.Index(x, y);
-        if (!coverage.lit[i] || unshadowed.at(x, y, 0) <= 0.0f) continue;
+        if (!coverage.lit[i] || std::isnan(rendered.visibility.at(x, y))) continue;
         const Vec3d point = coverage.point_in_world[i].cast<double>();
         const Vec3d normal = coverage.normal_in_world[i].cast<double>();
         if (normal.dot((light.position - point).normalized()) < 0.05) continue;  // grazing light
@@ -1016,10 +1023,9 @@ TEST(ProjectorRenderer, PointLightAmongTheObjectsShadowsAsShadowRaysSay) {
         ray.direction = (light.position - point).cast<float>();
         ray.t_far = 1.0f - 1e-5f;
         const double by_ray = scene.caster.Occluded(ray) ? 0.0 : 1.0;
-        const double rendered = shadowed.at(x, y, 0) / unshadowed.at(x, y, 0);
         ++counted;
         in_shadow += by_ray == 0.0;
-        agree += std::abs(rendered - by_ray) < 0.5;
+        agree += std::abs(rendered.visibility.at(x, y) - by_ray) < 0.5;
       }
     }
     const double share = double(agree) / counted;
