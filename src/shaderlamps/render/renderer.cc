@@ -717,8 +717,8 @@ void ProjectorRenderer::SetLights(const std::vector<VirtualLight>& lights) {
       glTextureParameteri(texture, GL_TEXTURE_COMPARE_MODE, GL_COMPARE_REF_TO_TEXTURE);
       glTextureParameteri(texture, GL_TEXTURE_COMPARE_FUNC, GL_LEQUAL);
       (map.cube() ? map.cube_depth_made : map.depth_made) = true;
+      glNamedFramebufferDrawBuffer(map.framebuffer.id(), GL_NONE);  // depth only
     }
-    glNamedFramebufferDrawBuffer(map.framebuffer.id(), GL_NONE);
     glViewport(0, 0, size, size);
     glEnable(GL_POLYGON_OFFSET_FILL);
     glPolygonOffset(1.0f, 1.0f);  // a small slope-scaled bias; the normal offset does the rest
