@@ -721,7 +721,11 @@ void ProjectorRenderer::SetLights(const std::vector<VirtualLight>& lights) {
     }
     glViewport(0, 0, size, size);
     glEnable(GL_POLYGON_OFFSET_FILL);
-    glPolygonOffset(1.0f, 1.0f);  // a small slope-scaled bias; the normal offset does the rest
+    // One unit of depth and no slope term: the normal offset keeps surfaces from shadowing
+    // themselves. A slope-scaled term grows without bound where a surface turns edge-on to the
+    // light, at every occluder's silhouette, and pushed the silhouette's depth back so far that
+    // its shadow's edge came off lit (coarse maps, ShadowNormalOffset's test).
+    glPolygonOffset(0.0f, 1.0f);
     impl_->depth.Use();
     for (size_t face = 0; face < map.clip_from_world.size(); ++face) {
       if (map.cube()) {

@@ -120,9 +120,9 @@ class ProjectorRenderer {
   // Light `i`'s shadow map: texels per side (0 without shadows), its faces (1, or 6 for a
   // cube map: ShadowMapIsCube) and the clip transform each face was rendered with (GL
   // conventions: depth compared in window space [0, 1], GL_LEQUAL, filtered as frame.frag's
-  // ShadowVisibility says). A point's face in a cube map is the one whose clip w (its
-  // distance from the light along the face's axis) is largest. For CPU references of the
-  // filter.
+  // ShadowVisibility says; the map's depths pushed back by one unit of depth, no slope
+  // term). A point's face in a cube map is the one whose clip w (its distance from the light
+  // along the face's axis) is largest. For CPU references of the filter.
   int ShadowMapSize(size_t light) const;
   int ShadowMapFaces(size_t light) const;
   Mat4d ShadowClipFromWorld(size_t light, int face = 0) const;

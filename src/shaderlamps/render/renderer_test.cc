@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <optional>
 #include <string>
@@ -173,13 +174,16 @@ FrameOptions ViewerFrameOptions(const TestScene& scene) {
 // The renderer's visibility of `light` (its shadows on) at each pixel of the scene's projector:
 // the frame with the light's shadows over the frame without, the scene's materials without
 // ambient light and specular reflection (so that the ratio is LightFactor's visibility); NaN
-// where the frame without is 0. With the coverage pass and the light's shadow map faces.
+// where the frame without is 0. With the coverage pass and the light's shadow map faces;
+// `with_shadows`, when given, sees the renderer while it holds the light's shadow map.
 struct LightVisibility {
   Coverage coverage;
   ImageF visibility;  // 1 channel
   int faces = 0;
 };
-LightVisibility RenderLightVisibility(const TestScene& scene, VirtualLight light, int shadow_map_size) {
+LightVisibility RenderLightVisibility(
+    const TestScene& scene, VirtualLight light, int shadow_map_size,
+    const std::function<void(const ProjectorRenderer&, const Coverage&)>& with_shadows = nullptr) {
   ResolvedAppearance appearance = scene.appearance;
   appearance.ambient = Vec3d::Zero();
   for (auto& object : appearance.materials) {
@@ -195,6 +199,7 @@ LightVisibility RenderLightVisibility(const TestScene& scene, VirtualLight light
   result.faces = renderer.ShadowMapFaces(0);
   result.coverage = renderer.RenderCoverage(scene.camera, scene.proj_from_world, 60.0);
   const ImageF shadowed = renderer.RenderLinearFrame(scene.camera, scene.proj_from_world, frame_options);
+  if (with_shadows) with_shadows(renderer, result.coverage);
   light.shadows = false;
   renderer.SetLights({light});
   const ImageF unshadowed = renderer.RenderLinearFrame(scene.camera, scene.proj_from_world, frame_options);
@@ -253,7 +258,7 @@ int ShadowFaceOf(const ProjectorRenderer& renderer, size_t light, const Vec3d& p
 // the point's depth, moved along its normal by the renderer's offset; 2 x 2 taps half a
 // texel apart, each the bilinear blend of its four texels' comparisons (clamped to the
 // edge). A cube map's face is the one with the largest clip w (ShadowFaceOf), its taps read
-// that face. The depth map's polygon offset is not modelled: the normal offset dominates.
+// that face. The map's polygon offset (one unit of depth, no slope term) is not modelled.
 double ReferenceShadowVisibility(const TestScene& scene, const ProjectorRenderer& renderer, size_t light,
                                  const Vec3d& point, const Vec3d& normal) {
   const int size = renderer.ShadowMapSize(light);
@@ -1034,6 +1039,58 @@ TEST(ProjectorRenderer, PointLightAmongTheObjectsShadowsAsShadowRaysSay) {
     EXPECT_GT(counted, 1000u);
     EXPECT_GE(in_shadow, c.min_in_shadow);
     EXPECT_GE(share, 0.99) << light.position.transpose();
+  }
+}
+
+// A point light's normal offset in the frame follows the lookup point's depth along the
+// light's view (ShadowNormalOffset: 3 texels where the point is), on a coarse map where the
+// offset moves shadow edges by whole pixels: the frame's visibility against the CPU filter
+// (ReferenceShadowVisibility, which takes the offset from ShadowNormalOffset) at the lit
+// pixels. The lamp among the vases (a cube map of 64² faces: an offset taken at the bounding
+// radius instead is 3 to 5 times too large near the lamp) and a light outside the bounds on
+// the vases' side (one view, 96²: the far side's offset twice the centre's).
+TEST(ProjectorRenderer, PointLightNormalOffsetFollowsTheDepthInTheFrame) {
+  Context();
+  const auto scene = VasesOnAFloor();
+  Box3d bounds;
+  for (const TriangleMesh& mesh : scene->meshes) bounds.extend(mesh.Bounds());
+  for (const auto& [position, map_size] : {std::pair{LampAmongTheVases().position, 64},
+                                           std::pair{Vec3d(0.55, -0.55, 0.35), 96}}) {
+    VirtualLight light;
+    light.type = VirtualLight::Type::kPoint;
+    light.position = position;
+    light.intensity = Vec3d::Ones();
+    light.shadows = true;
+    ImageF reference(scene->camera.width, scene->camera.height, 1, std::numeric_limits<float>::quiet_NaN());
+    const LightVisibility rendered =
+        RenderLightVisibility(*scene, light, map_size, [&](const ProjectorRenderer& renderer, const Coverage& coverage) {
+          for (int y = 0; y < scene->camera.height; ++y) {
+            for (int x = 0; x < scene->camera.width; ++x) {
+              const size_t i = coverage.Index(x, y);
+              if (!coverage.lit[i]) continue;
+              reference.at(x, y) = static_cast<float>(ReferenceShadowVisibility(
+                  *scene, renderer, 0, coverage.point_in_world[i].cast<double>(), coverage.normal_in_world[i].cast<double>()));
+            }
+          }
+        });
+    EXPECT_EQ(rendered.faces, ShadowMapIsCube(bounds, light) ? 6 : 1);
+    size_t counted = 0, agree = 0, edge = 0;
+    for (int y = 0; y < scene->camera.height; ++y) {
+      for (int x = 0; x < scene->camera.width; ++x) {
+        const float v = rendered.visibility.at(x, y), r = reference.at(x, y);
+        if (std::isnan(v) || std::isnan(r)) continue;
+        ++counted;
+        edge += r > 0.02f && r < 0.98f;
+        agree += std::abs(v - r) < 0.1f;
+      }
+    }
+    const double share = double(agree) / counted;
+    std::printf("light at (%.2f, %.2f, %.2f), %d faces of %d²: %.2f%% of %zu lit pixels agree with the CPU filter "
+                "(%zu on an edge)\n",
+                position.x(), position.y(), position.z(), rendered.faces, map_size, 100 * share, counted, edge);
+    EXPECT_GT(counted, 3000u);
+    EXPECT_GT(edge, 150u);  // the edges are pixels wide: the offset moves them by pixels
+    EXPECT_GE(share, 0.99) << position.transpose();
   }
 }
 
