@@ -97,7 +97,9 @@ int InspectProject(const InspectOptions& options) {
     TriangleMesh mesh = object.builtin.empty() ? ImportMesh(project.Resolve(object.mesh_file), object.import)
                                                : *MakeBuiltinObject(object.builtin);
     mesh.Transform(object.world_from_object);
-    for (const auto& g : mesh.material_names) groups.push_back(g);
+    for (const auto& g : mesh.material_names) {
+      if (std::find(groups.begin(), groups.end(), g) == groups.end()) groups.push_back(g);
+    }
     // What the render, simulate and evaluate jobs drop, in their words.
     for (const UnusableTexture& unusable : UnusableTextures(project, o, mesh)) warnings.push_back(unusable.warning);
     j["objects"].push_back({{"name", object.name},
@@ -107,11 +109,7 @@ int InspectProject(const InspectOptions& options) {
                             {"reflectance", object.reflectance},
                             {"bounds", BoundsJson(mesh.Bounds())}});
   }
-  for (const Material& m : project.appearance.materials) {
-    if (std::find(groups.begin(), groups.end(), m.group) == groups.end()) {
-      warnings.push_back(fmt::format("material group '{}' is on no object", m.group));
-    }
-  }
+  for (const std::string& warning : MaterialsOnNoObject(project, groups)) warnings.push_back(warning);
   for (const Projector& p : project.projectors) {
     nlohmann::json jp = {{"name", p.name}, {"resolution", {p.width, p.height}}, {"calibrated", p.IsCalibrated()}};
     if (p.intrinsics) {

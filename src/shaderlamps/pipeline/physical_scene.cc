@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "shaderlamps/core/error.h"
 #include "shaderlamps/core/logging.h"
@@ -28,6 +29,18 @@ std::vector<UnusableTexture> UnusableTextures(const Project& project, size_t obj
                                         o.name, o.reflectance_texture)});
   }
   return unusable;
+}
+
+std::vector<std::string> MaterialsOnNoObject(const Project& project, const std::vector<std::string>& groups) {
+  std::vector<std::string> warnings;
+  const auto& materials = project.appearance.materials;
+  for (size_t i = 0; i < materials.size(); ++i) {
+    if (std::find(groups.begin(), groups.end(), materials[i].group) != groups.end()) continue;
+    warnings.push_back(fmt::format("material group '{}' (/appearance/materials/{}) is on no object (the objects' "
+                                   "groups: {})",
+                                   materials[i].group, i, fmt::join(groups, ", ")));
+  }
+  return warnings;
 }
 
 PhysicalScene BuildPhysicalScene(const Project& project) {
@@ -66,6 +79,13 @@ ResolvedAppearance ResolveSceneAppearance(const Project& project, const Physical
   std::vector<std::vector<std::string>> groups;
   for (const TriangleMesh& mesh : scene.meshes) groups.push_back(mesh.material_names);
   ResolvedAppearance appearance = ResolveAppearance(project, groups);
+  std::vector<std::string> all_groups;
+  for (const std::vector<std::string>& mesh_groups : groups) {
+    for (const std::string& group : mesh_groups) {
+      if (std::find(all_groups.begin(), all_groups.end(), group) == all_groups.end()) all_groups.push_back(group);
+    }
+  }
+  for (const std::string& warning : MaterialsOnNoObject(project, all_groups)) LogWarning("{}", warning);
   for (size_t m = 0; m < scene.meshes.size(); ++m) {
     for (const UnusableTexture& unusable : UnusableTextures(project, m, scene.meshes[m])) {
       if (unusable.group.empty()) continue;

@@ -36,6 +36,11 @@ struct UnusableTexture {
 // the mesh's groups, then the reflectance texture; none when the mesh has texture coordinates.
 std::vector<UnusableTexture> UnusableTextures(const Project& project, size_t object, const TriangleMesh& mesh);
 
+// The project's materials whose group no object's mesh has (`groups`: every group of every
+// object), in project order, as warnings in the words of the jobs and `inspect`: such a
+// material shades nothing, and a misspelt group gets the default material instead of it.
+std::vector<std::string> MaterialsOnNoObject(const Project& project, const std::vector<std::string>& groups);
+
 // Loads and places every object. Throws InputError for unreadable meshes or textures. A
 // reflectance texture on a mesh without texture coordinates is dropped with its
 // UnusableTextures warning.
@@ -44,7 +49,8 @@ PhysicalScene BuildPhysicalScene(const Project& project);
 // The project's appearance for the scene's meshes: ResolveAppearance with each mesh's
 // material groups. A material's texture on a mesh without texture coordinates is dropped
 // with its UnusableTextures warning, so that the renderer, the CPU reference and the digital
-// twin all shade that group with the material's colour alone.
+// twin all shade that group with the material's colour alone; a material on no object is
+// reported with its MaterialsOnNoObject warning.
 ResolvedAppearance ResolveSceneAppearance(const Project& project, const PhysicalScene& scene);
 
 // The scene as the digital twin sees it (true reflectance textures included).

@@ -1,5 +1,9 @@
 #include "shaderlamps/pipeline/physical_scene.h"
 
+#include <algorithm>
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <gtest/gtest.h>
 
 #include "shaderlamps/pipeline/example_projects_for_tests.h"
@@ -49,6 +53,31 @@ TEST(ResolveSceneAppearance, DropsTexturesOfMeshesWithoutTextureCoordinates) {
             std::string::npos)
       << log;
   EXPECT_EQ(log.find("vase"), std::string::npos) << log;
+}
+
+// A material whose group no object has (a misspelt group: the group it meant gets the default
+// material) is a warning naming the material's place in the project and the groups there are,
+// in the words `inspect` uses; the materials that match say nothing.
+TEST(ResolveSceneAppearance, WarnsOfMaterialsOnNoObject) {
+  Project project = SmallExample("palace_3proj.json", 64);
+  const PhysicalScene scene = BuildPhysicalScene(project);
+  ASSERT_EQ(scene.meshes.size(), 1u);
+  ASSERT_GE(project.appearance.materials.size(), 2u);
+  project.appearance.materials[1].group = "marbel";
+  testing::internal::CaptureStderr();
+  const ResolvedAppearance appearance = ResolveSceneAppearance(project, scene);
+  const std::string log = testing::internal::GetCapturedStderr();
+  const std::string expected = "material group 'marbel' (/appearance/materials/1) is on no object (the objects' groups: " +
+                               fmt::format("{}", fmt::join(scene.meshes[0].material_names, ", ")) + ")";
+  EXPECT_EQ(MaterialsOnNoObject(project, scene.meshes[0].material_names), std::vector<std::string>{expected});
+  EXPECT_NE(log.find(expected), std::string::npos) << log;
+  EXPECT_EQ(log.find("sandstone'"), std::string::npos) << log;
+  // The group it meant shades with the default material.
+  const std::vector<std::string>& names = scene.meshes[0].material_names;
+  const size_t marble = std::find(names.begin(), names.end(), "marble") - names.begin();
+  ASSERT_LT(marble, names.size());
+  EXPECT_EQ(appearance.materials[0][marble].material.albedo, Material().color);
+  EXPECT_EQ(appearance.materials[0][marble].texture, nullptr);
 }
 
 }  // namespace

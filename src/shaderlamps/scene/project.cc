@@ -70,6 +70,15 @@ double Positive(const JsonReader& reader, const std::string& key, double fallbac
   return value;
 }
 
+// reader[key] (or `fallback`) as an int in [lo, hi]: checked as read, before it is narrowed
+// to int (a cast first would wrap 2^32 + 1 to 1).
+int IntInRange(const JsonReader& reader, const std::string& key, int64_t fallback, int64_t lo, int64_t hi,
+               const std::string& expected) {
+  const int64_t value = reader.GetInt(key, fallback);
+  if (value < lo || value > hi) reader.Child(key).Fail(fmt::format("expected {}, found {}", expected, value));
+  return static_cast<int>(value);
+}
+
 std::string ResolveAgainst(const std::string& base_dir, const std::string& path) {
   if (path.empty() || std::filesystem::path(path).is_absolute() || base_dir.empty()) return path;
   return (std::filesystem::path(base_dir) / path).lexically_normal().string();
@@ -329,10 +338,8 @@ Project ProjectFromJson(const nlohmann::json& json, const std::string& file, con
   Project project;
   project.file = file;
   project.base_dir = base_dir;
-  project.schema_version = static_cast<int>(root.GetInt("schema_version"));
-  if (project.schema_version != kProjectSchemaVersion) {
-    root.Child("schema_version").Fail(fmt::format("expected schema_version {}, found {}", kProjectSchemaVersion, project.schema_version));
-  }
+  project.schema_version = IntInRange(root, "schema_version", 0, kProjectSchemaVersion, kProjectSchemaVersion,
+                                      fmt::format("schema_version {}", kProjectSchemaVersion));
   project.name = root.GetString("name", std::filesystem::path(file).stem().string());
   const JsonReader objects = root.Child("objects");
   objects.ExpectArray();
@@ -345,7 +352,15 @@ Project ProjectFromJson(const nlohmann::json& json, const std::string& file, con
     if (auto materials = appearance->OptionalChild("materials")) {
       materials->ExpectArray();
       for (size_t i = 0; i < materials->size(); ++i) {
-        project.appearance.materials.push_back(ReadMaterial(materials->At(i), base_dir));
+        Material material = ReadMaterial(materials->At(i), base_dir);
+        const auto& given = project.appearance.materials;
+        const auto earlier = std::find_if(given.begin(), given.end(), [&](const Material& m) { return m.group == material.group; });
+        if (earlier != given.end()) {
+          materials->At(i).Child("group").Fail(fmt::format("material group '{}' has a material already, at "
+                                                           "/appearance/materials/{}",
+                                                           material.group, earlier - given.begin()));
+        }
+        project.appearance.materials.push_back(std::move(material));
       }
     }
     if (auto lights = appearance->OptionalChild("lights")) {
@@ -385,9 +400,7 @@ Project ProjectFromJson(const nlohmann::json& json, const std::string& file, con
     }
     r.clip_percentile = render->GetDouble("clip_percentile", r.clip_percentile);
     if (!(r.clip_percentile > 50 && r.clip_percentile <= 100)) render->Child("clip_percentile").Fail("expected a percentile in (50, 100]");
-    const int64_t ss = render->GetInt("supersampling", r.supersampling);
-    if (ss < 1 || ss > 8) render->Child("supersampling").Fail("expected 1..8");
-    r.supersampling = static_cast<int>(ss);
+    r.supersampling = IntInRange(*render, "supersampling", r.supersampling, 1, 8, "1..8");
     const int64_t bits = render->GetInt("frame_bits", r.frame_bits);
     if (bits != 8 && bits != 16) render->Child("frame_bits").Fail(fmt::format("expected 8 or 16 bits per channel, found {}", bits));
     r.frame_bits = static_cast<int>(bits);
@@ -419,14 +432,11 @@ Project ProjectFromJson(const nlohmann::json& json, const std::string& file, con
   if (auto reality = root.OptionalChild("reality")) {
     reality->ExpectObject();
     Reality& r = project.reality;
-    r.bounces = static_cast<int>(reality->GetInt("bounces", 0));
-    if (r.bounces < 0 || r.bounces > 8) reality->Child("bounces").Fail("expected 0..8 bounces");
-    r.samples = static_cast<int>(reality->GetInt("samples", 16));
-    if (r.samples < 1 || r.samples > 4096) reality->Child("samples").Fail("expected 1..4096 samples");
+    r.bounces = IntInRange(*reality, "bounces", 0, 0, 8, "0..8 bounces");
+    r.samples = IntInRange(*reality, "samples", 16, 1, 4096, "1..4096 samples");
     r.ambient = NonNegativeColor(*reality, "ambient", Vec3d::Zero());
     r.exposure = Positive(*reality, "exposure", 1.0);
-    r.supersampling = static_cast<int>(reality->GetInt("supersampling", 1));
-    if (r.supersampling < 1 || r.supersampling > 8) reality->Child("supersampling").Fail("expected 1..8");
+    r.supersampling = IntInRange(*reality, "supersampling", 1, 1, 8, "1..8");
     if (auto projectors = reality->OptionalChild("projectors")) {
       projectors->ExpectArray();
       for (size_t i = 0; i < projectors->size(); ++i) {

@@ -108,6 +108,24 @@ TEST(ProjectFromJson, ImpossibleValuesNameThePath) {
             "p.json: at /render/dither: expected true or false, found a number");
   EXPECT_EQ(ErrorFor(R"({"schema_version": 2, "objects": []})"),
             "p.json: at /schema_version: expected schema_version 1, found 2");
+  // Integers are range-checked as read, not after a cast to int (which would wrap 2^32 + 1 to 1).
+  EXPECT_EQ(ErrorFor(R"({"schema_version": 1e12, "objects": []})"),
+            "p.json: at /schema_version: expected schema_version 1, found 1000000000000");
+  EXPECT_EQ(ErrorFor(R"({"schema_version": 4294967297, "objects": []})"),
+            "p.json: at /schema_version: expected schema_version 1, found 4294967297");
+  EXPECT_EQ(ErrorFor(R"({"schema_version": 1, "objects": [{"builtin": "vase"}], "reality": {"bounces": 4294967297}})"),
+            "p.json: at /reality/bounces: expected 0..8 bounces, found 4294967297");
+  EXPECT_EQ(ErrorFor(R"({"schema_version": 1, "objects": [{"builtin": "vase"}], "reality": {"samples": 0}})"),
+            "p.json: at /reality/samples: expected 1..4096 samples, found 0");
+  EXPECT_EQ(ErrorFor(R"({"schema_version": 1, "objects": [{"builtin": "vase"}], "reality": {"supersampling": 4294967298}})"),
+            "p.json: at /reality/supersampling: expected 1..8, found 4294967298");
+  EXPECT_EQ(ErrorFor(R"({"schema_version": 1, "objects": [{"builtin": "vase"}], "render": {"supersampling": 9}})"),
+            "p.json: at /render/supersampling: expected 1..8, found 9");
+  // One material per group: a second would leave which one shades the group to the order.
+  EXPECT_EQ(ErrorFor(R"({"schema_version": 1, "objects": [{"builtin": "vase"}], "appearance": {"materials": [
+                         {"group": "glaze"}, {"group": "rim"}, {"group": "glaze", "shininess": 8}]}})"),
+            "p.json: at /appearance/materials/2/group: material group 'glaze' has a material already, at "
+            "/appearance/materials/0");
   std::string p = kProjector;
   EXPECT_EQ(ErrorFor(WithProjector(std::string(p).replace(p.find("\"fx\": 1000"), 10, "\"fx\": 0"))),
             "p.json: at /projectors/0/intrinsics/fx: expected a number > 0, found 0");
