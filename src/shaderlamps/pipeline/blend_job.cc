@@ -91,6 +91,7 @@ BlendJobReport RunBlendJob(const Project& project, const BlendJobOptions& option
       progress.Advance();
     }
   }
+  for (const std::string& warning : ProjectorsLightingNothing(project, coverages)) LogWarning("{}", warning);
   report.coverage_seconds = timer.ElapsedSeconds();
   std::vector<BlendProjector> projectors;
   for (size_t p = 0; p < cameras.size(); ++p) {

@@ -99,6 +99,7 @@ ProjectEvaluation RunEvaluateJob(Project project, const EvaluateOptions& options
   for (size_t p = 0; p < cameras.size(); ++p) {
     coverages.push_back(renderer.RenderCoverage(cameras[p], poses[p], project.render.theta_max_deg));
   }
+  for (const std::string& warning : ProjectorsLightingNothing(project, coverages)) LogWarning("{}", warning);
   std::vector<BlendProjector> blend_projectors;
   for (size_t p = 0; p < cameras.size(); ++p) blend_projectors.push_back({cameras[p], poses[p], &coverages[p]});
   evaluation.coverage_seconds = timer.ElapsedSeconds();

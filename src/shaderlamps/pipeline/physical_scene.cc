@@ -111,6 +111,23 @@ const Projector& Calibrated(const Project& project, const Projector& p) {
 }
 }  // namespace
 
+std::vector<std::string> ProjectorsLightingNothing(const Project& project, const std::vector<Coverage>& coverages) {
+  std::vector<std::string> warnings;
+  for (size_t p = 0; p < coverages.size(); ++p) {
+    const Coverage& c = coverages[p];
+    if (c.NumLit() > 0) continue;
+    size_t hits = 0;
+    for (size_t i = 0; i < c.object_id.size(); ++i) hits += c.Hit(i);
+    const std::string seen =
+        hits == 0 ? fmt::format("none of its {}x{} pixels sees them", c.width, c.height)
+                  : fmt::format("{} of its {}x{} pixels see a surface, none facing it within theta_max {:g} degrees", hits,
+                                c.width, c.height, project.render.theta_max_deg);
+    warnings.push_back(fmt::format("projector '{}' lights none of the objects ({}): check its pose and intrinsics",
+                                   project.projectors.at(p).name, seen));
+  }
+  return warnings;
+}
+
 BlendWeightOptions BlendWeightOptionsFor(const Project& project, BlendMethod method) {
   BlendWeightOptions options;
   options.method = method;

@@ -61,6 +61,11 @@ SimulationScene ToSimulationScene(const PhysicalScene& scene);
 std::vector<PinholeCamera> ProjectorCameras(const Project& project);
 std::vector<Rigid3d> ProjectorPoses(const Project& project);
 
+// Warnings for the projectors whose coverage (`coverages[p]` for project.projectors[p]) lights
+// no pixel: no surface of the objects faces them within theta_max in their frame (a pose or
+// intrinsics far off). Their frames come out black; the jobs say so rather than only count it.
+std::vector<std::string> ProjectorsLightingNothing(const Project& project, const std::vector<Coverage>& coverages);
+
 // The blending options a project asks for, with the given method.
 BlendWeightOptions BlendWeightOptionsFor(const Project& project, BlendMethod method);
 

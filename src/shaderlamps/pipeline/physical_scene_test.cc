@@ -80,5 +80,30 @@ TEST(ResolveSceneAppearance, WarnsOfMaterialsOnNoObject) {
   EXPECT_EQ(appearance.materials[0][marble].texture, nullptr);
 }
 
+// A projector whose coverage lights no pixel gets a warning naming it, saying whether it sees
+// the objects at all; one that lights a pixel gets none.
+TEST(ProjectorsLightingNothing, NamesTheProjectorsWithoutALitPixel) {
+  const Project project = SmallExample("palace_3proj.json", 64);
+  ASSERT_EQ(project.projectors.size(), 3u);
+  auto coverage = [](std::vector<int> object_id, std::vector<uint8_t> lit) {
+    Coverage c;
+    c.width = static_cast<int>(object_id.size());
+    c.height = 1;
+    c.object_id = std::move(object_id);
+    c.lit = std::move(lit);
+    return c;
+  };
+  const std::vector<Coverage> coverages = {coverage({-1, -1, -1}, {0, 0, 0}), coverage({0, 0, -1}, {0, 1, 0}),
+                                           coverage({0, -1, 0}, {0, 0, 0})};
+  const std::vector<std::string> warnings = ProjectorsLightingNothing(project, coverages);
+  ASSERT_EQ(warnings.size(), 2u);
+  EXPECT_EQ(warnings[0], "projector '" + project.projectors[0].name +
+                             "' lights none of the objects (none of its 3x1 pixels sees them): check its pose and "
+                             "intrinsics");
+  EXPECT_EQ(warnings[1], "projector '" + project.projectors[2].name +
+                             "' lights none of the objects (2 of its 3x1 pixels see a surface, none facing it within "
+                             "theta_max 60 degrees): check its pose and intrinsics");
+}
+
 }  // namespace
 }  // namespace shaderlamps

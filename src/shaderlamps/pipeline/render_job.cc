@@ -11,6 +11,7 @@
 #include "shaderlamps/core/check.h"
 #include "shaderlamps/core/error.h"
 #include "shaderlamps/core/json.h"
+#include "shaderlamps/core/logging.h"
 #include "shaderlamps/core/progress.h"
 #include "shaderlamps/core/timer.h"
 #include "shaderlamps/image/color.h"
@@ -142,6 +143,7 @@ RenderJobReport RunRenderJob(const Project& project, const RenderJobOptions& opt
   for (size_t p = 0; p < cameras.size(); ++p) {
     coverages.push_back(renderer.RenderCoverage(cameras[p], poses[p], project.render.theta_max_deg));
   }
+  for (const std::string& warning : ProjectorsLightingNothing(project, coverages)) LogWarning("{}", warning);
   report.coverage_seconds = timer.ElapsedSeconds();
   progress.Advance();
 
