@@ -162,6 +162,26 @@ Analysis Analyze(const TriangleMesh& mesh) {
 
 MeshTopology AnalyzeTopology(const TriangleMesh& mesh) { return Analyze(mesh).topology; }
 
+bool IsClosedAndOutward(const TriangleMesh& mesh) {
+  if (mesh.triangles.empty()) return false;
+  const Analysis a = Analyze(mesh);
+  const MeshTopology& t = a.topology;
+  if (t.num_boundary_edges > 0 || t.num_nonmanifold_edges > 0 || t.num_inconsistent_manifold_edges > 0) return false;
+  // Each piece's signed volume (6 times it), about the bounds' centre for precision; a closed
+  // surface's does not depend on the point.
+  const Vec3d centre = mesh.Bounds().center();
+  std::vector<double> volume(t.num_components, 0.0);
+  for (size_t i = 0; i < mesh.triangles.size(); ++i) {
+    if (a.component[i] < 0) continue;  // degenerate: no area, no edges
+    const Vec3i& tri = mesh.triangles[i];
+    const Vec3d p0 = mesh.positions[tri[0]].cast<double>() - centre;
+    const Vec3d p1 = mesh.positions[tri[1]].cast<double>() - centre;
+    const Vec3d p2 = mesh.positions[tri[2]].cast<double>() - centre;
+    volume[a.component[i]] += p0.dot(p1.cross(p2));
+  }
+  return std::all_of(volume.begin(), volume.end(), [](double v) { return v > 0; });
+}
+
 MeshRepairReport RepairMesh(TriangleMesh* mesh, const MeshRepairOptions& options) {
   MeshRepairReport report;
   {

@@ -29,6 +29,13 @@ struct MeshTopology {
 
 MeshTopology AnalyzeTopology(const TriangleMesh& mesh);
 
+// Whether every piece of the mesh is closed (no boundary or non-manifold edge), consistently
+// oriented and turned outward (positive signed volume), as RepairMesh leaves closed pieces:
+// then, from any point outside the solid, the first surface a ray meets faces the point
+// (counter-clockwise seen from it), so a depth-tested pass may cull back faces. False for an
+// empty mesh.
+bool IsClosedAndOutward(const TriangleMesh& mesh);
+
 struct MeshRepairOptions {
   bool remove_degenerate = true;
   bool orient = true;

@@ -56,6 +56,36 @@ TEST(RepairMesh, FlipsInconsistentFacesAndTurnsClosedPiecesOutward) {
   }
 }
 
+// Closed and outward: the tetrahedron and the built-in objects (each piece its own closed
+// shell); not with a face missing (a boundary), one face flipped (inconsistent), every face
+// flipped (inward), or an outward piece next to an inward one (each piece is checked).
+TEST(IsClosedAndOutward, NeedsEveryPieceClosedConsistentAndOutward) {
+  EXPECT_TRUE(IsClosedAndOutward(Tetrahedron()));
+  for (const char* name : {"vase", "palace", "wall_occluder"}) EXPECT_TRUE(IsClosedAndOutward(*MakeBuiltinObject(name))) << name;
+  EXPECT_FALSE(IsClosedAndOutward(TriangleMesh()));
+  TriangleMesh open = Tetrahedron();
+  open.triangles.pop_back();
+  open.material_ids.pop_back();
+  EXPECT_FALSE(IsClosedAndOutward(open));
+  TriangleMesh one_flipped = Tetrahedron();
+  std::swap(one_flipped.triangles[1][1], one_flipped.triangles[1][2]);
+  EXPECT_FALSE(IsClosedAndOutward(one_flipped));
+  TriangleMesh inward = Tetrahedron();
+  for (Vec3i& t : inward.triangles) std::swap(t[1], t[2]);
+  EXPECT_FALSE(IsClosedAndOutward(inward));
+  TriangleMesh two = Tetrahedron();
+  const TriangleMesh other = inward;
+  for (const Vec3i& t : other.triangles) {
+    const int base = static_cast<int>(two.positions.size());
+    for (int k = 0; k < 3; ++k) two.positions.push_back(other.positions[t[k]] + Vec3f(3, 0, 0));
+    two.triangles.emplace_back(base, base + 1, base + 2);
+    two.material_ids.push_back(0);
+  }
+  EXPECT_FALSE(IsClosedAndOutward(two));
+  RepairMesh(&two);
+  EXPECT_TRUE(IsClosedAndOutward(two));
+}
+
 TEST(RepairMesh, RemovesDegenerateTrianglesWithoutNaNNormals) {
   TriangleMesh mesh = Tetrahedron();
   mesh.positions.push_back({2, 2, 2});

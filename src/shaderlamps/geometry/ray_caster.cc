@@ -137,4 +137,21 @@ void RayCaster::OccludedBatch(std::span<const Ray> rays, std::span<char> occlude
   });
 }
 
+bool IsOutsideSolids(const RayCaster& caster, const Vec3d& point, double min_distance) {
+  // Three directions far from the axes and from one another, so that a ray does not run along
+  // the faces or edges of an axis-aligned model.
+  const Vec3d directions[3] = {Vec3d(0.5773, 0.6124, 0.5400), Vec3d(-0.7071, 0.3162, -0.6325),
+                               Vec3d(0.2673, -0.8018, -0.5345)};
+  for (const Vec3d& direction : directions) {
+    Ray ray;
+    ray.origin = point.cast<float>();
+    ray.direction = direction.normalized().cast<float>();
+    const RayHit hit = caster.Intersect(ray);
+    if (!hit.hit) continue;
+    if (hit.t < min_distance) return false;
+    if (hit.geometric_normal.dot(ray.direction) > -1e-4f) return false;  // leaves a solid, or edge-on
+  }
+  return true;
+}
+
 }  // namespace shaderlamps

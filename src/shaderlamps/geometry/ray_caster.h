@@ -60,4 +60,11 @@ class RayCaster {
   std::unique_ptr<Impl> impl_;
 };
 
+// Whether `point` lies outside the solids of `caster`'s meshes, each of which must be closed
+// and outward (mesh_repair.h's IsClosedAndOutward): along each of three fixed directions the
+// first surface met faces the point (the ray enters a solid there), or none is met. A hit
+// closer than `min_distance` (the point on a surface) or on a face seen edge-on counts as
+// inside, so a true answer is certain.
+bool IsOutsideSolids(const RayCaster& caster, const Vec3d& point, double min_distance = 1e-6);
+
 }  // namespace shaderlamps

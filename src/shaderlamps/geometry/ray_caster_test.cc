@@ -31,6 +31,41 @@ TEST(RayCaster, HitsTheWallAtTheClosedFormDistance) {
   EXPECT_FALSE(caster.Occluded(ray));
 }
 
+// Points about the wall and occluder (two closed boxes: the wall slab and the box standing in
+// front of it, each one material group) against the boxes' extents: outside where in neither;
+// points on a face count as inside.
+TEST(IsOutsideSolids, AgreesWithTheBoxesExtents) {
+  const TriangleMesh mesh = MakeWallOccluder();
+  RayCaster caster;
+  caster.AddMesh(mesh);
+  caster.Commit();
+  std::vector<Box3d> boxes(mesh.material_names.size());
+  for (size_t i = 0; i < mesh.triangles.size(); ++i) {
+    for (int k = 0; k < 3; ++k) boxes[mesh.material_ids[i]].extend(mesh.positions[mesh.triangles[i][k]].cast<double>());
+  }
+  ASSERT_EQ(boxes.size(), 2u);
+  Box3d around = mesh.Bounds();
+  around.extend(around.min() - Vec3d::Constant(0.1));
+  around.extend(around.max() + Vec3d::Constant(0.1));
+  std::mt19937 rng(5);
+  size_t inside = 0;
+  for (int i = 0; i < 4000; ++i) {
+    Vec3d p;
+    for (int c = 0; c < 3; ++c) p[c] = std::uniform_real_distribution<double>(around.min()[c], around.max()[c])(rng);
+    const bool in_a_box = boxes[0].contains(p) || boxes[1].contains(p);
+    inside += in_a_box;
+    EXPECT_EQ(IsOutsideSolids(caster, p), !in_a_box) << p.transpose();
+  }
+  EXPECT_GT(inside, 100u);
+  EXPECT_FALSE(IsOutsideSolids(caster, boxes[1].center()));
+  EXPECT_FALSE(IsOutsideSolids(caster, Vec3d(boxes[1].center().x(), boxes[1].min().y(), boxes[1].center().z())))
+      << "on the box's front face";
+  EXPECT_TRUE(IsOutsideSolids(caster, Vec3d(0, -2, 0.5)));
+  RayCaster empty;
+  empty.Commit();
+  EXPECT_TRUE(IsOutsideSolids(empty, Vec3d::Zero())) << "no solids";
+}
+
 TEST(RayCaster, BatchedQueriesEqualSingleOnes) {
   RayCaster caster;
   caster.AddMesh(MakeVase());

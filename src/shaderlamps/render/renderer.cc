@@ -15,6 +15,8 @@
 #include <fmt/format.h>
 
 #include "shaderlamps/core/check.h"
+#include "shaderlamps/geometry/mesh_repair.h"
+#include "shaderlamps/geometry/ray_caster.h"
 #include "shaderlamps/render/gl.h"
 #include "shaderlamps/render/gl_objects.h"
 #include "shaderlamps/render/program_variants.h"
@@ -192,6 +194,11 @@ struct GpuMesh {
   GlBuffer vertices, indices;
   std::vector<GpuGroup> groups;
   std::vector<int> original_triangle;  // sorted index -> mesh triangle index
+  Box3d bounds;
+  // geometry's IsClosedAndOutward: back faces may be culled from outside the solid, which
+  // `solid` (the mesh alone) tells for an eye inside the bounds.
+  bool closed_outward = false;
+  std::unique_ptr<RayCaster> solid;
 };
 
 struct ShadowMap {
@@ -397,15 +404,38 @@ struct ProjectorRenderer::Impl {
   // Draws every group; `per_group(mesh, group)` sets the uniforms before each draw.
   template <typename F>
   void DrawAll(F&& per_group) {
+    for (size_t m = 0; m < meshes.size(); ++m) DrawMesh(m, per_group);
+    glBindVertexArray(0);
+  }
+
+  // DrawAll for a depth-tested pass that keeps only the nearest surfaces (the frame's geometry
+  // pass, the bare render, shadow maps), seen from `eye` (none: a directional light's view,
+  // from outside everything): a closed, outward mesh is drawn with its back faces culled where
+  // the eye is outside its solid (outside its bounds, or IsOutsideSolids). From outside such a
+  // solid the first surface along a ray faces the eye, so the pass keeps what it kept without
+  // culling, for about half the triangles.
+  template <typename F>
+  void DrawNearestSurfaces(const std::optional<Vec3d>& eye, F&& per_group) {
+    glCullFace(GL_BACK);
     for (size_t m = 0; m < meshes.size(); ++m) {
-      glBindVertexArray(meshes[m].vao.id());
-      for (const GpuGroup& g : meshes[m].groups) {
-        per_group(m, g);
-        glDrawElements(GL_TRIANGLES, g.count, GL_UNSIGNED_INT,
-                       reinterpret_cast<const void*>(static_cast<uintptr_t>(g.first_index) * sizeof(uint32_t)));
-      }
+      const GpuMesh& mesh = meshes[m];
+      const bool cull =
+          mesh.closed_outward && (!eye || !mesh.bounds.contains(*eye) || IsOutsideSolids(*mesh.solid, *eye));
+      if (cull) glEnable(GL_CULL_FACE);
+      DrawMesh(m, per_group);
+      if (cull) glDisable(GL_CULL_FACE);
     }
     glBindVertexArray(0);
+  }
+
+  template <typename F>
+  void DrawMesh(size_t m, F& per_group) {
+    glBindVertexArray(meshes[m].vao.id());
+    for (const GpuGroup& g : meshes[m].groups) {
+      per_group(m, g);
+      glDrawElements(GL_TRIANGLES, g.count, GL_UNSIGNED_INT,
+                     reinterpret_cast<const void*>(static_cast<uintptr_t>(g.first_index) * sizeof(uint32_t)));
+    }
   }
 
   // A material group's albedo and texture (the other material values are the material
@@ -560,6 +590,13 @@ ProjectorRenderer::ProjectorRenderer(const std::vector<TriangleMesh>& meshes, co
     mesh.Validate();
     impl_->bounds.extend(mesh.Bounds());
     GpuMesh gpu;
+    gpu.bounds = mesh.Bounds();
+    gpu.closed_outward = IsClosedAndOutward(mesh);
+    if (gpu.closed_outward) {
+      gpu.solid = std::make_unique<RayCaster>();
+      gpu.solid->AddMesh(mesh);
+      gpu.solid->Commit();
+    }
     // Interleaved position, normal, uv.
     std::vector<float> vertices;
     vertices.reserve(mesh.num_vertices() * 8);
@@ -738,7 +775,9 @@ void ProjectorRenderer::SetLights(const std::vector<VirtualLight>& lights) {
       const float one = 1.0f;
       glClearNamedFramebufferfv(map.framebuffer.id(), GL_DEPTH, 0, &one);
       SetMatrix(impl_->depth, "clip_from_world", map.clip_from_world[face]);
-      impl_->DrawAll([](size_t, const GpuGroup&) {});
+      const std::optional<Vec3d> eye =
+          light.type == VirtualLight::Type::kPoint ? std::optional<Vec3d>(light.position) : std::nullopt;
+      impl_->DrawNearestSurfaces(eye, [](size_t, const GpuGroup&) {});
     }
     glDisable(GL_POLYGON_OFFSET_FILL);
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
@@ -882,7 +921,7 @@ void ProjectorRenderer::DrawLinearFrame(const PinholeCamera& camera_in, const Ri
     glClearNamedFramebufferfv(geometry.geometry.id(), GL_DEPTH, 0, &one);
     glDepthFunc(GL_LESS);
     const Mat34d rows = proj_from_world.ToMatrix3x4();
-    impl_->DrawAll([&](size_t m, const GpuGroup& g) {
+    impl_->DrawNearestSurfaces(proj_from_world.InverseOrigin(), [&](size_t m, const GpuGroup& g) {
       const GlProgram& program = impl_->GeometryProgram(m, g.material_id);
       program.Use();
       SetMatrix(program, "clip_from_world", matrices.ClipFromWorld());
@@ -1101,7 +1140,7 @@ void ProjectorRenderer::RenderAlbedo(const PinholeCamera& camera, const Rigid3d&
   glBindFramebuffer(GL_FRAMEBUFFER, target.framebuffer.id());
   glViewport(0, 0, w, h);
   glEnable(GL_DEPTH_TEST);
-  impl_->DrawAll([&](size_t m, const GpuGroup& g) {
+  impl_->DrawNearestSurfaces(proj_from_world.InverseOrigin(), [&](size_t m, const GpuGroup& g) {
     const GlProgram& program = impl_->AlbedoProgram(m, g.material_id);
     program.Use();
     SetMatrix(program, "clip_from_world", matrices.ClipFromWorld());

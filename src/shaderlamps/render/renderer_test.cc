@@ -14,6 +14,7 @@
 #include "shaderlamps/blending/coverage.h"
 #include "shaderlamps/core/check.h"
 #include "shaderlamps/geometry/builtin_objects.h"
+#include "shaderlamps/geometry/mesh_repair.h"
 #include "shaderlamps/render/gl_context.h"
 #include "shaderlamps/render/shader.h"
 #include "shaderlamps/shading/shading.h"
@@ -1092,6 +1093,64 @@ TEST(ProjectorRenderer, PointLightNormalOffsetFollowsTheDepthInTheFrame) {
     EXPECT_GT(edge, 150u);  // the edges are pixels wide: the offset moves them by pixels
     EXPECT_GE(share, 0.99) << position.transpose();
   }
+}
+
+// The passes that keep the nearest surfaces cull the back faces of closed, outward meshes
+// (IsClosedAndOutward) only from outside their solids: from inside, a mesh's own back faces are
+// what the eye sees first. (Lamps inside a mesh's bounds but outside its solid, whose passes
+// cull, are PointLightAmongTheObjectsShadowsAsShadowRaysSay's in the wall scene, and the
+// goldens and the CPU references are drawn culled from outside.) A lamp inside wall_occluder's
+// box standing on the floor: the box
+// shadows the whole floor, as shadow rays say (culled, its map would hold none of the box). A
+// projector inside that box scaled into a 2 x 2 x 3 m room, looking through its wall at the
+// floor and a vase outside: it sees only the room's back faces (hit, not lit), so its frame is
+// black (culled, it would see and light the vase and the floor through the wall).
+TEST(ProjectorRenderer, ClosedMeshesAreCulledOnlyFromOutsideTheirSolids) {
+  Context();
+  TriangleMesh box = WallOccluderPart("checker");  // x -0.1..0.1, y -0.4..-0.2, z 0..0.3
+  ASSERT_TRUE(IsClosedAndOutward(box));
+  {
+    box.Transform(Rigid3d(Mat3d::Identity(), Vec3d(0, 0.3, 0)));  // centred on the origin
+    const auto scene = FloorScene({box}, SmallCamera(130), LookAt(Vec3d(0, -0.9, 1.3), Vec3d::Zero(), Vec3d::UnitZ()));
+    VirtualLight lamp;
+    lamp.type = VirtualLight::Type::kPoint;
+    lamp.position = Vec3d(0.0, 0.0, 0.15);  // inside the box
+    lamp.intensity = Vec3d::Ones();
+    const LightVisibility rendered = RenderLightVisibility(*scene, lamp, 256);
+    size_t floor = 0, dark = 0;
+    for (int y = 0; y < scene->camera.height; ++y) {
+      for (int x = 0; x < scene->camera.width; ++x) {
+        const size_t i = rendered.coverage.Index(x, y);
+        if (!rendered.coverage.lit[i] || rendered.coverage.object_id[i] != 0 || std::isnan(rendered.visibility.at(x, y))) continue;
+        ++floor;
+        dark += rendered.visibility.at(x, y) < 0.01f;
+      }
+    }
+    std::printf("lamp inside the box: %zu of %zu lit floor pixels in its shadow\n", dark, floor);
+    EXPECT_GT(floor, 2000u);
+    EXPECT_EQ(dark, floor);
+  }
+  TriangleMesh room = box;
+  for (Vec3f& p : room.positions) p = Vec3f(10 * p.x(), 10 * p.y(), 10 * p.z() - 0.1f);  // z -0.1..2.9
+  TriangleMesh vase = *MakeBuiltinObject("vase");
+  vase.Transform(Rigid3d(Mat3d::Identity(), Vec3d(0, 2.0, 0)));
+  const auto scene = FloorScene({room, vase}, SmallCamera(130), LookAt(Vec3d(0, 0, 1.0), Vec3d(0, 2.0, 0.1), Vec3d::UnitZ()));
+  ASSERT_TRUE(IsClosedAndOutward(scene->meshes[1]));
+  scene->appearance.ambient = Vec3d::Constant(0.1);  // what the projector would light shows without a light
+  ProjectorRenderer renderer(scene->meshes, scene->reflectance, scene->appearance);
+  const Coverage coverage = renderer.RenderCoverage(scene->camera, scene->proj_from_world, 60.0);
+  size_t room_hits = 0;
+  for (size_t i = 0; i < coverage.lit.size(); ++i) room_hits += coverage.object_id[i] == 1;
+  EXPECT_EQ(room_hits, coverage.lit.size());
+  EXPECT_EQ(coverage.NumLit(), 0u);
+  const ImageF frame = renderer.RenderLinearFrame(scene->camera, scene->proj_from_world, ViewerFrameOptions(*scene));
+  EXPECT_EQ(*std::max_element(frame.values().begin(), frame.values().end()), 0.0f);
+  const ImageF albedo = renderer.RenderAlbedo(scene->camera, scene->proj_from_world);
+  float least = 1;
+  for (int y = 0; y < albedo.height(); ++y) {
+    for (int x = 0; x < albedo.width(); ++x) least = std::min(least, albedo.at(x, y, 0));
+  }
+  EXPECT_GT(least, 0.0f) << "the bare render draws the room's walls at every pixel";
 }
 
 TEST(ProjectorRenderer, ShadowMapLargerThanGlTexturesIsACheckError) {
