@@ -127,7 +127,8 @@ class ProjectorRenderer {
   int ShadowMapFaces(size_t light) const;
   Mat4d ShadowClipFromWorld(size_t light, int face = 0) const;
 
-  // The bare textured render (albedo only), for the benchmark's baseline.
+  // The bare textured render (albedo only), for the benchmark's baseline: drawn as the frame's
+  // geometry pass draws (back faces of closed meshes culled where that pass culls them).
   ImageF RenderAlbedo(const PinholeCamera& camera, const Rigid3d& proj_from_world);
   void RenderAlbedo(const PinholeCamera& camera, const Rigid3d& proj_from_world, ImageF* albedo);
 

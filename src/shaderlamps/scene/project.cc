@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <optional>
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -70,11 +71,11 @@ double Positive(const JsonReader& reader, const std::string& key, double fallbac
   return value;
 }
 
-// reader[key] (or `fallback`) as an int in [lo, hi]: checked as read, before it is narrowed
-// to int (a cast first would wrap 2^32 + 1 to 1).
-int IntInRange(const JsonReader& reader, const std::string& key, int64_t fallback, int64_t lo, int64_t hi,
-               const std::string& expected) {
-  const int64_t value = reader.GetInt(key, fallback);
+// reader[key] (required without `fallback`) as an int in [lo, hi]: checked as read, before it
+// is narrowed to int (a cast first would wrap 2^32 + 1 to 1).
+int IntInRange(const JsonReader& reader, const std::string& key, std::optional<int64_t> fallback, int64_t lo,
+               int64_t hi, const std::string& expected) {
+  const int64_t value = fallback ? reader.GetInt(key, *fallback) : reader.GetInt(key);
   if (value < lo || value > hi) reader.Child(key).Fail(fmt::format("expected {}, found {}", expected, value));
   return static_cast<int>(value);
 }
@@ -338,7 +339,7 @@ Project ProjectFromJson(const nlohmann::json& json, const std::string& file, con
   Project project;
   project.file = file;
   project.base_dir = base_dir;
-  project.schema_version = IntInRange(root, "schema_version", 0, kProjectSchemaVersion, kProjectSchemaVersion,
+  project.schema_version = IntInRange(root, "schema_version", std::nullopt, kProjectSchemaVersion, kProjectSchemaVersion,
                                       fmt::format("schema_version {}", kProjectSchemaVersion));
   project.name = root.GetString("name", std::filesystem::path(file).stem().string());
   const JsonReader objects = root.Child("objects");

@@ -109,6 +109,7 @@ TEST(ProjectFromJson, ImpossibleValuesNameThePath) {
   EXPECT_EQ(ErrorFor(R"({"schema_version": 2, "objects": []})"),
             "p.json: at /schema_version: expected schema_version 1, found 2");
   // Integers are range-checked as read, not after a cast to int (which would wrap 2^32 + 1 to 1).
+  EXPECT_EQ(ErrorFor(R"({"objects": [{"builtin": "vase"}]})"), "p.json: at /schema_version: missing required key");
   EXPECT_EQ(ErrorFor(R"({"schema_version": 1e12, "objects": []})"),
             "p.json: at /schema_version: expected schema_version 1, found 1000000000000");
   EXPECT_EQ(ErrorFor(R"({"schema_version": 4294967297, "objects": []})"),
