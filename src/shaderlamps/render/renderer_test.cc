@@ -1100,11 +1100,11 @@ TEST(ProjectorRenderer, PointLightNormalOffsetFollowsTheDepthInTheFrame) {
 // what the eye sees first. (Lamps inside a mesh's bounds but outside its solid, whose passes
 // cull, are PointLightAmongTheObjectsShadowsAsShadowRaysSay's in the wall scene, and the
 // goldens and the CPU references are drawn culled from outside.) A lamp inside wall_occluder's
-// box standing on the floor: the box
-// shadows the whole floor, as shadow rays say (culled, its map would hold none of the box). A
-// projector inside that box scaled into a 2 x 2 x 3 m room, looking through its wall at the
-// floor and a vase outside: it sees only the room's back faces (hit, not lit), so its frame is
-// black (culled, it would see and light the vase and the floor through the wall).
+// box standing on the floor: the box shadows the whole floor, as shadow rays say (culled, its
+// map would hold none of the box). A projector inside that box scaled into a 2 x 2 x 3 m room
+// about the floor, looking through its wall at a vase outside: it sees only the room's back
+// faces (hit, not lit), so its frame is black and its bare render the room's walls at every
+// pixel (culled, it would see and light the vase through the wall, and nothing beside it).
 TEST(ProjectorRenderer, ClosedMeshesAreCulledOnlyFromOutsideTheirSolids) {
   Context();
   TriangleMesh box = WallOccluderPart("checker");  // x -0.1..0.1, y -0.4..-0.2, z 0..0.3
