@@ -1,5 +1,7 @@
 // Geometry throughput: Embree ray casting against the palace (21k triangles) on 1 and 2
-// threads, and mesh repair of the real Taj Mahal STL.
+// threads, mesh repair of the real Taj Mahal STL, and what the renderer's back-face culling
+// sets up per closed mesh (IsClosedAndOutward, the mesh's own RayCaster) and asks per view
+// whose eye is inside the mesh's bounds (IsOutsideSolids).
 #include <benchmark/benchmark.h>
 
 #include "shaderlamps/geometry/builtin_objects.h"
@@ -46,6 +48,35 @@ void BM_RepairTajMahal(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_RepairTajMahal)->Unit(benchmark::kMillisecond);
+
+void BM_PalaceIsClosedAndOutward(benchmark::State& state) {
+  const TriangleMesh palace = MakePalace();
+  for (auto _ : state) benchmark::DoNotOptimize(IsClosedAndOutward(palace));
+}
+BENCHMARK(BM_PalaceIsClosedAndOutward)->Unit(benchmark::kMillisecond);
+
+void BM_PalaceSolidRayCaster(benchmark::State& state) {
+  const TriangleMesh palace = MakePalace();
+  for (auto _ : state) {
+    RayCaster caster;
+    caster.AddMesh(palace);
+    caster.Commit();
+    benchmark::DoNotOptimize(caster);
+  }
+}
+BENCHMARK(BM_PalaceSolidRayCaster)->Unit(benchmark::kMillisecond);
+
+// A point on the plinth between the hall and the +x edge (render_bench's lamp): inside the
+// palace's bounds, outside its solid.
+void BM_PalaceIsOutsideSolids(benchmark::State& state) {
+  const TriangleMesh palace = MakePalace();
+  RayCaster caster;
+  caster.AddMesh(palace);
+  caster.Commit();
+  const Vec3d lamp(0.24, -0.1, 0.1);
+  for (auto _ : state) benchmark::DoNotOptimize(IsOutsideSolids(caster, lamp));
+}
+BENCHMARK(BM_PalaceIsOutsideSolids)->Unit(benchmark::kMicrosecond);
 
 void BM_MakePalace(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(MakePalace());

@@ -196,9 +196,21 @@ struct GpuMesh {
   std::vector<int> original_triangle;  // sorted index -> mesh triangle index
   Box3d bounds;
   // geometry's IsClosedAndOutward: back faces may be culled from outside the solid, which
-  // `solid` (the mesh alone) tells for an eye inside the bounds.
+  // `solid` (a ray caster of the mesh alone, made from `solid_mesh`'s positions and triangles
+  // the first time an eye is inside the bounds) tells for an eye inside the bounds.
   bool closed_outward = false;
+  TriangleMesh solid_mesh;
   std::unique_ptr<RayCaster> solid;
+
+  bool IsOutside(const Vec3d& eye) {
+    if (!bounds.contains(eye)) return true;
+    if (!solid) {
+      solid = std::make_unique<RayCaster>();
+      solid->AddMesh(solid_mesh);
+      solid->Commit();
+    }
+    return IsOutsideSolids(*solid, eye);
+  }
 };
 
 struct ShadowMap {
@@ -418,9 +430,7 @@ struct ProjectorRenderer::Impl {
   void DrawNearestSurfaces(const std::optional<Vec3d>& eye, F&& per_group) {
     glCullFace(GL_BACK);
     for (size_t m = 0; m < meshes.size(); ++m) {
-      const GpuMesh& mesh = meshes[m];
-      const bool cull =
-          mesh.closed_outward && (!eye || !mesh.bounds.contains(*eye) || IsOutsideSolids(*mesh.solid, *eye));
+      const bool cull = meshes[m].closed_outward && (!eye || meshes[m].IsOutside(*eye));
       if (cull) glEnable(GL_CULL_FACE);
       DrawMesh(m, per_group);
       if (cull) glDisable(GL_CULL_FACE);
@@ -593,9 +603,10 @@ ProjectorRenderer::ProjectorRenderer(const std::vector<TriangleMesh>& meshes, co
     gpu.bounds = mesh.Bounds();
     gpu.closed_outward = IsClosedAndOutward(mesh);
     if (gpu.closed_outward) {
-      gpu.solid = std::make_unique<RayCaster>();
-      gpu.solid->AddMesh(mesh);
-      gpu.solid->Commit();
+      gpu.solid_mesh.positions = mesh.positions;
+      gpu.solid_mesh.triangles = mesh.triangles;
+      gpu.solid_mesh.material_ids.assign(mesh.num_triangles(), 0);
+      gpu.solid_mesh.material_names = {"solid"};
     }
     // Interleaved position, normal, uv.
     std::vector<float> vertices;
