@@ -246,7 +246,7 @@ MeshRepairReport RepairMesh(TriangleMesh* mesh, const MeshRepairOptions& options
     for (size_t c = 0; c < members.size(); ++c) {
       std::vector<int>& piece = members[c];
       // Keep the majority orientation of an open piece (fewest changes to the author's mesh);
-      // a closed piece points outward.
+      // a closed piece points outward (or inward, as asked).
       size_t flipped = 0;
       for (int t : piece) flipped += flip[t];
       bool invert = 2 * flipped > piece.size();
@@ -263,8 +263,9 @@ MeshRepairReport RepairMesh(TriangleMesh* mesh, const MeshRepairOptions& options
           const double v = p0.dot(p1.cross(p2));
           volume += flip[t] ? -v : v;
         }
-        invert = volume < 0;
-        if (invert) ++report.closed_components_turned_outward;
+        invert = options.closed_pieces_inward ? volume > 0 : volume < 0;
+        if (invert) ++(options.closed_pieces_inward ? report.closed_components_turned_inward
+                                                    : report.closed_components_turned_outward);
       }
       if (invert) {
         for (int t : piece) flip[t] = !flip[t];

@@ -2,7 +2,8 @@
 // files): vertices are welded by exact position, so UV seams and STL's unshared corners do
 // not count as boundaries. Repair removes degenerate triangles, makes face orientation
 // consistent within each edge-connected piece (BFS over manifold edges), turns closed pieces
-// outward (positive signed volume), and computes vertex normals with a crease angle.
+// outward (positive signed volume; or inward, as asked), and computes vertex normals with a
+// crease angle.
 #pragma once
 
 #include <cstddef>
@@ -39,6 +40,9 @@ bool IsClosedAndOutward(const TriangleMesh& mesh);
 struct MeshRepairOptions {
   bool remove_degenerate = true;
   bool orient = true;
+  // Closed pieces are turned inward (negative signed volume) instead of outward: the surface
+  // of a cavity seen from inside, such as a room modelled as one closed box.
+  bool closed_pieces_inward = false;
   bool compute_normals = true;  // replaces existing normals
   double crease_angle_deg = 40.0;  // faces meeting at a sharper angle keep separate normals
 };
@@ -50,6 +54,7 @@ struct MeshRepairReport {
   size_t flipped_triangles = 0;
   size_t reoriented_edges = 0;  // inconsistent before, consistent after
   size_t closed_components_turned_outward = 0;
+  size_t closed_components_turned_inward = 0;  // with closed_pieces_inward
 };
 
 MeshRepairReport RepairMesh(TriangleMesh* mesh, const MeshRepairOptions& options = {});

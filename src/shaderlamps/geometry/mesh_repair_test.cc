@@ -86,6 +86,23 @@ TEST(IsClosedAndOutward, NeedsEveryPieceClosedConsistentAndOutward) {
   EXPECT_TRUE(IsClosedAndOutward(two));
 }
 
+// Asked for inward closed pieces (a room seen from inside), an outward tetrahedron is turned
+// inward, face by face (each face normal towards the centroid), and an inward one is kept.
+TEST(RepairMesh, TurnsClosedPiecesInwardWhenAsked) {
+  TriangleMesh mesh = Tetrahedron();
+  MeshRepairReport report = RepairMesh(&mesh, {.closed_pieces_inward = true});
+  EXPECT_EQ(report.closed_components_turned_inward, 1u);
+  EXPECT_EQ(report.closed_components_turned_outward, 0u);
+  EXPECT_EQ(report.flipped_triangles, 4u);
+  const Vec3f centroid(0.25f, 0.25f, 0.25f);
+  for (size_t t = 0; t < mesh.num_triangles(); ++t) {
+    EXPECT_LT(mesh.FaceNormal(t).dot(mesh.positions[mesh.triangles[t][0]] - centroid), 0);
+  }
+  EXPECT_FALSE(IsClosedAndOutward(mesh));
+  report = RepairMesh(&mesh, {.closed_pieces_inward = true});
+  EXPECT_EQ(report.flipped_triangles, 0u);
+}
+
 TEST(RepairMesh, RemovesDegenerateTrianglesWithoutNaNNormals) {
   TriangleMesh mesh = Tetrahedron();
   mesh.positions.push_back({2, 2, 2});

@@ -53,7 +53,7 @@ PhysicalScene BuildPhysicalScene(const Project& project) {
       mesh = *MakeBuiltinObject(object.builtin);
     } else {
       mesh = ImportMesh(project.Resolve(object.mesh_file), object.import);
-      RepairMesh(&mesh);
+      RepairMesh(&mesh, {.closed_pieces_inward = object.closed_pieces_inward});
     }
     mesh.Transform(object.world_from_object);
     scene.bounds.extend(mesh.Bounds());

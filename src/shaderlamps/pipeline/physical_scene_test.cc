@@ -1,11 +1,14 @@
 #include "shaderlamps/pipeline/physical_scene.h"
 
 #include <algorithm>
+#include <filesystem>
+#include <fstream>
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 #include <gtest/gtest.h>
 
+#include "shaderlamps/geometry/mesh_repair.h"
 #include "shaderlamps/pipeline/example_projects_for_tests.h"
 
 namespace shaderlamps {
@@ -103,6 +106,62 @@ TEST(ProjectorsLightingNothing, NamesTheProjectorsWithoutALitPixel) {
   EXPECT_EQ(warnings[1], "projector '" + project.projectors[2].name +
                              "' lights none of the objects (2 of its 3x1 pixels see a surface, none facing it within "
                              "theta_max 60 degrees): check its pose and intrinsics");
+}
+
+// A room modelled as one closed box (an OBJ of 8 corners and 12 triangles, faces pointing in):
+// repaired as it comes, its closed piece is turned outward and a projector inside lights none
+// of it (and is warned of); with "closed_pieces": "inward" the walls face the room and the
+// projector lights the wall it looks at, as the CPU ray caster's coverage says.
+TEST(BuildPhysicalScene, ClosedPiecesInwardKeepARoomSeenFromInside) {
+  const std::filesystem::path dir = std::filesystem::path(SL_TEST_OUTPUT_DIR) / "physical_scene";
+  std::filesystem::create_directories(dir);
+  const std::string room_file = (dir / "room.obj").string();
+  {
+    std::ofstream obj(room_file);
+    for (int c = 0; c < 8; ++c) obj << "v " << (c & 1 ? 1.0 : -1.0) << " " << (c & 2 ? 1.5 : -1.5) << " " << (c & 4 ? 2.5 : 0.0) << "\n";
+    // Two triangles per wall, counter-clockwise seen from inside.
+    for (const char* faces : {"f 1 2 4\nf 1 4 3\n", "f 5 7 8\nf 5 8 6\n", "f 1 5 6\nf 1 6 2\n", "f 3 4 8\nf 3 8 7\n",
+                              "f 1 3 7\nf 1 7 5\n", "f 2 6 8\nf 2 8 4\n"}) {
+      obj << faces;
+    }
+  }
+  PinholeCamera camera;
+  camera.width = 64;
+  camera.height = 48;
+  camera.fx = camera.fy = 60;
+  camera.cx = 32;
+  camera.cy = 24;
+  const Rigid3d pose = LookAt(Vec3d(0, -1.0, 1.2), Vec3d(0, 1.5, 1.2), Vec3d::UnitZ());
+  for (const bool inward : {false, true}) {
+    Project project;
+    project.file = "room.json";
+    PhysicalObject room;
+    room.name = "room";
+    room.mesh_file = room_file;
+    room.import.up_axis = UpAxis::kZ;
+    room.closed_pieces_inward = inward;
+    project.objects = {room};
+    Projector projector;
+    projector.name = "inside";
+    projector.width = camera.width;
+    projector.height = camera.height;
+    project.projectors = {projector};
+    const PhysicalScene scene = BuildPhysicalScene(project);
+    ASSERT_EQ(scene.meshes.size(), 1u);
+    EXPECT_EQ(IsClosedAndOutward(scene.meshes[0]), !inward);
+    const Coverage coverage = ComputeCoverageRayCast(*scene.caster, camera, pose, CoverageOptions());
+    size_t hits = 0;
+    for (size_t i = 0; i < coverage.object_id.size(); ++i) hits += coverage.Hit(i);
+    EXPECT_EQ(hits, coverage.object_id.size()) << inward;
+    const std::vector<std::string> warnings = ProjectorsLightingNothing(project, {coverage});
+    if (inward) {
+      EXPECT_GT(coverage.NumLit(), coverage.object_id.size() / 2);
+      EXPECT_TRUE(warnings.empty());
+    } else {
+      EXPECT_EQ(coverage.NumLit(), 0u);
+      EXPECT_EQ(warnings.size(), 1u);
+    }
+  }
 }
 
 }  // namespace

@@ -114,6 +114,14 @@ PhysicalObject ReadObject(const JsonReader& reader, const std::string& base_dir)
   const std::optional<UpAxis> up_axis = UpAxisFromName(reader.GetString("up_axis", "auto"));
   if (!up_axis) reader.Child("up_axis").Fail("expected \"auto\", \"z\" or \"y\"");
   object.import.up_axis = *up_axis;
+  if (reader.Has("closed_pieces")) {
+    const std::string closed = reader.GetString("closed_pieces");
+    if (closed != "outward" && closed != "inward") {
+      reader.Child("closed_pieces").Fail(fmt::format("expected \"outward\" or \"inward\", found \"{}\"", closed));
+    }
+    if (has_builtin) reader.Child("closed_pieces").Fail("applies to mesh files (a built-in object is closed and outward)");
+    object.closed_pieces_inward = closed == "inward";
+  }
   if (reader.Has("world_from_object")) object.world_from_object = ReadRigid(reader, "world_from_object");
   object.reflectance = reader.GetDouble("reflectance", 0.8);
   if (!(object.reflectance > 0 && object.reflectance <= 1)) {
@@ -493,6 +501,7 @@ nlohmann::json ProjectToJson(const Project& project) {
     else jo["mesh"] = o.mesh_file;
     jo["unit_scale"] = o.import.unit_scale;
     jo["up_axis"] = UpAxisName(o.import.up_axis);
+    if (o.closed_pieces_inward) jo["closed_pieces"] = "inward";
     jo["world_from_object"] = RigidToJson(o.world_from_object);
     jo["reflectance"] = o.reflectance;
     if (!o.reflectance_texture.empty()) jo["reflectance_texture"] = o.reflectance_texture;

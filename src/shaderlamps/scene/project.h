@@ -27,6 +27,10 @@ struct PhysicalObject {
   std::string builtin;    // a BuiltinObjectNames() entry, or empty
   std::string mesh_file;  // as written in the file; use Project::Resolve
   MeshImportOptions import;
+  // A mesh file's closed pieces are turned inward when it is repaired (RepairMesh's
+  // closed_pieces_inward; "closed_pieces": "inward"): the surface of a cavity seen from
+  // inside, such as a room modelled as one closed box. Outward by default.
+  bool closed_pieces_inward = false;
   Rigid3d world_from_object;
   double reflectance = 0.8;  // k_u in (0, 1]: white paint is about 0.8
   // The true reflectance as a texture (RGB, over the mesh's UVs), known to the digital twin

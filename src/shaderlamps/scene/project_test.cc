@@ -122,6 +122,19 @@ TEST(ProjectFromJson, ImpossibleValuesNameThePath) {
             "p.json: at /reality/supersampling: expected 1..8, found 4294967298");
   EXPECT_EQ(ErrorFor(R"({"schema_version": 1, "objects": [{"builtin": "vase"}], "render": {"supersampling": 9}})"),
             "p.json: at /render/supersampling: expected 1..8, found 9");
+  EXPECT_EQ(ErrorFor(R"({"schema_version": 1, "objects": [{"builtin": "vase", "closed_pieces": "inward"}]})"),
+            "p.json: at /objects/0/closed_pieces: applies to mesh files (a built-in object is closed and outward)");
+  const std::string tetrahedron = std::string(SL_SOURCE_DIR) + "/tests/data/valid/tetrahedron.obj";
+  EXPECT_EQ(ErrorFor(R"({"schema_version": 1, "objects": [{"mesh": ")" + tetrahedron + R"(", "closed_pieces": "in"}]})"),
+            "p.json: at /objects/0/closed_pieces: expected \"outward\" or \"inward\", found \"in\"");
+  const Project room = ProjectFromJson(
+      nlohmann::json::parse(R"({"schema_version": 1, "objects": [{"mesh": ")" + tetrahedron + R"(", "closed_pieces": "inward"}]})"),
+      "p.json", "/tmp");
+  EXPECT_TRUE(room.objects.at(0).closed_pieces_inward);
+  EXPECT_EQ(ProjectToJson(room)["objects"][0]["closed_pieces"], "inward");
+  EXPECT_TRUE(ProjectFromJson(ProjectToJson(room), "p.json", "/tmp").objects.at(0).closed_pieces_inward);
+  EXPECT_FALSE(ProjectToJson(ProjectFromJson(nlohmann::json::parse(WithProjector(kProjector)), "p.json", "/tmp"))["objects"][0]
+                   .contains("closed_pieces"));
   // One material per group: a second would leave which one shades the group to the order.
   EXPECT_EQ(ErrorFor(R"({"schema_version": 1, "objects": [{"builtin": "vase"}], "appearance": {"materials": [
                          {"group": "glaze"}, {"group": "rim"}, {"group": "glaze", "shininess": 8}]}})"),
