@@ -91,15 +91,13 @@ int InspectProject(const InspectOptions& options) {
   const Project project = ReadProject(options.path);
   nlohmann::json j = {{"file", options.path}, {"name", project.name}, {"valid", true}};
   std::vector<std::string> warnings;
-  std::vector<std::string> groups;
+  std::vector<std::vector<std::string>> groups;  // per object
   for (size_t o = 0; o < project.objects.size(); ++o) {
     const PhysicalObject& object = project.objects[o];
     TriangleMesh mesh = object.builtin.empty() ? ImportMesh(project.Resolve(object.mesh_file), object.import)
                                                : *MakeBuiltinObject(object.builtin);
     mesh.Transform(object.world_from_object);
-    for (const auto& g : mesh.material_names) {
-      if (std::find(groups.begin(), groups.end(), g) == groups.end()) groups.push_back(g);
-    }
+    groups.push_back(mesh.material_names);
     // What the render, simulate and evaluate jobs drop, in their words.
     for (const UnusableTexture& unusable : UnusableTextures(project, o, mesh)) warnings.push_back(unusable.warning);
     j["objects"].push_back({{"name", object.name},

@@ -158,6 +158,16 @@ Analysis Analyze(const TriangleMesh& mesh) {
   return a;
 }
 
+// Six times the signed volume of the tetrahedron of triangle `t` and `origin`: summed over a
+// closed piece, six times its volume (positive for an outward piece), whatever the origin.
+double SignedVolume6(const TriangleMesh& mesh, size_t t, const Vec3d& origin) {
+  const Vec3i& tri = mesh.triangles[t];
+  const Vec3d p0 = mesh.positions[tri[0]].cast<double>() - origin;
+  const Vec3d p1 = mesh.positions[tri[1]].cast<double>() - origin;
+  const Vec3d p2 = mesh.positions[tri[2]].cast<double>() - origin;
+  return p0.dot(p1.cross(p2));
+}
+
 }  // namespace
 
 MeshTopology AnalyzeTopology(const TriangleMesh& mesh) { return Analyze(mesh).topology; }
@@ -167,17 +177,12 @@ bool IsClosedAndOutward(const TriangleMesh& mesh) {
   const Analysis a = Analyze(mesh);
   const MeshTopology& t = a.topology;
   if (t.num_boundary_edges > 0 || t.num_nonmanifold_edges > 0 || t.num_inconsistent_manifold_edges > 0) return false;
-  // Each piece's signed volume (6 times it), about the bounds' centre for precision; a closed
-  // surface's does not depend on the point.
+  // Each piece's signed volume, about the bounds' centre for precision.
   const Vec3d centre = mesh.Bounds().center();
   std::vector<double> volume(t.num_components, 0.0);
   for (size_t i = 0; i < mesh.triangles.size(); ++i) {
     if (a.component[i] < 0) continue;  // degenerate: no area, no edges
-    const Vec3i& tri = mesh.triangles[i];
-    const Vec3d p0 = mesh.positions[tri[0]].cast<double>() - centre;
-    const Vec3d p1 = mesh.positions[tri[1]].cast<double>() - centre;
-    const Vec3d p2 = mesh.positions[tri[2]].cast<double>() - centre;
-    volume[a.component[i]] += p0.dot(p1.cross(p2));
+    volume[a.component[i]] += SignedVolume6(mesh, i, centre);
   }
   return std::all_of(volume.begin(), volume.end(), [](double v) { return v > 0; });
 }
@@ -256,11 +261,7 @@ MeshRepairReport RepairMesh(TriangleMesh* mesh, const MeshRepairOptions& options
         centroid /= double(piece.size());
         double volume = 0;
         for (int t : piece) {
-          const Vec3i& tri = mesh->triangles[t];
-          const Vec3d p0 = mesh->positions[tri[0]].cast<double>() - centroid;
-          const Vec3d p1 = mesh->positions[tri[1]].cast<double>() - centroid;
-          const Vec3d p2 = mesh->positions[tri[2]].cast<double>() - centroid;
-          const double v = p0.dot(p1.cross(p2));
+          const double v = SignedVolume6(*mesh, t, centroid);
           volume += flip[t] ? -v : v;
         }
         invert = options.closed_pieces_inward ? volume > 0 : volume < 0;

@@ -31,7 +31,14 @@ std::vector<UnusableTexture> UnusableTextures(const Project& project, size_t obj
   return unusable;
 }
 
-std::vector<std::string> MaterialsOnNoObject(const Project& project, const std::vector<std::string>& groups) {
+std::vector<std::string> MaterialsOnNoObject(const Project& project,
+                                             const std::vector<std::vector<std::string>>& group_names) {
+  std::vector<std::string> groups;  // each once, in the objects' order
+  for (const std::vector<std::string>& object_groups : group_names) {
+    for (const std::string& group : object_groups) {
+      if (std::find(groups.begin(), groups.end(), group) == groups.end()) groups.push_back(group);
+    }
+  }
   std::vector<std::string> warnings;
   const auto& materials = project.appearance.materials;
   for (size_t i = 0; i < materials.size(); ++i) {
@@ -79,13 +86,7 @@ ResolvedAppearance ResolveSceneAppearance(const Project& project, const Physical
   std::vector<std::vector<std::string>> groups;
   for (const TriangleMesh& mesh : scene.meshes) groups.push_back(mesh.material_names);
   ResolvedAppearance appearance = ResolveAppearance(project, groups);
-  std::vector<std::string> all_groups;
-  for (const std::vector<std::string>& mesh_groups : groups) {
-    for (const std::string& group : mesh_groups) {
-      if (std::find(all_groups.begin(), all_groups.end(), group) == all_groups.end()) all_groups.push_back(group);
-    }
-  }
-  for (const std::string& warning : MaterialsOnNoObject(project, all_groups)) LogWarning("{}", warning);
+  for (const std::string& warning : MaterialsOnNoObject(project, groups)) LogWarning("{}", warning);
   for (size_t m = 0; m < scene.meshes.size(); ++m) {
     for (const UnusableTexture& unusable : UnusableTextures(project, m, scene.meshes[m])) {
       if (unusable.group.empty()) continue;

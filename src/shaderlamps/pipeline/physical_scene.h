@@ -36,10 +36,12 @@ struct UnusableTexture {
 // the mesh's groups, then the reflectance texture; none when the mesh has texture coordinates.
 std::vector<UnusableTexture> UnusableTextures(const Project& project, size_t object, const TriangleMesh& mesh);
 
-// The project's materials whose group no object's mesh has (`groups`: every group of every
-// object), in project order, as warnings in the words of the jobs and `inspect`: such a
-// material shades nothing, and a misspelt group gets the default material instead of it.
-std::vector<std::string> MaterialsOnNoObject(const Project& project, const std::vector<std::string>& groups);
+// The project's materials whose group no object's mesh has (`group_names[object]`: the
+// groups of each object's mesh, as ResolveAppearance takes them), in project order, as
+// warnings in the words of the jobs and `inspect`: such a material shades nothing, and a
+// misspelt group gets the default material instead of it.
+std::vector<std::string> MaterialsOnNoObject(const Project& project,
+                                             const std::vector<std::vector<std::string>>& group_names);
 
 // Loads and places every object. Throws InputError for unreadable meshes or textures. A
 // reflectance texture on a mesh without texture coordinates is dropped with its

@@ -72,7 +72,7 @@ TEST(ResolveSceneAppearance, WarnsOfMaterialsOnNoObject) {
   const std::string log = testing::internal::GetCapturedStderr();
   const std::string expected = "material group 'marbel' (/appearance/materials/1) is on no object (the objects' groups: " +
                                fmt::format("{}", fmt::join(scene.meshes[0].material_names, ", ")) + ")";
-  EXPECT_EQ(MaterialsOnNoObject(project, scene.meshes[0].material_names), std::vector<std::string>{expected});
+  EXPECT_EQ(MaterialsOnNoObject(project, {scene.meshes[0].material_names}), std::vector<std::string>{expected});
   EXPECT_NE(log.find(expected), std::string::npos) << log;
   EXPECT_EQ(log.find("sandstone'"), std::string::npos) << log;
   // The group it meant shades with the default material.

@@ -775,6 +775,8 @@ void ProjectorRenderer::SetLights(const std::vector<VirtualLight>& lights) {
     // its shadow's edge came off lit (coarse maps, ShadowNormalOffset's test).
     glPolygonOffset(0.0f, 1.0f);
     impl_->depth.Use();
+    const std::optional<Vec3d> eye =
+        light.type == VirtualLight::Type::kPoint ? std::optional<Vec3d>(light.position) : std::nullopt;
     for (size_t face = 0; face < map.clip_from_world.size(); ++face) {
       if (map.cube()) {
         glNamedFramebufferTextureLayer(map.framebuffer.id(), GL_DEPTH_ATTACHMENT, map.cube_depth.id(), 0,
@@ -786,8 +788,6 @@ void ProjectorRenderer::SetLights(const std::vector<VirtualLight>& lights) {
       const float one = 1.0f;
       glClearNamedFramebufferfv(map.framebuffer.id(), GL_DEPTH, 0, &one);
       SetMatrix(impl_->depth, "clip_from_world", map.clip_from_world[face]);
-      const std::optional<Vec3d> eye =
-          light.type == VirtualLight::Type::kPoint ? std::optional<Vec3d>(light.position) : std::nullopt;
       impl_->DrawNearestSurfaces(eye, [](size_t, const GpuGroup&) {});
     }
     glDisable(GL_POLYGON_OFFSET_FILL);
