@@ -21,13 +21,15 @@ struct ProgramVariant {
 GlProgram CompileProgram(const ProgramVariant& variant);
 
 // The renderer's virtual lights as the frame pass sees them: how many (0..4), and bit i set
-// for light i where it is a point light, casts shadows, or casts them from a cube map
-// (renderer.h's ShadowMapIsCube; a subset of both the others).
+// for light i where it is positional (a point or spot light), casts shadows, casts them from
+// a cube map (renderer.h's ShadowMapIsCube; a subset of both the others), or is a spot light
+// (a subset of the positional ones).
 struct LightSetVariant {
   int num_lights = 0;
   int point_bits = 0;
   int shadow_bits = 0;
   int cube_bits = 0;
+  int spot_bits = 0;
 };
 
 // The bare textured render (albedo.frag) of a material group with or without a texture.

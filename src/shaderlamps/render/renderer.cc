@@ -22,6 +22,7 @@
 #include "shaderlamps/render/program_variants.h"
 #include "shaderlamps/render/projector_view.h"
 #include "shaderlamps/render/shader.h"
+#include "shaderlamps/shading/shading.h"
 
 namespace shaderlamps {
 namespace {
@@ -219,10 +220,11 @@ struct ShadowMap {
   GlTexture depth;
   GlTextureArray cube_depth;
   GlFramebuffer framebuffer;  // the depth texture (its layer, for a cube map) drawn into
-  // The light the map was last drawn for (its type, position and direction are what the map
-  // depends on); none before the map is made.
+  // The light the map was last drawn for (its type, position, direction and outer cone are
+  // what the map depends on); none before the map is made.
   std::optional<VirtualLight> drawn_for;
-  bool depth_made = false, cube_depth_made = false;  // their storage allocated
+  GLenum depth_format = 0;  // `depth`'s storage format (kOneViewShadowDepthFormat or a spot's); 0: none yet
+  bool cube_depth_made = false;  // its storage allocated
   std::vector<Mat4d> clip_from_world;  // one per face
   int size = 0;            // texels per side; 0 for a light without shadows
   // The normal offset per unit of clip w (kShadowNormalOffsetTexels texels at w = 1): a
@@ -467,7 +469,8 @@ namespace {
 constexpr double kShadowEdgeTexels = 2.0;
 constexpr double kShadowNormalOffsetTexels = 3.0;
 // A point light's cone about the scene's bounding sphere at most this wide each side of its
-// axis; a light nearer the sphere's centre has a cube map (ShadowMapIsCube).
+// axis; a light nearer the sphere's centre has a cube map (ShadowMapIsCube). A spot light's
+// own cone (SpotFramesItsCone) at most this wide too.
 constexpr double kMaxConeHalfAngle = 60.0 * M_PI / 180.0;
 // A directional light's or a cone's depth is 16-bit, half the memory and cache traffic of a
 // float (a frame shaded from scratch reads the map at every pixel): at any size up to 8192
@@ -477,17 +480,52 @@ constexpr double kMaxConeHalfAngle = 60.0 * M_PI / 180.0;
 // distance, which needs float depth (0.16 there).
 constexpr GLenum kOneViewShadowDepthFormat = GL_DEPTH_COMPONENT16;
 constexpr GLenum kCubeShadowDepthFormat = GL_DEPTH_COMPONENT32F;
+// A spot light framing its own cone may stand among the objects, its view reaching from 1e-3
+// of the far distance as a cube map's face does: float depth.
+constexpr GLenum kSpotShadowDepthFormat = GL_DEPTH_COMPONENT32F;
 
-// The cone a point light's shadow map frames around the scene's bounding sphere, for a light
-// without a cube map (ShadowMapIsCube: at least r / sin(kMaxConeHalfAngle) from the centre):
-// the light's distance from the centre and the cone's half angle.
-struct PointLightCone {
-  double distance = 0, half_angle = 0;
+// Whether a spot light's shadow map frames the spot's own cone (its outer cone about its
+// axis): where that cone is at most kMaxConeHalfAngle each side and narrower than the one
+// about the scene's bounding sphere (or the light is so near the sphere's centre that a point
+// light would have a cube map). A wider spot frames the scene as a point light does.
+bool SpotFramesItsCone(const Box3d& bounds, const VirtualLight& light) {
+  if (light.type != VirtualLight::Type::kSpot) return false;
+  const double outer = light.outer_cone_deg * M_PI / 180.0;
+  const double radius = 0.5 * bounds.sizes().norm();
+  return outer <= kMaxConeHalfAngle && (light.position - bounds.center()).norm() * std::sin(outer) < radius;
+}
+
+// The cone a positional light's one-view shadow map frames (a perspective view from the
+// light), for a light without a cube map: about the scene's bounding sphere (at least r /
+// sin(kMaxConeHalfAngle) from its centre: ShadowMapIsCube), or a spot's own cone
+// (SpotFramesItsCone); its unit axis, half angle and the depths along the axis that hold
+// the scene's bounds (a spot's from 1e-3 of the far depth, as a cube map's faces).
+struct LightCone {
+  Vec3d axis = Vec3d::UnitZ();
+  double half_angle = 0, near = 0, far = 0;
 };
-PointLightCone ConeOf(const VirtualLight& light, const Vec3d& centre, double radius) {
-  PointLightCone cone;
-  cone.distance = (light.position - centre).norm();
-  cone.half_angle = std::asin(radius / cone.distance);
+LightCone ConeOf(const VirtualLight& light, const Box3d& bounds) {
+  const Vec3d centre = bounds.center();
+  const double radius = 0.5 * bounds.sizes().norm();
+  LightCone cone;
+  if (SpotFramesItsCone(bounds, light)) {
+    cone.axis = light.direction.normalized();
+    cone.half_angle = light.outer_cone_deg * M_PI / 180.0;
+    double nearest = std::numeric_limits<double>::infinity(), farthest = 0;
+    for (int c = 0; c < 8; ++c) {
+      const double depth = (bounds.corner(static_cast<Box3d::CornerType>(c)) - light.position).dot(cone.axis);
+      nearest = std::min(nearest, depth);
+      farthest = std::max(farthest, depth);
+    }
+    cone.far = std::max(1.01 * farthest, 1e-6 * radius);  // the scene behind the spot: a map of nothing
+    cone.near = std::max(nearest, 1e-3 * cone.far);
+    return cone;
+  }
+  const double distance = (light.position - centre).norm();
+  cone.axis = (centre - light.position) / distance;
+  cone.half_angle = std::asin(radius / distance);
+  cone.near = std::max(distance - radius, 1e-3);
+  cone.far = distance + radius;
   return cone;
 }
 
@@ -525,18 +563,17 @@ int CubeGuardTexels(int size) { return size >= kMinGuardedCubeSize ? kCubeGuardT
 // texel: the scene's centre's, at least the bounding radius; 1 for a directional light,
 // whose clip w is 1 everywhere.
 double TexelDepth(const Box3d& bounds, const VirtualLight& light) {
-  if (light.type != VirtualLight::Type::kPoint) return 1.0;
+  if (!light.IsPositional()) return 1.0;
   return std::max((light.position - bounds.center()).norm(), 0.5 * bounds.sizes().norm());
 }
 
 // ShadowTexelWidth times the texels a map of `size` spends on the scene's view (`size` less
 // a cube map's guard bands).
 double TexelWidthTimesViewTexels(const Box3d& bounds, const VirtualLight& light) {
-  const double radius = 0.5 * bounds.sizes().norm();
-  if (light.type != VirtualLight::Type::kPoint) return 2 * ViewOf(light, bounds).half_extent;
+  if (!light.IsPositional()) return 2 * ViewOf(light, bounds).half_extent;
   const double depth = TexelDepth(bounds, light);
   if (ShadowMapIsCube(bounds, light)) return 2 * depth;  // tan 45 degrees
-  return 2 * depth * std::tan(ConeOf(light, bounds.center(), radius).half_angle);
+  return 2 * depth * std::tan(ConeOf(light, bounds).half_angle);
 }
 
 int ViewTexels(const Box3d& bounds, const VirtualLight& light, int size) {
@@ -563,7 +600,7 @@ Mat4d CubeFaceViewFromWorld(const Vec3d& light_position, int face) {
 }  // namespace
 
 bool ShadowMapIsCube(const Box3d& bounds, const VirtualLight& light) {
-  if (light.type != VirtualLight::Type::kPoint) return false;
+  if (!light.IsPositional() || SpotFramesItsCone(bounds, light)) return false;
   const double radius = 0.5 * bounds.sizes().norm();
   return (light.position - bounds.center()).norm() * std::sin(kMaxConeHalfAngle) <= radius;
 }
@@ -687,10 +724,10 @@ ProjectorRenderer::ProjectorRenderer(const std::vector<TriangleMesh>& meshes, co
 void ProjectorRenderer::SetLights(const std::vector<VirtualLight>& lights) {
   SL_CHECK_MSG(lights.size() <= 4, "at most 4 virtual lights are rendered, found {}", lights.size());
   impl_->appearance.lights = lights;
-  // Shadow maps: a perspective view from a point light framing the scene's bounding sphere,
+  // Shadow maps: a perspective view from a point light framing the scene's bounding sphere
+  // (a spot light's: its own cone where that is narrower), six about a light among the objects,
   // an orthographic one along a directional light framing the scene's bounds. A light's map (texture and
   // framebuffer) is kept from the previous lights, and drawn again where the light moved.
-  const Vec3d centre = impl_->bounds.center();
   const double radius = 0.5 * impl_->bounds.sizes().norm();
   impl_->shadow_maps.resize(lights.size());
   glEnable(GL_DEPTH_TEST);
@@ -706,7 +743,7 @@ void ProjectorRenderer::SetLights(const std::vector<VirtualLight>& lights) {
     map.size = size;
     // A light that changed only its intensity keeps its map.
     if (map.drawn_for && map.drawn_for->type == light.type && map.drawn_for->position == light.position &&
-        map.drawn_for->direction == light.direction) {
+        map.drawn_for->direction == light.direction && map.drawn_for->outer_cone_deg == light.outer_cone_deg) {
       continue;
     }
     map.clip_from_world.clear();
@@ -729,15 +766,15 @@ void ProjectorRenderer::SetLights(const std::vector<VirtualLight>& lights) {
       for (int face = 0; face < 6; ++face) {
         map.clip_from_world.push_back(projection * CubeFaceViewFromWorld(light.position, face));
       }
-    } else if (light.type == VirtualLight::Type::kPoint) {
-      const PointLightCone cone = ConeOf(light, centre, radius);
-      const Vec3d up = std::abs((centre - light.position).normalized().z()) > 0.99 ? Vec3d::UnitY() : Vec3d::UnitZ();
+    } else if (light.IsPositional()) {
+      const LightCone cone = ConeOf(light, impl_->bounds);
+      const Vec3d up = std::abs(cone.axis.z()) > 0.99 ? Vec3d::UnitY() : Vec3d::UnitZ();
       PinholeCamera camera;
       camera.width = camera.height = size;
       camera.fx = camera.fy = 0.5 * size / std::tan(cone.half_angle);
       camera.cx = camera.cy = 0.5 * size;
-      const GlCameraMatrices m = MakeGlCameraMatrices(camera, LookAt(light.position, centre, up),
-                                                      std::max(cone.distance - radius, 1e-3), cone.distance + radius);
+      const GlCameraMatrices m =
+          MakeGlCameraMatrices(camera, LookAt(light.position, light.position + cone.axis, up), cone.near, cone.far);
       map.clip_from_world.push_back(m.ClipFromWorld());
     } else {
       const DirectionalShadowView shadow_view = ViewOf(light, impl_->bounds);
@@ -750,13 +787,15 @@ void ProjectorRenderer::SetLights(const std::vector<VirtualLight>& lights) {
     }
     map.normal_offset_per_w =
         kShadowNormalOffsetTexels * ShadowTexelWidth(impl_->bounds, light, size) / TexelDepth(impl_->bounds, light);
-    const bool made = map.cube() ? map.cube_depth_made : map.depth_made;
+    const GLenum one_view_format = SpotFramesItsCone(impl_->bounds, light) ? kSpotShadowDepthFormat : kOneViewShadowDepthFormat;
+    const bool made = map.cube() ? map.cube_depth_made : map.depth_format == one_view_format;
     if (!made) {
+      if (!map.cube() && map.depth_format != 0) map.depth = GlTexture();  // storage of another format
       const GLuint texture = map.cube() ? map.cube_depth.id() : map.depth.id();
       if (map.cube()) {
         glTextureStorage3D(texture, 1, kCubeShadowDepthFormat, size, size, 6);
       } else {
-        glTextureStorage2D(texture, 1, kOneViewShadowDepthFormat, size, size);
+        glTextureStorage2D(texture, 1, one_view_format, size, size);
       }
       glTextureParameteri(texture, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
       glTextureParameteri(texture, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
@@ -764,7 +803,11 @@ void ProjectorRenderer::SetLights(const std::vector<VirtualLight>& lights) {
       glTextureParameteri(texture, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
       glTextureParameteri(texture, GL_TEXTURE_COMPARE_MODE, GL_COMPARE_REF_TO_TEXTURE);
       glTextureParameteri(texture, GL_TEXTURE_COMPARE_FUNC, GL_LEQUAL);
-      (map.cube() ? map.cube_depth_made : map.depth_made) = true;
+      if (map.cube()) {
+        map.cube_depth_made = true;
+      } else {
+        map.depth_format = one_view_format;
+      }
       glNamedFramebufferDrawBuffer(map.framebuffer.id(), GL_NONE);  // depth only
     }
     glViewport(0, 0, size, size);
@@ -775,8 +818,7 @@ void ProjectorRenderer::SetLights(const std::vector<VirtualLight>& lights) {
     // its shadow's edge came off lit (coarse maps, ShadowNormalOffset's test).
     glPolygonOffset(0.0f, 1.0f);
     impl_->depth.Use();
-    const std::optional<Vec3d> eye =
-        light.type == VirtualLight::Type::kPoint ? std::optional<Vec3d>(light.position) : std::nullopt;
+    const std::optional<Vec3d> eye = light.IsPositional() ? std::optional<Vec3d>(light.position) : std::nullopt;
     for (size_t face = 0; face < map.clip_from_world.size(); ++face) {
       if (map.cube()) {
         glNamedFramebufferTextureLayer(map.framebuffer.id(), GL_DEPTH_ATTACHMENT, map.cube_depth.id(), 0,
@@ -795,9 +837,10 @@ void ProjectorRenderer::SetLights(const std::vector<VirtualLight>& lights) {
     map.drawn_for = light;
   }
   LightSetVariant& set = impl_->light_set;
-  set = {static_cast<int>(lights.size()), 0, 0, 0};
+  set = {static_cast<int>(lights.size()), 0, 0, 0, 0};
   for (size_t i = 0; i < lights.size(); ++i) {
-    if (lights[i].type == VirtualLight::Type::kPoint) set.point_bits |= 1 << i;
+    if (lights[i].IsPositional()) set.point_bits |= 1 << i;
+    if (lights[i].type == VirtualLight::Type::kSpot) set.spot_bits |= 1 << i;
     if (impl_->shadow_maps[i].size > 0) set.shadow_bits |= 1 << i;
     if (impl_->shadow_maps[i].size > 0 && impl_->shadow_maps[i].cube()) set.cube_bits |= 1 << i;
   }
@@ -977,6 +1020,10 @@ void ProjectorRenderer::DrawLinearFrame(const PinholeCamera& camera_in, const Ri
     SetVec3(program, "direction_to_light" + index, -lights[i].direction.normalized());
     SetVec3(program, "light_intensity" + index, lights[i].intensity);
     SetVec3(program, "lobe_intensity" + index, lights[i].intensity.cwiseQuotient(options.response.gain));
+    const SpotCone spot = SpotConeOf(lights[i]);
+    SetVec3(program, "spot_axis" + index, lights[i].direction.normalized());
+    SetFloat(program, "spot_scale" + index, spot.scale);
+    SetFloat(program, "spot_offset" + index, spot.offset);
     const ShadowMap& map = impl_->shadow_maps[i];
     const bool one_view = map.size > 0 && !map.cube();
     SetMatrix(program, "light_clip_from_world" + index, one_view ? map.clip_from_world[0] : Mat4d::Identity());

@@ -163,6 +163,21 @@ VirtualLight LampAmongTheVases() {
   return lamp;
 }
 
+// A spot light among VasesOnAFloor's vases, high on one side and aimed down across them, its
+// cones' edges on the floor in the projector's view: half angles 20 and `outer_deg` (35: the
+// map frames the spot's cone, SpotFramesItsCone; over 60: a cube map).
+VirtualLight SpotOverTheVases(double outer_deg) {
+  VirtualLight spot;
+  spot.type = VirtualLight::Type::kSpot;
+  spot.position = Vec3d(-0.35, -0.1, 0.45);
+  spot.direction = (Vec3d(0.1, 0.05, 0.0) - spot.position).normalized();
+  spot.inner_cone_deg = 20;
+  spot.outer_cone_deg = outer_deg;
+  spot.intensity = Vec3d(0.3, 0.28, 0.25);
+  spot.shadows = true;
+  return spot;
+}
+
 // Frame options for the project's first viewer (the shading view) and first projector's
 // response.
 FrameOptions ViewerFrameOptions(const TestScene& scene) {
@@ -326,9 +341,12 @@ TEST(ProjectorRenderer, FramePassEqualsTheCpuReferenceAtTheCoveragePoints) {
   // 0.8; checker with it, 0.45): each pixel finds its object's reflectance and material, also
   // where the checker's material comes after 3001 others (slot 3002, which a half float
   // would round).
-  // The vases on a floor have a point light among them, whose shadows come from a cube map.
-  for (const std::string example : {"vase_2proj.json", "palace_3proj.json", "wall_occluder_2proj.json split",
-                                     "wall_occluder_2proj.json split after 3001", "vases on a floor"}) {
+  // The vases on a floor have a point light among them, whose shadows come from a cube map,
+  // or a spot light over them with its cones' edges in view (its map one view of its cone, or
+  // for a cone wider than 120 degrees a cube map).
+  for (const std::string example :
+       {"vase_2proj.json", "palace_3proj.json", "wall_occluder_2proj.json split", "wall_occluder_2proj.json split after 3001",
+        "vases on a floor", "vases under a spot", "vases under a wide spot"}) {
     const bool split = example.find(" split") != std::string::npos;
     const int unused_groups = example.find(" after 3001") != std::string::npos ? 3001 : 0;
     std::unique_ptr<TestScene> scene;
@@ -337,6 +355,11 @@ TEST(ProjectorRenderer, FramePassEqualsTheCpuReferenceAtTheCoveragePoints) {
       renderer_options.shadow_map_size = 1024;  // six faces
       scene = VasesOnAFloor();
       scene->appearance.lights = {LampAmongTheVases()};
+      scene->appearance.ambient = Vec3d::Constant(0.02);
+    } else if (example.find("under a") != std::string::npos) {
+      renderer_options.shadow_map_size = 1024;
+      scene = VasesOnAFloor();
+      scene->appearance.lights = {SpotOverTheVases(example.find("wide") != std::string::npos ? 75 : 35)};
       scene->appearance.ambient = Vec3d::Constant(0.02);
     } else {
       scene = split ? SplitByMaterial(LoadScene(example.substr(0, example.find(' '))), {0.8, 0.45}, unused_groups)
@@ -663,9 +686,25 @@ TEST(ProjectorRenderer, SetLightsDrawsTheFramesOfARendererMadeWithThoseLights) {
   among.position = bounds.center() + Vec3d(0.1, -0.1, 0.12);
   among.intensity = 0.05 * original.intensity;
   ASSERT_TRUE(ShadowMapIsCube(bounds, among));
+  // Where the moved light is, a spot aimed at the vase, its cone narrower than the one about
+  // the scene's bounding sphere: its map a view of its own cone, in float depth.
+  const double scene_cone_deg =
+      std::asin(0.5 * bounds.sizes().norm() / (moved.position - bounds.center()).norm()) * 180 / M_PI;
+  VirtualLight spot = moved;
+  spot.type = VirtualLight::Type::kSpot;
+  spot.direction = (bounds.center() - spot.position).normalized();
+  spot.inner_cone_deg = 0.3 * scene_cone_deg;
+  spot.outer_cone_deg = 0.6 * scene_cone_deg;
+  VirtualLight narrowed = spot;
+  narrowed.outer_cone_deg = 0.45 * scene_cone_deg;
+  ASSERT_LT(ShadowTexelWidth(bounds, narrowed, 1024), ShadowTexelWidth(bounds, spot, 1024));
+  ASSERT_LT(ShadowTexelWidth(bounds, spot, 1024), ShadowTexelWidth(bounds, moved, 1024));  // its own cone, not the scene's
   const std::vector<std::pair<const char*, std::vector<VirtualLight>>> changes = {
       {"three lights", {moved, more[0], more[1]}},
       {"three lights, dimmed and coloured", {dimmed, more[0], more[1]}},
+      {"the light moved", {moved}},
+      {"the light a spot", {spot}},
+      {"the spot narrowed", {narrowed}},
       {"the light moved", {moved}},
       {"the light moved among the objects", {among}},
       {"no lights", {}},
@@ -1040,6 +1079,73 @@ TEST(ProjectorRenderer, PointLightAmongTheObjectsShadowsAsShadowRaysSay) {
     EXPECT_GT(counted, 1000u);
     EXPECT_GE(in_shadow, c.min_in_shadow);
     EXPECT_GE(share, 0.99) << light.position.transpose();
+  }
+}
+
+// A spot light's shadows as shadow rays say, where its cone reaches (RenderLightVisibility
+// leaves the rest out): among the vases (its map one view of its own cone, float depth from
+// 1e-3 of the far depth), wide among them (a cube map: the whole view in its cone), and
+// outside the bounds aimed at part of the scene (one view of its cone, finer than the point
+// light's view of the whole scene from there).
+TEST(ProjectorRenderer, SpotLightShadowsAsShadowRaysSay) {
+  Context();
+  const auto scene = VasesOnAFloor();
+  Box3d bounds;
+  for (const TriangleMesh& mesh : scene->meshes) bounds.extend(mesh.Bounds());
+  VirtualLight outside = SpotOverTheVases(14);
+  outside.position = Vec3d(-1.2, -0.6, 0.9);
+  outside.direction = (Vec3d(-0.1, 0.0, 0.0) - outside.position).normalized();
+  outside.inner_cone_deg = 8;
+  for (const VirtualLight& spot : {SpotOverTheVases(35), SpotOverTheVases(75), outside}) {
+    const bool cube = spot.outer_cone_deg > 60;
+    EXPECT_EQ(ShadowMapIsCube(bounds, spot), cube) << spot.outer_cone_deg;
+    VirtualLight point = spot;
+    point.type = VirtualLight::Type::kPoint;
+    if (!cube) {  // the spot's own cone: a texel of it narrower than the point light's
+      EXPECT_NEAR(ShadowTexelWidth(bounds, spot, 1024) * 1024,
+                  2 * std::max((spot.position - bounds.center()).norm(), 0.5 * bounds.sizes().norm()) *
+                      std::tan(spot.outer_cone_deg * M_PI / 180),
+                  1e-12);
+      EXPECT_LT(ShadowTexelWidth(bounds, spot, 1024), ShadowTexelWidth(bounds, point, 1024));
+    }
+    const LightVisibility rendered = RenderLightVisibility(*scene, spot, 1024);
+    EXPECT_EQ(rendered.faces, cube ? 6 : 1);
+    const Coverage& coverage = rendered.coverage;
+    size_t counted = 0, agree = 0, in_shadow = 0, outside_cone = 0;
+    const double cos_outer = std::cos(spot.outer_cone_deg * M_PI / 180);
+    for (int y = 0; y < scene->camera.height; ++y) {
+      for (int x = 0; x < scene->camera.width; ++x) {
+        const size_t i = coverage.Index(x, y);
+        if (!coverage.lit[i]) continue;
+        const Vec3d point_in_world = coverage.point_in_world[i].cast<double>();
+        const Vec3d normal = coverage.normal_in_world[i].cast<double>();
+        const Vec3d from_light = (point_in_world - spot.position).normalized();
+        if (from_light.dot(spot.direction) < cos_outer - 1e-3) {
+          outside_cone += std::isnan(rendered.visibility.at(x, y));  // unlit by the spot: no frame to compare
+          continue;
+        }
+        if (std::isnan(rendered.visibility.at(x, y)) || normal.dot(-from_light) < 0.05) continue;  // grazing
+        Ray ray;
+        ray.origin = (point_in_world + 1e-5 * normal).cast<float>();
+        ray.direction = (spot.position - point_in_world).cast<float>();
+        ray.t_far = 1.0f - 1e-5f;
+        const double by_ray = scene->caster.Occluded(ray) ? 0.0 : 1.0;
+        ++counted;
+        in_shadow += by_ray == 0.0;
+        agree += std::abs(rendered.visibility.at(x, y) - by_ray) < 0.5;
+      }
+    }
+    const double share = double(agree) / counted;
+    std::printf("spot of %.0f degrees at (%.2f, %.2f, %.2f): %.2f%% of %zu lit pixels agree with the shadow rays (%zu in "
+                "shadow, %zu beyond the cone)\n",
+                spot.outer_cone_deg, spot.position.x(), spot.position.y(), spot.position.z(), 100 * share, counted,
+                in_shadow, outside_cone);
+    EXPECT_GT(counted, 1000u);
+    EXPECT_GT(in_shadow, 200u);
+    if (!cube) {
+      EXPECT_GT(outside_cone, 500u);  // the cone's edge is in view (the wide one lights it all)
+    }
+    EXPECT_GE(share, 0.99) << spot.outer_cone_deg;
   }
 }
 

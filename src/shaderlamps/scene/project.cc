@@ -175,13 +175,26 @@ VirtualLight ReadLight(const JsonReader& reader) {
   if (type == "point") {
     light.type = VirtualLight::Type::kPoint;
     light.position = ReadVec3(reader, "position");
-  } else if (type == "directional") {
-    light.type = VirtualLight::Type::kDirectional;
+  } else if (type == "directional" || type == "spot") {
+    light.type = type == "spot" ? VirtualLight::Type::kSpot : VirtualLight::Type::kDirectional;
+    if (light.type == VirtualLight::Type::kSpot) light.position = ReadVec3(reader, "position");
     light.direction = ReadVec3(reader, "direction");
     if (!(light.direction.norm() > 0)) reader.Child("direction").Fail("expected a nonzero direction");
     light.direction.normalize();
   } else {
-    reader.Child("type").Fail(fmt::format("expected \"point\" or \"directional\", found \"{}\"", type));
+    reader.Child("type").Fail(fmt::format("expected \"point\", \"directional\" or \"spot\", found \"{}\"", type));
+  }
+  if (light.type == VirtualLight::Type::kSpot) {
+    light.outer_cone_deg = reader.GetDouble("outer_cone_deg", light.outer_cone_deg);
+    if (!(light.outer_cone_deg > 0 && light.outer_cone_deg <= 90)) {
+      reader.Child("outer_cone_deg").Fail(fmt::format("expected degrees in (0, 90], found {}", light.outer_cone_deg));
+    }
+    light.inner_cone_deg = reader.GetDouble("inner_cone_deg", light.inner_cone_deg);
+    if (!(light.inner_cone_deg >= 0 && light.inner_cone_deg < light.outer_cone_deg)) {
+      reader.Child("inner_cone_deg")
+          .Fail(fmt::format("expected degrees in [0, outer_cone_deg = {}), found {}", light.outer_cone_deg,
+                            light.inner_cone_deg));
+    }
   }
   light.intensity = NonNegativeColor(reader, "intensity", light.intensity);
   light.shadows = reader.GetBool("shadows", true);
@@ -522,6 +535,12 @@ nlohmann::json ProjectToJson(const Project& project) {
     if (l.type == VirtualLight::Type::kPoint) {
       jl["type"] = "point";
       jl["position"] = Vec3ToJson(l.position);
+    } else if (l.type == VirtualLight::Type::kSpot) {
+      jl["type"] = "spot";
+      jl["position"] = Vec3ToJson(l.position);
+      jl["direction"] = Vec3ToJson(l.direction);
+      jl["inner_cone_deg"] = l.inner_cone_deg;
+      jl["outer_cone_deg"] = l.outer_cone_deg;
     } else {
       jl["type"] = "directional";
       jl["direction"] = Vec3ToJson(l.direction);

@@ -46,13 +46,21 @@ struct Material {
   double shininess = 32.0;              // Blinn-Phong exponent, > 0
 };
 
+// A virtual light. A spot light is a point light whose intensity falls off about its axis as
+// glTF's KHR_lights_punctual has it (shading.h's SpotConeFactor): full within inner_cone_deg
+// of the axis, none beyond outer_cone_deg.
 struct VirtualLight {
-  enum class Type { kPoint, kDirectional };
+  enum class Type { kPoint, kDirectional, kSpot };
   Type type = Type::kPoint;
-  Vec3d position = Vec3d::Zero();      // point light, world
-  Vec3d direction = -Vec3d::UnitZ();   // directional light: direction the light travels, unit
-  Vec3d intensity = Vec3d::Ones();     // point: W/sr per channel; directional: W/m²
+  Vec3d position = Vec3d::Zero();      // point and spot light, world
+  Vec3d direction = -Vec3d::UnitZ();   // directional: the direction the light travels; spot: its axis; unit
+  Vec3d intensity = Vec3d::Ones();     // point and spot (on its axis): W/sr per channel; directional: W/m²
+  double inner_cone_deg = 0.0;         // spot: half angles about the axis, 0 <= inner < outer <= 90
+  double outer_cone_deg = 45.0;
   bool shadows = true;
+
+  // A point or spot light: at a position, its irradiance falling off as 1 / d^2.
+  bool IsPositional() const { return type != Type::kDirectional; }
 };
 
 struct Appearance {

@@ -135,6 +135,43 @@ TEST(ProjectFromJson, ImpossibleValuesNameThePath) {
   EXPECT_TRUE(ProjectFromJson(ProjectToJson(room), "p.json", "/tmp").objects.at(0).closed_pieces_inward);
   EXPECT_FALSE(ProjectToJson(ProjectFromJson(nlohmann::json::parse(WithProjector(kProjector)), "p.json", "/tmp"))["objects"][0]
                    .contains("closed_pieces"));
+  // Spot lights: a position, an axis and cones 0 <= inner < outer <= 90 degrees.
+  const auto with_light = [](const std::string& light) {
+    return R"({"schema_version": 1, "objects": [{"builtin": "vase"}], "appearance": {"lights": [)" + light + "]}}";
+  };
+  EXPECT_EQ(ErrorFor(with_light(R"({"type": "spot", "position": [0, 0, 1], "direction": [0, 0, -1]})")), "no error");
+  EXPECT_EQ(ErrorFor(with_light(R"({"type": "spot", "direction": [0, 0, -1]})")),
+            "p.json: at /appearance/lights/0/position: missing required key");
+  EXPECT_EQ(ErrorFor(with_light(R"({"type": "spot", "position": [0, 0, 1], "direction": [0, 0, 0]})")),
+            "p.json: at /appearance/lights/0/direction: expected a nonzero direction");
+  EXPECT_EQ(ErrorFor(with_light(R"({"type": "spot", "position": [0, 0, 1], "direction": [0, 0, -1], "outer_cone_deg": 95})")),
+            "p.json: at /appearance/lights/0/outer_cone_deg: expected degrees in (0, 90], found 95");
+  EXPECT_EQ(ErrorFor(with_light(R"({"type": "spot", "position": [0, 0, 1], "direction": [0, 0, -1], "outer_cone_deg": 0})")),
+            "p.json: at /appearance/lights/0/outer_cone_deg: expected degrees in (0, 90], found 0");
+  EXPECT_EQ(ErrorFor(with_light(
+                R"({"type": "spot", "position": [0, 0, 1], "direction": [0, 0, -1], "inner_cone_deg": 30, "outer_cone_deg": 30})")),
+            "p.json: at /appearance/lights/0/inner_cone_deg: expected degrees in [0, outer_cone_deg = 30), found 30");
+  EXPECT_EQ(ErrorFor(with_light(R"({"type": "spot", "position": [0, 0, 1], "direction": [0, 0, -1], "inner_cone_deg": -1})")),
+            "p.json: at /appearance/lights/0/inner_cone_deg: expected degrees in [0, outer_cone_deg = 45), found -1");
+  EXPECT_EQ(ErrorFor(with_light(R"({"type": "point", "position": [0, 0, 1], "outer_cone_deg": 30})")),
+            "p.json: at /appearance/lights/0/outer_cone_deg: unknown key (expected one of: intensity, position, shadows, "
+            "type)");
+  EXPECT_EQ(ErrorFor(with_light(R"({"type": "lamp"})")),
+            "p.json: at /appearance/lights/0/type: expected \"point\", \"directional\" or \"spot\", found \"lamp\"");
+  const Project spot = ProjectFromJson(nlohmann::json::parse(with_light(
+      R"({"type": "spot", "position": [0, 0, 1], "direction": [0, 0, -2], "inner_cone_deg": 10, "outer_cone_deg": 25})")),
+      "p.json", "/tmp");
+  const VirtualLight& light = spot.appearance.lights.at(0);
+  EXPECT_EQ(light.type, VirtualLight::Type::kSpot);
+  EXPECT_TRUE(light.IsPositional());
+  EXPECT_EQ(light.position, Vec3d(0, 0, 1));
+  EXPECT_EQ(light.direction, -Vec3d::UnitZ());  // made unit
+  EXPECT_EQ(light.inner_cone_deg, 10);
+  EXPECT_EQ(light.outer_cone_deg, 25);
+  const Project again = ProjectFromJson(ProjectToJson(spot), "p.json", "/tmp");
+  EXPECT_TRUE(NearlyEqual(ProjectToJson(again), ProjectToJson(spot)));
+  EXPECT_EQ(again.appearance.lights.at(0).type, VirtualLight::Type::kSpot);
+  EXPECT_EQ(again.appearance.lights.at(0).outer_cone_deg, 25);
   // One material per group: a second would leave which one shades the group to the order.
   EXPECT_EQ(ErrorFor(R"({"schema_version": 1, "objects": [{"builtin": "vase"}], "appearance": {"materials": [
                          {"group": "glaze"}, {"group": "rim"}, {"group": "glaze", "shininess": 8}]}})"),

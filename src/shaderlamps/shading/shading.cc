@@ -10,16 +10,33 @@ namespace shaderlamps {
 LightAtPoint EvaluateLight(const VirtualLight& light, const Vec3d& point, double visibility) {
   LightAtPoint at;
   at.visibility = visibility;
-  if (light.type == VirtualLight::Type::kPoint) {
+  if (light.IsPositional()) {
     const Vec3d to_light = light.position - point;
     const double d2 = std::max(to_light.squaredNorm(), 1e-12);
     at.direction_to_light = to_light / std::sqrt(d2);
     at.irradiance = light.intensity / d2;
+    if (light.type == VirtualLight::Type::kSpot) {
+      at.irradiance *= SpotConeFactor(SpotConeOf(light), light.direction, -at.direction_to_light);
+    }
   } else {
     at.direction_to_light = -light.direction.normalized();
     at.irradiance = light.intensity;
   }
   return at;
+}
+
+SpotCone SpotConeOf(const VirtualLight& light) {
+  const double cos_outer = std::cos(light.outer_cone_deg * kPi / 180.0);
+  const double cos_inner = std::cos(light.inner_cone_deg * kPi / 180.0);
+  SpotCone cone;
+  cone.scale = 1.0 / std::max(cos_inner - cos_outer, kMinSpotConeRamp);
+  cone.offset = -cos_outer * cone.scale;
+  return cone;
+}
+
+double SpotConeFactor(const SpotCone& cone, const Vec3d& axis, const Vec3d& direction_from_light) {
+  const double t = std::clamp(axis.dot(direction_from_light) * cone.scale + cone.offset, 0.0, 1.0);
+  return t * t;
 }
 
 Vec3d ShadeVirtual(const Vec3d& point, const Vec3d& normal, const Vec3d& viewer_position,

@@ -6,7 +6,8 @@
 //   L = ambient * albedo
 //     + sum_lights visibility * E_l * max(0, n.l) * (albedo / pi + specular * (s + 8) / (8 pi) * max(0, n.h)^s)
 // with E_l = I / d^2 for a point light at distance d, E_l = E for a directional light,
-// l the direction to the light, h = normalise(l + v), v the direction to the viewer.
+// E_l = I c / d^2 for a spot light (c its SpotConeFactor), l the direction to the light,
+// h = normalise(l + v), v the direction to the viewer.
 //
 // Radiance adjustment (paper Eq. 4): to make a surface of reflectance k_u at distance d send
 // L towards the viewer, projector p must emit the radiant intensity
@@ -42,6 +43,21 @@ struct LightAtPoint {
 
 // E_l and the direction for `light` at `point`.
 LightAtPoint EvaluateLight(const VirtualLight& light, const Vec3d& point, double visibility);
+
+// A spot light's fall-off about its axis, glTF KHR_lights_punctual's (also Filament's):
+//   c = clamp(cos_angle * scale + offset, 0, 1)^2,
+//   scale = 1 / (cos inner - cos outer), offset = -cos outer * scale,
+// cos_angle between the axis and the direction from the light to the point: 1 within the
+// inner cone, 0 beyond the outer, the square of a linear ramp in cos_angle between. The ramp
+// is at least kMinSpotConeRamp wide in cos_angle (VirtualLight keeps inner < outer).
+// frame.frag takes scale and offset as they are here.
+inline constexpr double kMinSpotConeRamp = 1e-6;
+struct SpotCone {
+  double scale = 1.0, offset = 0.0;
+};
+SpotCone SpotConeOf(const VirtualLight& light);
+// c for unit `axis` and unit `direction_from_light`.
+double SpotConeFactor(const SpotCone& cone, const Vec3d& axis, const Vec3d& direction_from_light);
 
 // Virtual radiance leaving `point` towards `viewer_position` (the shading view).
 Vec3d ShadeVirtual(const Vec3d& point, const Vec3d& normal, const Vec3d& viewer_position,

@@ -25,6 +25,44 @@ TEST(ShadeVirtual, LambertUnderAPointLightIsAlbedoOverPiTimesIOverD2) {
   EXPECT_LT((shadowed - 0.1 * material.albedo).norm(), 1e-15);
 }
 
+// KHR_lights_punctual's spot fall-off, worked by hand: inner 20 and outer 40 degrees; at an
+// angle a from the axis, t = (cos a - cos 40) / (cos 20 - cos 40), the factor t^2.
+TEST(SpotConeFactor, IsTheSquaredRampInCosineBetweenTheCones) {
+  VirtualLight spot;
+  spot.type = VirtualLight::Type::kSpot;
+  spot.position = Vec3d(0, 0, 2);
+  spot.direction = -Vec3d::UnitZ();
+  spot.intensity = Vec3d(1, 2, 3);
+  spot.inner_cone_deg = 20;
+  spot.outer_cone_deg = 40;
+  const SpotCone cone = SpotConeOf(spot);
+  const double cos_inner = std::cos(20 * kPi / 180), cos_outer = std::cos(40 * kPi / 180);
+  const auto at_angle = [](double deg) {
+    return Vec3d(std::sin(deg * kPi / 180), 0, -std::cos(deg * kPi / 180));
+  };
+  EXPECT_DOUBLE_EQ(SpotConeFactor(cone, spot.direction, at_angle(0)), 1.0);
+  EXPECT_DOUBLE_EQ(SpotConeFactor(cone, spot.direction, at_angle(19.9)), 1.0);
+  EXPECT_EQ(SpotConeFactor(cone, spot.direction, at_angle(40.1)), 0.0);
+  EXPECT_EQ(SpotConeFactor(cone, spot.direction, -at_angle(0)), 0.0);  // behind the spot
+  for (const double deg : {22.0, 30.0, 38.0}) {
+    const double t = (std::cos(deg * kPi / 180) - cos_outer) / (cos_inner - cos_outer);
+    EXPECT_NEAR(SpotConeFactor(cone, spot.direction, at_angle(deg)), t * t, 1e-14) << deg;
+  }
+  // On the floor below: the spot's irradiance is the point light's times the factor, the
+  // direction to the light the same.
+  VirtualLight point = spot;
+  point.type = VirtualLight::Type::kPoint;
+  for (const double x : {0.0, 0.5, 1.0, 1.5, 2.0}) {
+    const Vec3d on_floor(x, 0, 0);
+    const LightAtPoint from_spot = EvaluateLight(spot, on_floor, 1.0), from_point = EvaluateLight(point, on_floor, 1.0);
+    const double deg = std::atan2(x, 2.0) * 180 / kPi;
+    EXPECT_LT((from_spot.irradiance - SpotConeFactor(cone, spot.direction, at_angle(deg)) * from_point.irradiance).norm(),
+              1e-14) << x;
+    EXPECT_LT((from_spot.direction_to_light - from_point.direction_to_light).norm(), 1e-15);
+  }
+  EXPECT_EQ(EvaluateLight(spot, Vec3d(2, 0, 0), 1.0).irradiance, Vec3d::Zero());  // 45 degrees off the axis
+}
+
 TEST(ShadeVirtual, HighlightFollowsTheShadingViewNotTheProjector) {
   VirtualLight light;
   light.type = VirtualLight::Type::kDirectional;

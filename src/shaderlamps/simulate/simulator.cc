@@ -220,8 +220,8 @@ ImageF RenderTarget(const SimulationScene& scene, const ResolvedAppearance& appe
           for (const VirtualLight& light : appearance.lights) {
             double visibility = 1.0;
             if (light.shadows) {
-              const Vec3d to = light.type == VirtualLight::Type::kPoint ? light.position
-                                                                         : hit.point - 1e3 * light.direction.normalized();
+              const Vec3d to =
+                  light.IsPositional() ? light.position : hit.point - 1e3 * light.direction.normalized();
               visibility = Occluded(*scene.caster, hit.point, hit.normal, to) ? 0.0 : 1.0;
             }
             lights.push_back(EvaluateLight(light, hit.point, visibility));

@@ -9,6 +9,7 @@
 //   v   = D + sum_l S_l * (specular * I_l / gain) * SpecularLobe_l
 //   D   = a / gain * (ambient * base + sum_l F_l * E_l * base / pi)
 //   S_l = a * F_l * e_l,   a = w * RadianceAdjustment / I_max,   F_l = LightFactor_l
+// (a spot light's e_l also holds its SpotConeFactor)
 // A live show whose viewer moves keeps D and S (the view-independent part) per projector on
 // the GPU and redraws only the lobes.
 //
@@ -21,9 +22,10 @@
 // interpolated, to float rounding).
 //
 // One program per variant, the renderer defining (0 or 1 unless said):
-//   NUM_LIGHTS (0..4), LIGHT_POINT_BITS, LIGHT_SHADOW_BITS, LIGHT_CUBE_BITS
+//   NUM_LIGHTS (0..4), LIGHT_POINT_BITS, LIGHT_SHADOW_BITS, LIGHT_CUBE_BITS, LIGHT_SPOT_BITS
 //                                                           the renderer's lights, bit i for light i
-//                                                           (cube: its shadows from a cube map)
+//                                                           (point: positional, a point or spot light;
+//                                                           cube: its shadows from a cube map)
 //   HAS_SPECULAR                                            some material has specular reflection
 //   HAS_WEIGHTS, ENCODE_OUTPUT                              the frame's
 //   PART_MODE  0: shade everything; 1: shade everything and also write D and S (outputs 1, 2);
@@ -45,6 +47,9 @@ uniform vec3 light_position[kMaxLights];
 uniform vec3 direction_to_light[kMaxLights];  // a directional light's: unit, against the direction it travels
 uniform vec3 light_intensity[kMaxLights];
 uniform vec3 lobe_intensity[kMaxLights];  // light_intensity / gain
+uniform vec3 spot_axis[kMaxLights];       // a spot light's, unit
+uniform float spot_scale[kMaxLights];     // its SpotCone
+uniform float spot_offset[kMaxLights];
 uniform mat4 light_clip_from_world[kMaxLights];
 uniform sampler2DShadow light_shadow_map[kMaxLights];
 uniform sampler2DArrayShadow light_cube_shadow_map[kMaxLights];  // a cube map's six faces as layers
@@ -79,6 +84,7 @@ float shininess;
 bool LightIsPoint(int i) { return ((LIGHT_POINT_BITS >> i) & 1) != 0; }
 bool LightHasShadow(int i) { return ((LIGHT_SHADOW_BITS >> i) & 1) != 0; }
 bool LightHasCubeShadow(int i) { return ((LIGHT_CUBE_BITS >> i) & 1) != 0; }
+bool LightIsSpot(int i) { return ((LIGHT_SPOT_BITS >> i) & 1) != 0; }
 
 // The unit direction from the fragment to light i.
 vec3 DirectionToLight(int i) {
@@ -86,11 +92,14 @@ vec3 DirectionToLight(int i) {
 }
 
 // Light i's irradiance E_l at the fragment (before n.l) is light_intensity[i] times this:
-// 1 / d^2 for a point light, 1 for a directional one.
+// 1 / d^2 for a point light, that times its cone factor for a spot light, 1 for a directional
+// one.
 float IrradianceScale(int i) {
   if (!LightIsPoint(i)) return 1.0;
   vec3 to_light = light_position[i] - surface_point;
-  return 1.0 / max(dot(to_light, to_light), 1e-12);
+  float d2 = max(dot(to_light, to_light), 1e-12);
+  if (!LightIsSpot(i)) return 1.0 / d2;
+  return SpotConeFactor(spot_axis[i], -to_light * inversesqrt(d2), spot_scale[i], spot_offset[i]) / d2;
 }
 
 // Light i's cube map at world point p: the face the direction d from the light falls in

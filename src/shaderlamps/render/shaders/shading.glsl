@@ -24,6 +24,13 @@ float LightFactor(vec3 normal, vec3 direction_to_light, float visibility) {
   return n_dot_l <= 0.0 || visibility <= 0.0 ? 0.0 : visibility * n_dot_l;
 }
 
+// A spot light's fall-off about its axis, shading/SpotConeFactor: clamp(cos * scale + offset,
+// 0, 1)^2 for the cosine between the axis and the direction from the light.
+float SpotConeFactor(vec3 axis, vec3 direction_from_light, float scale, float offset) {
+  float t = clamp(dot(axis, direction_from_light) * scale + offset, 0.0, 1.0);
+  return t * t;
+}
+
 // pi d^2 / (k_u cos theta), 0 beyond theta_max.
 float RadianceAdjustment(vec3 point, vec3 normal, vec3 projector_centre, float reflectance, float cos_theta_max) {
   float cos_theta = CosTheta(point, normal, projector_centre);
