@@ -47,6 +47,8 @@ enum class Variant {
   kFromScratchAutomaticMap,  // from scratch, the same map
   kLampMap2048,          // from scratch, the light a lamp among the objects (a cube map of 2048² faces)
   kKeptPartLampMap2048,  // the same lamp, the kept part
+  kSpotLampMap2048,          // from scratch, the lamp a spot light (SpotLamp: one view of its cone, 2048²)
+  kKeptPartSpotLampMap2048,  // the same spot, the kept part
   kCount,
 };
 
@@ -55,6 +57,7 @@ struct VariantOptions {
   int shadow_map_size = RendererOptions().shadow_map_size;  // 0: AutomaticShadowMapSize for the rig's projector
   bool shadows = true, lights = true;
   bool lamp = false;  // the palace's light replaced by Lamp()
+  bool spot = false;  // the palace's light replaced by SpotLamp()
 };
 
 // A point light among the palace's objects: on the plinth between the hall and the +x edge,
@@ -66,6 +69,17 @@ VirtualLight Lamp() {
   lamp.intensity = 0.04 * Vec3d(1.0, 0.92, 0.8);
   lamp.shadows = true;
   return lamp;
+}
+
+// Lamp() as a spot light aimed at the hall's centre, its cone 45 degrees each side of the
+// axis (30 at full intensity): its shadow map one view of its cone (float depth), not six.
+VirtualLight SpotLamp() {
+  VirtualLight spot = Lamp();
+  spot.type = VirtualLight::Type::kSpot;
+  spot.direction = (Vec3d(0.0, 0.0, 0.05) - spot.position).normalized();
+  spot.inner_cone_deg = 30;
+  spot.outer_cone_deg = 45;
+  return spot;
 }
 
 VariantOptions OptionsOf(Variant variant) {
@@ -82,6 +96,8 @@ VariantOptions OptionsOf(Variant variant) {
     case Variant::kFromScratchAutomaticMap: return {.shadow_map_size = 0};
     case Variant::kLampMap2048: return {.shadow_map_size = 2048, .lamp = true};
     case Variant::kKeptPartLampMap2048: return {.kept_part = true, .shadow_map_size = 2048, .lamp = true};
+    case Variant::kSpotLampMap2048: return {.shadow_map_size = 2048, .spot = true};
+    case Variant::kKeptPartSpotLampMap2048: return {.kept_part = true, .shadow_map_size = 2048, .spot = true};
     case Variant::kCount: break;
   }
   return {};
@@ -99,6 +115,14 @@ struct PalaceRig {
   double pixel_on_scene = 0;  // the median size of a projector pixel on the palace, metres
   int automatic_map_size = 0;  // pipeline's AutomaticShadowMapSize for the projector
 
+  // The palace's lights, or the variant's lamp or spot in their place (shadows as the palace's).
+  std::vector<VirtualLight> LightsOf(Variant variant) const {
+    const VariantOptions options = OptionsOf(variant);
+    if (options.lamp) return {Lamp()};
+    if (options.spot) return {SpotLamp()};
+    return appearance.lights;
+  }
+
   ProjectorRenderer& Renderer(Variant variant) {
     std::unique_ptr<ProjectorRenderer>& renderer = renderers[static_cast<int>(variant)];
     if (renderer) return *renderer;
@@ -107,7 +131,7 @@ struct PalaceRig {
     RendererOptions options;
     if (!variant_options.kept_part) options.cached_views = 0;
     options.shadow_map_size = variant_options.shadow_map_size > 0 ? variant_options.shadow_map_size : automatic_map_size;
-    if (variant_options.lamp) variant_appearance.lights = {Lamp()};
+    variant_appearance.lights = LightsOf(variant);
     for (VirtualLight& light : variant_appearance.lights) light.shadows = variant_options.shadows;
     if (!variant_options.lights) variant_appearance.lights.clear();
     renderer = std::make_unique<ProjectorRenderer>(meshes, std::vector<double>{0.8}, variant_appearance, options);
@@ -120,7 +144,7 @@ struct PalaceRig {
     Box3d bounds;
     for (const TriangleMesh& mesh : meshes) bounds.extend(mesh.Bounds());
     const int size = OptionsOf(variant).shadow_map_size;
-    const VirtualLight light = OptionsOf(variant).lamp ? Lamp() : appearance.lights.at(0);
+    const VirtualLight light = LightsOf(variant).at(0);
     return ShadowEdgeWidth(bounds, light, size > 0 ? size : automatic_map_size) / pixel_on_scene;
   }
 };
@@ -256,8 +280,7 @@ void BM_PalaceRatioToBare(benchmark::State& state, Variant variant, Change chang
   PalaceRig& rig = Rig(static_cast<int>(state.range(0)));
   ProjectorRenderer& full = rig.Renderer(variant);
   ProjectorRenderer& bare = rig.Renderer(Variant::kKeptPart);  // as BM_PalaceBareTexturedRender's
-  const std::vector<VirtualLight> lights =
-      OptionsOf(variant).lamp ? std::vector<VirtualLight>{Lamp()} : rig.appearance.lights;
+  const std::vector<VirtualLight> lights = rig.LightsOf(variant);
   FrameOptions options = FrameOptionsFor(rig);
   ImageF weights = rig.weights;
   options.weights = &weights;
@@ -325,6 +348,11 @@ BENCHMARK_CAPTURE(BM_PalaceRatioToBare, from_scratch_map_1024, Variant::kShadowM
 BENCHMARK_CAPTURE(BM_PalaceRatioToBare, from_scratch_lamp_map_2048, Variant::kLampMap2048, Change::kViewer)
     ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime()->ComputeStatistics("min", Min);
 BENCHMARK_CAPTURE(BM_PalaceRatioToBare, kept_part_moving_lamp_map_2048, Variant::kKeptPartLampMap2048, Change::kLight)
+    ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime()->ComputeStatistics("min", Min);
+// The lamp as a spot light: one view of its cone drawn where it moves.
+BENCHMARK_CAPTURE(BM_PalaceRatioToBare, from_scratch_spot_lamp_map_2048, Variant::kSpotLampMap2048, Change::kViewer)
+    ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime()->ComputeStatistics("min", Min);
+BENCHMARK_CAPTURE(BM_PalaceRatioToBare, kept_part_moving_spot_lamp_map_2048, Variant::kKeptPartSpotLampMap2048, Change::kLight)
     ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime()->ComputeStatistics("min", Min);
 
 // Weights that change every frame (a re-blend): the part is shaded anew from the view's kept

@@ -45,6 +45,32 @@ TEST(RunSimulateJob, WhenRealityMatchesTheEstimatesTheViewerSeesTheTarget) {
   EXPECT_GT(m.coverage, 0.9);
 }
 
+// The vase's light a spot aimed at the vase's middle, its cone's edge across the vase: the
+// frames (render/) and the target (the twin's shading) both follow the cone, so the viewer
+// still sees the target; the same frames under a point light's target do not.
+TEST(RunSimulateJob, ASpotLightsConeIsWhatTheViewerSees) {
+  Project project = SmallExample("vase_2proj.json", 256, 160);
+  VirtualLight& light = project.appearance.lights.at(0);
+  light.type = VirtualLight::Type::kSpot;
+  light.direction = (Vec3d(0, 0, 0.15) - light.position).normalized();
+  light.inner_cone_deg = 3;
+  light.outer_cone_deg = 6;
+  const ViewMetrics m = RenderAndSimulate(project, "vase_spot");
+  std::printf("vase under a spot: PSNR %.1f dB, SSIM %.3f, dE mean %.2f p95 %.2f, coverage %.3f\n", m.psnr_db, m.ssim,
+              m.delta_e_mean, m.delta_e_p95, m.coverage);
+  EXPECT_GT(m.psnr_db, 25.0);
+  EXPECT_LT(m.delta_e_mean, 3.0);
+  // The spot's frames against the target of the point light it was.
+  SimulateJobOptions simulate;
+  simulate.frames_dir = std::string(SL_TEST_OUTPUT_DIR) + "/simulate_job/vase_spot/frames";
+  simulate.out_dir = std::string(SL_TEST_OUTPUT_DIR) + "/simulate_job/vase_spot/against_point";
+  light.type = VirtualLight::Type::kPoint;
+  const ViewMetrics against_point = RunSimulateJob(project, simulate).viewers[0].metrics;
+  std::printf("the same frames, the point light's target: PSNR %.1f dB, dE mean %.2f\n", against_point.psnr_db,
+              against_point.delta_e_mean);
+  EXPECT_GT(against_point.delta_e_mean, 2 * m.delta_e_mean);
+}
+
 TEST(RunSimulateJob, AGainMismatchShowsInTheMetrics) {
   Project project = SmallExample("wall_occluder_2proj.json", 256, 160);
   const ViewMetrics exact = RenderAndSimulate(project, "wall_exact");
