@@ -71,6 +71,17 @@ double Positive(const JsonReader& reader, const std::string& key, double fallbac
   return value;
 }
 
+// A response's gamma: in (0, 10], which holds every display and projector curve (1.8 to 2.6
+// typically) and leaves out a misplaced decimal point (22 for 2.2).
+constexpr double kMaxGamma = 10.0;
+double Gamma(const JsonReader& reader, double fallback) {
+  const double value = reader.GetDouble("gamma", fallback);
+  if (!(value > 0 && value <= kMaxGamma)) {
+    reader.Child("gamma").Fail(fmt::format("expected a gamma in (0, {}], found {}", kMaxGamma, value));
+  }
+  return value;
+}
+
 // reader[key] (required without `fallback`) as an int in [lo, hi]: checked as read, before it
 // is narrowed to int (a cast first would wrap 2^32 + 1 to 1).
 int IntInRange(const JsonReader& reader, const std::string& key, std::optional<int64_t> fallback, int64_t lo,
@@ -205,7 +216,7 @@ VirtualLight ReadLight(const JsonReader& reader) {
 ProjectorResponse ReadResponse(const JsonReader& reader) {
   reader.ExpectObject();
   ProjectorResponse response;
-  response.gamma = Positive(reader, "gamma", response.gamma);
+  response.gamma = Gamma(reader, response.gamma);
   if (reader.Has("lut")) {
     const JsonReader lut = reader.Child("lut");
     lut.ExpectArray();
@@ -478,7 +489,7 @@ Project ProjectFromJson(const nlohmann::json& json, const std::string& file, con
           t.gain = ReadVec3(pr, "gain");
           if (!(t.gain->minCoeff() > 0)) pr.Child("gain").Fail("expected gains > 0");
         }
-        if (pr.Has("gamma")) t.gamma = Positive(pr, "gamma", 2.2);
+        if (pr.Has("gamma")) t.gamma = Gamma(pr, 2.2);
         if (pr.Has("black_level")) {
           t.black_level = pr.GetDouble("black_level");
           if (!(*t.black_level >= 0 && *t.black_level < 1)) pr.Child("black_level").Fail("expected a black level in [0, 1)");

@@ -178,6 +178,12 @@ TEST(ProjectFromJson, ImpossibleValuesNameThePath) {
             "p.json: at /appearance/materials/2/group: material group 'glaze' has a material already, at "
             "/appearance/materials/0");
   std::string p = kProjector;
+  const std::string with_response = std::string(p).replace(p.rfind('}'), 1, R"(, "response": {"gamma": 22}})");
+  EXPECT_EQ(ErrorFor(WithProjector(with_response)), "p.json: at /projectors/0/response/gamma: expected a gamma in (0, 10], found 22");
+  const std::string named = std::string(p).replace(p.rfind('}'), 1, R"(, "name": "a"})");
+  EXPECT_EQ(ErrorFor(R"({"schema_version": 1, "objects": [{"builtin": "vase"}], "projectors": [)" + named +
+                     R"(], "reality": {"projectors": [{"name": "a", "gamma": -2}]}})"),
+            "p.json: at /reality/projectors/0/gamma: expected a gamma in (0, 10], found -2");
   EXPECT_EQ(ErrorFor(WithProjector(std::string(p).replace(p.find("\"fx\": 1000"), 10, "\"fx\": 0"))),
             "p.json: at /projectors/0/intrinsics/fx: expected a number > 0, found 0");
   EXPECT_EQ(ErrorFor(WithProjector(std::string(p).replace(p.find("[1024, 768]"), 11, "[0, 768]"))),
