@@ -71,6 +71,28 @@ TEST(Inspect, JsonOutputParses) {
   EXPECT_NEAR(j["bounds"]["size"][0].get<double>(), 141, 2);
 }
 
+// --closed-pieces inward repairs a mesh as a project object's "closed_pieces": "inward" does:
+// the tetrahedron (closed, outward) turned inward; outward (the default) leaves it.
+TEST(Inspect, ClosedPiecesInwardTurnsAClosedMeshInward) {
+  const std::string tetrahedron = std::string(SL_SOURCE_DIR) + "/tests/data/valid/tetrahedron.obj";
+  const Result inward = RunBinary("inspect --json --closed-pieces inward " + tetrahedron);
+  ASSERT_EQ(inward.exit_code, 0) << inward.err;
+  const nlohmann::json j = nlohmann::json::parse(inward.out);
+  EXPECT_EQ(j["repair"]["closed_components_turned_inward"], 1);
+  EXPECT_EQ(j["repair"]["flipped_triangles"], 4);
+  const Result outward = RunBinary("inspect --json " + tetrahedron);
+  ASSERT_EQ(outward.exit_code, 0) << outward.err;
+  EXPECT_EQ(nlohmann::json::parse(outward.out)["repair"]["closed_components_turned_inward"], 0);
+  EXPECT_EQ(nlohmann::json::parse(outward.out)["repair"]["flipped_triangles"], 0);
+  const Result text = RunBinary("inspect --closed-pieces inward " + tetrahedron);
+  EXPECT_NE(text.out.find("closed pieces turned inward 1"), std::string::npos) << text.out;
+  const Result project = RunBinary(std::string("inspect --closed-pieces inward ") + SL_SOURCE_DIR + "/examples/vase_2proj.json");
+  EXPECT_EQ(project.exit_code, 1);
+  EXPECT_EQ(project.err, "error: --closed-pieces: applies to a mesh file; a project's objects say it as \"closed_pieces\"\n");
+  const Result unknown = RunBinary("inspect --closed-pieces sideways " + tetrahedron);
+  EXPECT_NE(unknown.exit_code, 0);
+}
+
 TEST(Inspect, ExampleProjectsAreValid) {
   for (const char* name : {"vase_2proj.json", "palace_3proj.json", "wall_occluder_2proj.json"}) {
     const Result r = RunBinary(std::string("inspect ") + SL_SOURCE_DIR + "/examples/" + name);

@@ -13,6 +13,7 @@ struct InspectOptions {
   std::string path;  // a mesh file or a project .json
   bool json = false;
   MeshImportOptions import;
+  bool closed_pieces_inward = false;  // a mesh's repair turns its closed pieces inward (a project's "closed_pieces")
 };
 
 struct DemoOptions {

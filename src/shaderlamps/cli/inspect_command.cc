@@ -39,7 +39,9 @@ nlohmann::json BoundsJson(const Box3d& b) {
 int InspectMesh(const InspectOptions& options) {
   TriangleMesh mesh = ImportMesh(options.path, options.import);
   const Box3d bounds = mesh.Bounds();
-  const MeshRepairReport repair = RepairMesh(&mesh);
+  MeshRepairOptions repair_options;
+  repair_options.closed_pieces_inward = options.closed_pieces_inward;
+  const MeshRepairReport repair = RepairMesh(&mesh, repair_options);
   size_t bad_normals = 0;
   for (const Vec3f& n : mesh.normals) bad_normals += !n.allFinite();
   nlohmann::json j = {{"file", options.path},
@@ -53,6 +55,7 @@ int InspectMesh(const InspectOptions& options) {
                         {"flipped_triangles", repair.flipped_triangles},
                         {"reoriented_edges", repair.reoriented_edges},
                         {"closed_components_turned_outward", repair.closed_components_turned_outward},
+                        {"closed_components_turned_inward", repair.closed_components_turned_inward},
                         {"non_finite_normals", bad_normals}}}};
   if (options.json) {
     std::printf("%s\n", j.dump(2).c_str());
@@ -78,7 +81,11 @@ int InspectMesh(const InspectOptions& options) {
   text += "repair\n";
   text += fmt::format("  re-oriented edges     {}\n", repair.reoriented_edges);
   text += fmt::format("  flipped triangles     {}\n", repair.flipped_triangles);
-  text += fmt::format("  closed pieces turned outward {}\n", repair.closed_components_turned_outward);
+  if (options.closed_pieces_inward) {
+    text += fmt::format("  closed pieces turned inward {}\n", repair.closed_components_turned_inward);
+  } else {
+    text += fmt::format("  closed pieces turned outward {}\n", repair.closed_components_turned_outward);
+  }
   text += fmt::format("  removed degenerate    {}\n", repair.removed_degenerate_triangles);
   text += fmt::format("  inconsistent after    {} (manifold: {}; edges shared by 3+ faces keep some)\n",
                       a.num_inconsistent_edges, a.num_inconsistent_manifold_edges);
@@ -161,7 +168,12 @@ int InspectProject(const InspectOptions& options) {
 
 int RunInspect(const InspectOptions& options) {
   const std::string ext = std::filesystem::path(options.path).extension().string();
-  if (ext == ".json") return InspectProject(options);
+  if (ext == ".json") {
+    if (options.closed_pieces_inward) {
+      throw InputError("--closed-pieces", "applies to a mesh file; a project's objects say it as \"closed_pieces\"");
+    }
+    return InspectProject(options);
+  }
   return InspectMesh(options);
 }
 

@@ -26,6 +26,12 @@ int main(int argc, char** argv) {
   inspect_cmd->add_option("--unit-scale", inspect.import.unit_scale, "Scale applied to mesh coordinates (0.001 for mm)");
   inspect_cmd->add_option("--up-axis", up_axis, "The file's up axis (auto: y for glTF/GLB, z otherwise)")
       ->check(CLI::IsMember({"auto", "z", "y"}));
+  std::string closed_pieces = "outward";
+  inspect_cmd
+      ->add_option("--closed-pieces", closed_pieces,
+                   "A mesh's closed pieces repaired to face outward, or inward (a room seen from inside), as a project "
+                   "object's \"closed_pieces\"")
+      ->check(CLI::IsMember({"outward", "inward"}));
 
   CalibrateCommandOptions calibrate;
   CLI::App* calibrate_cmd = app.add_subcommand("calibrate", "Calibrate a projector from fiducial clicks");
@@ -80,6 +86,7 @@ int main(int argc, char** argv) {
   }
   SetLogLevel(quiet ? LogLevel::kWarning : verbose ? LogLevel::kDebug : LogLevel::kInfo);
   inspect.import.up_axis = *UpAxisFromName(up_axis);  // checked by IsMember above
+  inspect.closed_pieces_inward = closed_pieces == "inward";
 
   try {
     if (*inspect_cmd) return RunInspect(inspect);
