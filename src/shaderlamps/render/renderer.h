@@ -53,7 +53,10 @@ struct RendererOptions {
 // (ShadowMapIsCube: so near the sphere's centre that the cone would be wider than 120
 // degrees, or inside the sphere) has a cube map instead: six square faces about the light,
 // each a 90-degree view along a world axis widened by a guard band of 2 texels per side (so
-// that the filter's taps near a face's edge read that face), `size` texels per side each.
+// that the filter's taps near a face's edge read that face), `size` texels per side each. A
+// spot light's frames its own cone (the outer one about its axis, float depth, also from
+// among the objects) where that is at most 60 degrees each side and narrower than the point
+// light's cone would be, and is otherwise the point light's.
 // ShadowTexelWidth: the width on the scene of one texel of a map of `size` texels per side,
 // at the sphere's centre (for a point light at its distance from the light, at least the
 // radius; for a cube map along a face's axis at that distance). frame.frag's filter (a tent
