@@ -472,12 +472,12 @@ constexpr double kShadowNormalOffsetTexels = 3.0;
 // axis; a light nearer the sphere's centre has a cube map (ShadowMapIsCube). A spot light's
 // own cone (SpotFramesItsCone) at most this wide too.
 constexpr double kMaxConeHalfAngle = 60.0 * M_PI / 180.0;
-// A directional light's or a point light's cone's depth is 16-bit, half the memory and cache traffic of a
-// float (a frame shaded from scratch reads the map at every pixel): at any size up to 8192
-// its steps are under 0.1 of the normal offset on the examples' scenes and 0.16 at the far
-// side of the widest cone (its near plane 0.15 bounding radii from the light), measured by
-// ShadowDepthStepsAreFarBelowTheNormalOffset. A cube map's faces reach from 1e-3 of the far
-// distance, which needs float depth (0.16 there).
+// A directional light's or a point light's cone's depth is 16-bit, half the memory and cache
+// traffic of a float (a frame shaded from scratch reads the map at every pixel): at any size
+// up to 8192 its steps are under 0.1 of the normal offset on the examples' scenes and 0.16 at
+// the far side of the widest cone (its near plane 0.15 bounding radii from the light),
+// measured by ShadowDepthStepsAreFarBelowTheNormalOffset. A cube map's faces reach from 1e-3
+// of the far distance, which needs float depth (0.16 there).
 constexpr GLenum kOneViewShadowDepthFormat = GL_DEPTH_COMPONENT16;
 constexpr GLenum kCubeShadowDepthFormat = GL_DEPTH_COMPONENT32F;
 // A spot light framing its own cone may stand among the objects, its view reaching from 1e-3
