@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <optional>
+#include <tuple>
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -26,7 +27,35 @@ Vec3d ReadVec3(const JsonReader& reader, const std::string& key, const Vec3d& fa
   return reader.Has(key) ? ReadVec3(reader, key) : fallback;
 }
 
+// World positions (lights, viewers, projectors, objects) within this many metres of the origin
+// on each axis: far beyond any scene a projector lights (a distant source is a directional
+// light), and near enough that a view's depth range about the scene stays resolvable in double
+// precision and the shaders' float positions stay finite.
+constexpr double kMaxWorldCoordinate = 1e6;
+
+bool IsWorldPosition(const Vec3d& v) { return v.cwiseAbs().maxCoeff() <= kMaxWorldCoordinate; }
+
+// reader[key] as a world position (IsWorldPosition).
+Vec3d ReadPosition(const JsonReader& reader, const std::string& key) {
+  const Vec3d v = ReadVec3(reader, key);
+  if (!IsWorldPosition(v)) {
+    reader.Child(key).Fail(fmt::format("expected a position within {:g} m of the origin on each axis, found [{}, {}, {}]",
+                                       kMaxWorldCoordinate, v.x(), v.y(), v.z()));
+  }
+  return v;
+}
+Vec3d ReadPosition(const JsonReader& reader, const std::string& key, const Vec3d& fallback) {
+  return reader.Has(key) ? ReadPosition(reader, key) : fallback;
+}
+
 nlohmann::json Vec3ToJson(const Vec3d& v) { return {v.x(), v.y(), v.z()}; }
+
+// Whether `up` gives a view along `forward` (nonzero, finite positions) its roll: nonzero and
+// not parallel to it, at any scale (directions compared as unit vectors).
+bool IsUpForView(const Vec3d& up, const Vec3d& forward) {
+  if (!up.allFinite() || !(up.cwiseAbs().maxCoeff() > 0)) return false;
+  return up.stableNormalized().cross(forward.normalized()).norm() > 1e-9;
+}
 
 // A 4x4 row-major rigid transform.
 Rigid3d ReadRigid(const JsonReader& reader, const std::string& key) {
@@ -40,6 +69,9 @@ Rigid3d ReadRigid(const JsonReader& reader, const std::string& key) {
   if (!rigid) {
     child.Fail("expected a rigid transform: 16 numbers, row-major, orthonormal rotation with "
                "det +1 and last row 0 0 0 1");
+  }
+  if (!IsWorldPosition(rigid->translation)) {
+    child.Fail(fmt::format("expected a translation within {:g} m of the origin on each axis", kMaxWorldCoordinate));
   }
   return *rigid;
 }
@@ -185,10 +217,10 @@ VirtualLight ReadLight(const JsonReader& reader) {
   const std::string type = reader.GetString("type");
   if (type == "point") {
     light.type = VirtualLight::Type::kPoint;
-    light.position = ReadVec3(reader, "position");
+    light.position = ReadPosition(reader, "position");
   } else if (type == "directional" || type == "spot") {
     light.type = type == "spot" ? VirtualLight::Type::kSpot : VirtualLight::Type::kDirectional;
-    if (light.type == VirtualLight::Type::kSpot) light.position = ReadVec3(reader, "position");
+    if (light.type == VirtualLight::Type::kSpot) light.position = ReadPosition(reader, "position");
     light.direction = ReadVec3(reader, "direction");
     if (!(light.direction.norm() > 0)) reader.Child("direction").Fail("expected a nonzero direction");
     light.direction.normalize();
@@ -258,11 +290,12 @@ Viewer ReadViewer(const JsonReader& reader) {
   reader.ExpectObject();
   Viewer viewer;
   viewer.name = reader.GetString("name", "");
-  viewer.position = ReadVec3(reader, "position");
-  viewer.target = ReadVec3(reader, "target", viewer.target);
+  viewer.position = ReadPosition(reader, "position");
+  viewer.target = ReadPosition(reader, "target", viewer.target);
   viewer.up = ReadVec3(reader, "up", viewer.up);
   if (!((viewer.target - viewer.position).norm() > 0)) reader.Child("target").Fail("expected a target different from the position");
-  if (!(viewer.up.cross(viewer.target - viewer.position).norm() > 1e-9)) reader.Child("up").Fail("expected an up direction not parallel to the view direction");
+  if (!IsUpForView(viewer.up, viewer.target - viewer.position)) reader.Child("up").Fail("expected an up direction not parallel to the view direction");
+  viewer.up = viewer.up.stableNormalized();
   viewer.fov_deg = reader.GetDouble("fov_deg", viewer.fov_deg);
   if (!(viewer.fov_deg > 0 && viewer.fov_deg < 170)) reader.Child("fov_deg").Fail("expected a field of view in (0, 170) degrees");
   if (reader.Has("resolution")) ReadResolution(reader, &viewer.width, &viewer.height);
@@ -306,8 +339,32 @@ PinholeCamera IntrinsicsFromJson(const JsonReader& reader, int width, int height
   camera.cx = reader.GetDouble("cx");
   camera.cy = reader.GetDouble("cy");
   camera.skew = reader.GetDouble("skew", 0.0);
+  // What a projector's lens can be: a field of view under 170 degrees on each axis, the
+  // principal point within 10 frame sizes of the frame's centre (lens shift is at most about
+  // one), the pixel axes at least 45 degrees apart; beyond these a pixel's ray is not finite.
+  const double tan_half_fov = std::tan(85.0 * kPi / 180.0);
+  for (const auto& [key, focal, pixels] : {std::tuple("fx", camera.fx, width), std::tuple("fy", camera.fy, height)}) {
+    if (!(focal >= 0.5 * pixels / tan_half_fov)) {
+      reader.Child(key).Fail(fmt::format("expected a focal length of at least {:.4g} px (a field of view under 170 "
+                                         "degrees across {} px), found {}",
+                                         0.5 * pixels / tan_half_fov, pixels, focal));
+    }
+  }
+  for (const auto& [key, centre, pixels] : {std::tuple("cx", camera.cx, width), std::tuple("cy", camera.cy, height)}) {
+    if (!(std::abs(centre - 0.5 * pixels) <= 10.0 * pixels)) {
+      reader.Child(key).Fail(fmt::format("expected a principal point within 10 frame sizes ({} px) of the frame's "
+                                         "centre, found {}",
+                                         10 * pixels, centre));
+    }
+  }
+  if (!(std::abs(camera.skew) <= camera.fx)) {
+    reader.Child("skew").Fail(fmt::format("expected |skew| <= fx = {}, found {}", camera.fx, camera.skew));
+  }
   if (reader.Has("distortion")) {
     const std::vector<double> d = reader.GetDoubleArray("distortion", 4);
+    if (!(Eigen::Vector4d(d[0], d[1], d[2], d[3]).cwiseAbs().maxCoeff() <= 10.0)) {
+      reader.Child("distortion").Fail("expected coefficients k1, k2, p1, p2 within [-10, 10]");
+    }
     camera.distortion = {d[0], d[1], d[2], d[3]};
   }
   reader.Finish();
@@ -328,13 +385,13 @@ Projector ProjectorFromJson(const JsonReader& reader, const std::string& base_di
   if (has_look_at) {
     const JsonReader look = reader.Child("look_at");
     look.ExpectObject();
-    const Vec3d position = ReadVec3(look, "position"), target = ReadVec3(look, "target");
+    const Vec3d position = ReadPosition(look, "position"), target = ReadPosition(look, "target");
     const Vec3d up = ReadVec3(look, "up", Vec3d::UnitZ());
-    if (!((target - position).norm() > 0) || !(up.cross(target - position).norm() > 1e-9)) {
+    if (!((target - position).norm() > 0) || !IsUpForView(up, target - position)) {
       look.Fail("expected distinct position and target, and an up not parallel to the view");
     }
     look.Finish();
-    projector.proj_from_world = LookAt(position, target, up);
+    projector.proj_from_world = LookAt(position, target, up.stableNormalized());
   }
   if (reader.Has("fiducials")) {
     projector.fiducials_file = reader.GetString("fiducials");
@@ -483,7 +540,7 @@ Project ProjectFromJson(const nlohmann::json& json, const std::string& file, con
         }
         if (estimated == nullptr) pr.Child("name").Fail(fmt::format("no projector named '{}' in /projectors", t.name));
         if (auto intrinsics = pr.OptionalChild("intrinsics")) t.intrinsics = IntrinsicsFromJson(*intrinsics, estimated->width, estimated->height);
-        t.position_offset = ReadVec3(pr, "position_offset", Vec3d::Zero());
+        t.position_offset = ReadPosition(pr, "position_offset", Vec3d::Zero());
         t.rotation_offset_deg = ReadVec3(pr, "rotation_offset_deg", Vec3d::Zero());
         if (pr.Has("gain")) {
           t.gain = ReadVec3(pr, "gain");

@@ -135,6 +135,43 @@ TEST(ProjectFromJson, ImpossibleValuesNameThePath) {
   EXPECT_TRUE(ProjectFromJson(ProjectToJson(room), "p.json", "/tmp").objects.at(0).closed_pieces_inward);
   EXPECT_FALSE(ProjectToJson(ProjectFromJson(nlohmann::json::parse(WithProjector(kProjector)), "p.json", "/tmp"))["objects"][0]
                    .contains("closed_pieces"));
+  // World positions within 1e6 m of the origin (a light at 1e20 m made its shadow map's view
+  // degenerate: an internal error).
+  EXPECT_EQ(ErrorFor(R"({"schema_version": 1, "objects": [{"builtin": "vase"}], "appearance": {"lights": [
+                         {"type": "point", "position": [1e20, 0, 0]}]}})"),
+            "p.json: at /appearance/lights/0/position: expected a position within 1e+06 m of the origin on each axis, "
+            "found [1e+20, 0, 0]");
+  EXPECT_EQ(ErrorFor(R"({"schema_version": 1, "objects": [{"builtin": "vase"}], "viewers": [
+                         {"position": [0, -1, 0], "target": [0, 0, -2e6]}]})"),
+            "p.json: at /viewers/0/target: expected a position within 1e+06 m of the origin on each axis, "
+            "found [0, 0, -2000000]");
+  EXPECT_EQ(ErrorFor(WithProjector(std::string(kProjector).replace(std::string(kProjector).find("[0, -2, 0]"), 10,
+                                                                   "[0, -2e300, 0]"))),
+            "p.json: at /projectors/0/look_at/position: expected a position within 1e+06 m of the origin on each axis, "
+            "found [0, -2e+300, 0]");
+  EXPECT_EQ(ErrorFor(R"({"schema_version": 1, "objects": [{"builtin": "vase", "world_from_object":
+                         [1, 0, 0, 0, 0, 1, 0, 3e6, 0, 0, 1, 0, 0, 0, 0, 1]}]})"),
+            "p.json: at /objects/0/world_from_object: expected a translation within 1e+06 m of the origin on each axis");
+  // Intrinsics a lens can have (beyond them a pixel's ray was not finite: Embree aborted).
+  const std::string k = kProjector;
+  const auto with_k = [&](const std::string& from, const std::string& to) {
+    return ErrorFor(WithProjector(std::string(k).replace(k.find(from), from.size(), to)));
+  };
+  EXPECT_EQ(with_k("\"fx\": 1000", "\"fx\": 1e-300"),
+            "p.json: at /projectors/0/intrinsics/fx: expected a focal length of at least 44.79 px (a field of view "
+            "under 170 degrees across 1024 px), found 1e-300");
+  EXPECT_EQ(with_k("\"cx\": 512", "\"cx\": -1e300"),
+            "p.json: at /projectors/0/intrinsics/cx: expected a principal point within 10 frame sizes (10240 px) of "
+            "the frame's centre, found -1e+300");
+  EXPECT_EQ(with_k("\"cy\": 700", "\"cy\": 7000"), "no error");  // lens shift, far off-centre
+  EXPECT_EQ(with_k("\"cx\": 512", "\"cx\": 512, \"skew\": 1e300"),
+            "p.json: at /projectors/0/intrinsics/skew: expected |skew| <= fx = 1000, found 1e+300");
+  EXPECT_EQ(with_k("\"cx\": 512", "\"cx\": 512, \"distortion\": [0.1, 1e300, 0, 0]"),
+            "p.json: at /projectors/0/intrinsics/distortion: expected coefficients k1, k2, p1, p2 within [-10, 10]");
+  // An up vector at any scale (1e300 overflowed LookAt's check: an internal error).
+  EXPECT_EQ(with_k("\"target\": [0, 0, 0]", "\"target\": [0, 0, 0], \"up\": [0, 0, 1e300]"), "no error");
+  EXPECT_EQ(with_k("\"target\": [0, 0, 0]", "\"target\": [0, 0, 0], \"up\": [0, 1e300, 0]"),
+            "p.json: at /projectors/0/look_at: expected distinct position and target, and an up not parallel to the view");
   // Spot lights: a position, an axis and cones 0 <= inner < outer <= 90 degrees.
   const auto with_light = [](const std::string& light) {
     return R"({"schema_version": 1, "objects": [{"builtin": "vase"}], "appearance": {"lights": [)" + light + "]}}";
