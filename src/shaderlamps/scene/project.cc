@@ -222,8 +222,8 @@ VirtualLight ReadLight(const JsonReader& reader) {
     light.type = type == "spot" ? VirtualLight::Type::kSpot : VirtualLight::Type::kDirectional;
     if (light.type == VirtualLight::Type::kSpot) light.position = ReadPosition(reader, "position");
     light.direction = ReadVec3(reader, "direction");
-    if (!(light.direction.norm() > 0)) reader.Child("direction").Fail("expected a nonzero direction");
-    light.direction.normalize();
+    if (!(light.direction.cwiseAbs().maxCoeff() > 0)) reader.Child("direction").Fail("expected a nonzero direction");
+    light.direction = light.direction.stableNormalized();  // at any scale: normalize() overflows at 1e300
   } else {
     reader.Child("type").Fail(fmt::format("expected \"point\", \"directional\" or \"spot\", found \"{}\"", type));
   }

@@ -203,6 +203,10 @@ TEST(ProjectFromJson, ImpossibleValuesNameThePath) {
   EXPECT_TRUE(light.IsPositional());
   EXPECT_EQ(light.position, Vec3d(0, 0, 1));
   EXPECT_EQ(light.direction, -Vec3d::UnitZ());  // made unit
+  const Project huge = ProjectFromJson(
+      nlohmann::json::parse(with_light(R"({"type": "directional", "direction": [0, 1e300, -1e300]})")), "p.json", "/tmp");
+  EXPECT_LT((huge.appearance.lights.at(0).direction - Vec3d(0, 1, -1).normalized()).norm(), 1e-15);  // made unit too
+  EXPECT_EQ(ErrorFor(with_light(R"({"type": "directional", "direction": [1e-320, 0, 0]})")), "no error");
   EXPECT_EQ(light.inner_cone_deg, 10);
   EXPECT_EQ(light.outer_cone_deg, 25);
   const Project again = ProjectFromJson(ProjectToJson(spot), "p.json", "/tmp");
