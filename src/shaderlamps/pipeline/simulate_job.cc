@@ -36,6 +36,13 @@ ViewerComparison SimulateViewer(const SimulationScene& scene, const std::vector<
   target_options.num_threads = num_threads;
   out.target = RenderTarget(scene, appearance, camera, target_options);
   out.metrics = CompareToTarget(out.perceived, out.target, &out.delta_e_map, &out.ratio_map);
+  if (out.metrics.object_pixels == 0) {
+    const Vec3d& p = viewer.position;
+    const Vec3d& t = viewer.target;
+    throw FileError(project.file, fmt::format("viewer '{}' sees none of the objects from [{:g}, {:g}, {:g}] towards "
+                                              "[{:g}, {:g}, {:g}] ({:g} degree field of view): there is nothing to compare",
+                                              viewer.name, p.x(), p.y(), p.z(), t.x(), t.y(), t.z(), viewer.fov_deg));
+  }
   return out;
 }
 

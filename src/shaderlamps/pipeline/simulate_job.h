@@ -37,6 +37,7 @@ struct SimulateJobReport {
 
 // One viewer through the twin: perceived (the project's reality settings), target (at the
 // global brightness s) and their comparison (with the target's white), with the heat maps.
+// An InputError naming the project and the viewer where it sees none of the objects.
 struct ViewerComparison {
   SimulationResult perceived;
   ImageF target;

@@ -7,6 +7,7 @@
 
 #include "shaderlamps/pipeline/example_projects_for_tests.h"
 
+#include "shaderlamps/core/error.h"
 #include "shaderlamps/core/json.h"
 #include "shaderlamps/image/image_io.h"
 #include "shaderlamps/pipeline/render_job.h"
@@ -69,6 +70,29 @@ TEST(RunSimulateJob, ASpotLightsConeIsWhatTheViewerSees) {
   std::printf("the same frames, the point light's target: PSNR %.1f dB, dE mean %.2f\n", against_point.psnr_db,
               against_point.delta_e_mean);
   EXPECT_GT(against_point.delta_e_mean, 2 * m.delta_e_mean);
+}
+
+// A viewer turned away from the objects has nothing to compare: one line naming the project
+// and the viewer (it was an internal error writing its empty heat maps).
+TEST(RunSimulateJob, AViewerWhoSeesNoObjectIsAClearError) {
+  Project project = SmallExample("vase_2proj.json", 160, 120);
+  RenderJobOptions render;
+  render.out_dir = std::string(SL_TEST_OUTPUT_DIR) + "/simulate_job/vase_turned_away/frames";
+  RunRenderJob(project, render);
+  project.viewers.at(1).target = project.viewers[1].position + (project.viewers[1].position - project.viewers[1].target);
+  SimulateJobOptions simulate;
+  simulate.frames_dir = render.out_dir;
+  simulate.out_dir = std::string(SL_TEST_OUTPUT_DIR) + "/simulate_job/vase_turned_away/sim";
+  try {
+    RunSimulateJob(project, simulate);
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind(project.file + ": viewer 'side' sees none of the objects from [0.9, -0.8, 0.3] "
+                                                         "towards [1.8, -1.6, 0.43]",
+                                          0),
+              0u)
+        << e.what();
+  }
 }
 
 TEST(RunSimulateJob, AGainMismatchShowsInTheMetrics) {

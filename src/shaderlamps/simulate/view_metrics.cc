@@ -50,7 +50,11 @@ ViewMetrics CompareToTarget(const SimulationResult& perceived, const ImageF& tar
   const int w = image.width(), h = image.height();
   ViewMetrics m;
   for (uint8_t v : perceived.object_mask.values()) m.object_pixels += v != 0;
-  if (m.object_pixels == 0) return m;
+  if (m.object_pixels == 0) {  // nothing to compare: black heat maps
+    if (delta_e_heat_map) *delta_e_heat_map = ImageF(w, h, 3, 0.f);
+    if (ratio_heat_map) *ratio_heat_map = ImageF(w, h, 3, 0.f);
+    return m;
+  }
   const double white = m.white = TargetWhite(target, perceived.object_mask);
 
   ImageF a(w, h, 3), b(w, h, 3);

@@ -29,7 +29,8 @@ struct ViewMetrics {
 // The six figures as metrics.json writes them (an infinite PSNR, for identical images, as 999).
 nlohmann::json ViewMetricsToJson(const ViewMetrics& metrics);
 
-// Optionally fills colour-mapped heat maps (ΔE 0..10, and log2 of the ratio -1..1).
+// Optionally fills colour-mapped heat maps (ΔE 0..10, and log2 of the ratio -1..1). Where the
+// view holds no object pixel the figures are 0 (object_pixels says so) and the maps black.
 ViewMetrics CompareToTarget(const SimulationResult& perceived, const ImageF& target, ImageF* delta_e_heat_map = nullptr,
                             ImageF* ratio_heat_map = nullptr);
 
