@@ -99,11 +99,13 @@ int InspectProject(const InspectOptions& options) {
   nlohmann::json j = {{"file", options.path}, {"name", project.name}, {"valid", true}};
   std::vector<std::string> warnings;
   std::vector<std::vector<std::string>> groups;  // per object
+  Box3d bounds;  // of the placed objects
   for (size_t o = 0; o < project.objects.size(); ++o) {
     const PhysicalObject& object = project.objects[o];
     TriangleMesh mesh = object.builtin.empty() ? ImportMesh(project.Resolve(object.mesh_file), object.import)
                                                : *MakeBuiltinObject(object.builtin);
     mesh.Transform(object.world_from_object);
+    bounds.extend(mesh.Bounds());
     groups.push_back(mesh.material_names);
     // What the render, simulate and evaluate jobs drop, in their words.
     for (const UnusableTexture& unusable : UnusableTextures(project, o, mesh)) warnings.push_back(unusable.warning);
@@ -115,6 +117,7 @@ int InspectProject(const InspectOptions& options) {
                             {"bounds", BoundsJson(mesh.Bounds())}});
   }
   for (const std::string& warning : MaterialsOnNoObject(project, groups)) warnings.push_back(warning);
+  for (const std::string& warning : SpotLightsMissingTheObjects(project, bounds)) warnings.push_back(warning);
   for (const Projector& p : project.projectors) {
     nlohmann::json jp = {{"name", p.name}, {"resolution", {p.width, p.height}}, {"calibrated", p.IsCalibrated()}};
     if (p.intrinsics) {

@@ -1,6 +1,7 @@
 #include "shaderlamps/pipeline/physical_scene.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -9,6 +10,7 @@
 #include "shaderlamps/core/logging.h"
 #include "shaderlamps/geometry/builtin_objects.h"
 #include "shaderlamps/geometry/mesh_repair.h"
+#include "shaderlamps/shading/shading.h"
 
 namespace shaderlamps {
 
@@ -82,11 +84,37 @@ PhysicalScene BuildPhysicalScene(const Project& project) {
   return scene;
 }
 
+std::vector<std::string> SpotLightsMissingTheObjects(const Project& project, const Box3d& bounds) {
+  std::vector<std::string> warnings;
+  const Vec3d centre = bounds.center();
+  const double radius = 0.5 * bounds.sizes().norm();
+  const std::vector<VirtualLight>& lights = project.appearance.lights;
+  for (size_t l = 0; l < lights.size(); ++l) {
+    const VirtualLight& light = lights[l];
+    if (light.type != VirtualLight::Type::kSpot) continue;
+    const Vec3d to_centre = centre - light.position;
+    const double distance = to_centre.norm();
+    if (distance <= radius) continue;  // among the objects
+    // The angle from the axis to the nearest direction into the sphere.
+    const double off_axis = std::acos(std::clamp(to_centre.dot(light.direction) / distance, -1.0, 1.0));
+    const double sphere_half_angle = std::asin(radius / distance);
+    if (off_axis - sphere_half_angle <= light.outer_cone_deg * kPi / 180.0) continue;
+    const Vec3d p = light.position + Vec3d::Zero(), d = light.direction + Vec3d::Zero();  // -0 printed as 0
+    warnings.push_back(fmt::format(
+        "spot light /appearance/lights/{} at [{:g}, {:g}, {:g}] lights none of the objects: its {:g}-degree cone about "
+        "[{:.3g}, {:.3g}, {:.3g}] passes {:.1f} degrees beside them",
+        l, p.x(), p.y(), p.z(), light.outer_cone_deg, d.x(), d.y(), d.z(),
+        (off_axis - sphere_half_angle) * 180.0 / kPi - light.outer_cone_deg));
+  }
+  return warnings;
+}
+
 ResolvedAppearance ResolveSceneAppearance(const Project& project, const PhysicalScene& scene) {
   std::vector<std::vector<std::string>> groups;
   for (const TriangleMesh& mesh : scene.meshes) groups.push_back(mesh.material_names);
   ResolvedAppearance appearance = ResolveAppearance(project, groups);
   for (const std::string& warning : MaterialsOnNoObject(project, groups)) LogWarning("{}", warning);
+  for (const std::string& warning : SpotLightsMissingTheObjects(project, scene.bounds)) LogWarning("{}", warning);
   for (size_t m = 0; m < scene.meshes.size(); ++m) {
     for (const UnusableTexture& unusable : UnusableTextures(project, m, scene.meshes[m])) {
       if (unusable.group.empty()) continue;

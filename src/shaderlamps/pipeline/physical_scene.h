@@ -43,6 +43,12 @@ std::vector<UnusableTexture> UnusableTextures(const Project& project, size_t obj
 std::vector<std::string> MaterialsOnNoObject(const Project& project,
                                              const std::vector<std::vector<std::string>>& group_names);
 
+// Warnings for the project's spot lights whose outer cone misses the objects' bounding sphere
+// (of `bounds`, the placed objects' bounds), so lights none of them (aimed the wrong way, or
+// too narrow): in project order, in the words of the jobs and `inspect`. A cone that reaches
+// the sphere but not the objects says nothing.
+std::vector<std::string> SpotLightsMissingTheObjects(const Project& project, const Box3d& bounds);
+
 // Loads and places every object. Throws InputError for unreadable meshes or textures. A
 // reflectance texture on a mesh without texture coordinates is dropped with its
 // UnusableTextures warning.
@@ -52,7 +58,8 @@ PhysicalScene BuildPhysicalScene(const Project& project);
 // material groups. A material's texture on a mesh without texture coordinates is dropped
 // with its UnusableTextures warning, so that the renderer, the CPU reference and the digital
 // twin all shade that group with the material's colour alone; a material on no object is
-// reported with its MaterialsOnNoObject warning.
+// reported with its MaterialsOnNoObject warning, a spot light lighting none of the objects
+// with its SpotLightsMissingTheObjects one.
 ResolvedAppearance ResolveSceneAppearance(const Project& project, const PhysicalScene& scene);
 
 // The scene as the digital twin sees it (true reflectance textures included).

@@ -83,6 +83,47 @@ TEST(ResolveSceneAppearance, WarnsOfMaterialsOnNoObject) {
   EXPECT_EQ(appearance.materials[0][marble].texture, nullptr);
 }
 
+// A spot light whose cone misses the objects' bounding sphere gets a warning naming it and by
+// how much it misses; one aimed at the objects, a wide one beside them, one among them and the
+// other kinds of light say nothing.
+TEST(SpotLightsMissingTheObjects, NamesTheSpotsAimedPastTheObjects) {
+  Project project = SmallExample("vase_2proj.json", 64);
+  const PhysicalScene scene = BuildPhysicalScene(project);
+  const Vec3d centre = scene.bounds.center();
+  const double radius = 0.5 * scene.bounds.sizes().norm();
+  VirtualLight spot;
+  spot.type = VirtualLight::Type::kSpot;
+  spot.position = centre + Vec3d(0, -4 * radius, 0);
+  spot.outer_cone_deg = 20;
+  const double sphere_deg = std::asin(0.25) * 180 / M_PI;  // the sphere seen from 4 radii
+  VirtualLight at = spot, away = spot, beside = spot, wide = spot, among = spot;
+  at.direction = Vec3d::UnitY();
+  away.direction = -Vec3d::UnitY();
+  beside.direction = Vec3d::UnitZ();  // 90 degrees off the centre
+  wide.direction = Vec3d::UnitZ();
+  wide.outer_cone_deg = 90 - sphere_deg + 0.5;
+  among.position = centre + Vec3d(0, 0, 0.5 * radius);
+  among.direction = Vec3d::UnitZ();
+  VirtualLight point;
+  point.position = spot.position;
+  project.appearance.lights = {at, away, beside, wide, among, point};
+  const std::vector<std::string> warnings = SpotLightsMissingTheObjects(project, scene.bounds);
+  ASSERT_EQ(warnings.size(), 2u) << fmt::format("{}", fmt::join(warnings, "\n"));
+  const Vec3d& p = spot.position;
+  EXPECT_EQ(warnings[0], fmt::format("spot light /appearance/lights/1 at [{:g}, {:g}, {:g}] lights none of the objects: "
+                                     "its 20-degree cone about [0, -1, 0] passes {:.1f} degrees beside them",
+                                     p.x(), p.y(), p.z(), 180 - sphere_deg - 20));
+  EXPECT_EQ(warnings[1], fmt::format("spot light /appearance/lights/2 at [{:g}, {:g}, {:g}] lights none of the objects: "
+                                     "its 20-degree cone about [0, 0, 1] passes {:.1f} degrees beside them",
+                                     p.x(), p.y(), p.z(), 90 - sphere_deg - 20));
+  // The jobs say so as they resolve the appearance.
+  testing::internal::CaptureStderr();
+  ResolveSceneAppearance(project, scene);
+  const std::string log = testing::internal::GetCapturedStderr();
+  EXPECT_NE(log.find(warnings[0]), std::string::npos) << log;
+  EXPECT_NE(log.find(warnings[1]), std::string::npos) << log;
+}
+
 // A projector whose coverage lights no pixel gets a warning naming it, saying whether it sees
 // the objects at all; one that lights a pixel gets none.
 TEST(ProjectorsLightingNothing, NamesTheProjectorsWithoutALitPixel) {
