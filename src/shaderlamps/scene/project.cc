@@ -27,20 +27,21 @@ Vec3d ReadVec3(const JsonReader& reader, const std::string& key, const Vec3d& fa
   return reader.Has(key) ? ReadVec3(reader, key) : fallback;
 }
 
-// World positions (lights, viewers, projectors, objects) within this many metres of the origin
-// on each axis: far beyond any scene a projector lights (a distant source is a directional
-// light), and near enough that a view's depth range about the scene stays resolvable in double
-// precision and the shaders' float positions stay finite.
-constexpr double kMaxWorldCoordinate = 1e6;
+// World positions (lights, viewers, projectors, objects) within this many metres of the origin:
+// far beyond any scene a projector lights (a distant source is a directional light), and near
+// enough that a view's depth range about the scene stays resolvable in double precision and
+// the shaders' float positions stay finite. A distance, so that a pose's translation (the
+// rotated centre) holds it exactly when the centre does.
+constexpr double kMaxWorldDistance = 1e6;
 
-bool IsWorldPosition(const Vec3d& v) { return v.cwiseAbs().maxCoeff() <= kMaxWorldCoordinate; }
+bool IsWorldPosition(const Vec3d& v) { return v.norm() <= kMaxWorldDistance; }
 
 // reader[key] as a world position (IsWorldPosition).
 Vec3d ReadPosition(const JsonReader& reader, const std::string& key) {
   const Vec3d v = ReadVec3(reader, key);
   if (!IsWorldPosition(v)) {
-    reader.Child(key).Fail(fmt::format("expected a position within {:g} m of the origin on each axis, found [{}, {}, {}]",
-                                       kMaxWorldCoordinate, v.x(), v.y(), v.z()));
+    reader.Child(key).Fail(fmt::format("expected a position within {:g} m of the origin, found [{}, {}, {}]",
+                                       kMaxWorldDistance, v.x(), v.y(), v.z()));
   }
   return v;
 }
@@ -71,7 +72,7 @@ Rigid3d ReadRigid(const JsonReader& reader, const std::string& key) {
                "det +1 and last row 0 0 0 1");
   }
   if (!IsWorldPosition(rigid->translation)) {
-    child.Fail(fmt::format("expected a translation within {:g} m of the origin on each axis", kMaxWorldCoordinate));
+    child.Fail(fmt::format("expected a translation within {:g} m of the origin", kMaxWorldDistance));
   }
   return *rigid;
 }

@@ -139,19 +139,19 @@ TEST(ProjectFromJson, ImpossibleValuesNameThePath) {
   // degenerate: an internal error).
   EXPECT_EQ(ErrorFor(R"({"schema_version": 1, "objects": [{"builtin": "vase"}], "appearance": {"lights": [
                          {"type": "point", "position": [1e20, 0, 0]}]}})"),
-            "p.json: at /appearance/lights/0/position: expected a position within 1e+06 m of the origin on each axis, "
+            "p.json: at /appearance/lights/0/position: expected a position within 1e+06 m of the origin, "
             "found [1e+20, 0, 0]");
   EXPECT_EQ(ErrorFor(R"({"schema_version": 1, "objects": [{"builtin": "vase"}], "viewers": [
                          {"position": [0, -1, 0], "target": [0, 0, -2e6]}]})"),
-            "p.json: at /viewers/0/target: expected a position within 1e+06 m of the origin on each axis, "
+            "p.json: at /viewers/0/target: expected a position within 1e+06 m of the origin, "
             "found [0, 0, -2000000]");
   EXPECT_EQ(ErrorFor(WithProjector(std::string(kProjector).replace(std::string(kProjector).find("[0, -2, 0]"), 10,
                                                                    "[0, -2e300, 0]"))),
-            "p.json: at /projectors/0/look_at/position: expected a position within 1e+06 m of the origin on each axis, "
+            "p.json: at /projectors/0/look_at/position: expected a position within 1e+06 m of the origin, "
             "found [0, -2e+300, 0]");
   EXPECT_EQ(ErrorFor(R"({"schema_version": 1, "objects": [{"builtin": "vase", "world_from_object":
                          [1, 0, 0, 0, 0, 1, 0, 3e6, 0, 0, 1, 0, 0, 0, 0, 1]}]})"),
-            "p.json: at /objects/0/world_from_object: expected a translation within 1e+06 m of the origin on each axis");
+            "p.json: at /objects/0/world_from_object: expected a translation within 1e+06 m of the origin");
   // Intrinsics a lens can have (beyond them a pixel's ray was not finite: Embree aborted).
   const std::string k = kProjector;
   const auto with_k = [&](const std::string& from, const std::string& to) {
