@@ -16,7 +16,7 @@ LightAtPoint EvaluateLight(const VirtualLight& light, const Vec3d& point, double
     at.direction_to_light = to_light / std::sqrt(d2);
     at.irradiance = light.intensity / d2;
     if (light.type == VirtualLight::Type::kSpot) {
-      at.irradiance *= SpotConeFactor(SpotConeOf(light), light.direction, -at.direction_to_light);
+      at.irradiance *= SpotConeFactor(SpotConeOf(light), light.direction.normalized(), -at.direction_to_light);
     }
   } else {
     at.direction_to_light = -light.direction.normalized();
