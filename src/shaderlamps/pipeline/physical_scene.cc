@@ -96,7 +96,7 @@ std::vector<std::string> SpotLightsMissingTheObjects(const Project& project, con
     const double distance = to_centre.norm();
     if (distance <= radius) continue;  // among the objects
     // The angle from the axis to the nearest direction into the sphere.
-    const double off_axis = std::acos(std::clamp(to_centre.dot(light.direction) / distance, -1.0, 1.0));
+    const double off_axis = std::acos(std::clamp(to_centre.dot(light.direction.normalized()) / distance, -1.0, 1.0));
     const double sphere_half_angle = std::asin(radius / distance);
     if (off_axis - sphere_half_angle <= light.outer_cone_deg * kPi / 180.0) continue;
     const Vec3d p = light.position + Vec3d::Zero(), d = light.direction + Vec3d::Zero();  // -0 printed as 0
