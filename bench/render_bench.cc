@@ -49,6 +49,7 @@ enum class Variant {
   kKeptPartLampMap2048,  // the same lamp, the kept part
   kSpotLampMap2048,          // from scratch, the lamp a spot light (SpotLamp: one view of its cone, 2048²)
   kKeptPartSpotLampMap2048,  // the same spot, the kept part
+  kKeptPartWideSpotLampMap2048,  // the kept part, the lamp a spot of 75 degrees (a cube map, its faces outside the cone not drawn)
   kCount,
 };
 
@@ -58,6 +59,7 @@ struct VariantOptions {
   bool shadows = true, lights = true;
   bool lamp = false;  // the palace's light replaced by Lamp()
   bool spot = false;  // the palace's light replaced by SpotLamp()
+  bool wide_spot = false;  // the palace's light replaced by SpotLamp() widened to 75 degrees
 };
 
 // A point light among the palace's objects: on the plinth between the hall and the +x edge,
@@ -98,6 +100,8 @@ VariantOptions OptionsOf(Variant variant) {
     case Variant::kKeptPartLampMap2048: return {.kept_part = true, .shadow_map_size = 2048, .lamp = true};
     case Variant::kSpotLampMap2048: return {.shadow_map_size = 2048, .spot = true};
     case Variant::kKeptPartSpotLampMap2048: return {.kept_part = true, .shadow_map_size = 2048, .spot = true};
+    case Variant::kKeptPartWideSpotLampMap2048:
+      return {.kept_part = true, .shadow_map_size = 2048, .wide_spot = true};
     case Variant::kCount: break;
   }
   return {};
@@ -120,6 +124,12 @@ struct PalaceRig {
     const VariantOptions options = OptionsOf(variant);
     if (options.lamp) return {Lamp()};
     if (options.spot) return {SpotLamp()};
+    if (options.wide_spot) {
+      VirtualLight wide = SpotLamp();
+      wide.inner_cone_deg = 60;
+      wide.outer_cone_deg = 75;
+      return {wide};
+    }
     return appearance.lights;
   }
 
@@ -313,7 +323,10 @@ void BM_PalaceRatioToBare(benchmark::State& state, Variant variant, Change chang
   if (change == Change::kLight || change == Change::kLightIntensity) {
     full.SetLights(lights);  // as the other benchmarks expect
   }
-  if (OptionsOf(variant).shadows && OptionsOf(variant).lights) state.counters["edge_px"] = rig.ShadowEdgePixels(variant);
+  if (OptionsOf(variant).shadows && OptionsOf(variant).lights) {
+    state.counters["edge_px"] = rig.ShadowEdgePixels(variant);
+    state.counters["faces_drawn"] = full.ShadowMapFacesDrawn(0);
+  }
   if (OptionsOf(variant).shadow_map_size == 0) state.counters["map_size"] = rig.automatic_map_size;
 }
 BENCHMARK_CAPTURE(BM_PalaceRatioToBare, kept_part, Variant::kKeptPart, Change::kViewer)
@@ -353,6 +366,10 @@ BENCHMARK_CAPTURE(BM_PalaceRatioToBare, kept_part_moving_lamp_map_2048, Variant:
 BENCHMARK_CAPTURE(BM_PalaceRatioToBare, from_scratch_spot_lamp_map_2048, Variant::kSpotLampMap2048, Change::kViewer)
     ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime()->ComputeStatistics("min", Min);
 BENCHMARK_CAPTURE(BM_PalaceRatioToBare, kept_part_moving_spot_lamp_map_2048, Variant::kKeptPartSpotLampMap2048, Change::kLight)
+    ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime()->ComputeStatistics("min", Min);
+// The spot widened past 60 degrees: a cube map, the faces that see none of its cone cleared only.
+BENCHMARK_CAPTURE(BM_PalaceRatioToBare, kept_part_moving_wide_spot_lamp_map_2048, Variant::kKeptPartWideSpotLampMap2048,
+                  Change::kLight)
     ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime()->ComputeStatistics("min", Min);
 
 // Weights that change every frame (a re-blend): the part is shaded anew from the view's kept

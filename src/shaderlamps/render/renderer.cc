@@ -226,6 +226,7 @@ struct ShadowMap {
   GLenum depth_format = 0;  // `depth`'s storage format (kOneViewShadowDepthFormat or a spot's); 0: none yet
   bool cube_depth_made = false;  // its storage allocated
   std::vector<Mat4d> clip_from_world;  // one per face
+  int faces_drawn = 0;  // of them holding the scene's depth (a spot's cube map skips faces outside its cone)
   int size = 0;            // texels per side; 0 for a light without shadows
   // The normal offset per unit of clip w (kShadowNormalOffsetTexels texels at w = 1): a
   // point light's texels, and so its offset, grow with the depth along its view.
@@ -597,6 +598,18 @@ Mat4d CubeFaceViewFromWorld(const Vec3d& light_position, int face) {
   return view;
 }
 
+// Whether cube map face `face` (widened to tan(half field of view) `face_tan`) holds some
+// direction within a spot light's outer cone: the angle between the face's axis and the
+// spot's at most the outer cone's half angle plus the face's corner's angle from its axis.
+// Every face for a point light.
+bool CubeFaceSeesTheCone(const VirtualLight& light, int face, double face_tan) {
+  if (light.type != VirtualLight::Type::kSpot) return true;
+  const Vec3d face_axis = (face % 2 == 0 ? 1.0 : -1.0) * Vec3d::Unit(face / 2);
+  const double between = std::acos(std::clamp(face_axis.dot(light.direction.normalized()), -1.0, 1.0));
+  const double corner = std::atan(face_tan * std::sqrt(2.0));
+  return between <= light.outer_cone_deg * M_PI / 180.0 + corner;
+}
+
 }  // namespace
 
 bool ShadowMapIsCube(const Box3d& bounds, const VirtualLight& light) {
@@ -819,7 +832,10 @@ void ProjectorRenderer::SetLights(const std::vector<VirtualLight>& lights) {
     glPolygonOffset(0.0f, 1.0f);
     impl_->depth.Use();
     const std::optional<Vec3d> eye = light.IsPositional() ? std::optional<Vec3d>(light.position) : std::nullopt;
+    map.faces_drawn = 0;
     for (size_t face = 0; face < map.clip_from_world.size(); ++face) {
+      const bool draw = !map.cube() || CubeFaceSeesTheCone(light, static_cast<int>(face), map.face_tan);
+      map.faces_drawn += draw;
       if (map.cube()) {
         glNamedFramebufferTextureLayer(map.framebuffer.id(), GL_DEPTH_ATTACHMENT, map.cube_depth.id(), 0,
                                        static_cast<GLint>(face));
@@ -829,6 +845,7 @@ void ProjectorRenderer::SetLights(const std::vector<VirtualLight>& lights) {
       glBindFramebuffer(GL_FRAMEBUFFER, map.framebuffer.id());
       const float one = 1.0f;
       glClearNamedFramebufferfv(map.framebuffer.id(), GL_DEPTH, 0, &one);
+      if (!draw) continue;  // cleared to the far depth
       SetMatrix(impl_->depth, "clip_from_world", map.clip_from_world[face]);
       impl_->DrawNearestSurfaces(eye, [](size_t, const GpuGroup&) {});
     }
@@ -1173,6 +1190,11 @@ double ProjectorRenderer::ShadowNormalOffset(size_t light, const Vec3d& point) c
 }
 
 int ProjectorRenderer::ShadowMapSize(size_t light) const { return impl_->shadow_maps.at(light).size; }
+
+int ProjectorRenderer::ShadowMapFacesDrawn(size_t light) const {
+  const ShadowMap& map = impl_->shadow_maps.at(light);
+  return map.size > 0 ? map.faces_drawn : 0;
+}
 
 int ProjectorRenderer::ShadowMapFaces(size_t light) const {
   const ShadowMap& map = impl_->shadow_maps.at(light);

@@ -125,9 +125,12 @@ class ProjectorRenderer {
   // conventions: depth compared in window space [0, 1], GL_LEQUAL, filtered as frame.frag's
   // ShadowVisibility says; the map's depths pushed back by one unit of depth, no slope
   // term). A point's face in a cube map is the one whose clip w (its distance from the light
-  // along the face's axis) is largest. For CPU references of the filter.
+  // along the face's axis) is largest. For CPU references of the filter. A spot light's cube
+  // map draws only the faces that see some of its cone (ShadowMapFacesDrawn of them); the
+  // others hold the far depth (lit), where the spot's cone factor is 0 anyway.
   int ShadowMapSize(size_t light) const;
   int ShadowMapFaces(size_t light) const;
+  int ShadowMapFacesDrawn(size_t light) const;
   Mat4d ShadowClipFromWorld(size_t light, int face = 0) const;
 
   // The bare textured render (albedo only), for the benchmark's baseline: drawn as the frame's

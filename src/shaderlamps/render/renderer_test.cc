@@ -1096,7 +1096,15 @@ TEST(ProjectorRenderer, SpotLightShadowsAsShadowRaysSay) {
   outside.position = Vec3d(-1.2, -0.6, 0.9);
   outside.direction = (Vec3d(-0.1, 0.0, 0.0) - outside.position).normalized();
   outside.inner_cone_deg = 8;
-  for (const VirtualLight& spot : {SpotOverTheVases(35), SpotOverTheVases(75), outside}) {
+  VirtualLight down = SpotOverTheVases(75);
+  down.direction = -Vec3d::UnitZ();
+  // The cube map's faces that see some of the cone, by hand: the wide spot's axis is about
+  // (0.69, 0.23, -0.69), 133.5 degrees from the -x and +z faces' axes, more than the 75
+  // degrees of the cone and the 54.8 of a face's corner (a 1024² face with its guard band):
+  // 4 faces; aimed down, only the +z face sees none of it.
+  const std::vector<std::pair<VirtualLight, int>> spots = {
+      {SpotOverTheVases(35), 1}, {SpotOverTheVases(75), 4}, {down, 5}, {outside, 1}};
+  for (const auto& [spot, faces_drawn] : spots) {
     const bool cube = spot.outer_cone_deg > 60;
     EXPECT_EQ(ShadowMapIsCube(bounds, spot), cube) << spot.outer_cone_deg;
     VirtualLight point = spot;
@@ -1108,8 +1116,13 @@ TEST(ProjectorRenderer, SpotLightShadowsAsShadowRaysSay) {
                   1e-12);
       EXPECT_LT(ShadowTexelWidth(bounds, spot, 1024), ShadowTexelWidth(bounds, point, 1024));
     }
-    const LightVisibility rendered = RenderLightVisibility(*scene, spot, 1024);
+    int drawn = 0;
+    const LightVisibility rendered =
+        RenderLightVisibility(*scene, spot, 1024, [&](const ProjectorRenderer& renderer, const Coverage&) {
+          drawn = renderer.ShadowMapFacesDrawn(0);
+        });
     EXPECT_EQ(rendered.faces, cube ? 6 : 1);
+    EXPECT_EQ(drawn, faces_drawn) << spot.direction.transpose();
     const Coverage& coverage = rendered.coverage;
     size_t counted = 0, agree = 0, in_shadow = 0, outside_cone = 0;
     const double cos_outer = std::cos(spot.outer_cone_deg * M_PI / 180);
