@@ -57,9 +57,8 @@ struct VariantOptions {
   bool kept_part = false;
   int shadow_map_size = RendererOptions().shadow_map_size;  // 0: AutomaticShadowMapSize for the rig's projector
   bool shadows = true, lights = true;
-  bool lamp = false;  // the palace's light replaced by Lamp()
-  bool spot = false;  // the palace's light replaced by SpotLamp()
-  bool wide_spot = false;  // the palace's light replaced by SpotLamp() widened to 75 degrees
+  // The palace's light, or in its place Lamp(), SpotLamp() or SpotLamp() widened to 75 degrees.
+  enum class Light { kPalace, kLamp, kSpotLamp, kWideSpotLamp } light = Light::kPalace;
 };
 
 // A point light among the palace's objects: on the plinth between the hall and the +x edge,
@@ -96,12 +95,14 @@ VariantOptions OptionsOf(Variant variant) {
     case Variant::kWithoutLights: return {.lights = false};
     case Variant::kKeptPartAutomaticMap: return {.kept_part = true, .shadow_map_size = 0};
     case Variant::kFromScratchAutomaticMap: return {.shadow_map_size = 0};
-    case Variant::kLampMap2048: return {.shadow_map_size = 2048, .lamp = true};
-    case Variant::kKeptPartLampMap2048: return {.kept_part = true, .shadow_map_size = 2048, .lamp = true};
-    case Variant::kSpotLampMap2048: return {.shadow_map_size = 2048, .spot = true};
-    case Variant::kKeptPartSpotLampMap2048: return {.kept_part = true, .shadow_map_size = 2048, .spot = true};
+    case Variant::kLampMap2048: return {.shadow_map_size = 2048, .light = VariantOptions::Light::kLamp};
+    case Variant::kKeptPartLampMap2048:
+      return {.kept_part = true, .shadow_map_size = 2048, .light = VariantOptions::Light::kLamp};
+    case Variant::kSpotLampMap2048: return {.shadow_map_size = 2048, .light = VariantOptions::Light::kSpotLamp};
+    case Variant::kKeptPartSpotLampMap2048:
+      return {.kept_part = true, .shadow_map_size = 2048, .light = VariantOptions::Light::kSpotLamp};
     case Variant::kKeptPartWideSpotLampMap2048:
-      return {.kept_part = true, .shadow_map_size = 2048, .wide_spot = true};
+      return {.kept_part = true, .shadow_map_size = 2048, .light = VariantOptions::Light::kWideSpotLamp};
     case Variant::kCount: break;
   }
   return {};
@@ -121,14 +122,16 @@ struct PalaceRig {
 
   // The palace's lights, or the variant's lamp or spot in their place (shadows as the palace's).
   std::vector<VirtualLight> LightsOf(Variant variant) const {
-    const VariantOptions options = OptionsOf(variant);
-    if (options.lamp) return {Lamp()};
-    if (options.spot) return {SpotLamp()};
-    if (options.wide_spot) {
-      VirtualLight wide = SpotLamp();
-      wide.inner_cone_deg = 60;
-      wide.outer_cone_deg = 75;
-      return {wide};
+    switch (OptionsOf(variant).light) {
+      case VariantOptions::Light::kPalace: break;
+      case VariantOptions::Light::kLamp: return {Lamp()};
+      case VariantOptions::Light::kSpotLamp: return {SpotLamp()};
+      case VariantOptions::Light::kWideSpotLamp: {
+        VirtualLight wide = SpotLamp();
+        wide.inner_cone_deg = 60;
+        wide.outer_cone_deg = 75;
+        return {wide};
+      }
     }
     return appearance.lights;
   }
