@@ -531,21 +531,80 @@ LightCone ConeOf(const VirtualLight& light, const Box3d& bounds) {
 }
 
 // A directional light's shadow view: GL eye coordinates looking along the light at the
-// scene's centre from 2 r before it, and the half side of the square about the centre that
-// holds the scene's bounds' eight corners (tighter than the bounding sphere's radius).
+// scene's centre from 2 r before it, turned about the light's direction so that the square
+// about the centre that holds the scene's bounds' eight corners is the smallest one
+// (SmallestSquareAbout), and that square's half side.
 struct DirectionalShadowView {
   Mat4d view_from_world;
   double half_extent = 0;
 };
+
+// The half side of the square about the origin holding `points` whose sides are turned by
+// `angle` from the x and y axes: max |x cos a + y sin a|, |y cos a - x sin a|.
+double HalfSideOfSquareAt(const std::array<Vec2d, 8>& points, double angle) {
+  const double c = std::cos(angle), s = std::sin(angle);
+  double half_side = 0;
+  for (const Vec2d& p : points) {
+    half_side = std::max({half_side, std::abs(c * p.x() + s * p.y()), std::abs(c * p.y() - s * p.x())});
+  }
+  return half_side;
+}
+
+// The angle in [0, pi/2) (a square's sides repeat every quarter turn) at which the square about
+// the origin holding `points` is smallest: the best of 720 steps, then a golden-section search
+// within a step on either side (the half side is a maximum of |sinusoids|, one smooth piece or
+// the kink where two meet about a grid step's minimum). The first best step wins a tie, so an
+// already smallest square at angle 0 stays at 0.
+double SmallestSquareAngle(const std::array<Vec2d, 8>& points) {
+  constexpr int kSteps = 720;
+  constexpr double kStep = 0.5 * M_PI / kSteps;
+  int best = 0;
+  double best_half_side = HalfSideOfSquareAt(points, 0.0);
+  for (int i = 1; i < kSteps; ++i) {
+    const double half_side = HalfSideOfSquareAt(points, i * kStep);
+    if (half_side < best_half_side * (1 - 1e-12)) {
+      best = i;
+      best_half_side = half_side;
+    }
+  }
+  const double golden = 0.5 * (std::sqrt(5.0) - 1.0);
+  double lo = (best - 1) * kStep, hi = (best + 1) * kStep;
+  double a = hi - golden * (hi - lo), b = lo + golden * (hi - lo);
+  double fa = HalfSideOfSquareAt(points, a), fb = HalfSideOfSquareAt(points, b);
+  for (int i = 0; i < 60; ++i) {
+    if (fa < fb) {
+      hi = b, b = a, fb = fa;
+      a = hi - golden * (hi - lo), fa = HalfSideOfSquareAt(points, a);
+    } else {
+      lo = a, a = b, fa = fb;
+      b = lo + golden * (hi - lo), fb = HalfSideOfSquareAt(points, b);
+    }
+  }
+  const double refined = 0.5 * (lo + hi);
+  return HalfSideOfSquareAt(points, refined) < best_half_side ? refined : best * kStep;
+}
+
 DirectionalShadowView ViewOf(const VirtualLight& light, const Box3d& bounds) {
   const Vec3d centre = bounds.center();
   const double radius = 0.5 * bounds.sizes().norm();
-  const Vec3d eye = centre - light.direction.normalized() * (2 * radius);
-  const Vec3d up = std::abs(light.direction.normalized().z()) > 0.99 ? Vec3d::UnitY() : Vec3d::UnitZ();
+  const Vec3d forward = light.direction.normalized();
+  const Vec3d eye = centre - forward * (2 * radius);
+  // The view as LookAt makes it with the world's z (or y) up, then its corners in the image
+  // plane (x right, y up) and the turn about the light that makes their square smallest.
+  const Vec3d world_up = std::abs(forward.z()) > 0.99 ? Vec3d::UnitY() : Vec3d::UnitZ();
+  const Vec3d right = forward.cross(world_up).normalized();
+  const Vec3d up = right.cross(forward);
+  std::array<Vec2d, 8> corners;
+  for (int c = 0; c < 8; ++c) {
+    const Vec3d from_centre = bounds.corner(static_cast<Box3d::CornerType>(c)) - centre;
+    corners[c] = Vec2d(from_centre.dot(right), from_centre.dot(up));
+  }
+  const double angle = SmallestSquareAngle(corners);
+  const Vec3d turned_up = std::cos(angle) * up - std::sin(angle) * right;
   Mat4d flip = Mat4d::Identity();
   flip(1, 1) = flip(2, 2) = -1;
   DirectionalShadowView view;
-  view.view_from_world = flip * LookAt(eye, centre, up).ToMatrix4();
+  view.view_from_world = flip * LookAt(eye, centre, turned_up).ToMatrix4();
   for (int c = 0; c < 8; ++c) {
     const Vec4d corner = view.view_from_world * bounds.corner(static_cast<Box3d::CornerType>(c)).homogeneous();
     view.half_extent = std::max({view.half_extent, std::abs(corner.x()), std::abs(corner.y())});

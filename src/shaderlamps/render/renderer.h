@@ -49,7 +49,8 @@ struct RendererOptions {
 
 // A light's shadow map frames the scene: a point light's as a cone about the scene's bounding
 // sphere (`bounds`' centre and half diagonal), a directional light's orthographically, the
-// square about the centre that holds `bounds`' corners. A point light among the objects
+// smallest square about the centre that holds `bounds`' corners (the view turned about the
+// light's direction to make it so). A point light among the objects
 // (ShadowMapIsCube: so near the sphere's centre that the cone would be wider than 120
 // degrees, or inside the sphere) has a cube map instead: six square faces about the light,
 // each a 90-degree view along a world axis widened by a guard band of 2 texels per side (so

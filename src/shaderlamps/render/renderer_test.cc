@@ -1023,6 +1023,42 @@ TEST(ProjectorRenderer, DirectionalShadowMapFramesTheBounds) {
   EXPECT_NEAR(farthest, 1.0, 1e-9);
 }
 
+// The directional map's square is the smallest that holds the bounds' corners, the view
+// turned about the light to make it so. A cube seen along its body diagonal is a regular
+// hexagon (circumradius R = sqrt(8/3) for the cube [-1, 1]^3), and the smallest square
+// about a regular hexagon has the side R (sqrt 6 + sqrt 2) / 2 (its sides 15 degrees from
+// the line through two opposite corners); a square along that line has the side 2 R. A box seen along an
+// axis keeps its own square. The half side is 1 / the clip transform's x scale.
+TEST(ProjectorRenderer, DirectionalShadowMapIsTheSmallestSquare) {
+  Context();
+  TriangleMesh spans_the_cube;  // one triangle whose bounds are [-1, 1]^3
+  spans_the_cube.positions = {Vec3f(-1, -1, -1), Vec3f(1, -1, 1), Vec3f(1, 1, 1)};
+  spans_the_cube.triangles = {Vec3i(0, 1, 2)};
+  spans_the_cube.material_ids = {0};
+  spans_the_cube.material_names = {"default"};
+  const auto half_side = [&](const Vec3d& direction) {
+    ResolvedAppearance appearance;
+    appearance.materials = {{ResolvedMaterial()}};
+    VirtualLight light;
+    light.type = VirtualLight::Type::kDirectional;
+    light.direction = direction;
+    light.shadows = true;
+    appearance.lights = {light};
+    RendererOptions options;
+    options.shadow_map_size = 64;
+    const ProjectorRenderer renderer({spans_the_cube}, {0.8}, appearance, options);
+    return 1.0 / renderer.ShadowClipFromWorld(0).row(0).head<3>().norm();
+  };
+  const double circumradius = std::sqrt(8.0 / 3.0);
+  EXPECT_NEAR(half_side(Vec3d(-1, -1, -1)), 0.5 * circumradius * (std::sqrt(6.0) + std::sqrt(2.0)) / 2, 1e-9);
+  EXPECT_NEAR(half_side(Vec3d(1, -1, -1)), 0.5 * circumradius * (std::sqrt(6.0) + std::sqrt(2.0)) / 2, 1e-9);
+  EXPECT_NEAR(half_side(Vec3d(0, 0, -1)), 1.0, 1e-12);
+  EXPECT_NEAR(half_side(Vec3d(1, 0, 0)), 1.0, 1e-12);
+  // Seen along (1, 1, 0) from the side: a rectangle 2 sqrt 2 wide and 2 high, its square
+  // 2 sqrt 2 whichever way it turns (a turn would only widen it).
+  EXPECT_NEAR(half_side(Vec3d(1, 1, 0)), std::sqrt(2.0), 1e-9);
+}
+
 // A point light among the objects, where no single view from the light frames the scene:
 // the frame's shadows against shadow rays (Embree, an independent path) from the coverage
 // points to the light. Low among the vases on the floor (their shadows fall all round it), at
