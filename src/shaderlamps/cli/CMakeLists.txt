@@ -1,6 +1,6 @@
 sl_add_module(
   NAME cli
-  SOURCES blend_command.cc calibrate_command.cc demo_command.cc evaluate_command.cc inspect_command.cc render_command.cc simulate_command.cc
+  SOURCES arguments.cc blend_command.cc calibrate_command.cc demo_command.cc evaluate_command.cc inspect_command.cc render_command.cc simulate_command.cc
   DEPS shaderlamps_pipeline shaderlamps_calibration shaderlamps_scene shaderlamps_geometry shaderlamps_image shaderlamps_core
 )
 

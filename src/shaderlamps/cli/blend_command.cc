@@ -3,6 +3,7 @@
 
 #include <fmt/format.h>
 
+#include "shaderlamps/cli/arguments.h"
 #include "shaderlamps/cli/commands.h"
 #include "shaderlamps/core/error.h"
 #include "shaderlamps/core/logging.h"
@@ -13,6 +14,8 @@ namespace shaderlamps {
 int RunBlend(const BlendCommandOptions& options) {
   const auto method = BlendMethodFromName(options.method);
   if (!method) throw InputError("--method", fmt::format("'{}' is not one of paper, hard, edge, angle", options.method));
+  CheckPathGiven("--out", options.out_dir);
+  if (options.scanline_z) CheckWorldCoordinate("--scanline-z", *options.scanline_z);
   const Project project = ReadProject(options.project_file);
   BlendJobOptions job;
   job.out_dir = options.out_dir;

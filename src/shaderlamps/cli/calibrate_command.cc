@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include "shaderlamps/calibration/calibrate.h"
+#include "shaderlamps/cli/arguments.h"
 #include "shaderlamps/cli/commands.h"
 #include "shaderlamps/core/error.h"
 #include "shaderlamps/core/json.h"
@@ -14,6 +15,8 @@
 namespace shaderlamps {
 
 int RunCalibrate(const CalibrateCommandOptions& options) {
+  CheckPathGiven("--points", options.points_file);
+  CheckPathGiven("--output", options.output_file);
   std::smatch match;
   const std::regex resolution_pattern(R"((\d{1,5})x(\d{1,5}))");
   if (!std::regex_match(options.resolution, match, resolution_pattern)) {

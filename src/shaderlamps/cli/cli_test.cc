@@ -326,6 +326,44 @@ TEST(Simulate, ReadsTheRenderedFramesAndWritesMetrics) {
   EXPECT_EQ(missing.err.rfind("error: /nonexistent/render.json: cannot open", 0), 0u) << missing.err;
 }
 
+// Flag values that no job can use are one line naming the flag, exit 1, before any work: an
+// empty output or input name (an empty --out would write into the working directory), a
+// height or position that is not finite or lies beyond the 1e6 m that project files allow
+// (a NaN scanline aborted inside Embree), a brightness that is not a finite positive number,
+// and the mesh-import flags given with a project (its objects carry their own).
+TEST(Cli, UnusableFlagValuesAreOneLine) {
+  const std::string project = std::string(SL_SOURCE_DIR) + "/examples/vase_2proj.json";
+  const std::string out = CliDir() + "/unusable";
+  const std::string empty_name = ": expected a file or directory name, found an empty one\n";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"render " + project + " --out ''", "error: --out" + empty_name},
+      {"blend " + project + " --out ''", "error: --out" + empty_name},
+      {"simulate " + project + " --frames '' --out " + out, "error: --frames" + empty_name},
+      {"simulate " + project + " --frames " + out + " --out ''", "error: --out" + empty_name},
+      {"evaluate " + project + " --out ''", "error: --out" + empty_name},
+      {"demo --out ''", "error: --out" + empty_name},
+      {"calibrate --points '' -o " + out + "/p.json", "error: --points" + empty_name},
+      {"calibrate --points x.csv -o ''", "error: --output" + empty_name},
+      {"blend " + project + " --out " + out + " --scanline-z nan",
+       "error: --scanline-z: expected a coordinate (metres) within 1e+06 m of the origin, found nan\n"},
+      {"blend " + project + " --out " + out + " --scanline-z 2e6",
+       "error: --scanline-z: expected a coordinate (metres) within 1e+06 m of the origin, found 2000000\n"},
+      {"render " + project + " --out " + out + " --viewer 1e300,0,0",
+       "error: --viewer: expected a position within 1e+06 m of the origin, found '1e300,0,0'\n"},
+      {"render " + project + " --out " + out + " --brightness inf", "error: --brightness: expected a finite number > 0\n"},
+      {"render " + project + " --out " + out + " --brightness -1", "error: --brightness: expected a finite number > 0\n"},
+      {"inspect --unit-scale 0.001 " + project,
+       "error: --unit-scale: applies to a mesh file; a project's objects say it as \"unit_scale\"\n"},
+      {"inspect --up-axis y " + project, "error: --up-axis: applies to a mesh file; a project's objects say it as \"up_axis\"\n"},
+  };
+  for (const auto& [args, expected] : cases) {
+    const Result r = RunBinary(args);
+    EXPECT_EQ(r.exit_code, 1) << args;
+    EXPECT_EQ(r.err, expected) << args;
+  }
+  EXPECT_FALSE(std::filesystem::exists(out)) << "a refused command wrote " << out;
+}
+
 TEST(Cli, UnknownSubcommandIsAnError) {
   EXPECT_NE(RunBinary("frobnicate").exit_code, 0);
   EXPECT_NE(RunBinary("").exit_code, 0);

@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include "shaderlamps/cli/arguments.h"
 #include "shaderlamps/cli/commands.h"
 #include "shaderlamps/core/error.h"
 #include "shaderlamps/core/logging.h"
@@ -38,6 +39,7 @@ void PrintEvaluation(const ProjectEvaluation& e) {
 }
 
 int RunDemo(const DemoOptions& options) {
+  CheckPathGiven("--out", options.out_dir);
   const std::filesystem::path out = options.out_dir;
   const std::filesystem::path objects_dir = out / "objects";
   std::error_code ec;

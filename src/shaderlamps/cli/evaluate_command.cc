@@ -1,5 +1,6 @@
 #include <filesystem>
 
+#include "shaderlamps/cli/arguments.h"
 #include "shaderlamps/cli/commands.h"
 #include "shaderlamps/core/logging.h"
 #include "shaderlamps/core/timer.h"
@@ -11,6 +12,7 @@ void PrintEvaluation(const ProjectEvaluation& e);  // demo_command.cc
 
 int RunEvaluate(const EvaluateCommandOptions& options) {
   Timer timer;
+  CheckPathGiven("--out", options.out_dir);
   const Project project = ReadProject(options.project_file);
   EvaluateOptions evaluate;
   evaluate.out_dir = options.out_dir;

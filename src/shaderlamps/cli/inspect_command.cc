@@ -175,6 +175,12 @@ int RunInspect(const InspectOptions& options) {
     if (options.closed_pieces_inward) {
       throw InputError("--closed-pieces", "applies to a mesh file; a project's objects say it as \"closed_pieces\"");
     }
+    if (options.import.unit_scale != 1.0) {
+      throw InputError("--unit-scale", "applies to a mesh file; a project's objects say it as \"unit_scale\"");
+    }
+    if (options.import.up_axis != UpAxis::kAuto) {
+      throw InputError("--up-axis", "applies to a mesh file; a project's objects say it as \"up_axis\"");
+    }
     return InspectProject(options);
   }
   return InspectMesh(options);

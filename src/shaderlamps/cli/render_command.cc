@@ -1,21 +1,27 @@
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <regex>
 
 #include <fmt/format.h>
 
+#include "shaderlamps/cli/arguments.h"
 #include "shaderlamps/cli/commands.h"
 #include "shaderlamps/core/error.h"
 #include "shaderlamps/core/logging.h"
 #include "shaderlamps/pipeline/render_job.h"
+#include "shaderlamps/scene/project.h"
 
 namespace shaderlamps {
 
 int RunRender(const RenderCommandOptions& options) {
+  CheckPathGiven("--out", options.out_dir);
   RenderJobOptions job;
   job.out_dir = options.out_dir;
   job.brightness = options.brightness;
-  if (options.brightness && !(*options.brightness > 0)) throw InputError("--brightness", "expected a number > 0");
+  if (options.brightness && !(std::isfinite(*options.brightness) && *options.brightness > 0)) {
+    throw InputError("--brightness", "expected a finite number > 0");
+  }
   if (!options.viewer.empty()) {
     const std::regex number(R"(\s*([-+0-9.eE]+)\s*,\s*([-+0-9.eE]+)\s*,\s*([-+0-9.eE]+)\s*)");
     std::smatch m;
@@ -26,6 +32,10 @@ int RunRender(const RenderCommandOptions& options) {
       job.viewer_position = Vec3d(std::stod(m[1]), std::stod(m[2]), std::stod(m[3]));
     } catch (const std::exception&) {
       throw InputError("--viewer", fmt::format("'{}' is not x,y,z (metres)", options.viewer));
+    }
+    if (!IsWorldPosition(*job.viewer_position)) {
+      throw InputError("--viewer", fmt::format("expected a position within {:g} m of the origin, found '{}'",
+                                               kMaxWorldDistance, options.viewer));
     }
   }
   if (options.frame_bits && *options.frame_bits != 8 && *options.frame_bits != 16) {

@@ -1,5 +1,6 @@
 #include <cstdio>
 
+#include "shaderlamps/cli/arguments.h"
 #include "shaderlamps/cli/commands.h"
 #include "shaderlamps/core/logging.h"
 #include "shaderlamps/pipeline/simulate_job.h"
@@ -7,6 +8,8 @@
 namespace shaderlamps {
 
 int RunSimulate(const SimulateCommandOptions& options) {
+  CheckPathGiven("--frames", options.frames_dir);
+  CheckPathGiven("--out", options.out_dir);
   const Project project = ReadProject(options.project_file);
   SimulateJobOptions job;
   job.frames_dir = options.frames_dir;

@@ -3,6 +3,7 @@
 #include <embree3/rtcore.h>
 
 #include <algorithm>
+#include <cmath>
 
 #include "shaderlamps/core/check.h"
 #include "shaderlamps/core/parallel.h"
@@ -65,7 +66,16 @@ void RayCaster::Commit() {
 const TriangleMesh& RayCaster::mesh(int id) const { return impl_->meshes.at(id); }
 
 namespace {
+// Embree's own test of a ray it may trace (RayK<1>::valid(), an assertion in its traversal):
+// origin and direction components within +-FLT_LARGE, t_near and t_far not NaN.
+bool IsTraceable(const Ray& ray) {
+  constexpr float kLarge = 1.844e18f;  // Embree's FLT_LARGE
+  return (ray.origin.array().abs() <= kLarge).all() && (ray.direction.array().abs() <= kLarge).all() &&
+         !std::isnan(ray.t_near) && !std::isnan(ray.t_far);
+}
+
 void FillRay(const Ray& ray, RTCRay* r) {
+  SL_CHECK_MSG(IsTraceable(ray), "RayCaster: a ray with a non-finite or huge origin or direction");
   r->org_x = ray.origin.x();
   r->org_y = ray.origin.y();
   r->org_z = ray.origin.z();

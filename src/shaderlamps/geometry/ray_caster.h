@@ -46,6 +46,8 @@ class RayCaster {
   int AddMesh(const TriangleMesh& mesh);
   void Commit();
 
+  // Precondition: the ray's origin and direction components within +-1.8e18 (Embree's
+  // limit, its traversal asserts it) and t_near, t_far not NaN; CheckError otherwise.
   RayHit Intersect(const Ray& ray) const;
   bool Occluded(const Ray& ray) const;
 

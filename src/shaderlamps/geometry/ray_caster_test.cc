@@ -1,9 +1,11 @@
 #include "shaderlamps/geometry/ray_caster.h"
 
+#include <limits>
 #include <random>
 
 #include <gtest/gtest.h>
 
+#include "shaderlamps/core/check.h"
 #include "shaderlamps/geometry/builtin_objects.h"
 
 namespace shaderlamps {
@@ -29,6 +31,33 @@ TEST(RayCaster, HitsTheWallAtTheClosedFormDistance) {
   EXPECT_TRUE(caster.Occluded(ray));
   ray.t_far = 1.5f;
   EXPECT_FALSE(caster.Occluded(ray));
+}
+
+// A ray Embree would assert on (its traversal aborts the process) is a CheckError instead: a
+// NaN or huge origin or direction, a NaN t range. Rays within the limit still trace.
+TEST(RayCaster, UntraceableRaysAreCheckErrors) {
+  RayCaster caster;
+  caster.AddMesh(MakeWallOccluder());
+  caster.Commit();
+  Ray ray;
+  ray.origin = Vec3f(0.3f, -2.0f, 0.5f);
+  ray.direction = Vec3f(0, 1, 0);
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  for (int field = 0; field < 5; ++field) {
+    Ray bad = ray;
+    if (field == 0) bad.origin.z() = nan;
+    if (field == 1) bad.origin.x() = 1e20f;
+    if (field == 2) bad.direction.y() = std::numeric_limits<float>::infinity();
+    if (field == 3) bad.t_near = nan;
+    if (field == 4) bad.t_far = nan;
+    EXPECT_THROW(caster.Intersect(bad), CheckError) << field;
+    EXPECT_THROW(caster.Occluded(bad), CheckError) << field;
+  }
+  Ray far = ray;
+  far.origin.y() = -1.8e18f;
+  EXPECT_NO_THROW(caster.Intersect(far));
+  far.origin.y() = -1e6f;
+  EXPECT_TRUE(caster.Intersect(far).hit);
 }
 
 // Points about the wall and occluder (two closed boxes: the wall slab and the box standing in

@@ -67,6 +67,7 @@ void WriteMethodScanline(const RayCaster& caster, const Box3d& bounds, const std
 }
 
 BlendJobReport RunBlendJob(const Project& project, const BlendJobOptions& options) {
+  SL_CHECK_MSG(!options.scanline_z || std::isfinite(*options.scanline_z), "RunBlendJob: a non-finite scanline_z");
   const std::filesystem::path out = options.out_dir;
   std::error_code ec;
   std::filesystem::create_directories(out, ec);

@@ -21,7 +21,7 @@ namespace shaderlamps {
 struct BlendJobOptions {
   std::string out_dir = "out/blend";
   BlendMethod method = BlendMethod::kPaper;
-  // World height of the scanline; default: 20 % up the objects' bounding box.
+  // World height of the scanline, finite; default: 20 % up the objects' bounding box.
   std::optional<double> scanline_z;
   int scanline_samples = 400;
   int num_threads = 0;

@@ -14,6 +14,9 @@
 #include "shaderlamps/image/procedural_texture.h"
 
 namespace shaderlamps {
+
+bool IsWorldPosition(const Vec3d& v) { return v.norm() <= kMaxWorldDistance; }
+
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
@@ -27,14 +30,6 @@ Vec3d ReadVec3(const JsonReader& reader, const std::string& key, const Vec3d& fa
   return reader.Has(key) ? ReadVec3(reader, key) : fallback;
 }
 
-// World positions (lights, viewers, projectors, objects) within this many metres of the origin:
-// far beyond any scene a projector lights (a distant source is a directional light), and near
-// enough that a view's depth range about the scene stays resolvable in double precision and
-// the shaders' float positions stay finite. A distance, so that a pose's translation (the
-// rotated centre) holds it exactly when the centre does.
-constexpr double kMaxWorldDistance = 1e6;
-
-bool IsWorldPosition(const Vec3d& v) { return v.norm() <= kMaxWorldDistance; }
 
 // reader[key] as a world position (IsWorldPosition).
 Vec3d ReadPosition(const JsonReader& reader, const std::string& key) {

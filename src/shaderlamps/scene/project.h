@@ -177,6 +177,14 @@ struct Project {
   std::string Resolve(const std::string& path) const;
 };
 
+// World positions (lights, viewers, projectors, objects) within this many metres of the origin:
+// far beyond any scene a projector lights (a distant source is a directional light), and near
+// enough that a view's depth range about the scene stays resolvable in double precision and
+// the shaders' float positions stay finite. A distance, so that a pose's translation (the
+// rotated centre) holds it exactly when the centre does.
+constexpr double kMaxWorldDistance = 1e6;
+bool IsWorldPosition(const Vec3d& v);
+
 Project ReadProject(const std::string& path);
 // `file` and `base_dir` are used for messages and relative paths.
 Project ProjectFromJson(const nlohmann::json& json, const std::string& file,
