@@ -83,7 +83,12 @@ SimulateJobReport RunSimulateJob(const Project& project, const SimulateJobOption
   const std::filesystem::path frames = options.frames_dir, out = options.out_dir;
   SimulateJobReport report;
   const std::string render_json = (frames / "render.json").string();
-  report.brightness = JsonReader(ReadJsonFile(render_json), render_json).GetDouble("brightness");
+  const nlohmann::json render_summary_json = ReadJsonFile(render_json);  // outlives its reader
+  const JsonReader render_summary(render_summary_json, render_json);
+  report.brightness = render_summary.GetDouble("brightness");
+  if (!(std::isfinite(report.brightness) && report.brightness > 0)) {
+    render_summary.Child("brightness").Fail(fmt::format("expected a finite number > 0, found {}", report.brightness));
+  }
 
   const PhysicalScene scene = BuildPhysicalScene(project);
   std::vector<TrueProjector> projectors = MakeTrueProjectors(project);

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include "shaderlamps/pipeline/example_projects_for_tests.h"
@@ -92,6 +93,31 @@ TEST(RunSimulateJob, AViewerWhoSeesNoObjectIsAClearError) {
                                           0),
               0u)
         << e.what();
+  }
+}
+
+// render.json's brightness scales the target the frames are compared with: one that no render
+// writes (0, negative) is an error naming the file and key, not metrics of a black target.
+TEST(RunSimulateJob, ABrightnessNoRenderWritesIsAClearError) {
+  const Project project = SmallExample("vase_2proj.json", 160, 120);
+  RenderJobOptions render;
+  render.out_dir = std::string(SL_TEST_OUTPUT_DIR) + "/simulate_job/vase_bad_brightness/frames";
+  RunRenderJob(project, render);
+  const std::string render_json = render.out_dir + "/render.json";
+  for (const double brightness : {0.0, -2.0}) {
+    nlohmann::json summary = ReadJsonFile(render_json);
+    summary["brightness"] = brightness;
+    WriteJsonFile(render_json, summary);
+    SimulateJobOptions simulate;
+    simulate.frames_dir = render.out_dir;
+    simulate.out_dir = std::string(SL_TEST_OUTPUT_DIR) + "/simulate_job/vase_bad_brightness/sim";
+    try {
+      RunSimulateJob(project, simulate);
+      ADD_FAILURE() << "no error for " << brightness;
+    } catch (const InputError& e) {
+      EXPECT_EQ(std::string(e.what()),
+                fmt::format("{}: at /brightness: expected a finite number > 0, found {}", render_json, brightness));
+    }
   }
 }
 
