@@ -267,12 +267,31 @@ CalibrationResult CalibrateProjector(const std::vector<Correspondence>& all_fidu
   Timer timer;
   CalibrationResult result;
   CalibrationReport& report = result.report;
-  std::vector<Correspondence> fiducials;
+  // A click lies in the projector's frame: one beyond it (by more than kMaxClickOutsideFramePx)
+  // is a mis-click for certain, left out of the solve and reported as one; more than
+  // kMaxShareOutsideFrame of them is a wrong resolution or another projector's file.
+  std::vector<Correspondence> enabled, fiducials, outside;  // fiducials: the enabled ones in the frame
+  std::vector<char> is_outside;                             // per enabled fiducial
   for (const Correspondence& c : all_fiducials) {
-    if (c.weight > 0) fiducials.push_back(c);
+    if (!(c.weight > 0)) continue;
+    const Vec2d& px = c.pixel;
+    const bool in_frame = px.x() >= -kMaxClickOutsideFramePx && px.x() <= width + kMaxClickOutsideFramePx &&
+                          px.y() >= -kMaxClickOutsideFramePx && px.y() <= height + kMaxClickOutsideFramePx;
+    enabled.push_back(c);
+    is_outside.push_back(in_frame ? 0 : 1);
+    (in_frame ? fiducials : outside).push_back(c);
   }
-  report.num_points = fiducials.size();
+  report.num_points = enabled.size();
   report.pose_only = options.known_intrinsics.has_value();
+  if (outside.size() > kMaxShareOutsideFrame * report.num_points) {
+    const Correspondence& c = outside[0];
+    report.failure = fmt::format("no solution, because {} of {} fiducials lie outside the {}x{} frame, the first '{}'{} at "
+                                 "({:.1f}, {:.1f}) px (is the resolution right?)",
+                                 outside.size(), report.num_points, width, height, c.id,
+                                 c.line > 0 ? fmt::format(" (line {})", c.line) : "", c.pixel.x(), c.pixel.y());
+    report.time_s = timer.ElapsedSeconds();
+    return result;
+  }
 
   // Step 1: linear estimate (inside RANSAC when there are enough points to vote).
   PinholeCamera camera;
@@ -353,7 +372,16 @@ CalibrationResult CalibrateProjector(const std::vector<Correspondence>& all_fidu
   report.iterations += final_fit.iterations;
   report.stddev = final_fit.stddev;
 
-  ComputeResiduals(fiducials, camera, proj_from_world, options.inlier_threshold_px, &report);
+  ComputeResiduals(enabled, camera, proj_from_world, options.inlier_threshold_px, &report);
+  if (!outside.empty()) {
+    std::string ids;
+    for (size_t i = 0; i < enabled.size(); ++i) {
+      if (!is_outside[i]) continue;
+      report.points[i].inlier = false;
+      ids += (ids.empty() ? "" : ", ") + enabled[i].id;
+    }
+    report.warnings.push_back(fmt::format("{} fiducial(s) outside the {}x{} frame, left out: {}", outside.size(), width, height, ids));
+  }
   Summarise(&report, width, height);
   AddWarnings(camera, &report);
   report.success = true;

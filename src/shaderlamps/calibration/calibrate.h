@@ -93,7 +93,17 @@ struct CalibrationResult {
   CalibrationReport report;
 };
 
-// Precondition: options.Check() is empty; width, height > 0.
+// How far beyond the frame (docs/conventions.md: [0, width] x [0, height]) a fiducial's pixel
+// may lie, for sub-pixel click refinement at the frame's edge. A click farther out is a
+// mis-click for certain: left out of the solve, reported as rejected (inlier false in
+// report.points, which keeps the input's order) with a warning naming it. More than kMaxShareOutsideFrame of the
+// clicks outside is a failure: the resolution is wrong, or the file is another projector's
+// (at 1024x768, clicks made at 1920x1080 put about half outside).
+constexpr double kMaxClickOutsideFramePx = 1.0;
+constexpr double kMaxShareOutsideFrame = 0.25;
+
+// Precondition: options.Check() is empty; width, height > 0. Fails (report.failure) where more
+// than kMaxShareOutsideFrame of the enabled fiducials lie beyond the frame.
 CalibrationResult CalibrateProjector(const std::vector<Correspondence>& fiducials, int width,
                                      int height, const CalibrationOptions& options = {});
 

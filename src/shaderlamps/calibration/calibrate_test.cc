@@ -1,7 +1,9 @@
 #include "shaderlamps/calibration/calibrate.h"
 
+#include <algorithm>
 #include <cmath>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include "shaderlamps/calibration/synthetic.h"
@@ -27,6 +29,50 @@ TEST(CalibrateProjector, RecoversNoiseFreeProjectorTo1e8) {
     EXPECT_LT(result.report.rms_px, 1e-6);
     EXPECT_EQ(result.report.num_inliers, 20u);
   }
+}
+
+// Clicks made in a 1024x768 frame calibrated as 640x480 (a wrong --resolution) put more than a
+// quarter outside the frame: a failure naming the first with its line. One click beyond the
+// frame is a mis-click for certain: left out, the rest solve as without it. At the frame's
+// edge within kMaxClickOutsideFramePx a click is taken.
+TEST(CalibrateProjector, ClicksBeyondTheFrameAreMisclicksOrAWrongResolution) {
+  const SyntheticRig rig = MakeSyntheticRig(SyntheticRigOptions());
+  std::vector<Correspondence> clicks = rig.fiducials;
+  for (size_t i = 0; i < clicks.size(); ++i) clicks[i].line = static_cast<int>(i) + 2;
+  std::vector<size_t> outside;
+  for (size_t i = 0; i < clicks.size(); ++i) {
+    if (clicks[i].pixel.x() > 641 || clicks[i].pixel.y() > 481) outside.push_back(i);
+  }
+  ASSERT_GT(outside.size(), clicks.size() / 4);
+  const CalibrationResult wrong = CalibrateProjector(clicks, 640, 480);
+  EXPECT_FALSE(wrong.report.success);
+  const Correspondence& c = clicks[outside[0]];
+  EXPECT_EQ(wrong.report.failure,
+            fmt::format("no solution, because {} of 20 fiducials lie outside the 640x480 frame, the first '{}' (line {}) at "
+                        "({:.1f}, {:.1f}) px (is the resolution right?)",
+                        outside.size(), c.id, c.line, c.pixel.x(), c.pixel.y()));
+
+  const CalibrationResult all_in = CalibrateProjector(clicks, 1024, 768);
+  ASSERT_TRUE(all_in.report.success) << all_in.report.failure;
+  clicks[0].pixel = Vec2d(-0.9, 768.9);  // within the edge's tolerance: taken (and voted away as a mis-click)
+  const CalibrationResult at_edge = CalibrateProjector(clicks, 1024, 768);
+  ASSERT_TRUE(at_edge.report.success) << at_edge.report.failure;
+  for (const std::string& w : at_edge.report.warnings) EXPECT_EQ(w.find("outside the"), std::string::npos) << w;
+  clicks[0].pixel = Vec2d(-1.1, 300.0);
+  const CalibrationResult left_out = CalibrateProjector(clicks, 1024, 768);
+  ASSERT_TRUE(left_out.report.success) << left_out.report.failure;
+  EXPECT_EQ(left_out.report.num_points, 20u);
+  EXPECT_EQ(left_out.report.num_inliers, 19u);
+  ASSERT_EQ(left_out.report.points.size(), 20u);
+  EXPECT_EQ(left_out.report.points.front().id, clicks[0].id);  // in the input's order
+  EXPECT_FALSE(left_out.report.points.front().inlier);
+  EXPECT_NE(std::find(left_out.report.warnings.begin(), left_out.report.warnings.end(),
+                      "1 fiducial(s) outside the 1024x768 frame, left out: " + clicks[0].id),
+            left_out.report.warnings.end());
+  // The other 19 clicks alone give the same projector.
+  const CalibrationResult without = CalibrateProjector(std::vector<Correspondence>(clicks.begin() + 1, clicks.end()), 1024, 768);
+  ASSERT_TRUE(without.report.success);
+  EXPECT_LT((left_out.camera->K() - without.camera->K()).norm(), 1e-6 * without.camera->K().norm());
 }
 
 TEST(CalibrateProjector, RmsMatchesTheNoiseAndCentreIsClose) {

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -250,6 +251,59 @@ TEST(Calibrate, WritesAProjectorThatTheProjectFileAccepts) {
   const shaderlamps::Project parsed = shaderlamps::ProjectFromJson(project, "p.json", CliDir());
   ASSERT_TRUE(parsed.projectors[0].IsCalibrated());
   EXPECT_LT((parsed.projectors[0].CentreInWorld() - rig.proj_from_world.InverseOrigin()).norm(), 0.15);
+}
+
+// A calibration whose solution a project file would refuse is a failure, and nothing is
+// written: exact clicks of a lens wider than 170 degrees (fx = 40 px across 1000 px; points up
+// to 80 degrees off its axis, at 1-2 m), whose focal length the project's intrinsics refuse.
+// Clicks from another resolution fail before any solve.
+TEST(Calibrate, ASolutionNoProjectCanHoldIsAFailure) {
+  shaderlamps::PinholeCamera wide;
+  wide.width = 1000;
+  wide.height = 800;
+  wide.fx = wide.fy = 40;
+  wide.cx = 500;
+  wide.cy = 400;
+  std::vector<shaderlamps::Correspondence> clicks;
+  for (int i = 0; i < 24; ++i) {
+    const double azimuth = 2 * M_PI * i / 24.0, off_axis = (20 + 60 * ((i * 7) % 24) / 23.0) * M_PI / 180.0;
+    const shaderlamps::Vec3d direction(std::sin(off_axis) * std::cos(azimuth), std::sin(off_axis) * std::sin(azimuth),
+                                       std::cos(off_axis));
+    shaderlamps::Correspondence c;
+    c.id = fmt::format("w{:02d}", i);
+    c.point_in_world = (1.0 + (i % 5) / 4.0) * direction;  // the projector at the origin looking along +z
+    c.pixel = *wide.Project(c.point_in_world);
+    clicks.push_back(c);
+  }
+  const std::string points = CliDir() + "/wide_clicks.csv", out = CliDir() + "/wide.json";
+  shaderlamps::WriteFiducialsCsv(points, clicks);
+  std::filesystem::remove(out);
+  const Result r = RunBinary("calibrate --points " + points + " --resolution 1000x800 -o " + out);
+  EXPECT_EQ(r.exit_code, 1) << r.out;
+  EXPECT_EQ(r.err.rfind("error: " + points + ": calibration failed: the solution is not a projector a project can hold: " + out +
+                            ": at /intrinsics/fx: expected a focal length of at least 43.74 px",
+                        0),
+            0u)
+      << r.err;
+  EXPECT_FALSE(std::filesystem::exists(out));
+  const Result small = RunBinary("calibrate --points " + points + " --resolution 320x240 -o " + out);
+  EXPECT_EQ(small.exit_code, 1);
+  EXPECT_NE(small.err.find("fiducials lie outside the 320x240 frame, the first"), std::string::npos) << small.err;
+  EXPECT_FALSE(std::filesystem::exists(out));
+  // evaluate calibrates a project's projectors from their clicks the same way.
+  const nlohmann::json project = {
+      {"schema_version", 1},
+      {"objects", {{{"builtin", "vase"}}}},
+      {"projectors", {{{"name", "wide"}, {"resolution", {1000, 800}}, {"fiducials", points}}}},
+      {"viewers", {{{"name", "front"}, {"position", {0.1, -1.2, 0.4}}, {"target", {0, 0, 0.17}}}}}};
+  const std::string project_file = CliDir() + "/wide_project.json";
+  shaderlamps::WriteJsonFile(project_file, project);
+  const Result evaluated = RunBinary("evaluate " + project_file + " --quick --out " + CliDir() + "/wide_evaluate");
+  EXPECT_EQ(evaluated.exit_code, 1) << evaluated.out;
+  EXPECT_EQ(evaluated.err.rfind("error: " + points + ": calibration failed: the solution is not a projector a project can hold: ", 0),
+            0u)
+      << evaluated.err;
+  EXPECT_FALSE(std::filesystem::exists(CliDir() + "/wide_evaluate/wide_project/projector_wide.json"));
 }
 
 TEST(Calibrate, CoplanarClicksFailWithTheReasonThenWorkWithKnownIntrinsics) {

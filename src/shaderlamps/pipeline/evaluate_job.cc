@@ -71,7 +71,14 @@ ProjectEvaluation RunEvaluateJob(Project project, const EvaluateOptions& options
     projector.intrinsics = result.camera;
     projector.proj_from_world = result.proj_from_world;
     projector.report = result.report.ToJson();
-    WriteJsonFile((dir / ("projector_" + projector.name + ".json")).string(), ProjectorToJson(projector));
+    const std::string projector_file = (dir / ("projector_" + projector.name + ".json")).string();
+    try {
+      CheckProjectorAsAProjectReadsIt(projector, projector_file);
+    } catch (const InputError& e) {
+      throw FileError(projector.fiducials_file,
+                      std::string("calibration failed: the solution is not a projector a project can hold: ") + e.what());
+    }
+    WriteJsonFile(projector_file, ProjectorToJson(projector));
     evaluation.calibration.push_back(summary);
   }
   evaluation.calibration_seconds = timer.ElapsedSeconds();

@@ -418,6 +418,12 @@ nlohmann::json ProjectorToJson(const Projector& projector) {
   return j;
 }
 
+void CheckProjectorAsAProjectReadsIt(const Projector& projector, const std::string& file) {
+  nlohmann::json json = ProjectorToJson(projector);
+  json.erase("fiducials");  // resolved against a project's directory, which there is none of here
+  ProjectorFromJson(JsonReader(json, file), "");
+}
+
 Project ProjectFromJson(const nlohmann::json& json, const std::string& file, const std::string& base_dir) {
   const JsonReader root(json, file);
   root.ExpectObject();
