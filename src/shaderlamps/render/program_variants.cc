@@ -1,5 +1,7 @@
 #include "shaderlamps/render/program_variants.h"
 
+#include "shaderlamps/scene/project.h"
+
 namespace shaderlamps {
 
 GlProgram CompileProgram(const ProgramVariant& variant) {
@@ -14,11 +16,16 @@ ProgramVariant GeometryProgramVariant(bool has_texture) {
   return {{"mesh.vert"}, {"gbuffer.frag"}, {{"HAS_TEXTURE", has_texture}}};
 }
 
+// frame.frag unrolls its lights one call each and keeps their S factors in two targets (four
+// channels at most past D's three).
+static_assert(kMaxVirtualLights == 4, "frame.frag is written for 4 lights");
+
 ProgramVariant FrameProgramVariant(const LightSetVariant& lights, bool specular, bool weights, bool encode, bool lut,
                                    int part_mode) {
   return {{"fullscreen.vert"},
           {"shading.glsl", "response.glsl", "frame.frag"},
-          {{"NUM_LIGHTS", lights.num_lights},
+          {{"MAX_LIGHTS", kMaxVirtualLights},
+           {"NUM_LIGHTS", lights.num_lights},
            {"LIGHT_POINT_BITS", lights.point_bits},
            {"LIGHT_SHADOW_BITS", lights.shadow_bits},
            {"LIGHT_CUBE_BITS", lights.cube_bits},

@@ -794,7 +794,8 @@ ProjectorRenderer::ProjectorRenderer(const std::vector<TriangleMesh>& meshes, co
 }
 
 void ProjectorRenderer::SetLights(const std::vector<VirtualLight>& lights) {
-  SL_CHECK_MSG(lights.size() <= 4, "at most 4 virtual lights are rendered, found {}", lights.size());
+  SL_CHECK_MSG(lights.size() <= static_cast<size_t>(kMaxVirtualLights), "at most {} virtual lights are rendered, found {}",
+               kMaxVirtualLights, lights.size());
   impl_->appearance.lights = lights;
   // Shadow maps: a perspective view from a point light framing the scene's bounding sphere
   // (a spot light's: its own cone where that is narrower), six about a light among the objects,

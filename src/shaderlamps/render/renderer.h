@@ -73,15 +73,15 @@ int ShadowMapSizeForEdgeWidth(const Box3d& bounds, const VirtualLight& light, do
 class ProjectorRenderer {
  public:
   // meshes[i] with reflectance[i]; appearance.materials[i] matches meshes[i]'s groups. At most
-  // 4 lights and 16384 materials over all meshes (CheckError otherwise).
+  // kMaxVirtualLights lights and 16384 materials over all meshes (CheckError otherwise).
   ProjectorRenderer(const std::vector<TriangleMesh>& meshes, const std::vector<double>& reflectance,
                     const ResolvedAppearance& appearance, const RendererOptions& options = {});
   ~ProjectorRenderer();
   ProjectorRenderer(const ProjectorRenderer&) = delete;
   ProjectorRenderer& operator=(const ProjectorRenderer&) = delete;
 
-  // Replaces the virtual lights (at most 4; any number, types, positions, intensities and
-  // shadow flags): the shadow maps of lights that moved (or are new) are drawn again, at
+  // Replaces the virtual lights (at most kMaxVirtualLights, of any types, positions, intensities
+  // and shadow flags): the shadow maps of lights that moved (or are new) are drawn again, at
   // RendererOptions::shadow_map_size; a light whose intensity alone changed keeps its map.
   // The kept parts' view-independent shading is for the old lights, so each kept view's next
   // frame shades it anew from its kept geometry pass (no geometry drawn but the shadow maps).

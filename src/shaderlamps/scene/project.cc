@@ -457,6 +457,10 @@ Project ProjectFromJson(const nlohmann::json& json, const std::string& file, con
     }
     if (auto lights = appearance->OptionalChild("lights")) {
       lights->ExpectArray();
+      if (lights->size() > static_cast<size_t>(kMaxVirtualLights)) {
+        lights->Fail(fmt::format("expected at most {} lights (as many as the renderer draws), found {}", kMaxVirtualLights,
+                                 lights->size()));
+      }
       for (size_t i = 0; i < lights->size(); ++i) project.appearance.lights.push_back(ReadLight(lights->At(i)));
     }
     appearance->Finish();

@@ -63,9 +63,13 @@ struct VirtualLight {
   bool IsPositional() const { return type != Type::kDirectional; }
 };
 
+// The most virtual lights a project may have: as many as the renderer draws in one frame
+// pass (frame.frag's kMaxLights, which the renderer defines from this).
+constexpr int kMaxVirtualLights = 4;
+
 struct Appearance {
   std::vector<Material> materials;
-  std::vector<VirtualLight> lights;
+  std::vector<VirtualLight> lights;  // at most kMaxVirtualLights
   Vec3d ambient = Vec3d::Zero();  // radiance added to every lit point, linear RGB
 };
 

@@ -193,6 +193,11 @@ TEST(ProjectFromJson, ImpossibleValuesNameThePath) {
   EXPECT_EQ(ErrorFor(with_light(R"({"type": "point", "position": [0, 0, 1], "outer_cone_deg": 30})")),
             "p.json: at /appearance/lights/0/outer_cone_deg: unknown key (expected one of: intensity, position, shadows, "
             "type)");
+  // As many lights as the renderer draws, and no more (5 was an internal error in render).
+  const std::string point = R"({"type": "point", "position": [0, 0, 1]})";
+  EXPECT_EQ(ErrorFor(with_light(point + "," + point + "," + point + "," + point)), "no error");
+  EXPECT_EQ(ErrorFor(with_light(point + "," + point + "," + point + "," + point + "," + point)),
+            "p.json: at /appearance/lights: expected at most 4 lights (as many as the renderer draws), found 5");
   EXPECT_EQ(ErrorFor(with_light(R"({"type": "lamp"})")),
             "p.json: at /appearance/lights/0/type: expected \"point\", \"directional\" or \"spot\", found \"lamp\"");
   const Project spot = ProjectFromJson(nlohmann::json::parse(with_light(

@@ -22,7 +22,7 @@
 // interpolated, to float rounding).
 //
 // One program per variant, the renderer defining (0 or 1 unless said):
-//   NUM_LIGHTS (0..4), LIGHT_POINT_BITS, LIGHT_SHADOW_BITS, LIGHT_CUBE_BITS, LIGHT_SPOT_BITS
+//   MAX_LIGHTS (4), NUM_LIGHTS (0..4), LIGHT_POINT_BITS, LIGHT_SHADOW_BITS, LIGHT_CUBE_BITS, LIGHT_SPOT_BITS
 //                                                           the renderer's lights, bit i for light i
 //                                                           (point: positional, a point or spot light;
 //                                                           cube: its shadows from a cube map)
@@ -42,7 +42,7 @@ uniform mat3 world_ray_from_fragcoord;  // (x, y, 1) in window pixels -> ray dir
 uniform vec3 viewer_position;
 uniform vec3 ambient;
 
-const int kMaxLights = 4;
+const int kMaxLights = MAX_LIGHTS;  // scene/project.h's kMaxVirtualLights; the code below unrolls 4
 uniform vec3 light_position[kMaxLights];
 uniform vec3 direction_to_light[kMaxLights];  // a directional light's: unit, against the direction it travels
 uniform vec3 light_intensity[kMaxLights];
