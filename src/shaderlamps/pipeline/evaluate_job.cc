@@ -21,12 +21,16 @@
 #include "shaderlamps/pipeline/render_job.h"
 #include "shaderlamps/pipeline/simulate_job.h"
 #include "shaderlamps/render/gl_context.h"
+#include "shaderlamps/render/gl_objects.h"
 #include "shaderlamps/render/renderer.h"
 #include "shaderlamps/shading/appearance.h"
 
 namespace shaderlamps {
 
-ProjectEvaluation RunEvaluateJob(Project project, const EvaluateOptions& options) {
+namespace {
+
+// RunEvaluateJob less the project's name on a GlResourceError.
+ProjectEvaluation EvaluateJob(Project project, const EvaluateOptions& options) {
   ProjectEvaluation evaluation;
   evaluation.name = project.name;
   evaluation.dir = project.name;
@@ -179,6 +183,16 @@ ProjectEvaluation RunEvaluateJob(Project project, const EvaluateOptions& options
   WriteMethodScanline(*scene.caster, scene.bounds, evaluation.projectors, evaluators, evaluation.scanline_z, 400,
                       dir.string());
   return evaluation;
+}
+
+}  // namespace
+
+ProjectEvaluation RunEvaluateJob(Project project, const EvaluateOptions& options) {
+  try {
+    return EvaluateJob(project, options);
+  } catch (const GlResourceError& e) {
+    throw ProjectGlResourceError(project, e);
+  }
 }
 
 }  // namespace shaderlamps

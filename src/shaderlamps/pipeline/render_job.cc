@@ -18,6 +18,7 @@
 #include "shaderlamps/image/image_io.h"
 #include "shaderlamps/pipeline/physical_scene.h"
 #include "shaderlamps/render/gl_context.h"
+#include "shaderlamps/render/gl_objects.h"
 #include "shaderlamps/render/renderer.h"
 #include "shaderlamps/shading/appearance.h"
 #include "shaderlamps/shading/shading.h"
@@ -103,7 +104,15 @@ ViewerFrames RenderViewerFrames(ProjectorRenderer& renderer, const Project& proj
   return out;
 }
 
-RenderJobReport RunRenderJob(const Project& project, const RenderJobOptions& options) {
+InputError ProjectGlResourceError(const Project& project, const GlResourceError& error) {
+  return FileError(project.file,
+                   std::string(error.what()) + "; lower the projectors' resolution, render.supersampling or render.shadow_map_size");
+}
+
+namespace {
+
+// RunRenderJob less the project's name on a GlResourceError.
+RenderJobReport RenderJob(const Project& project, const RenderJobOptions& options) {
   if (project.projectors.empty()) throw FileError(project.file, "has no projectors to render");
   Vec3d viewer;
   if (options.viewer_position) {
@@ -203,6 +212,16 @@ RenderJobReport RunRenderJob(const Project& project, const RenderJobOptions& opt
     WriteJsonFile((dir / "render.json").string(), summary);
   }
   return report;
+}
+
+}  // namespace
+
+RenderJobReport RunRenderJob(const Project& project, const RenderJobOptions& options) {
+  try {
+    return RenderJob(project, options);
+  } catch (const GlResourceError& e) {
+    throw ProjectGlResourceError(project, e);
+  }
 }
 
 }  // namespace shaderlamps

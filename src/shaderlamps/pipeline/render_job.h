@@ -16,9 +16,12 @@
 #include <vector>
 
 #include "shaderlamps/blending/blend.h"
+#include "shaderlamps/core/error.h"
 #include "shaderlamps/scene/project.h"
 
 namespace shaderlamps {
+
+class GlResourceError;  // render/gl_objects.h
 
 struct RenderJobOptions {
   std::string out_dir = "out/frames";
@@ -48,7 +51,13 @@ struct RenderJobReport {
   std::string gl_description;
 };
 
+// A GL that cannot hold the targets, textures or shadow maps the project needs is an
+// InputError naming the project (ProjectGlResourceError).
 RenderJobReport RunRenderJob(const Project& project, const RenderJobOptions& options);
+
+// The one line for a project the GL cannot hold (render/gl_objects.h GlResourceError): the
+// project file, what could not be allocated, and what to lower.
+InputError ProjectGlResourceError(const Project& project, const GlResourceError& error);
 
 class ProjectorRenderer;
 struct PhysicalScene;

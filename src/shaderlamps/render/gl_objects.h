@@ -2,11 +2,20 @@
 // they delete the object if a context is current. Each wraps one GLuint name.
 #pragma once
 
+#include <stdexcept>
 #include <utility>
 
 #include "shaderlamps/render/gl.h"
 
 namespace shaderlamps {
+
+// The GL could not allocate storage that was asked for: out of GPU memory (llvmpipe: host
+// memory), or beyond the driver's limits. Says what was asked, its size and the limit; the
+// jobs add which project. Not a programmer error: the same request may fit on another GPU.
+class GlResourceError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
 
 template <void (*Create)(GLuint*), void (*Delete)(GLuint)>
 class GlObject {

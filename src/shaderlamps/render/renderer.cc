@@ -49,6 +49,33 @@ void SetInt(const GlProgram& program, const std::string& name, int v) {
 // reads: for a 1024x768 weight image, one call per row cost about 1 ms a frame on llvmpipe).
 enum class RowOrder { kBottomFirst, kTopFirst };
 
+// Throws GlResourceError unless `texture` got the storage just asked for (GL leaves a
+// texture mutable, without storage, where glTextureStorage* fails: out of memory or beyond
+// GL_MAX_TEXTURE_SIZE).
+void CheckTextureStorage(GLuint texture, const char* what, int width, int height) {
+  GLint immutable = GL_FALSE;
+  glGetTextureParameteriv(texture, GL_TEXTURE_IMMUTABLE_FORMAT, &immutable);
+  if (immutable == GL_TRUE) return;
+  GLint max_size = 0;
+  glGetIntegerv(GL_MAX_TEXTURE_SIZE, &max_size);
+  throw GlResourceError(fmt::format("the GL cannot hold a {}x{} {} (out of memory, or beyond its largest texture of {} "
+                                    "per side)",
+                                    width, height, what, max_size));
+}
+
+// Allocates a depth renderbuffer's storage, GlResourceError where the GL cannot.
+void RenderbufferDepthStorage(const GlRenderbuffer& depth, int width, int height) {
+  glNamedRenderbufferStorage(depth.id(), GL_DEPTH_COMPONENT32F, width, height);
+  GLint got_width = 0;
+  glGetNamedRenderbufferParameteriv(depth.id(), GL_RENDERBUFFER_WIDTH, &got_width);
+  if (got_width == width) return;
+  GLint max_size = 0;
+  glGetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &max_size);
+  throw GlResourceError(fmt::format("the GL cannot hold a {}x{} depth buffer (out of memory, or beyond its largest of {} "
+                                    "per side)",
+                                    width, height, max_size));
+}
+
 // Replaces the contents of a texture of the image's size.
 void UploadInto(const ImageF& image, const GlTexture& texture, RowOrder order = RowOrder::kBottomFirst) {
   const int channels = image.channels();
@@ -68,6 +95,7 @@ GlTexture UploadTexture(const ImageF& image, GLenum internal_format, bool linear
                         RowOrder order = RowOrder::kBottomFirst) {
   GlTexture texture;
   glTextureStorage2D(texture.id(), 1, internal_format, image.width(), image.height());
+  CheckTextureStorage(texture.id(), "texture", image.width(), image.height());
   UploadInto(image, texture, order);
   const GLint filter = linear_filter ? GL_LINEAR : GL_NEAREST;
   glTextureParameteri(texture.id(), GL_TEXTURE_MIN_FILTER, filter);
@@ -100,6 +128,7 @@ void SetResponse(const GlProgram& program, const ProjectorResponse& response, GL
 GlTexture MakeTarget(GLenum internal_format, int width, int height) {
   GlTexture texture;
   glTextureStorage2D(texture.id(), 1, internal_format, width, height);
+  CheckTextureStorage(texture.id(), "render target", width, height);
   glTextureParameteri(texture.id(), GL_TEXTURE_MIN_FILTER, GL_NEAREST);
   glTextureParameteri(texture.id(), GL_TEXTURE_MAG_FILTER, GL_NEAREST);
   glTextureParameteri(texture.id(), GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
@@ -166,7 +195,7 @@ struct RenderTarget {
     glNamedFramebufferTexture(framebuffer.id(), GL_COLOR_ATTACHMENT0, color.id(), 0);
     if (with_depth) {
       depth.emplace();
-      glNamedRenderbufferStorage(depth->id(), GL_DEPTH_COMPONENT32F, w, h);
+      RenderbufferDepthStorage(*depth, w, h);
       glNamedFramebufferRenderbuffer(framebuffer.id(), GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth->id());
     }
   }
@@ -245,7 +274,7 @@ struct GeometryBuffer {
   GlRenderbuffer depth;
   GlFramebuffer geometry, shade;
   GeometryBuffer(int w, int h) : surface(MakeTarget(GL_RGBA32UI, w, h)) {
-    glNamedRenderbufferStorage(depth.id(), GL_DEPTH_COMPONENT32F, w, h);
+    RenderbufferDepthStorage(depth, w, h);
     glNamedFramebufferTexture(geometry.id(), GL_COLOR_ATTACHMENT0, surface.id(), 0);
     glNamedFramebufferRenderbuffer(geometry.id(), GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth.id());
     glNamedFramebufferRenderbuffer(shade.id(), GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth.id());
@@ -870,6 +899,7 @@ void ProjectorRenderer::SetLights(const std::vector<VirtualLight>& lights) {
       } else {
         glTextureStorage2D(texture, 1, one_view_format, size, size);
       }
+      CheckTextureStorage(texture, map.cube() ? "cube shadow map face (six of them)" : "shadow map", size, size);
       glTextureParameteri(texture, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
       glTextureParameteri(texture, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
       glTextureParameteri(texture, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
@@ -935,7 +965,7 @@ Coverage ProjectorRenderer::RenderCoverage(const PinholeCamera& camera, const Ri
   GlTexture point = MakeTarget(GL_RGBA32F, w, h), normal = MakeTarget(GL_RGBA32F, w, h);
   GlTexture ids = MakeTarget(GL_RGBA32I, w, h), uv = MakeTarget(GL_RGBA32F, w, h);
   GlRenderbuffer depth;
-  glNamedRenderbufferStorage(depth.id(), GL_DEPTH_COMPONENT32F, w, h);
+  RenderbufferDepthStorage(depth, w, h);
   GlFramebuffer framebuffer;
   glNamedFramebufferTexture(framebuffer.id(), GL_COLOR_ATTACHMENT0, point.id(), 0);
   glNamedFramebufferTexture(framebuffer.id(), GL_COLOR_ATTACHMENT1, normal.id(), 0);

@@ -15,7 +15,9 @@
 #include "shaderlamps/core/check.h"
 #include "shaderlamps/geometry/builtin_objects.h"
 #include "shaderlamps/geometry/mesh_repair.h"
+#include "shaderlamps/render/gl.h"
 #include "shaderlamps/render/gl_context.h"
+#include "shaderlamps/render/gl_objects.h"
 #include "shaderlamps/render/shader.h"
 #include "shaderlamps/shading/shading.h"
 
@@ -333,6 +335,31 @@ double ReferenceDrive(const TestScene& scene, const Coverage& c, size_t i, int c
   const Vec3d linear = LinearValue(intensity, weight, brightness, response);
   if (linear_out) *linear_out = linear;
   return EncodeDrive(linear[channel], channel, response);
+}
+
+// Storage the GL cannot give is a GlResourceError saying what was asked (a frame one texel
+// wider than the driver's largest texture, one row high so that memory is not the limit), and
+// the renderer still works for a frame that fits.
+TEST(ProjectorRenderer, TargetsTheGlCannotHoldAreResourceErrors) {
+  Context();
+  const auto scene = LoadScene("vase_2proj.json");
+  ProjectorRenderer renderer(scene->meshes, scene->reflectance, scene->appearance);
+  GLint max_size = 0;
+  glGetIntegerv(GL_MAX_TEXTURE_SIZE, &max_size);
+  const PinholeCamera& camera = scene->camera;
+  const Rigid3d& pose = scene->proj_from_world;
+  PinholeCamera too_wide = camera;
+  too_wide.width = max_size + 1;
+  too_wide.height = 1;
+  try {
+    renderer.RenderCoverage(too_wide, pose, 60.0);
+    ADD_FAILURE() << "no error";
+  } catch (const GlResourceError& e) {
+    EXPECT_EQ(std::string(e.what()), fmt::format("the GL cannot hold a {}x1 render target (out of memory, or beyond its "
+                                                 "largest texture of {} per side)",
+                                                 max_size + 1, max_size));
+  }
+  EXPECT_GT(renderer.RenderCoverage(camera, pose, 60.0).NumLit(), 0u);
 }
 
 TEST(ProjectorRenderer, FramePassEqualsTheCpuReferenceAtTheCoveragePoints) {
