@@ -11,14 +11,25 @@
 namespace shaderlamps {
 namespace {
 
-TEST(RayCaster, HitsTheWallAtTheClosedFormDistance) {
+// The wall and occluder, committed.
+RayCaster WallCaster() {
   RayCaster caster;
   caster.AddMesh(MakeWallOccluder());
   caster.Commit();
-  // From 2 m in front of the wall (wall face at y = 0), beside the box.
+  return caster;
+}
+
+// From 2 m in front of the wall (wall face at y = 0), beside the box, towards the wall.
+Ray RayAtTheWall() {
   Ray ray;
   ray.origin = Vec3f(0.3f, -2.0f, 0.5f);
   ray.direction = Vec3f(0, 1, 0);
+  return ray;
+}
+
+TEST(RayCaster, HitsTheWallAtTheClosedFormDistance) {
+  const RayCaster caster = WallCaster();
+  Ray ray = RayAtTheWall();
   const RayHit hit = caster.Intersect(ray);
   ASSERT_TRUE(hit.hit);
   EXPECT_NEAR(hit.t, 2.0f, 1e-5f);
@@ -36,12 +47,8 @@ TEST(RayCaster, HitsTheWallAtTheClosedFormDistance) {
 // A ray Embree would assert on (its traversal aborts the process) is a CheckError instead: a
 // NaN or huge origin or direction, a NaN t range. Rays within the limit still trace.
 TEST(RayCaster, UntraceableRaysAreCheckErrors) {
-  RayCaster caster;
-  caster.AddMesh(MakeWallOccluder());
-  caster.Commit();
-  Ray ray;
-  ray.origin = Vec3f(0.3f, -2.0f, 0.5f);
-  ray.direction = Vec3f(0, 1, 0);
+  const RayCaster caster = WallCaster();
+  const Ray ray = RayAtTheWall();
   const float nan = std::numeric_limits<float>::quiet_NaN();
   for (int field = 0; field < 5; ++field) {
     Ray bad = ray;
