@@ -562,7 +562,7 @@ LightCone ConeOf(const VirtualLight& light, const Box3d& bounds) {
 // A directional light's shadow view: GL eye coordinates looking along the light at the
 // scene's centre from 2 r before it, turned about the light's direction so that the square
 // about the centre that holds the scene's bounds' eight corners is the smallest one
-// (SmallestSquareAbout), and that square's half side.
+// (SmallestSquareAngle), and that square's half side.
 struct DirectionalShadowView {
   Mat4d view_from_world;
   double half_extent = 0;
@@ -601,12 +601,18 @@ double SmallestSquareAngle(const std::array<Vec2d, 8>& points) {
   double a = hi - golden * (hi - lo), b = lo + golden * (hi - lo);
   double fa = HalfSideOfSquareAt(points, a), fb = HalfSideOfSquareAt(points, b);
   for (int i = 0; i < 60; ++i) {
-    if (fa < fb) {
-      hi = b, b = a, fb = fa;
-      a = hi - golden * (hi - lo), fa = HalfSideOfSquareAt(points, a);
-    } else {
-      lo = a, a = b, fa = fb;
-      b = lo + golden * (hi - lo), fb = HalfSideOfSquareAt(points, b);
+    if (fa < fb) {  // the minimum is in [lo, b]
+      hi = b;
+      b = a;
+      fb = fa;
+      a = hi - golden * (hi - lo);
+      fa = HalfSideOfSquareAt(points, a);
+    } else {  // in [a, hi]
+      lo = a;
+      a = b;
+      fa = fb;
+      b = lo + golden * (hi - lo);
+      fb = HalfSideOfSquareAt(points, b);
     }
   }
   const double refined = 0.5 * (lo + hi);
