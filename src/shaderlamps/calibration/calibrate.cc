@@ -245,7 +245,7 @@ void AddWarnings(const PinholeCamera& camera, CalibrationReport* report) {
 }  // namespace
 
 std::string CalibrationOptions::Check() const {
-  if (!(inlier_threshold_px > 0)) return "inlier_threshold_px must be > 0";
+  if (!(std::isfinite(inlier_threshold_px) && inlier_threshold_px > 0)) return "inlier_threshold_px must be finite and > 0";
   if (!(loss_scale_px > 0)) return "loss_scale_px must be > 0";
   if (!(ransac_confidence > 0 && ransac_confidence < 1)) return "ransac_confidence must be in (0, 1)";
   if (ransac_max_iterations < 1) return "ransac_max_iterations must be >= 1";

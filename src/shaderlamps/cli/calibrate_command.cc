@@ -1,3 +1,4 @@
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <regex>
@@ -25,6 +26,11 @@ int RunCalibrate(const CalibrateCommandOptions& options) {
   const int width = std::stoi(match[1]), height = std::stoi(match[2]);
   if (width <= 0 || height <= 0) throw InputError("--resolution", "width and height must be > 0");
 
+  if (!(std::isfinite(options.threshold_px) && options.threshold_px > 0)) {
+    throw InputError("--threshold", fmt::format("expected a finite number of pixels > 0, found {}", options.threshold_px));
+  }
+  if (options.intrinsics_file) CheckPathGiven("--intrinsics", *options.intrinsics_file);
+
   const std::vector<Correspondence> fiducials = ReadFiducialsCsv(options.points_file);
   CalibrationOptions calibration;
   calibration.fix_skew = options.fix_skew;
@@ -33,10 +39,10 @@ int RunCalibrate(const CalibrateCommandOptions& options) {
   calibration.estimate_distortion = options.distortion;
   calibration.use_ransac = !options.no_ransac;
   calibration.inlier_threshold_px = options.threshold_px;
-  if (!options.intrinsics_file.empty()) {
+  if (options.intrinsics_file) {
     // A projector object ({"intrinsics": {...}, ...}) or a bare intrinsics object.
-    const nlohmann::json json = ReadJsonFile(options.intrinsics_file);
-    const JsonReader root(json, options.intrinsics_file);
+    const nlohmann::json json = ReadJsonFile(*options.intrinsics_file);
+    const JsonReader root(json, *options.intrinsics_file);
     root.ExpectObject();
     calibration.known_intrinsics = root.Has("intrinsics")
                                        ? IntrinsicsFromJson(root.Child("intrinsics"), width, height)

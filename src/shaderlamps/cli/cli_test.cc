@@ -383,8 +383,9 @@ TEST(Simulate, ReadsTheRenderedFramesAndWritesMetrics) {
 // Flag values that no job can use are one line naming the flag, exit 1, before any work: an
 // empty output or input name (an empty --out would write into the working directory), a
 // height or position that is not finite or lies beyond the 1e6 m that project files allow
-// (a NaN scanline aborted inside Embree), a brightness that is not a finite positive number,
-// and the mesh-import flags given with a project (its objects carry their own).
+// (a NaN scanline aborted inside Embree), a brightness or click threshold that is not a finite
+// positive number (--threshold inf took every click), and the mesh-import flags given with a
+// project (its objects carry their own).
 TEST(Cli, UnusableFlagValuesAreOneLine) {
   const std::string project = std::string(SL_SOURCE_DIR) + "/examples/vase_2proj.json";
   const std::string out = CliDir() + "/unusable";
@@ -398,6 +399,11 @@ TEST(Cli, UnusableFlagValuesAreOneLine) {
       {"demo --out ''", "error: --out" + empty_name},
       {"calibrate --points '' -o " + out + "/p.json", "error: --points" + empty_name},
       {"calibrate --points x.csv -o ''", "error: --output" + empty_name},
+      {"calibrate --points x.csv --intrinsics '' -o " + out + "/p.json", "error: --intrinsics" + empty_name},
+      {"calibrate --points x.csv --threshold inf -o " + out + "/p.json",
+       "error: --threshold: expected a finite number of pixels > 0, found inf\n"},
+      {"calibrate --points x.csv --threshold 0 -o " + out + "/p.json",
+       "error: --threshold: expected a finite number of pixels > 0, found 0\n"},
       {"blend " + project + " --out " + out + " --scanline-z nan",
        "error: --scanline-z: expected a coordinate (metres) within 1e+06 m of the origin, found nan\n"},
       {"blend " + project + " --out " + out + " --scanline-z 2e6",

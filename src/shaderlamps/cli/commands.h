@@ -24,7 +24,7 @@ struct DemoOptions {
 struct CalibrateCommandOptions {
   std::string points_file;
   std::string resolution = "1024x768";
-  std::string intrinsics_file;  // pose only when set
+  std::optional<std::string> intrinsics_file;  // pose only when given
   std::string output_file;
   bool fix_skew = false;
   bool fix_aspect_ratio = false;
