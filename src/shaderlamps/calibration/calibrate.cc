@@ -270,21 +270,24 @@ CalibrationResult CalibrateProjector(const std::vector<Correspondence>& all_fidu
   // A click lies in the projector's frame: one beyond it (by more than kMaxClickOutsideFramePx)
   // is a mis-click for certain, left out of the solve and reported as one; more than
   // kMaxShareOutsideFrame of them is a wrong resolution or another projector's file.
-  std::vector<Correspondence> enabled, fiducials, outside;  // fiducials: the enabled ones in the frame
-  std::vector<char> is_outside;                             // per enabled fiducial
+  std::vector<Correspondence> enabled, fiducials;  // fiducials: the enabled ones in the frame
+  std::vector<size_t> outside;                     // indices into enabled
   for (const Correspondence& c : all_fiducials) {
     if (!(c.weight > 0)) continue;
     const Vec2d& px = c.pixel;
     const bool in_frame = px.x() >= -kMaxClickOutsideFramePx && px.x() <= width + kMaxClickOutsideFramePx &&
                           px.y() >= -kMaxClickOutsideFramePx && px.y() <= height + kMaxClickOutsideFramePx;
+    if (in_frame) {
+      fiducials.push_back(c);
+    } else {
+      outside.push_back(enabled.size());
+    }
     enabled.push_back(c);
-    is_outside.push_back(in_frame ? 0 : 1);
-    (in_frame ? fiducials : outside).push_back(c);
   }
   report.num_points = enabled.size();
   report.pose_only = options.known_intrinsics.has_value();
   if (outside.size() > kMaxShareOutsideFrame * report.num_points) {
-    const Correspondence& c = outside[0];
+    const Correspondence& c = enabled[outside[0]];
     report.failure = fmt::format("no solution, because {} of {} fiducials lie outside the {}x{} frame, the first '{}'{} at "
                                  "({:.1f}, {:.1f}) px (is the resolution right?)",
                                  outside.size(), report.num_points, width, height, c.id,
@@ -375,8 +378,7 @@ CalibrationResult CalibrateProjector(const std::vector<Correspondence>& all_fidu
   ComputeResiduals(enabled, camera, proj_from_world, options.inlier_threshold_px, &report);
   if (!outside.empty()) {
     std::string ids;
-    for (size_t i = 0; i < enabled.size(); ++i) {
-      if (!is_outside[i]) continue;
+    for (const size_t i : outside) {
       report.points[i].inlier = false;
       ids += (ids.empty() ? "" : ", ") + enabled[i].id;
     }
