@@ -71,12 +71,7 @@ int RunCalibrate(const CalibrateCommandOptions& options) {
   projector.report = result.report.ToJson();
   // What is written must be a projector a project can hold: a solution beyond ReadProject's
   // checks is a failed calibration, not a file no job can read.
-  try {
-    CheckProjectorAsAProjectReadsIt(projector, options.output_file);
-  } catch (const InputError& e) {
-    throw FileError(options.points_file, std::string("calibration failed: the solution is not a projector a project can hold: ") +
-                                             e.what());
-  }
+  CheckCalibratedProjector(projector, options.output_file);
   WriteJsonFile(options.output_file, ProjectorToJson(projector));
   LogInfo("wrote {}", options.output_file);
   return 0;

@@ -76,12 +76,7 @@ ProjectEvaluation EvaluateJob(Project project, const EvaluateOptions& options) {
     projector.proj_from_world = result.proj_from_world;
     projector.report = result.report.ToJson();
     const std::string projector_file = (dir / ("projector_" + projector.name + ".json")).string();
-    try {
-      CheckProjectorAsAProjectReadsIt(projector, projector_file);
-    } catch (const InputError& e) {
-      throw FileError(projector.fiducials_file,
-                      std::string("calibration failed: the solution is not a projector a project can hold: ") + e.what());
-    }
+    CheckCalibratedProjector(projector, projector_file);
     WriteJsonFile(projector_file, ProjectorToJson(projector));
     evaluation.calibration.push_back(summary);
   }

@@ -418,10 +418,15 @@ nlohmann::json ProjectorToJson(const Projector& projector) {
   return j;
 }
 
-void CheckProjectorAsAProjectReadsIt(const Projector& projector, const std::string& file) {
+void CheckCalibratedProjector(const Projector& projector, const std::string& file) {
   nlohmann::json json = ProjectorToJson(projector);
   json.erase("fiducials");  // resolved against a project's directory, which there is none of here
-  ProjectorFromJson(JsonReader(json, file), "");
+  try {
+    ProjectorFromJson(JsonReader(json, file), "");
+  } catch (const InputError& e) {
+    throw FileError(projector.fiducials_file,
+                    std::string("calibration failed: the solution is not a projector a project can hold: ") + e.what());
+  }
 }
 
 Project ProjectFromJson(const nlohmann::json& json, const std::string& file, const std::string& base_dir) {

@@ -200,11 +200,13 @@ void WriteProject(const std::string& path, const Project& project);
 // Fails on missing fiducial files resolved against base_dir.
 Projector ProjectorFromJson(const JsonReader& reader, const std::string& base_dir);
 nlohmann::json ProjectorToJson(const Projector& projector);
-// Throws InputError (naming `file` and the JSON path, as ReadProject would) unless a project
-// file could hold `projector`: a round trip through ProjectorToJson and ProjectorFromJson,
-// the one source of the checks of intrinsics and pose (the fiducials file is not looked for).
-// For projectors a program made, such as a calibration's result, before it is written or used.
-void CheckProjectorAsAProjectReadsIt(const Projector& projector, const std::string& file);
+// For a projector just calibrated from projector.fiducials_file, before it is written as
+// `file` or used: throws InputError naming the fiducials file ("calibration failed: the
+// solution is not a projector a project can hold: " and the reader's error for `file` and its
+// JSON path) unless a project file could hold it. A round trip through ProjectorToJson and
+// ProjectorFromJson, the one source of the checks of intrinsics and pose (the fiducials file
+// itself is not looked for).
+void CheckCalibratedProjector(const Projector& projector, const std::string& file);
 
 // The "intrinsics" object: fx, fy (> 0), cx, cy, optional skew and distortion [k1, k2, p1, p2].
 PinholeCamera IntrinsicsFromJson(const JsonReader& reader, int width, int height);
