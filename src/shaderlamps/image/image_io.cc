@@ -7,6 +7,8 @@
 #include <cstring>
 #include <filesystem>
 #include <memory>
+#include <string>
+#include <vector>
 
 #include <ImfChannelList.h>
 #include <ImfFrameBuffer.h>
@@ -240,7 +242,23 @@ void WriteExr(const std::string& path, const ImageF& image) {
   });
 }
 
-ImageF ReadExr(const std::string& path) {
+namespace {
+
+// The channels ReadExr reads from a header's list, most first: R,G,B,A, then R,G,B, Y,A, Y.
+std::vector<std::string> ExrChannelsToRead(const Imf::ChannelList& list) {
+  for (int count : {4, 3, 2, 1}) {
+    bool all = true;
+    for (int c = 0; c < count; ++c) all = all && list.findChannel(kExrChannelNames[count - 1][c]);
+    if (all) return std::vector<std::string>(kExrChannelNames[count - 1], kExrChannelNames[count - 1] + count);
+  }
+  return {};
+}
+
+// Opens `path` as an EXR and checks its header: a data window of at most kMaxImageSide per
+// side and channels ReadExr reads. Then `read(file, window, channel names)`; OpenEXR's
+// exceptions become FileError.
+template <typename Read>
+auto WithCheckedExr(const std::string& path, Read read) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) throw FileError(path, "cannot open: no such file");
   bool tiled = false;
@@ -253,19 +271,21 @@ ImageF ReadExr(const std::string& path) {
     if (width <= 0 || height <= 0 || width > kMaxImageSide || height > kMaxImageSide) {
       throw FileError(path, fmt::format("absurd image size {}x{}", width, height));
     }
-    const Imf::ChannelList& list = file.header().channels();
-    std::vector<std::string> names;
-    for (int choice : {3, 2, 1, 0}) {  // RGBA, RGB, YA, Y in that order of preference
-      bool all = true;
-      int count = choice == 3 ? 4 : choice == 2 ? 3 : choice == 1 ? 2 : 1;
-      for (int c = 0; c < count; ++c) all = all && list.findChannel(kExrChannelNames[count - 1][c]);
-      if (all) {
-        for (int c = 0; c < count; ++c) names.push_back(kExrChannelNames[count - 1][c]);
-        break;
-      }
-    }
+    const std::vector<std::string> names = ExrChannelsToRead(file.header().channels());
     if (names.empty()) throw FileError(path, "EXR has no Y or R,G,B channels");
-    ImageF image(static_cast<int>(width), static_cast<int>(height), static_cast<int>(names.size()));
+    return read(file, window, names);
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw FileError(path, fmt::format("invalid EXR: {}", e.what()));
+  }
+}
+
+}  // namespace
+
+ImageF ReadExr(const std::string& path) {
+  return WithCheckedExr(path, [](Imf::InputFile& file, const Imath::Box2i& window, const std::vector<std::string>& names) {
+    ImageF image(window.max.x - window.min.x + 1, window.max.y - window.min.y + 1, static_cast<int>(names.size()));
     Imf::FrameBuffer frame_buffer;
     const size_t x_stride = sizeof(float) * image.channels();
     const size_t y_stride = x_stride * image.width();
@@ -277,11 +297,13 @@ ImageF ReadExr(const std::string& path) {
     file.setFrameBuffer(frame_buffer);
     file.readPixels(window.min.y, window.max.y);
     return image;
-  } catch (const InputError&) {
-    throw;
-  } catch (const std::exception& e) {
-    throw FileError(path, fmt::format("invalid EXR: {}", e.what()));
-  }
+  });
+}
+
+ExrHeader ReadExrHeader(const std::string& path) {
+  return WithCheckedExr(path, [](Imf::InputFile&, const Imath::Box2i& window, const std::vector<std::string>& names) {
+    return ExrHeader{window.max.x - window.min.x + 1, window.max.y - window.min.y + 1, static_cast<int>(names.size())};
+  });
 }
 
 }  // namespace shaderlamps

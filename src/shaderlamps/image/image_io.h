@@ -27,6 +27,13 @@ PngHeader ReadPngHeader(const std::string& path);
 
 // EXR, 32-bit float. 1 channel is written as "Y", 3 as "R,G,B", 4 as "R,G,B,A".
 ImageF ReadExr(const std::string& path);
+
+// What ReadExr would return, from the header alone (no pixels decoded): the data window's
+// size and the channels read (1 Y, 2 Y,A, 3 R,G,B or 4 R,G,B,A).
+struct ExrHeader {
+  int width = 0, height = 0, channels = 0;
+};
+ExrHeader ReadExrHeader(const std::string& path);
 void WriteExr(const std::string& path, const ImageF& image);
 
 }  // namespace shaderlamps

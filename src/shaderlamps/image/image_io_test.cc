@@ -73,6 +73,10 @@ TEST(Exr, RoundTripsFloats) {
     const ImageF back = ReadExr(OutPath("a.exr"));
     ASSERT_TRUE(back.SameShape(image));
     EXPECT_EQ(back.values(), image.values());
+    const ExrHeader header = ReadExrHeader(OutPath("a.exr"));  // what ReadExr read, without the pixels
+    EXPECT_EQ(header.width, back.width());
+    EXPECT_EQ(header.height, back.height());
+    EXPECT_EQ(header.channels, back.channels());
   }
 }
 

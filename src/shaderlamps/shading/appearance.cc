@@ -29,6 +29,14 @@ void CheckAlbedoValues(const std::string& path, const ImageF& texture) {
   }
 }
 
+// Refuses a texture of more than kMaxTextureSide texels per side, from its header's size.
+void CheckTextureSize(const std::string& path, int width, int height) {
+  if (width <= kMaxTextureSide && height <= kMaxTextureSide) return;
+  throw FileError(path, fmt::format("is {}x{}, expected a texture of at most {} texels per side (what every OpenGL "
+                                    "4.5 renderer holds): scale it down",
+                                    width, height, kMaxTextureSide));
+}
+
 }  // namespace
 
 std::shared_ptr<const ImageF> LoadTexture(const Project& project, const std::string& name, int builtin_size) {
@@ -37,10 +45,14 @@ std::shared_ptr<const ImageF> LoadTexture(const Project& project, const std::str
   }
   const std::string path = project.Resolve(name);
   if (path.size() > 4 && path.substr(path.size() - 4) == ".exr") {
+    const ExrHeader header = ReadExrHeader(path);
+    CheckTextureSize(path, header.width, header.height);
     auto texture = std::make_shared<ImageF>(ReadExr(path));
     CheckAlbedoValues(path, *texture);
     return texture;
   }
+  const PngHeader header = ReadPngHeader(path);
+  CheckTextureSize(path, header.width, header.height);
   // Read at 16 bits: a 16-bit PNG keeps them (smooth gradients stay smooth in linear light);
   // an 8-bit one's codes come scaled by 257, which decode to the same values as code / 255.
   return std::make_shared<ImageF>(DecodeSrgb16(ReadPng16(path)));

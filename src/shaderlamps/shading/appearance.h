@@ -28,11 +28,17 @@ struct ResolvedAppearance {
   std::vector<VirtualLight> lights;
 };
 
+// The largest texture side a project may use: GL 4.5's least GL_MAX_TEXTURE_SIZE, so every
+// renderer holds it. A larger image file is refused from its header, before its pixels are
+// decoded (a 30000 x 30000 PNG would take 10 GB as floats first).
+inline constexpr int kMaxTextureSide = 16384;
+
 // A texture named as the project file names them: "builtin:<name>" (a procedural texture of
 // `builtin_size` texels) or an image path relative to the project (EXR is linear, PNG sRGB at
 // its own bit depth, 8 or 16).
-// Throws InputError for unreadable files and for an EXR value that is not finite, negative or
-// beyond 65504 (the renderer keeps textures as half floats), naming the pixel.
+// Throws InputError for unreadable files, for an image larger than kMaxTextureSide per side
+// and for an EXR value that is not finite, negative or beyond 65504 (the renderer keeps
+// textures as half floats), naming the pixel.
 std::shared_ptr<const ImageF> LoadTexture(const Project& project, const std::string& name, int builtin_size = 256);
 
 // `group_names[object]` are the material groups of each object's mesh. Groups without an

@@ -80,5 +80,27 @@ TEST(LoadTexture, ExrValuesMustBeFiniteAndNonNegative) {
   }
 }
 
+// A texture wider or taller than kMaxTextureSide is refused from its header, PNG and EXR
+// alike, with the file and its size; one at the limit loads.
+TEST(LoadTexture, RefusesTexturesLargerThanEveryGlHolds) {
+  Project project;
+  project.base_dir = OutDir().string();
+  WritePng((OutDir() / "wide.png").string(), Image8(kMaxTextureSide + 1, 1, 3));
+  WriteExr((OutDir() / "tall.exr").string(), ImageF(2, kMaxTextureSide + 1, 3));
+  for (const auto& [name, size] : {std::pair<std::string, std::string>{"wide.png", fmt::format("{}x1", kMaxTextureSide + 1)},
+                                   {"tall.exr", fmt::format("2x{}", kMaxTextureSide + 1)}}) {
+    try {
+      LoadTexture(project, name);
+      ADD_FAILURE() << "expected an InputError for " << name;
+    } catch (const InputError& e) {
+      EXPECT_EQ(std::string(e.what()), (OutDir() / name).string() + ": is " + size +
+                                           ", expected a texture of at most 16384 texels per side (what every OpenGL "
+                                           "4.5 renderer holds): scale it down");
+    }
+  }
+  WritePng((OutDir() / "at_limit.png").string(), Image8(kMaxTextureSide, 1, 3));
+  EXPECT_EQ(LoadTexture(project, "at_limit.png")->width(), kMaxTextureSide);
+}
+
 }  // namespace
 }  // namespace shaderlamps
