@@ -2,6 +2,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <cmath>
@@ -378,6 +379,22 @@ TEST(Simulate, ReadsTheRenderedFramesAndWritesMetrics) {
   const Result missing = RunBinary("simulate " + project + " --frames /nonexistent --out " + out);
   EXPECT_EQ(missing.exit_code, 1);
   EXPECT_EQ(missing.err.rfind("error: /nonexistent/render.json: cannot open", 0), 0u) << missing.err;
+  // The same frames for the project with its light twice as bright: one line naming what
+  // differs, unless --any-frames asks for them to be measured anyway.
+  nlohmann::json brighter = shaderlamps::ReadJsonFile(project);
+  for (nlohmann::json& v : brighter["appearance"]["lights"][0]["intensity"]) v = 2 * v.get<double>();
+  const std::string edited = CliDir() + "/vase_brighter.json";
+  shaderlamps::WriteJsonFile(edited, brighter);
+  const Result other = RunBinary("simulate " + edited + " --frames " + frames + " --out " + out + "_other");
+  EXPECT_EQ(other.exit_code, 1);
+  EXPECT_EQ(other.err.rfind("error: " + frames + "/render.json: at /source/appearance: the frames were rendered from other "
+                            "appearance (materials, textures, lights or ambient) than the project has now",
+                            0),
+            0u)
+      << other.err;
+  EXPECT_EQ(std::count(other.err.begin(), other.err.end(), '\n'), 1) << other.err;
+  const Result anyway = RunBinary("simulate " + edited + " --frames " + frames + " --out " + out + "_other --any-frames");
+  EXPECT_EQ(anyway.exit_code, 0) << anyway.err;
 }
 
 // Flag values that no job can use are one line naming the flag, exit 1, before any work: an

@@ -54,6 +54,7 @@ struct SimulateCommandOptions {
   std::string project_file;
   std::string frames_dir = "out/frames";
   std::string out_dir = "out/sim";
+  bool any_frames = false;  // --any-frames: SimulateJobOptions::check_source off
 };
 
 struct EvaluateCommandOptions {

@@ -67,6 +67,9 @@ int main(int argc, char** argv) {
   simulate_cmd->add_option("project", simulate.project_file, "Project .json (its \"reality\" section is the true setup)")->required();
   simulate_cmd->add_option("--frames", simulate.frames_dir, "Frames from `shaderlamps render`")->capture_default_str();
   simulate_cmd->add_option("--out", simulate.out_dir, "Output directory")->capture_default_str();
+  simulate_cmd->add_flag("--any-frames", simulate.any_frames,
+                         "Measure the frames even where render.json says they were made from another project or "
+                         "before an edit of this one");
 
   EvaluateCommandOptions evaluate;
   CLI::App* evaluate_cmd = app.add_subcommand("evaluate", "The whole pipeline with a report: calibrate, blend, render, simulate");

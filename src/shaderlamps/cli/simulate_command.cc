@@ -14,6 +14,7 @@ int RunSimulate(const SimulateCommandOptions& options) {
   SimulateJobOptions job;
   job.frames_dir = options.frames_dir;
   job.out_dir = options.out_dir;
+  job.check_source = !options.any_frames;
   const SimulateJobReport report = RunSimulateJob(project, job);
   std::printf("%-12s %9s %7s %10s %10s %8s %9s %8s\n", "viewer", "PSNR dB", "SSIM", "dE mean", "dE p95", "seam", "coverage", "time");
   for (const ViewerSimulation& v : report.viewers) {

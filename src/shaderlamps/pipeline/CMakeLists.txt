@@ -16,9 +16,9 @@ add_custom_command(
 
 sl_add_module(
   NAME pipeline
-  SOURCES blend_job.cc demo_projects.cc evaluate_job.cc physical_scene.cc render_job.cc report.cc
+  SOURCES blend_job.cc demo_projects.cc evaluate_job.cc frames_source.cc physical_scene.cc render_job.cc report.cc
           simulate_job.cc svg_plot.cc ${SL_EMBEDDED_EXAMPLES}
   DEPS shaderlamps_simulate shaderlamps_render shaderlamps_shading shaderlamps_blending shaderlamps_calibration
        shaderlamps_scene shaderlamps_geometry shaderlamps_image shaderlamps_core
-  TESTS blend_job_test.cc physical_scene_test.cc render_job_test.cc simulate_job_test.cc svg_plot_test.cc
+  TESTS blend_job_test.cc frames_source_test.cc physical_scene_test.cc render_job_test.cc simulate_job_test.cc svg_plot_test.cc
 )

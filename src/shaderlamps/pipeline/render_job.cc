@@ -16,6 +16,7 @@
 #include "shaderlamps/core/timer.h"
 #include "shaderlamps/image/color.h"
 #include "shaderlamps/image/image_io.h"
+#include "shaderlamps/pipeline/frames_source.h"
 #include "shaderlamps/pipeline/physical_scene.h"
 #include "shaderlamps/render/gl_context.h"
 #include "shaderlamps/render/gl_objects.h"
@@ -197,7 +198,8 @@ RenderJobReport RenderJob(const Project& project, const RenderJobOptions& option
                               {"cube_shadow_lights", report.cube_shadow_lights},
                               {"gl", report.gl_description},
                               {"coverage_seconds", report.coverage_seconds}, {"blend_seconds", report.blend_seconds},
-                              {"frame_seconds", report.frame_seconds}, {"viewer", {viewer.x(), viewer.y(), viewer.z()}}};
+                              {"frame_seconds", report.frame_seconds}, {"viewer", {viewer.x(), viewer.y(), viewer.z()}},
+                              {"source", FramesSource(project, scene, appearance)}};
     for (const ProjectorFrame& f : report.frames) {
       const std::string frame_path = (dir / ("frame_" + f.name + ".png")).string();
       if (project.render.frame_bits == 8) {

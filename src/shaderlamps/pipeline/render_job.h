@@ -8,7 +8,8 @@
 //                           render.dither is false)
 //   linear_<projector>.exr  the linear values s * v (emitted fraction of full white)
 //   weight_<projector>.exr  the blend weights used
-//   render.json             s, clipped pixels per projector, times
+//   render.json             s, clipped pixels per projector, times, and what the frames were
+//                           made from (pipeline/frames_source.h), which `simulate` checks
 #pragma once
 
 #include <optional>

@@ -9,10 +9,12 @@
 
 #include "shaderlamps/core/error.h"
 #include "shaderlamps/core/json.h"
+#include "shaderlamps/core/logging.h"
 #include "shaderlamps/core/progress.h"
 #include "shaderlamps/core/timer.h"
 #include "shaderlamps/image/color.h"
 #include "shaderlamps/image/image_io.h"
+#include "shaderlamps/pipeline/frames_source.h"
 #include "shaderlamps/pipeline/physical_scene.h"
 #include "shaderlamps/shading/appearance.h"
 
@@ -91,6 +93,15 @@ SimulateJobReport RunSimulateJob(const Project& project, const SimulateJobOption
   }
 
   const PhysicalScene scene = BuildPhysicalScene(project);
+  const ResolvedAppearance appearance = ResolveSceneAppearance(project, scene);
+  if (options.check_source) {
+    if (const std::optional<JsonReader> source = render_summary.OptionalChild("source")) {
+      CheckFramesSource(*source, FramesSource(project, scene, appearance), project);
+    } else {
+      LogWarning("{}: has no \"source\" (an earlier version's render): cannot check that the frames are this project's",
+                 render_json);
+    }
+  }
   std::vector<TrueProjector> projectors = MakeTrueProjectors(project);
   std::vector<Image16> frame_images;
   frame_images.reserve(projectors.size());
@@ -103,7 +114,6 @@ SimulateJobReport RunSimulateJob(const Project& project, const SimulateJobOption
     }
   }
   for (size_t p = 0; p < projectors.size(); ++p) projectors[p].frame = &frame_images[p];
-  const ResolvedAppearance appearance = ResolveSceneAppearance(project, scene);
 
   std::error_code ec;
   std::filesystem::create_directories(out, ec);

@@ -67,6 +67,13 @@ TEST(RunSimulateJob, ASpotLightsConeIsWhatTheViewerSees) {
   simulate.frames_dir = std::string(SL_TEST_OUTPUT_DIR) + "/simulate_job/vase_spot/frames";
   simulate.out_dir = std::string(SL_TEST_OUTPUT_DIR) + "/simulate_job/vase_spot/against_point";
   light.type = VirtualLight::Type::kPoint;
+  try {  // frames of another appearance than the project's: an error unless asked for
+    RunSimulateJob(project, simulate);
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind(simulate.frames_dir + "/render.json: at /source/appearance:", 0), 0u) << e.what();
+  }
+  simulate.check_source = false;
   const ViewMetrics against_point = RunSimulateJob(project, simulate).viewers[0].metrics;
   std::printf("the same frames, the point light's target: PSNR %.1f dB, dE mean %.2f\n", against_point.psnr_db,
               against_point.delta_e_mean);

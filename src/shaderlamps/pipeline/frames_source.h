@@ -1,0 +1,39 @@
+// What a render's frames were made from, recorded in render.json under "source" so that
+// `simulate` tells frames of its project from another project's, or from this project's
+// before an edit, instead of measuring them against a target they were not made for:
+//   projectors.<name>  resolution, intrinsics, proj_from_world and response as rendered
+//                      (ProjectorToJson's; after calibration from fiducials where that was how)
+//   scene              digest of the meshes in the world frame (positions, normals, texture
+//                      coordinates, triangles, material groups) and their reflectance k_u
+//   appearance         digest of the project's appearance (materials, lights, ambient) and of
+//                      the texels of the textures it resolved to
+//   settings           digest of the project's render and blend settings
+// Digests are core/digest.h's FNV-1a 64 as 16 hex digits. Left out, since no frame depends on
+// them: the viewers (the shading view is render.json's "viewer"), the project's name and
+// reality block (what the twin varies) and the objects' true reflectance textures.
+#pragma once
+
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "shaderlamps/core/json.h"
+#include "shaderlamps/scene/project.h"
+#include "shaderlamps/shading/appearance.h"
+
+namespace shaderlamps {
+
+struct PhysicalScene;  // pipeline/physical_scene.h
+
+// The record for `project`'s frames: `scene` and `appearance` are what the render job built
+// and resolved for it (BuildPhysicalScene, ResolveSceneAppearance).
+nlohmann::json FramesSource(const Project& project, const PhysicalScene& scene, const ResolvedAppearance& appearance);
+
+// Compares the record read from render.json (`recorded`: its "source" object) with the one
+// `project` gives now (`expected`, FramesSource's) and throws an InputError naming the file,
+// the JSON path of the first entry that differs and what to do ("render the frames again
+// from <project file>"): a projector missing from either, another calibration or response, a
+// digest that differs.
+void CheckFramesSource(const JsonReader& recorded, const nlohmann::json& expected, const Project& project);
+
+}  // namespace shaderlamps
