@@ -99,6 +99,15 @@ double Positive(const JsonReader& reader, const std::string& key, double fallbac
   return value;
 }
 
+// A number > 0 within kMaxScale's range.
+double Scale(const JsonReader& reader, const std::string& key, double fallback) {
+  const double value = Positive(reader, key, fallback);
+  if (!(value >= 1.0 / kMaxScale && value <= kMaxScale)) {
+    reader.Child(key).Fail(fmt::format("expected a number in [{:g}, {:g}], found {:g}", 1.0 / kMaxScale, kMaxScale, value));
+  }
+  return value;
+}
+
 // A response's gamma: in (0, 10], which holds every display and projector curve (1.8 to 2.6
 // typically) and leaves out a misplaced decimal point (22 for 2.2).
 constexpr double kMaxGamma = 10.0;
@@ -149,7 +158,7 @@ PhysicalObject ReadObject(const JsonReader& reader, const std::string& base_dir)
     object.mesh_file = reader.GetString("mesh");
     ExpectFile(reader, "mesh", base_dir);
   }
-  object.import.unit_scale = Positive(reader, "unit_scale", 1.0);
+  object.import.unit_scale = Scale(reader, "unit_scale", 1.0);
   const std::optional<UpAxis> up_axis = UpAxisFromName(reader.GetString("up_axis", "auto"));
   if (!up_axis) reader.Child("up_axis").Fail("expected \"auto\", \"z\" or \"y\"");
   object.import.up_axis = *up_axis;
@@ -183,6 +192,17 @@ PhysicalObject ReadObject(const JsonReader& reader, const std::string& base_dir)
 Vec3d NonNegativeColor(const JsonReader& reader, const std::string& key, const Vec3d& fallback) {
   const Vec3d v = ReadVec3(reader, key, fallback);
   if (v.minCoeff() < 0) reader.Child(key).Fail("expected non-negative values");
+  if (v.maxCoeff() > kMaxScale) reader.Child(key).Fail(fmt::format("expected values of at most {:g}", kMaxScale));
+  return v;
+}
+
+// Per-channel gains: each > 0 within kMaxScale's range.
+Vec3d Gains(const JsonReader& reader, const std::string& key, const Vec3d& fallback) {
+  const Vec3d v = ReadVec3(reader, key, fallback);
+  if (!(v.minCoeff() > 0)) reader.Child(key).Fail("expected gains > 0");
+  if (!(v.minCoeff() >= 1.0 / kMaxScale && v.maxCoeff() <= kMaxScale)) {
+    reader.Child(key).Fail(fmt::format("expected gains in [{:g}, {:g}]", 1.0 / kMaxScale, kMaxScale));
+  }
   return v;
 }
 
@@ -202,7 +222,7 @@ Material ReadMaterial(const JsonReader& reader, const std::string& base_dir) {
     ExpectFile(reader, "texture", base_dir);
   }
   material.specular = NonNegativeColor(reader, "specular", material.specular);
-  material.shininess = Positive(reader, "shininess", material.shininess);
+  material.shininess = Scale(reader, "shininess", material.shininess);
   reader.Finish();
   return material;
 }
@@ -258,13 +278,12 @@ ProjectorResponse ReadResponse(const JsonReader& reader) {
       response.lut.push_back({row[0], row[1], row[2]});
     }
   }
-  response.gain = ReadVec3(reader, "gain", response.gain);
-  if (!(response.gain.minCoeff() > 0)) reader.Child("gain").Fail("expected gains > 0");
+  response.gain = Gains(reader, "gain", response.gain);
   response.black_level = reader.GetDouble("black_level", 0.0);
   if (!(response.black_level >= 0 && response.black_level < 1)) {
     reader.Child("black_level").Fail("expected a black level in [0, 1)");
   }
-  response.max_intensity = Positive(reader, "max_intensity", response.max_intensity);
+  response.max_intensity = Scale(reader, "max_intensity", response.max_intensity);
   reader.Finish();
   return response;
 }
@@ -344,6 +363,9 @@ PinholeCamera IntrinsicsFromJson(const JsonReader& reader, int width, int height
       reader.Child(key).Fail(fmt::format("expected a focal length of at least {:.4g} px (a field of view under 170 "
                                          "degrees across {} px), found {}",
                                          0.5 * pixels / tan_half_fov, pixels, focal));
+    }
+    if (focal > kMaxScale) {
+      reader.Child(key).Fail(fmt::format("expected a focal length of at most {:g} px, found {:g}", kMaxScale, focal));
     }
   }
   for (const auto& [key, centre, pixels] : {std::tuple("cx", camera.cx, width), std::tuple("cy", camera.cy, height)}) {
@@ -527,7 +549,7 @@ Project ProjectFromJson(const nlohmann::json& json, const std::string& file, con
     if (std::find(names.begin(), names.end(), b.method) == names.end()) {
       blend->Child("method").Fail(fmt::format("expected one of: {}", fmt::join(names, ", ")));
     }
-    b.discontinuity_ratio = Positive(*blend, "discontinuity_ratio", b.discontinuity_ratio);
+    b.discontinuity_ratio = Scale(*blend, "discontinuity_ratio", b.discontinuity_ratio);
     blend->Finish();
   }
   if (auto reality = root.OptionalChild("reality")) {
@@ -536,7 +558,7 @@ Project ProjectFromJson(const nlohmann::json& json, const std::string& file, con
     r.bounces = IntInRange(*reality, "bounces", 0, 0, 8, "0..8 bounces");
     r.samples = IntInRange(*reality, "samples", 16, 1, 4096, "1..4096 samples");
     r.ambient = NonNegativeColor(*reality, "ambient", Vec3d::Zero());
-    r.exposure = Positive(*reality, "exposure", 1.0);
+    r.exposure = Scale(*reality, "exposure", 1.0);
     r.supersampling = IntInRange(*reality, "supersampling", 1, 1, 8, "1..8");
     if (auto projectors = reality->OptionalChild("projectors")) {
       projectors->ExpectArray();
@@ -553,16 +575,13 @@ Project ProjectFromJson(const nlohmann::json& json, const std::string& file, con
         if (auto intrinsics = pr.OptionalChild("intrinsics")) t.intrinsics = IntrinsicsFromJson(*intrinsics, estimated->width, estimated->height);
         t.position_offset = ReadPosition(pr, "position_offset", Vec3d::Zero());
         t.rotation_offset_deg = ReadVec3(pr, "rotation_offset_deg", Vec3d::Zero());
-        if (pr.Has("gain")) {
-          t.gain = ReadVec3(pr, "gain");
-          if (!(t.gain->minCoeff() > 0)) pr.Child("gain").Fail("expected gains > 0");
-        }
+        if (pr.Has("gain")) t.gain = Gains(pr, "gain", Vec3d::Ones());
         if (pr.Has("gamma")) t.gamma = Gamma(pr, 2.2);
         if (pr.Has("black_level")) {
           t.black_level = pr.GetDouble("black_level");
           if (!(*t.black_level >= 0 && *t.black_level < 1)) pr.Child("black_level").Fail("expected a black level in [0, 1)");
         }
-        if (pr.Has("max_intensity")) t.max_intensity = Positive(pr, "max_intensity", 1.0);
+        if (pr.Has("max_intensity")) t.max_intensity = Scale(pr, "max_intensity", 1.0);
         t.vignetting = pr.GetDouble("vignetting", 0.0);
         if (t.vignetting < 0) pr.Child("vignetting").Fail("expected vignetting >= 0");
         pr.Finish();

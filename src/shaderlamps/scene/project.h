@@ -189,6 +189,15 @@ struct Project {
 constexpr double kMaxWorldDistance = 1e6;
 bool IsWorldPosition(const Vec3d& v);
 
+// The scales a project gives lie within [1 / kMaxScale, kMaxScale]: radiometric values (light
+// intensities, colours, ambient radiance, a projector's max_intensity and gains; colours and
+// intensities may also be 0), shininess, exposure, focal lengths in pixels, unit scales and the
+// discontinuity ratio. Wide enough for any unit, and narrow enough that the shaders' float
+// products and quotients of them stay finite and normal (a max_intensity of 1e40 gave black
+// frames; a shininess of 1e39 is infinite as a float). render.brightness is not bounded: the
+// automatic s spans what these scales multiply to.
+constexpr double kMaxScale = 1e6;
+
 Project ReadProject(const std::string& path);
 // `file` and `base_dir` are used for messages and relative paths.
 Project ProjectFromJson(const nlohmann::json& json, const std::string& file,

@@ -242,6 +242,53 @@ TEST(ProjectFromJson, ImpossibleValuesNameThePath) {
             "\"look_at\"), or a \"fiducials\" file to calibrate from");
 }
 
+// Scales beyond what the shaders' floats hold are errors naming the path (a max_intensity of
+// 1e40 gave black frames with exit code 0); kMaxScale and its inverse themselves are accepted.
+TEST(ProjectFromJson, ScalesBeyondWhatFloatsHoldNameThePath) {
+  const std::string vase = R"({"schema_version": 1, "objects": [{"builtin": "vase")";
+  const auto with_appearance = [&](const std::string& appearance) {
+    return vase + R"(}], "appearance": )" + appearance + "}";
+  };
+  std::string p = kProjector;
+  const auto with_response = [&](const std::string& response) {
+    return WithProjector(std::string(p).replace(p.rfind('}'), 1, R"(, "response": )" + response + "}"));
+  };
+  const std::string named = std::string(p).replace(p.rfind('}'), 1, R"(, "name": "a"})");
+  const auto with_true = [&](const std::string& settings) {
+    return vase + R"(}], "projectors": [)" + named + R"(], "reality": {"projectors": [{"name": "a", )" + settings + "}]}}";
+  };
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {with_response(R"({"max_intensity": 1e40})"),
+       "p.json: at /projectors/0/response/max_intensity: expected a number in [1e-06, 1e+06], found 1e+40"},
+      {with_response(R"({"max_intensity": 1e-40})"),
+       "p.json: at /projectors/0/response/max_intensity: expected a number in [1e-06, 1e+06], found 1e-40"},
+      {with_response(R"({"gain": [1, 1, 1e-9]})"), "p.json: at /projectors/0/response/gain: expected gains in [1e-06, 1e+06]"},
+      {with_response(R"({"gain": [1, 0, 1]})"), "p.json: at /projectors/0/response/gain: expected gains > 0"},
+      {with_true(R"("max_intensity": 2e6)"),
+       "p.json: at /reality/projectors/0/max_intensity: expected a number in [1e-06, 1e+06], found 2e+06"},
+      {with_true(R"("gain": [1e7, 1, 1])"), "p.json: at /reality/projectors/0/gain: expected gains in [1e-06, 1e+06]"},
+      {WithProjector(std::string(p).replace(p.find("\"fx\": 1000"), 10, "\"fx\": 1e7")),
+       "p.json: at /projectors/0/intrinsics/fx: expected a focal length of at most 1e+06 px, found 1e+07"},
+      {with_appearance(R"({"lights": [{"type": "point", "position": [0, 0, 1], "intensity": [1e39, 1, 1]}]})"),
+       "p.json: at /appearance/lights/0/intensity: expected values of at most 1e+06"},
+      {with_appearance(R"({"ambient": [0, 2e6, 0]})"), "p.json: at /appearance/ambient: expected values of at most 1e+06"},
+      {with_appearance(R"({"materials": [{"group": "glaze", "shininess": 1e39}]})"),
+       "p.json: at /appearance/materials/0/shininess: expected a number in [1e-06, 1e+06], found 1e+39"},
+      {with_appearance(R"({"materials": [{"group": "glaze", "color": [1e7, 0, 0]}]})"),
+       "p.json: at /appearance/materials/0/color: expected values of at most 1e+06"},
+      {vase + R"(, "unit_scale": 1e-9}]})", "p.json: at /objects/0/unit_scale: expected a number in [1e-06, 1e+06], found 1e-09"},
+      {vase + R"(}], "reality": {"exposure": 1e9}})", "p.json: at /reality/exposure: expected a number in [1e-06, 1e+06], found 1e+09"},
+      {vase + R"(}], "blend": {"discontinuity_ratio": 1e-7}})",
+       "p.json: at /blend/discontinuity_ratio: expected a number in [1e-06, 1e+06], found 1e-07"},
+      // At the limits.
+      {with_response(R"({"max_intensity": 1e6, "gain": [1e-6, 1, 1e6]})"), "no error"},
+      {with_response(R"({"max_intensity": 1e-6})"), "no error"},
+      {with_appearance(R"({"lights": [{"type": "point", "position": [0, 0, 1], "intensity": [1e6, 0, 1e-30]}], "ambient": [1e6, 0, 0]})"),
+       "no error"},
+  };
+  for (const auto& [json, expected] : cases) EXPECT_EQ(ErrorFor(json), expected) << json;
+}
+
 TEST(ReadProject, BrokenFilesGiveOneClearLine) {
   const std::string dir = std::string(SL_SOURCE_DIR) + "/tests/data/broken/";
   for (const char* name : {"empty.json", "truncated.json", "nan.json", "wrong_type.json", "number_overflow.json"}) {
