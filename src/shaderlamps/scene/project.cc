@@ -301,10 +301,42 @@ nlohmann::json ResponseToJson(const ProjectorResponse& response) {
   return j;
 }
 
+// reader["name"] (empty when not given) as a name the jobs can put in a file name
+// (frame_<projector>.png, perceived_<viewer>.png, the evaluation's <project>/ folder): no path
+// separator, none of the other characters a file name on Windows cannot hold (: * ? " < > |),
+// no control character, not "." or "..". Letters beyond ASCII (UTF-8) are kept.
+std::string FileNameSafeName(const JsonReader& reader) {
+  const std::string name = reader.GetString("name", "");
+  if (!reader.Has("name")) return name;
+  const bool dots = name == "." || name == "..";
+  const auto unsafe = [](char c) {
+    const unsigned char u = static_cast<unsigned char>(c);
+    return u < 0x20 || u == 0x7f || std::string_view("/\\:*?\"<>|").find(c) != std::string_view::npos;
+  };
+  if (name.empty() || dots || std::any_of(name.begin(), name.end(), unsafe)) {
+    reader.Child("name").Fail(fmt::format("expected a name that can be part of a file name (not empty, \".\" or \"..\"; "
+                                          "no / \\ : * ? \" < > | or control characters), found {}",
+                                          nlohmann::json(name).dump()));
+  }
+  return name;
+}
+
+// Fails at list[i]/name when an earlier entry of `list` has the same name: the jobs write one
+// file per name, so the later would overwrite the earlier.
+template <typename T>
+void CheckNameIsNew(const JsonReader& list, size_t i, const std::vector<T>& earlier, const std::string& name) {
+  for (size_t j = 0; j < earlier.size(); ++j) {
+    if (earlier[j].name != name) continue;
+    const JsonReader entry = list.At(i);
+    (entry.Has("name") ? entry.Child("name") : entry)
+        .Fail(fmt::format("'{}' is named already at {}", name, JsonPathJoin(list.path(), std::to_string(j))));
+  }
+}
+
 Viewer ReadViewer(const JsonReader& reader) {
   reader.ExpectObject();
   Viewer viewer;
-  viewer.name = reader.GetString("name", "");
+  viewer.name = FileNameSafeName(reader);
   viewer.position = ReadPosition(reader, "position");
   viewer.target = ReadPosition(reader, "target", viewer.target);
   viewer.up = ReadVec3(reader, "up", viewer.up);
@@ -392,7 +424,7 @@ PinholeCamera IntrinsicsFromJson(const JsonReader& reader, int width, int height
 Projector ProjectorFromJson(const JsonReader& reader, const std::string& base_dir) {
   reader.ExpectObject();
   Projector projector;
-  projector.name = reader.GetString("name", "");
+  projector.name = FileNameSafeName(reader);
   ReadResolution(reader, &projector.width, &projector.height);
   if (auto intrinsics = reader.OptionalChild("intrinsics")) {
     projector.intrinsics = IntrinsicsFromJson(*intrinsics, projector.width, projector.height);
@@ -459,7 +491,7 @@ Project ProjectFromJson(const nlohmann::json& json, const std::string& file, con
   project.base_dir = base_dir;
   project.schema_version = IntInRange(root, "schema_version", std::nullopt, kProjectSchemaVersion, kProjectSchemaVersion,
                                       fmt::format("schema_version {}", kProjectSchemaVersion));
-  project.name = root.GetString("name", std::filesystem::path(file).stem().string());
+  project.name = root.Has("name") ? FileNameSafeName(root) : std::filesystem::path(file).stem().string();
   const JsonReader objects = root.Child("objects");
   objects.ExpectArray();
   if (objects.size() == 0) objects.Fail("expected at least one physical object");
@@ -497,6 +529,7 @@ Project ProjectFromJson(const nlohmann::json& json, const std::string& file, con
     for (size_t i = 0; i < projectors->size(); ++i) {
       Projector projector = ProjectorFromJson(projectors->At(i), base_dir);
       if (projector.name.empty()) projector.name = fmt::format("projector{}", i);
+      CheckNameIsNew(*projectors, i, project.projectors, projector.name);
       project.projectors.push_back(std::move(projector));
     }
   }
@@ -505,6 +538,7 @@ Project ProjectFromJson(const nlohmann::json& json, const std::string& file, con
     for (size_t i = 0; i < viewers->size(); ++i) {
       Viewer viewer = ReadViewer(viewers->At(i));
       if (viewer.name.empty()) viewer.name = fmt::format("viewer{}", i);
+      CheckNameIsNew(*viewers, i, project.viewers, viewer.name);
       project.viewers.push_back(viewer);
     }
   }
@@ -572,6 +606,7 @@ Project ProjectFromJson(const nlohmann::json& json, const std::string& file, con
           if (p.name == t.name) estimated = &p;
         }
         if (estimated == nullptr) pr.Child("name").Fail(fmt::format("no projector named '{}' in /projectors", t.name));
+        CheckNameIsNew(*projectors, i, r.projectors, t.name);
         if (auto intrinsics = pr.OptionalChild("intrinsics")) t.intrinsics = IntrinsicsFromJson(*intrinsics, estimated->width, estimated->height);
         t.position_offset = ReadPosition(pr, "position_offset", Vec3d::Zero());
         t.rotation_offset_deg = ReadVec3(pr, "rotation_offset_deg", Vec3d::Zero());

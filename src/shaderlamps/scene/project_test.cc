@@ -289,6 +289,44 @@ TEST(ProjectFromJson, ScalesBeyondWhatFloatsHoldNameThePath) {
   for (const auto& [json, expected] : cases) EXPECT_EQ(ErrorFor(json), expected) << json;
 }
 
+// Projector, viewer and project names become parts of file names (frame_<projector>.png,
+// perceived_<viewer>.png, the evaluation's <project>/ folder): one that would leave the output
+// folder or that no file name can hold is an error naming it, and so is a second projector,
+// viewer or true projector of the same name, whose files would overwrite the first's.
+TEST(ProjectFromJson, NamesThatFileNamesCannotHoldOrThatRepeatNameThePath) {
+  std::string p = kProjector;
+  const auto named = [&](const std::string& name) {
+    return std::string(p).replace(p.rfind('}'), 1, R"(, "name": )" + name + "}");
+  };
+  const std::string vase = R"({"schema_version": 1, "objects": [{"builtin": "vase"}])";
+  const std::string viewer = R"({"position": [0, -2, 1], "target": [0, 0, 0])";
+  const auto viewer_named = [&](const std::string& name) { return viewer + R"(, "name": )" + name + "}"; };
+  const std::string expected_name =
+      "expected a name that can be part of a file name (not empty, \".\" or \"..\"; no / \\ : * ? \" < > | or control "
+      "characters), found ";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {WithProjector(named(R"("../../etc/left")")), "p.json: at /projectors/0/name: " + expected_name + R"("../../etc/left")"},
+      {WithProjector(named(R"("a\\b")")), "p.json: at /projectors/0/name: " + expected_name + R"("a\\b")"},
+      {WithProjector(named(R"("..")")), "p.json: at /projectors/0/name: " + expected_name + R"("..")"},
+      {WithProjector(named(R"("")")), "p.json: at /projectors/0/name: " + expected_name + R"("")"},
+      {WithProjector(named(R"("tab\there")")), "p.json: at /projectors/0/name: " + expected_name + R"("tab\there")"},
+      {vase + R"(, "viewers": [)" + viewer_named(R"("a:b")") + "]}", "p.json: at /viewers/0/name: " + expected_name + R"("a:b")"},
+      {R"({"schema_version": 1, "name": "x/y", "objects": [{"builtin": "vase"}]})",
+       "p.json: at /name: " + expected_name + R"("x/y")"},
+      {WithProjector(named(R"("left")") + ", " + named(R"("left")")), "p.json: at /projectors/1/name: 'left' is named already at /projectors/0"},
+      {WithProjector(kProjector + std::string(", ") + named(R"("projector0")")),
+       "p.json: at /projectors/1/name: 'projector0' is named already at /projectors/0"},
+      {vase + R"(, "viewers": [)" + viewer + "}, " + viewer_named(R"("viewer0")") + "]}",
+       "p.json: at /viewers/1/name: 'viewer0' is named already at /viewers/0"},
+      {vase + R"(, "projectors": [)" + named(R"("a")") + R"(], "reality": {"projectors": [{"name": "a"}, {"name": "a", "gamma": 2}]}})",
+       "p.json: at /reality/projectors/1/name: 'a' is named already at /reality/projectors/0"},
+      // Names beyond ASCII, spaces and dots inside are file names.
+      {WithProjector(named(R"("Projektor Süd.1")")), "no error"},
+      {vase + R"(, "viewers": [)" + viewer_named(R"x("Besucher (links)")x") + "]}", "no error"},
+  };
+  for (const auto& [json, expected] : cases) EXPECT_EQ(ErrorFor(json), expected) << json;
+}
+
 TEST(ReadProject, BrokenFilesGiveOneClearLine) {
   const std::string dir = std::string(SL_SOURCE_DIR) + "/tests/data/broken/";
   for (const char* name : {"empty.json", "truncated.json", "nan.json", "wrong_type.json", "number_overflow.json"}) {
