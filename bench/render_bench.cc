@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "shaderlamps/geometry/builtin_objects.h"
+#include "shaderlamps/pipeline/frames_source.h"
 #include "shaderlamps/pipeline/physical_scene.h"
 #include "shaderlamps/pipeline/render_job.h"
 #include "shaderlamps/render/gl_context.h"
@@ -421,6 +422,21 @@ void BM_PalaceFramePassWithoutEncoding(benchmark::State& state) {
   state.counters["fps"] = benchmark::Counter(1, benchmark::Counter::kIsIterationInvariantRate);
 }
 BENCHMARK(BM_PalaceFramePassWithoutEncoding)->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseRealTime()->ComputeStatistics("min", Min);
+
+// What render.json records of the frames' source (pipeline/frames_source.h), computed by
+// `render` once and by `simulate` once: the palace project (3 projectors at 1024x768, 21k
+// triangles, 256² built-in textures), and the same with one material's texture 4096 x 4096
+// (its 50M floats of texels hashed too).
+void BM_PalaceFramesSource(benchmark::State& state) {
+  const Project project = ReadProject(SL_SOURCE_DIR "/examples/palace_3proj.json");
+  const PhysicalScene scene = BuildPhysicalScene(project);
+  ResolvedAppearance appearance = ResolveSceneAppearance(project, scene);
+  if (state.range(0) > 0) {
+    appearance.materials.at(0).at(0).texture = std::make_shared<ImageF>(state.range(0), state.range(0), 3, 0.5f);
+  }
+  for (auto _ : state) benchmark::DoNotOptimize(FramesSource(project, scene, appearance));
+}
+BENCHMARK(BM_PalaceFramesSource)->ArgName("texture")->Arg(0)->Arg(4096)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 }  // namespace shaderlamps

@@ -13,6 +13,8 @@ find_package(OpenEXR 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)
+# XXH3, the digests of what frames were made from (core/digest.h).
+pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
 # Windows with an OpenGL context (render/gl_window.h), the live show's output.
 pkg_check_modules(GLFW REQUIRED IMPORTED_TARGET glfw3)
 # gl_window.cc asks GLFW for its X11 display and window (glfw3native.h), whose header includes

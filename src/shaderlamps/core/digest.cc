@@ -1,22 +1,37 @@
 #include "shaderlamps/core/digest.h"
 
+#include <xxhash.h>
+
 #include <fmt/format.h>
+
+#include "shaderlamps/core/check.h"
 
 namespace shaderlamps {
 
-void Fnv1a64::AddBytes(const void* data, size_t size) {
-  constexpr uint64_t kPrime = 0x100000001b3ull;
-  const unsigned char* bytes = static_cast<const unsigned char*>(data);
-  uint64_t h = state_;
-  for (size_t i = 0; i < size; ++i) h = (h ^ bytes[i]) * kPrime;
-  state_ = h;
+struct Digest64::State {
+  XXH3_state_t* xxh = XXH3_createState();
+  ~State() { XXH3_freeState(xxh); }
+};
+
+Digest64::Digest64() : state_(std::make_unique<State>()) {
+  SL_CHECK(state_->xxh != nullptr);
+  SL_CHECK(XXH3_64bits_reset(state_->xxh) == XXH_OK);
 }
 
-void Fnv1a64::AddString(std::string_view s) {
+Digest64::~Digest64() = default;
+
+void Digest64::AddBytes(const void* data, size_t size) {
+  if (size == 0) return;
+  SL_CHECK(XXH3_64bits_update(state_->xxh, data, size) == XXH_OK);
+}
+
+void Digest64::AddString(std::string_view s) {
   Add(static_cast<uint64_t>(s.size()));
   AddBytes(s.data(), s.size());
 }
 
-std::string Fnv1a64::Hex() const { return fmt::format("{:016x}", state_); }
+uint64_t Digest64::value() const { return XXH3_64bits_digest(state_->xxh); }
+
+std::string Digest64::Hex() const { return fmt::format("{:016x}", value()); }
 
 }  // namespace shaderlamps

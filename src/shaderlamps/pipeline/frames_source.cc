@@ -12,7 +12,7 @@ namespace shaderlamps {
 namespace {
 
 std::string SceneDigest(const PhysicalScene& scene) {
-  Fnv1a64 digest;
+  Digest64 digest;
   digest.AddVector(scene.reflectance);
   digest.Add(static_cast<uint64_t>(scene.meshes.size()));
   for (const TriangleMesh& mesh : scene.meshes) {
@@ -28,7 +28,7 @@ std::string SceneDigest(const PhysicalScene& scene) {
 }
 
 std::string AppearanceDigest(const Project& project, const ResolvedAppearance& appearance) {
-  Fnv1a64 digest;
+  Digest64 digest;
   digest.AddString(ProjectToJson(project).at("appearance").dump());
   for (const std::vector<ResolvedMaterial>& materials : appearance.materials) {
     for (const ResolvedMaterial& material : materials) {
@@ -44,7 +44,7 @@ std::string AppearanceDigest(const Project& project, const ResolvedAppearance& a
 
 std::string SettingsDigest(const Project& project) {
   const nlohmann::json json = ProjectToJson(project);
-  Fnv1a64 digest;
+  Digest64 digest;
   digest.AddString(json.at("render").dump());
   digest.AddString(json.at("blend").dump());
   return digest.Hex();

@@ -8,7 +8,7 @@
 //   appearance         digest of the project's appearance (materials, lights, ambient) and of
 //                      the texels of the textures it resolved to
 //   settings           digest of the project's render and blend settings
-// Digests are core/digest.h's FNV-1a 64 as 16 hex digits. Left out, since no frame depends on
+// Digests are core/digest.h's XXH3-64 as 16 hex digits. Left out, since no frame depends on
 // them: the viewers (the shading view is render.json's "viewer"), the project's name and
 // reality block (what the twin varies) and the objects' true reflectance textures.
 #pragma once
