@@ -2,7 +2,7 @@
 // `simulate` tells frames of its project from another project's, or from this project's
 // before an edit, instead of measuring them against a target they were not made for:
 //   projectors.<name>  resolution, intrinsics, proj_from_world and response as rendered
-//                      (ProjectorToJson's; after calibration from fiducials where that was how)
+//                      (ProjectorToJson's)
 //   scene              digest of the meshes in the world frame (positions, normals, texture
 //                      coordinates, triangles, material groups) and their reflectance k_u
 //   appearance         digest of the project's appearance (materials, lights, ambient) and of
