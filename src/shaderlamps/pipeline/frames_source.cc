@@ -42,14 +42,6 @@ std::string AppearanceDigest(const Project& project, const ResolvedAppearance& a
   return digest.Hex();
 }
 
-std::string SettingsDigest(const Project& project) {
-  const nlohmann::json json = ProjectToJson(project);
-  Digest64 digest;
-  digest.AddString(json.at("render").dump());
-  digest.AddString(json.at("blend").dump());
-  return digest.Hex();
-}
-
 // A projector's record, in the order it is checked, and how the message says it differs.
 constexpr std::pair<const char*, const char*> kProjectorParts[] = {{"resolution", "at another resolution"},
                                                                    {"intrinsics", "with other intrinsics"},
@@ -59,8 +51,7 @@ constexpr std::pair<const char*, const char*> kProjectorParts[] = {{"resolution"
 // What each digest of the record is, for the message when it differs.
 const char* PartName(const std::string& key) {
   if (key == "scene") return "meshes or reflectance";
-  if (key == "appearance") return "appearance (materials, textures, lights or ambient)";
-  return "render or blend settings";
+  return "appearance (materials, textures, lights or ambient)";
 }
 
 }  // namespace
@@ -77,10 +68,11 @@ nlohmann::json FramesSource(const Project& project, const PhysicalScene& scene, 
     for (const char* key : {"name", "fiducials", "report"}) json.erase(key);
     projectors[rendered.name] = json;
   }
+  const nlohmann::json json = ProjectToJson(project);
   return {{"projectors", projectors},
           {"scene", SceneDigest(scene)},
           {"appearance", AppearanceDigest(project, appearance)},
-          {"settings", SettingsDigest(project)}};
+          {"settings", {{"render", json.at("render")}, {"blend", json.at("blend")}}}};
 }
 
 void CheckFramesSource(const JsonReader& recorded, const nlohmann::json& expected, const Project& project) {
@@ -109,7 +101,7 @@ void CheckFramesSource(const JsonReader& recorded, const nlohmann::json& expecte
                                               name, again));
     }
   }
-  for (const char* key : {"scene", "appearance", "settings"}) {
+  for (const char* key : {"scene", "appearance"}) {
     const std::string digest = recorded.GetString(key);
     if (digest != expected.at(key).get<std::string>()) {
       recorded.Child(key).Fail(fmt::format("the frames were rendered from other {} than the project has now (digest {}, "

@@ -33,7 +33,7 @@ std::string CheckMessage(const Project& rendered, const Project& now) {
 }
 
 // The record of a project read back from its text passes against the same project; it names
-// each projector's calibration as rendered and holds three 16-digit digests.
+// each projector's calibration as rendered, holds two 16-digit digests and the settings.
 TEST(FramesSource, TheSameProjectPasses) {
   const Project project = SmallExample("vase_2proj.json", 64);
   const nlohmann::json source = SourceOf(project);
@@ -45,10 +45,13 @@ TEST(FramesSource, TheSameProjectPasses) {
     EXPECT_EQ(recorded.at("resolution"), nlohmann::json({projector.width, projector.height}));
     EXPECT_EQ(recorded.at("intrinsics").at("fx").get<double>(), projector.intrinsics->fx);
   }
-  for (const char* key : {"scene", "appearance", "settings"}) EXPECT_EQ(source.at(key).get<std::string>().size(), 16u) << key;
+  for (const char* key : {"scene", "appearance"}) EXPECT_EQ(source.at(key).get<std::string>().size(), 16u) << key;
+  EXPECT_EQ(source.at("settings").at("blend").at("method"), "paper");
+  EXPECT_EQ(source.at("settings").at("render").at("frame_bits"), project.render.frame_bits);
 }
 
-// What the frames do not depend on may change: the viewers, the twin's reality, the name.
+// What the frames do not depend on may change: the viewers, the twin's reality, the name; and
+// so may the settings they were made with.
 TEST(FramesSource, ViewersRealityAndNameMayChange) {
   const Project rendered = SmallExample("vase_2proj.json", 64);
   Project now = rendered;
@@ -59,6 +62,11 @@ TEST(FramesSource, ViewersRealityAndNameMayChange) {
   moved.name = now.projectors.at(0).name;
   moved.position_offset = Vec3d(0.01, 0, 0);
   now.reality.projectors.push_back(moved);
+  // How the frames were made (recorded under "settings", not checked): `render --frame-bits 8`
+  // renders this project's frames at 8 bits.
+  now.render.frame_bits = 8;
+  now.render.theta_max_deg = 50;
+  now.blend.method = "edge";
   EXPECT_EQ(CheckMessage(rendered, now), "");
 }
 
@@ -97,9 +105,6 @@ TEST(FramesSource, EditsThatChangeTheFramesAreNamed) {
        "render.json: at /source/appearance: the frames were rendered from other appearance (materials, textures, lights "
        "or ambient) than the project has now"},
       {"a light", [](Project& p) { p.appearance.lights.at(0).intensity *= 2; }, "render.json: at /source/appearance:"},
-      {"the blend method", [](Project& p) { p.blend.method = "edge"; },
-       "render.json: at /source/settings: the frames were rendered from other render or blend settings"},
-      {"theta_max", [](Project& p) { p.render.theta_max_deg = 50; }, "render.json: at /source/settings:"},
   };
   for (const Case& c : cases) {
     Project now = rendered;
@@ -108,6 +113,30 @@ TEST(FramesSource, EditsThatChangeTheFramesAreNamed) {
     EXPECT_EQ(message.rfind(c.expected_prefix, 0), 0u) << c.what << ": " << message;
     EXPECT_TRUE(message.ends_with(again)) << c.what << ": " << message;
   }
+}
+
+// A record of the wrong shape (a render.json edited by hand) is one line naming the key.
+TEST(FramesSource, ARecordOfTheWrongShapeNamesTheKey) {
+  const Project project = SmallExample("vase_2proj.json", 64);
+  const nlohmann::json expected = SourceOf(project);
+  const auto message = [&](const nlohmann::json& recorded) -> std::string {
+    try {
+      CheckFramesSource(JsonReader(recorded, "render.json", "/source"), expected, project);
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  EXPECT_EQ(message(nlohmann::json::array()), "render.json: at /source: expected an object, found an array");
+  nlohmann::json broken = expected;
+  broken["projectors"] = 3;
+  EXPECT_EQ(message(broken), "render.json: at /source/projectors: expected an object, found a number");
+  broken = expected;
+  broken["scene"] = 7;
+  EXPECT_EQ(message(broken), "render.json: at /source/scene: expected a string, found a number");
+  broken = expected;
+  broken.erase("appearance");
+  EXPECT_EQ(message(broken), "render.json: at /source/appearance: missing required key");
 }
 
 // A texture's texels are part of the appearance: the same file name with one texel changed
