@@ -30,6 +30,13 @@ int RunCalibrate(const CalibrateCommandOptions& options) {
     throw InputError("--threshold", fmt::format("expected a finite number of pixels > 0, found {}", options.threshold_px));
   }
   if (options.intrinsics_file) CheckPathGiven("--intrinsics", *options.intrinsics_file);
+  // The name goes into the projector file, and from a project into file names.
+  const std::string name = options.name.empty() ? std::filesystem::path(options.output_file).stem().string() : options.name;
+  if (!IsUsableInFileNames(name)) {
+    throw InputError(options.name.empty() ? "--output" : "--name",
+                     fmt::format("the projector's name {} cannot be part of a file name ({}){}", nlohmann::json(name).dump(),
+                                 kFileNameRule, options.name.empty() ? ": pass --name" : ""));
+  }
 
   const std::vector<Correspondence> fiducials = ReadFiducialsCsv(options.points_file);
   CalibrationOptions calibration;
@@ -62,7 +69,7 @@ int RunCalibrate(const CalibrateCommandOptions& options) {
   }
 
   Projector projector;
-  projector.name = options.name.empty() ? std::filesystem::path(options.output_file).stem().string() : options.name;
+  projector.name = name;
   projector.width = width;
   projector.height = height;
   projector.intrinsics = *result.camera;

@@ -334,6 +334,16 @@ TEST(Calibrate, BadInputIsOneLine) {
   const Result nan = RunBinary("calibrate --points " + kBroken + "nan.csv -o y.json");
   EXPECT_EQ(nan.exit_code, 1);
   EXPECT_EQ(nan.err, "error: " + kBroken + "nan.csv:2: column 'z' is 'nan', expected a finite number\n");
+  // A projector name no file name can hold, given or taken from the output file's stem: said
+  // before the calibration, not as its failure.
+  const std::string rule = "(not empty, \".\" or \"..\"; no / \\ : * ? \" < > | or control characters)";
+  const Result name = RunBinary("calibrate --points x.csv --name 'a/b' -o y.json");
+  EXPECT_EQ(name.exit_code, 1);
+  EXPECT_EQ(name.err, "error: --name: the projector's name \"a/b\" cannot be part of a file name " + rule + "\n");
+  const Result stem = RunBinary("calibrate --points x.csv -o 'left:1.json'");
+  EXPECT_EQ(stem.exit_code, 1);
+  EXPECT_EQ(stem.err, "error: --output: the projector's name \"left:1\" cannot be part of a file name " + rule +
+                          ": pass --name\n");
 }
 
 TEST(Render, WritesFramesAndReportsBrightness) {

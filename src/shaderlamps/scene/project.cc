@@ -301,21 +301,11 @@ nlohmann::json ResponseToJson(const ProjectorResponse& response) {
   return j;
 }
 
-// reader["name"] (empty when not given) as a name the jobs can put in a file name
-// (frame_<projector>.png, perceived_<viewer>.png, the evaluation's <project>/ folder): no path
-// separator, none of the other characters a file name on Windows cannot hold (: * ? " < > |),
-// no control character, not "." or "..". Letters beyond ASCII (UTF-8) are kept.
+// reader["name"] (empty when not given), checked with IsUsableInFileNames when given.
 std::string FileNameSafeName(const JsonReader& reader) {
   const std::string name = reader.GetString("name", "");
-  if (!reader.Has("name")) return name;
-  const bool dots = name == "." || name == "..";
-  const auto unsafe = [](char c) {
-    const unsigned char u = static_cast<unsigned char>(c);
-    return u < 0x20 || u == 0x7f || std::string_view("/\\:*?\"<>|").find(c) != std::string_view::npos;
-  };
-  if (name.empty() || dots || std::any_of(name.begin(), name.end(), unsafe)) {
-    reader.Child("name").Fail(fmt::format("expected a name that can be part of a file name (not empty, \".\" or \"..\"; "
-                                          "no / \\ : * ? \" < > | or control characters), found {}",
+  if (reader.Has("name") && !IsUsableInFileNames(name)) {
+    reader.Child("name").Fail(fmt::format("expected a name that can be part of a file name ({}), found {}", kFileNameRule,
                                           nlohmann::json(name).dump()));
   }
   return name;
@@ -370,6 +360,14 @@ void Projector::Resize(int new_width) {
   width = new_width;
   height = std::max(1, static_cast<int>(std::lround(height * s)));
   if (intrinsics) intrinsics = intrinsics->Scaled(s, width, height);
+}
+
+bool IsUsableInFileNames(const std::string& name) {
+  const auto unsafe = [](char c) {
+    const unsigned char u = static_cast<unsigned char>(c);
+    return u < 0x20 || u == 0x7f || std::string_view("/\\:*?\"<>|").find(c) != std::string_view::npos;
+  };
+  return !name.empty() && name != "." && name != ".." && std::none_of(name.begin(), name.end(), unsafe);
 }
 
 std::string Project::Resolve(const std::string& path) const { return ResolveAgainst(base_dir, path); }

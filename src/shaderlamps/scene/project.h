@@ -189,6 +189,15 @@ struct Project {
 constexpr double kMaxWorldDistance = 1e6;
 bool IsWorldPosition(const Vec3d& v);
 
+// Whether `name` can be part of a file name, as projector, viewer and project names become
+// (frame_<projector>.png, perceived_<viewer>.png, the evaluation's <project>/ folder): not
+// empty, "." or "..", and none of kFileNameCharacters' characters (the path separators, the
+// others a file name on Windows cannot hold) nor a control character. Letters beyond ASCII
+// (UTF-8) are kept. The project reader checks every name given.
+bool IsUsableInFileNames(const std::string& name);
+inline constexpr const char* kFileNameRule =
+    "not empty, \".\" or \"..\"; no / \\ : * ? \" < > | or control characters";
+
 // The scales a project gives lie within [1 / kMaxScale, kMaxScale]: radiometric values (light
 // intensities, colours, ambient radiance, a projector's max_intensity and gains; colours and
 // intensities may also be 0), shininess, exposure, focal lengths in pixels, unit scales and the
