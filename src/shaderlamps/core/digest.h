@@ -1,11 +1,10 @@
 // Digest64: the 64-bit XXH3 hash (xxHash, libxxhash) of bytes fed in pieces, as 16 hex
 // digits. It tells inputs apart (render.json's record of what frames were made from, which
-// hashes every texel of the project's textures: under 30 ms for a 4096 x 4096 RGB float texture on
-// Machine D, where byte-wise FNV-1a took 325 ms; docs/performance.md); it is not a
-// cryptographic hash. Values go in as their
-// bytes in memory (little-endian on every machine the project builds for), so the same values
-// in the same order give the same digest; feeding in pieces gives what one call on the
-// concatenation gives.
+// hashes every texel of the project's textures: under 30 ms for a 4096 x 4096 RGB float
+// texture on Machine D, where byte-wise FNV-1a took 325 ms; docs/performance.md); it is not a
+// cryptographic hash. Values go in as their bytes in memory (little-endian on every machine
+// the project builds for), so the same values in the same order give the same digest;
+// feeding in pieces gives what one call on the concatenation gives.
 #pragma once
 
 #include <cstddef>
