@@ -6,9 +6,10 @@
 // from the same viewer at the global brightness s of frames_dir/render.json. Writes, per
 // viewer, perceived_<viewer>.exr/.png, target_<viewer>.exr/.png, delta_e_<viewer>.png and
 // ratio_<viewer>.png, and metrics.json (the first viewer's figures at the top level,
-// every viewer's under "viewers"). Frames that render.json says were made from another project,
-// or from this one before an edit, are an InputError unless options.check_source is off; a
-// render.json without that record (an earlier version's) gives a warning.
+// every viewer's under "viewers"). Frames that render.json says were made for another
+// project, or for this one before an edit of its projectors, objects or appearance, are an
+// InputError unless options.check_source is off; a render.json without that record (an
+// earlier version's) gives a warning.
 #pragma once
 
 #include <string>
@@ -25,8 +26,8 @@ struct SimulateJobOptions {
   std::string out_dir = "out/sim";
   int num_threads = 0;
   // Checks frames_dir/render.json's "source" against the project (pipeline/frames_source.h):
-  // frames made from another project, or from this one before an edit that changes them, are
-  // an InputError. Off: such frames are measured against this project's target, as when
+  // frames made for another project, or for this one before an edit of its projectors,
+  // objects or appearance, are an InputError. Off: such frames are measured against this project's target, as when
   // frames made for one appearance are compared with another's target.
   bool check_source = true;
 };

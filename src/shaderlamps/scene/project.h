@@ -191,9 +191,9 @@ bool IsWorldPosition(const Vec3d& v);
 
 // Whether `name` can be part of a file name, as projector, viewer and project names become
 // (frame_<projector>.png, perceived_<viewer>.png, the evaluation's <project>/ folder): not
-// empty, "." or "..", and none of kFileNameCharacters' characters (the path separators, the
-// others a file name on Windows cannot hold) nor a control character. Letters beyond ASCII
-// (UTF-8) are kept. The project reader checks every name given.
+// empty, "." or "..", and no / \ : * ? " < > | (the path separators and the others a file
+// name on Windows cannot hold) nor a control character. Letters beyond ASCII (UTF-8) are kept.
+// The project reader checks every name given; kFileNameRule is the rule as errors say it.
 bool IsUsableInFileNames(const std::string& name);
 inline constexpr const char* kFileNameRule =
     "not empty, \".\" or \"..\"; no / \\ : * ? \" < > | or control characters";
