@@ -27,9 +27,10 @@ std::string SceneDigest(const PhysicalScene& scene) {
   return digest.Hex();
 }
 
-std::string AppearanceDigest(const Project& project, const ResolvedAppearance& appearance) {
+// `appearance_json`: ProjectToJson's "appearance" of the project `appearance` was resolved for.
+std::string AppearanceDigest(const nlohmann::json& appearance_json, const ResolvedAppearance& appearance) {
   Digest64 digest;
-  digest.AddString(ProjectToJson(project).at("appearance").dump());
+  digest.AddString(appearance_json.dump());
   for (const std::vector<ResolvedMaterial>& materials : appearance.materials) {
     for (const ResolvedMaterial& material : materials) {
       const ImageF* texture = material.texture.get();
@@ -48,11 +49,9 @@ constexpr std::pair<const char*, const char*> kProjectorParts[] = {{"resolution"
                                                                    {"proj_from_world", "from another pose"},
                                                                    {"response", "for another response"}};
 
-// What each digest of the record is, for the message when it differs.
-const char* PartName(const std::string& key) {
-  if (key == "scene") return "meshes or reflectance";
-  return "appearance (materials, textures, lights or ambient)";
-}
+// The record's digests, in the order they are checked, and what each is of, for the message.
+constexpr std::pair<const char*, const char*> kDigests[] = {
+    {"scene", "meshes or reflectance"}, {"appearance", "appearance (materials, textures, lights or ambient)"}};
 
 }  // namespace
 
@@ -71,7 +70,7 @@ nlohmann::json FramesSource(const Project& project, const PhysicalScene& scene, 
   const nlohmann::json json = ProjectToJson(project);
   return {{"projectors", projectors},
           {"scene", SceneDigest(scene)},
-          {"appearance", AppearanceDigest(project, appearance)},
+          {"appearance", AppearanceDigest(json.at("appearance"), appearance)},
           {"settings", {{"render", json.at("render")}, {"blend", json.at("blend")}}}};
 }
 
@@ -101,12 +100,12 @@ void CheckFramesSource(const JsonReader& recorded, const nlohmann::json& expecte
                                               name, again));
     }
   }
-  for (const char* key : {"scene", "appearance"}) {
+  for (const auto& [key, what] : kDigests) {
     const std::string digest = recorded.GetString(key);
     if (digest != expected.at(key).get<std::string>()) {
       recorded.Child(key).Fail(fmt::format("the frames were rendered from other {} than the project has now (digest {}, "
                                            "expected {}); {}",
-                                           PartName(key), digest, expected.at(key).get<std::string>(), again));
+                                           what, digest, expected.at(key).get<std::string>(), again));
     }
   }
 }
