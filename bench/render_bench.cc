@@ -6,9 +6,9 @@
 //
 // The full pass as a live show runs it: the tracked viewer moves every frame, so the
 // specular lobes are shaded anew each time while the view-independent part is kept
-// (RendererOptions::cached_views); and, for comparison, every frame shaded from scratch (no
-// kept part), and a frame whose weights changed (the part shaded anew from the view's kept
-// geometry pass). Where a frame shaded from scratch spends its time: the same frames with
+// (RendererOptions::cached_views); frames whose weights or light's intensity change too (the
+// part still kept); and, for comparison, every frame shaded from scratch (no kept part), and
+// a frame whose theta_max changed (the part shaded anew from the view's kept geometry pass). Where a frame shaded from scratch spends its time: the same frames with
 // the light's shadows off, with a 1024 x 1024 shadow map instead of 4096 x 4096, and with no
 // lights at all (what is left: the geometry pass, radiance adjustment, weights, ambient and
 // the encoding). Smaller shadow maps against the width of their shadow edges in projector
@@ -268,9 +268,11 @@ BENCHMARK_CAPTURE(BM_PalaceFromScratch, without_lights, Variant::kWithoutLights)
 // whose speed drifts (this VM's does, by 10-30 % over seconds). The iteration time is the
 // full frame's; counters: bare_ms, and ratio = the sum of full frames' times over the sum
 // of bare frames'. Besides the viewer, the weights may change every frame (a re-blend, as
-// BM_PalaceFullFramePassNewWeights), the light may move (SetLights: its shadow map drawn
-// again, the kept part shaded anew) or dim (SetLights: the kept part shaded anew).
-enum class Change { kViewer, kWeights, kLight, kLightIntensity };
+// BM_PalaceFullFramePassNewWeights: the part kept, the weights uploaded again), the light may
+// move (SetLights: its shadow map drawn again, the kept part shaded anew) or dim (SetLights:
+// the part kept), or theta_max may change (59.9 and 60 degrees in turn: the part shaded anew
+// from the kept geometry pass, no shadow map drawn).
+enum class Change { kViewer, kWeights, kLight, kLightIntensity, kThetaMax };
 
 // `lights` turned by 0.01 rad per frame about the palace's vertical axis (a directional
 // light's direction, a point light's position), back where they started every 50 frames.
@@ -314,6 +316,7 @@ void BM_PalaceRatioToBare(benchmark::State& state, Variant variant, Change chang
     if (change == Change::kWeights) weights.at(0, 0) = static_cast<float>(frame % 2);
     if (change == Change::kLight) full.SetLights(TurnedLights(lights, frame));
     if (change == Change::kLightIntensity) full.SetLights(DimmedLights(rig, frame));
+    if (change == Change::kThetaMax) options.theta_max_deg = frame % 2 == 0 ? 60.0 : 59.9;
     full.RenderEncodedFrame(rig.camera, rig.pose, options, 2.0, &drive);
     benchmark::DoNotOptimize(drive.data());
     const Clock::time_point end = Clock::now();
@@ -340,6 +343,8 @@ BENCHMARK_CAPTURE(BM_PalaceRatioToBare, kept_part_new_weights, Variant::kKeptPar
 BENCHMARK_CAPTURE(BM_PalaceRatioToBare, kept_part_moving_light, Variant::kKeptPart, Change::kLight)
     ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime()->ComputeStatistics("min", Min);
 BENCHMARK_CAPTURE(BM_PalaceRatioToBare, kept_part_dimming_light, Variant::kKeptPart, Change::kLightIntensity)
+    ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime()->ComputeStatistics("min", Min);
+BENCHMARK_CAPTURE(BM_PalaceRatioToBare, kept_part_new_theta_max, Variant::kKeptPart, Change::kThetaMax)
     ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime()->ComputeStatistics("min", Min);
 BENCHMARK_CAPTURE(BM_PalaceRatioToBare, from_scratch, Variant::kFromScratch, Change::kViewer)
     ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime()->ComputeStatistics("min", Min);
@@ -376,8 +381,8 @@ BENCHMARK_CAPTURE(BM_PalaceRatioToBare, kept_part_moving_wide_spot_lamp_map_2048
                   Change::kLight)
     ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime()->ComputeStatistics("min", Min);
 
-// Weights that change every frame (a re-blend): the part is shaded anew from the view's kept
-// geometry pass and kept each time.
+// Weights that change every frame (a re-blend): the view's kept part holds, the weights are
+// uploaded again.
 void BM_PalaceFullFramePassNewWeights(benchmark::State& state) {
   PalaceRig& rig = Rig(static_cast<int>(state.range(0)));
   FrameOptions options = FrameOptionsFor(rig);

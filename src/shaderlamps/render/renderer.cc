@@ -281,24 +281,24 @@ struct GeometryBuffer {
   }
 };
 
-// The view-independent part of one projector view's frame (frame.frag's D and S) with the
+// The view-independent part of one projector view's frame (frame.frag's a and S) with the
 // geometry pass of its view, kept while what it depends on is unchanged: the view (camera
-// and pose), theta_max, the response's maximum intensity and gain, and the weights.
+// and pose), theta_max and where the lights are (SetLights). With it the weights its frames
+// were last drawn with, uploaded again when they change.
 struct FramePart {
   PinholeCamera camera;
   Mat34d proj_from_world = Mat34d::Zero();
-  double theta_max_deg = 0, max_intensity = 0;
-  Vec3d gain = Vec3d::Zero();
-  bool has_weights = false;
-  ImageF weights;  // a copy, compared with the frame's bit for bit
+  double theta_max_deg = 0;
   bool valid = false;
   uint64_t last_use = 0;
 
   GeometryBuffer geometry;
   bool geometry_drawn = false;  // the view's geometry pass, valid for the part's life once drawn
-  GlTexture lights_0, lights_1;  // RGBA32F: D and S_0; S_1..S_3 (made for more than one light)
+  GlTexture lights_0, lights_1;  // RGBA32F: a, S_0, S_1, S_2; R32F: S_3 (made for four lights)
   bool has_lights_1 = false;
   GlFramebuffer write;           // output colour + parts + the geometry's depth
+  ImageF weights;                // what weight_texture holds, compared with a frame's bit for bit
+  GlTexture weight_texture;      // R32F, rows top first (made with the first weights)
 
   FramePart(const PinholeCamera& view_camera, const Rigid3d& view_pose, int num_lights)
       : camera(view_camera), proj_from_world(view_pose.ToMatrix3x4()), geometry(camera.width, camera.height) {
@@ -307,37 +307,37 @@ struct FramePart {
     glNamedFramebufferRenderbuffer(write.id(), GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, geometry.depth.id());
     SetNumLights(num_lights);
   }
-  // For the renderer's (new) lights: D and S to be shaded anew, with the textures they need.
+  // For the renderer's (new) lights: a and S to be shaded anew, with the textures they need.
   void SetNumLights(int num_lights) {
     valid = false;
-    if (num_lights > 1 && !has_lights_1) {
-      lights_1 = MakeTarget(GL_RGBA32F, camera.width, camera.height);
+    if (num_lights > 3 && !has_lights_1) {
+      lights_1 = MakeTarget(GL_R32F, camera.width, camera.height);
       has_lights_1 = true;
       glNamedFramebufferTexture(write.id(), GL_COLOR_ATTACHMENT2, lights_1.id(), 0);
     }
     const GLenum buffers[3] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2};
-    glNamedFramebufferDrawBuffers(write.id(), num_lights > 1 ? 3 : 2, buffers);
+    glNamedFramebufferDrawBuffers(write.id(), num_lights > 3 ? 3 : 2, buffers);
   }
   bool IsOf(const PinholeCamera& view_camera, const Rigid3d& view_pose) const {
     return camera == view_camera && proj_from_world == view_pose.ToMatrix3x4();
   }
   // Whether the kept part is this frame's.
-  bool Holds(const FrameOptions& options) const {
-    if (!valid || theta_max_deg != options.theta_max_deg || max_intensity != options.response.max_intensity ||
-        gain != options.response.gain || has_weights != (options.weights != nullptr)) {
-      return false;
-    }
-    return !has_weights || (weights.values().size() == options.weights->values().size() &&
-                            std::memcmp(weights.data(), options.weights->data(), weights.values().size() * sizeof(float)) == 0);
-  }
+  bool Holds(const FrameOptions& options) const { return valid && theta_max_deg == options.theta_max_deg; }
   // Records what the part is about to be drawn for.
   void Keep(const FrameOptions& options) {
     theta_max_deg = options.theta_max_deg;
-    max_intensity = options.response.max_intensity;
-    gain = options.response.gain;
-    has_weights = options.weights != nullptr;
-    if (has_weights) weights = *options.weights;
     valid = true;
+  }
+  // The weight texture holding `image` (the view's size), uploaded only where it changed.
+  const GlTexture& WeightTexture(const ImageF& image) {
+    if (weights.width() != image.width() || weights.height() != image.height()) {
+      weight_texture = UploadTexture(image, GL_R32F, false, false, RowOrder::kTopFirst);
+      weights = image;
+    } else if (std::memcmp(weights.data(), image.data(), image.values().size() * sizeof(float)) != 0) {
+      UploadInto(image, weight_texture, RowOrder::kTopFirst);
+      weights = image;
+    }
+    return weight_texture;
   }
 };
 
@@ -387,8 +387,8 @@ struct ProjectorRenderer::Impl {
   // GL objects kept from frame to frame (a live show renders the same projectors every
   // frame; creating and freeing them per frame costs more than drawing on a CPU driver):
   // render targets by format and size (RGBA32F linear frames, RGBA16 drive values), the
-  // weight texture (re-uploaded for frames that shade the view-independent part, its storage
-  // kept), the lens pre-distortion map of the last distorted camera, the last response LUT.
+  // weight texture of frames without a kept part (uploaded every frame, its storage kept;
+  // a kept part has its own), the lens pre-distortion map of the last distorted camera, the last response LUT.
   std::map<std::tuple<GLenum, int, int, bool>, RenderTarget> targets;
   // The kept target of this format and size, with or without a depth buffer, cleared.
   RenderTarget& ClearedTarget(GLenum format, int w, int h, bool with_depth = false) {
@@ -704,6 +704,13 @@ bool CubeFaceSeesTheCone(const VirtualLight& light, int face, double face_tan) {
   return between <= light.outer_cone_deg * M_PI / 180.0 + corner;
 }
 
+// Whether two lights differ at most in their intensities, so that frame.frag's S_l (its
+// LightFactor and e_l: direction, shadows, fall-off and cone) is the same for both.
+bool LitAlike(const VirtualLight& a, const VirtualLight& b) {
+  return a.type == b.type && a.position == b.position && a.direction == b.direction &&
+         a.inner_cone_deg == b.inner_cone_deg && a.outer_cone_deg == b.outer_cone_deg && a.shadows == b.shadows;
+}
+
 }  // namespace
 
 bool ShadowMapIsCube(const Box3d& bounds, const VirtualLight& light) {
@@ -831,6 +838,7 @@ ProjectorRenderer::ProjectorRenderer(const std::vector<TriangleMesh>& meshes, co
 void ProjectorRenderer::SetLights(const std::vector<VirtualLight>& lights) {
   SL_CHECK_MSG(lights.size() <= static_cast<size_t>(kMaxVirtualLights), "at most {} virtual lights are rendered, found {}",
                kMaxVirtualLights, lights.size());
+  const std::vector<VirtualLight> old_lights = impl_->appearance.lights;  // `lights` may be these (the constructor's)
   impl_->appearance.lights = lights;
   // Shadow maps: a perspective view from a point light framing the scene's bounding sphere
   // (a spot light's: its own cone where that is narrower), six about a light among the objects,
@@ -957,8 +965,13 @@ void ProjectorRenderer::SetLights(const std::vector<VirtualLight>& lights) {
     if (impl_->shadow_maps[i].size > 0) set.shadow_bits |= 1 << i;
     if (impl_->shadow_maps[i].size > 0 && impl_->shadow_maps[i].cube()) set.cube_bits |= 1 << i;
   }
-  // The kept parts' D and S were shaded for the old lights; their geometry passes hold.
-  for (auto& part : impl_->frame_parts) part->SetNumLights(static_cast<int>(lights.size()));
+  // The kept parts' a and S hold for lights that changed only their intensities (S leaves
+  // them out); otherwise they were shaded for the old lights, and their geometry passes hold.
+  bool same_places = lights.size() == old_lights.size();
+  for (size_t i = 0; same_places && i < lights.size(); ++i) same_places = LitAlike(lights[i], old_lights[i]);
+  if (!same_places) {
+    for (auto& part : impl_->frame_parts) part->SetNumLights(static_cast<int>(lights.size()));
+  }
 }
 
 ProjectorRenderer::~ProjectorRenderer() = default;
@@ -1065,7 +1078,11 @@ void ProjectorRenderer::DrawLinearFrame(const PinholeCamera& camera_in, const Ri
   const int part_mode = part == nullptr ? 0 : part->Holds(options) ? 2 : 1;
   impl_->last_frame_reused_part = part_mode == 2;
   if (part_mode == 1) part->Keep(options);
-  if (has_weights && part_mode != 2) {
+  // The weights: the part's texture (uploaded where they changed), or the renderer's.
+  GLuint weight_texture = 0;
+  if (has_weights && part != nullptr) {
+    weight_texture = part->WeightTexture(*options.weights).id();
+  } else if (has_weights) {
     const ImageF& image = *options.weights;
     if (impl_->weights_width != image.width() || impl_->weights_height != image.height()) {
       impl_->weights = UploadTexture(image, GL_R32F, false, false, RowOrder::kTopFirst);
@@ -1074,6 +1091,7 @@ void ProjectorRenderer::DrawLinearFrame(const PinholeCamera& camera_in, const Ri
     } else {
       UploadInto(image, impl_->weights, RowOrder::kTopFirst);
     }
+    weight_texture = impl_->weights.id();
   }
   const bool lut = !options.response.lut.empty();
   GeometryBuffer& geometry = part != nullptr ? part->geometry : impl_->ScratchGeometryBuffer(w, h);
@@ -1132,7 +1150,6 @@ void ProjectorRenderer::DrawLinearFrame(const PinholeCamera& camera_in, const Ri
     SetVec3(program, "light_position" + index, lights[i].position);
     SetVec3(program, "direction_to_light" + index, -lights[i].direction.normalized());
     SetVec3(program, "light_intensity" + index, lights[i].intensity);
-    SetVec3(program, "lobe_intensity" + index, lights[i].intensity.cwiseQuotient(options.response.gain));
     const SpotCone spot = SpotConeOf(lights[i]);
     SetVec3(program, "spot_axis" + index, lights[i].direction.normalized());
     SetFloat(program, "spot_scale" + index, spot.scale);
@@ -1146,7 +1163,7 @@ void ProjectorRenderer::DrawLinearFrame(const PinholeCamera& camera_in, const Ri
     SetFloat(program, "shadow_texel" + index, map.size > 0 ? 1.0 / map.size : 0.0);
     SetFloat(program, "shadow_normal_offset" + index, map.size > 0 ? map.normal_offset_per_w : 0.0);
   }
-  glBindTextureUnit(1, has_weights ? impl_->weights.id() : 0);
+  glBindTextureUnit(1, weight_texture);
   for (size_t i = 0; i < impl_->shadow_maps.size(); ++i) {
     const ShadowMap& map = impl_->shadow_maps[i];
     glBindTextureUnit(static_cast<GLuint>(2 + i), map.size > 0 && !map.cube() ? map.depth.id() : 0);

@@ -34,16 +34,18 @@ struct RendererOptions {
   // ShadowTexelWidth says. The jobs pass a project's render.shadow_map_size or pipeline's
   // automatic size for the projectors.
   int shadow_map_size = 4096;
-  // Projector views (camera and pose) whose frame keeps its view-independent part on the GPU:
-  // everything but the specular lobes (diffuse shading, shadows, radiance adjustment,
-  // weights), 16 bytes per pixel (32 with more than one light), with the view's geometry pass
-  // (16 bytes per pixel and the depth). A frame of a kept view that differs only in the
-  // viewer position or the brightness (a tracked viewer in a live show) then draws no
-  // geometry, only the lobes and the encoding per pixel; a change of the weights (compared
-  // bit for bit), theta_max or the response's maximum intensity or gain shades the part
-  // anew from the kept geometry pass.
-  // Least recently used views make room; 0 draws everything every frame. Not with
-  // supersampling.
+  // Projector views (camera and pose) whose frame keeps its view-independent factors on the
+  // GPU (frame.frag's a and S: the radiance adjustment, and per light its shadows, n.l and
+  // fall-off; 16 bytes per pixel, 20 with four lights) with the view's geometry pass (16
+  // bytes per pixel and the depth) and its last weights (4 bytes per pixel, and a copy in
+  // memory). A frame of a kept view then draws no geometry and no shadow lookups, only the
+  // lobes, the diffuse sum and the encoding per pixel, where it differs from the view's last
+  // frame in any of: the viewer position (a tracked viewer in a live show), the brightness,
+  // the weights (compared bit for bit, uploaded again when they differ), the response (its
+  // maximum intensity, gain and curve) and the lights' intensities (SetLights). A change of
+  // theta_max, or lights that moved (SetLights), shades the factors anew from the kept
+  // geometry pass. Least recently used views make room; 0 draws everything every frame. Not
+  // with supersampling.
   int cached_views = 4;
 };
 
@@ -83,9 +85,11 @@ class ProjectorRenderer {
   // Replaces the virtual lights (at most kMaxVirtualLights, of any types, positions, intensities
   // and shadow flags): the shadow maps of lights that moved (or are new) are drawn again, at
   // RendererOptions::shadow_map_size; a light whose intensity alone changed keeps its map.
-  // The kept parts' view-independent shading is for the old lights, so each kept view's next
-  // frame shades it anew from its kept geometry pass (no geometry drawn but the shadow maps).
-  // A moving virtual light is a SetLights per frame.
+  // The kept parts' view-independent factors hold where the lights changed only their
+  // intensities (a dimming or colour-changing light: no shadow map and no part drawn again);
+  // otherwise they are for the old lights, so each kept view's next frame shades them anew
+  // from its kept geometry pass (no geometry drawn but the shadow maps). A moving virtual
+  // light is a SetLights per frame.
   void SetLights(const std::vector<VirtualLight>& lights);
 
   // The GL producer of Coverage (same fields as ComputeCoverageRayCast).

@@ -608,14 +608,20 @@ std::vector<VirtualLight> TwoMoreLights() {
 }
 
 // Frames drawn with a kept view-independent part equal frames shaded from scratch (a
-// renderer keeping none), through a moving viewer, weights changed in place, a new theta_max,
-// two projector views taking turns in one slot, a distorted lens with a LUT response, and
-// three lights (point and directional, with and without shadows, so that both part textures
-// are used).
+// renderer keeping none), through a moving viewer, weights changed in place (some to 0 and
+// back, which the kept part must hold for), a new gain and maximum intensity (all reusing the
+// part), a new theta_max (shading it anew), two projector views taking turns in one slot, a
+// distorted lens with a LUT response, and four lights (point and directional, with and
+// without shadows, so that both part textures are used).
 TEST(ProjectorRenderer, KeptPartFramesEqualFramesShadedFromScratch) {
   Context();
   auto scene = LoadScene("vase_2proj.json");
   for (const VirtualLight& light : TwoMoreLights()) scene->appearance.lights.push_back(light);
+  VirtualLight fourth = scene->appearance.lights[0];
+  fourth.position = fourth.position + Vec3d(-0.5, 0.3, 0.2);
+  fourth.intensity *= 0.4;
+  scene->appearance.lights.push_back(fourth);
+  ASSERT_EQ(scene->appearance.lights.size(), 4u);
   RendererOptions options_kept;
   options_kept.cached_views = 1;
   options_kept.shadow_map_size = 1024;
@@ -633,17 +639,28 @@ TEST(ProjectorRenderer, KeptPartFramesEqualFramesShadedFromScratch) {
     const char* what;
     bool reuses;
   };
-  const std::vector<Step> steps = {{"first frame", false},      {"viewer moved", true},   {"viewer moved again", true},
-                                   {"weights changed", false},  {"viewer moved", true},   {"theta_max changed", false},
-                                   {"other projector", false},  {"first projector", false}, {"viewer moved", true}};
+  const std::vector<Step> steps = {{"first frame", false},      {"viewer moved", true},     {"viewer moved again", true},
+                                   {"weights zeroed", true},    {"weights changed", true},  {"viewer moved", true},
+                                   {"gain changed", true},      {"max intensity changed", true},
+                                   {"theta_max changed", false}, {"other projector", false}, {"first projector", false},
+                                   {"viewer moved", true}};
   double worst_linear = 0;
   int worst_drive = 0;
   for (size_t k = 0; k < steps.size(); ++k) {
     const std::string what = steps[k].what;
     options.viewer_position = scene->project.viewers[0].position + Vec3d(0.05 * k, -0.03 * k, 0.02 * k);
-    if (what == "weights changed") {
-      for (int x = 0; x < weights.width(); ++x) weights.at(x, weights.height() / 2) = 0.25f;
+    if (what == "weights zeroed") {
+      for (int y = 0; y < weights.height() / 2; ++y) {
+        for (int x = 0; x < weights.width(); ++x) weights.at(x, y) = 0.0f;
+      }
     }
+    if (what == "weights changed") {
+      for (int y = 0; y < weights.height() / 2; ++y) {
+        for (int x = 0; x < weights.width(); ++x) weights.at(x, y) = 0.25f + 0.5f * float(x) / float(weights.width());
+      }
+    }
+    if (what == "gain changed") options.response.gain = Vec3d(0.8, 1.1, 0.9);
+    if (what == "max intensity changed") options.response.max_intensity *= 1.7;
     if (what == "theta_max changed") options.theta_max_deg = 50;
     const bool other = what == "other projector";
     const PinholeCamera& camera = other ? *second.intrinsics : scene->camera;
@@ -689,9 +706,9 @@ TEST(ProjectorRenderer, KeptPartFramesEqualFramesShadedFromScratch) {
 }
 
 // A renderer whose lights are replaced (SetLights) draws the frames of a renderer made with
-// the new lights, through more lights, a light dimmed (its shadow map kept), a moved light
-// and none, with its kept part shaded
-// anew after each change and reused again once the viewer alone moves.
+// the new lights, through more lights, lights dimmed and coloured (their shadow maps and the
+// kept part kept), a moved light and none, with its kept part shaded anew after each change
+// that moves a light and reused again once the viewer alone moves.
 TEST(ProjectorRenderer, SetLightsDrawsTheFramesOfARendererMadeWithThoseLights) {
   Context();
   const auto scene = LoadScene("vase_2proj.json");
@@ -726,21 +743,29 @@ TEST(ProjectorRenderer, SetLightsDrawsTheFramesOfARendererMadeWithThoseLights) {
   narrowed.outer_cone_deg = 0.45 * scene_cone_deg;
   ASSERT_LT(ShadowTexelWidth(bounds, narrowed, 1024), ShadowTexelWidth(bounds, spot, 1024));
   ASSERT_LT(ShadowTexelWidth(bounds, spot, 1024), ShadowTexelWidth(bounds, moved, 1024));  // its own cone, not the scene's
-  const std::vector<std::pair<const char*, std::vector<VirtualLight>>> changes = {
-      {"three lights", {moved, more[0], more[1]}},
-      {"three lights, dimmed and coloured", {dimmed, more[0], more[1]}},
-      {"the light moved", {moved}},
-      {"the light a spot", {spot}},
-      {"the spot narrowed", {narrowed}},
-      {"the light moved", {moved}},
-      {"the light moved among the objects", {among}},
-      {"no lights", {}},
-      {"the project's light", {original}}};
+  VirtualLight brightened = moved;
+  brightened.intensity = 1.6 * moved.intensity;
+  // keeps_part: the lights changed only their intensities, so the kept part holds.
+  struct Change {
+    const char* what;
+    std::vector<VirtualLight> lights;
+    bool keeps_part;
+  };
+  const std::vector<Change> changes = {{"three lights", {moved, more[0], more[1]}, false},
+                                       {"three lights, dimmed and coloured", {dimmed, more[0], more[1]}, true},
+                                       {"the light moved", {moved}, false},
+                                       {"the light brighter", {brightened}, true},
+                                       {"the light a spot", {spot}, false},
+                                       {"the spot narrowed", {narrowed}, false},
+                                       {"the light moved", {moved}, false},
+                                       {"the light moved among the objects", {among}, false},
+                                       {"no lights", {}, false},
+                                       {"the project's light", {original}, false}};
 
   FrameOptions options = ViewerFrameOptions(*scene);
   const ImageF before = renderer.RenderLinearFrame(scene->camera, scene->proj_from_world, options);
   ImageF previous = before;
-  for (const auto& [what, lights] : changes) {
+  for (const auto& [what, lights, keeps_part] : changes) {
     renderer.SetLights(lights);
     ResolvedAppearance appearance = scene->appearance;
     appearance.lights = lights;
@@ -749,7 +774,7 @@ TEST(ProjectorRenderer, SetLightsDrawsTheFramesOfARendererMadeWithThoseLights) {
       options.viewer_position = scene->project.viewers[0].position + Vec3d(0.0, 0.03 * k, 0.0);
       const ImageF expected = fresh.RenderLinearFrame(scene->camera, scene->proj_from_world, options);
       const ImageF actual = renderer.RenderLinearFrame(scene->camera, scene->proj_from_world, options);
-      EXPECT_EQ(renderer.LastFrameReusedPart(), k == 1) << what << ", frame " << k;
+      EXPECT_EQ(renderer.LastFrameReusedPart(), k == 1 || keeps_part) << what << ", frame " << k;
       double peak = 0, worst = 0, change = 0;
       for (float v : expected.values()) peak = std::max(peak, double(v));
       ASSERT_GT(peak, 0.0) << what;

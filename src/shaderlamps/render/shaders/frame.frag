@@ -3,15 +3,15 @@
 // projector's response, or this pass does (ENCODE_OUTPUT) when the lens needs no
 // pre-distortion. Built after shading.glsl and response.glsl.
 //
-// v splits into a view-independent part and the specular lobes, which alone follow the viewer
-// (shading.glsl's terms, regrouped; E_l = I_l e_l, e_l = 1 / d_l^2 for a point light, 1 for
-// a directional one):
-//   v   = D + sum_l S_l * (specular * I_l / gain) * SpecularLobe_l
-//   D   = a / gain * (ambient * base + sum_l F_l * E_l * base / pi)
-//   S_l = a * F_l * e_l,   a = w * RadianceAdjustment / I_max,   F_l = LightFactor_l
-// (a spot light's e_l also holds its SpotConeFactor)
-// A live show whose viewer moves keeps D and S (the view-independent part) per projector on
-// the GPU and redraws only the lobes.
+// v as shading.glsl's terms regrouped (E_l = I_l e_l, e_l = 1 / d_l^2 for a point light, that
+// times its SpotConeFactor for a spot light, 1 for a directional one):
+//   v   = w / (I_max gain) * (a * ambient * base + sum_l S_l * I_l * (base / pi + specular * SpecularLobe_l))
+//   a   = RadianceAdjustment (0 beyond theta_max),   S_l = a * LightFactor_l * e_l
+// a and S (the view-independent factors) depend on the view, theta_max and where the lights
+// are, not on the viewer, the weights, the response's range or the lights' intensities: a live
+// show keeps them per projector view on the GPU, and a frame whose viewer moved, whose weights
+// changed, whose lights dimmed or changed colour, or whose projector's gain or maximum
+// intensity changed, only combines them with the surface and the lobes.
 //
 // Deferred: gbuffer.frag has drawn the geometry (nearest surface per pixel: unit normal,
 // projector-frame depth, base colour, material slot); this pass runs once per covered pixel
@@ -28,8 +28,8 @@
 //                                                           cube: its shadows from a cube map)
 //   HAS_SPECULAR                                            some material has specular reflection
 //   HAS_WEIGHTS, ENCODE_OUTPUT                              the frame's
-//   PART_MODE  0: shade everything; 1: shade everything and also write D and S (outputs 1, 2);
-//              2: read D and S (written by mode 1 for this projector view), add the lobes
+//   PART_MODE  0: shade everything; 1: shade everything and also write a and S (outputs 1, 2);
+//              2: read a and S (written by mode 1 for this projector view), combine them
 // and response.glsl's RESPONSE_LUT. A CPU driver such as llvmpipe runs both sides of every
 // branch under a mask, so what a variant leaves out costs nothing, where a uniform branch
 // would cost both sides.
@@ -46,7 +46,6 @@ const int kMaxLights = MAX_LIGHTS;  // scene/project.h's kMaxVirtualLights; the 
 uniform vec3 light_position[kMaxLights];
 uniform vec3 direction_to_light[kMaxLights];  // a directional light's: unit, against the direction it travels
 uniform vec3 light_intensity[kMaxLights];
-uniform vec3 lobe_intensity[kMaxLights];  // light_intensity / gain
 uniform vec3 spot_axis[kMaxLights];       // a spot light's, unit
 uniform float spot_scale[kMaxLights];     // its SpotCone
 uniform float spot_offset[kMaxLights];
@@ -65,13 +64,13 @@ uniform vec3 inverse_gain;            // 1 / the response's gain
 uniform int supersampling;
 uniform sampler2D weight_texture;  // the weight image's rows top first (row y at texel row y)
 uniform float brightness;  // s, with ENCODE_OUTPUT
-uniform sampler2D part_lights_0;  // mode 2: D (rgb), S_0 (a)
-uniform sampler2D part_lights_1;  // mode 2: S_1, S_2, S_3
+uniform sampler2D part_lights_0;  // mode 2: a, S_0, S_1, S_2
+uniform sampler2D part_lights_1;  // mode 2: S_3 (r)
 
 layout(location = 0) out vec4 out_linear;
 #if PART_MODE == 1
 layout(location = 1) out vec4 out_part_0;
-#if NUM_LIGHTS > 1
+#if NUM_LIGHTS > 3
 layout(location = 2) out vec4 out_part_1;
 #endif
 #endif
@@ -156,33 +155,48 @@ float ShadowVisibility(int i, vec3 point, vec3 normal) {
                  texture(light_shadow_map[i], vec3(coord.xy + vec2(h, h), coord.z)));
 }
 
-// Light i's specular term of v for its view-independent factor S_i (0 without specular).
-vec3 LobeTerm(int i, float s_i, vec3 n, vec3 to_viewer) {
+// Light i's term of v's sum for its view-independent factor S_i: what the surface reflects of
+// it toward the viewer, diffuse and specular.
+vec3 LightTerm(int i, float s_i, vec3 n, vec3 base, vec3 to_viewer) {
+  vec3 reflected = base / kPi;
 #if HAS_SPECULAR
-  return s_i * (specular * lobe_intensity[i]) * SpecularLobe(n, to_viewer, DirectionToLight(i), shininess);
-#else
-  return vec3(0.0);
+  reflected += specular * SpecularLobe(n, to_viewer, DirectionToLight(i), shininess);
 #endif
+  return (s_i * light_intensity[i]) * reflected;
 }
 
-// The lights' specular terms. Each light is called with a constant index and the calls past
-// NUM_LIGHTS are constant-false, so every light keeps only its own code (a loop, even of
-// constant length, was measured slower on llvmpipe).
-vec3 Lobes(float s[kMaxLights], vec3 n, vec3 to_viewer) {
-  vec3 sum = vec3(0.0);
-  if (NUM_LIGHTS > 0) sum += LobeTerm(0, s[0], n, to_viewer);
-  if (NUM_LIGHTS > 1) sum += LobeTerm(1, s[1], n, to_viewer);
-  if (NUM_LIGHTS > 2) sum += LobeTerm(2, s[2], n, to_viewer);
-  if (NUM_LIGHTS > 3) sum += LobeTerm(3, s[3], n, to_viewer);
-  return sum;
+// v from the view-independent factors a and S at the surface read by ReadSurface. Each light
+// is called with a constant index and the calls past NUM_LIGHTS are constant-false, so every
+// light keeps only its own code (a loop, even of constant length, was measured slower on
+// llvmpipe).
+vec3 Value(float weight, float a, float s[kMaxLights], vec3 n, vec3 base) {
+#if HAS_SPECULAR
+  vec3 to_viewer = normalize(viewer_position - surface_point);
+#else
+  vec3 to_viewer = vec3(0.0);
+#endif
+  vec3 sum = a * ambient * base;
+  if (NUM_LIGHTS > 0) sum += LightTerm(0, s[0], n, base, to_viewer);
+  if (NUM_LIGHTS > 1) sum += LightTerm(1, s[1], n, base, to_viewer);
+  if (NUM_LIGHTS > 2) sum += LightTerm(2, s[2], n, base, to_viewer);
+  if (NUM_LIGHTS > 3) sum += LightTerm(3, s[3], n, base, to_viewer);
+  return (weight * inverse_max_intensity) * sum * inverse_gain;
 }
 
-// Light i's view-independent contributions: its diffuse radiance to `diffuse`, its S_i
-// (`scale` = w * adjustment / I_max) to s_i.
-void AddLight(int i, vec3 n, vec3 base, float scale, inout vec3 diffuse, inout float s_i) {
-  float factor = LightFactor(n, DirectionToLight(i), ShadowVisibility(i, surface_point, n));
-  diffuse += factor * IrradianceScale(i) * light_intensity[i] * (base / kPi);
-  s_i = scale * factor * IrradianceScale(i);
+// Light i's view-independent factor S_i = a * LightFactor_i * e_i.
+float LightScale(int i, vec3 n, float a) {
+  return a * LightFactor(n, DirectionToLight(i), ShadowVisibility(i, surface_point, n)) * IrradianceScale(i);
+}
+
+// The pixel's blend weight (1 without weights).
+float Weight() {
+#if HAS_WEIGHTS
+  ivec2 pixel = ivec2(gl_FragCoord.xy) / supersampling;  // GL window origin: bottom row first
+  pixel.y = textureSize(weight_texture, 0).y - 1 - pixel.y;
+  return texelFetch(weight_texture, pixel, 0).r;
+#else
+  return 1.0;
+#endif
 }
 
 void Output(vec3 v) {
@@ -216,26 +230,22 @@ void ReadSurface(out vec3 n, out vec3 base, out int slot, out float reflectance)
 
 void main() {
   vec4 part_0 = texelFetch(part_lights_0, ivec2(gl_FragCoord.xy), 0);
-  vec3 v = part_0.rgb;
-#if HAS_SPECULAR
+  float s_3 = NUM_LIGHTS > 3 ? texelFetch(part_lights_1, ivec2(gl_FragCoord.xy), 0).r : 0.0;
+  float s[kMaxLights] = float[](part_0.g, part_0.b, part_0.a, s_3);
   vec3 n, base;
   int slot;
   float reflectance;
   ReadSurface(n, base, slot, reflectance);
-  vec4 part_1 = NUM_LIGHTS > 1 ? texelFetch(part_lights_1, ivec2(gl_FragCoord.xy), 0) : vec4(0.0);
-  float s[kMaxLights] = float[](part_0.a, part_1.r, part_1.g, part_1.b);
-  v += Lobes(s, n, normalize(viewer_position - surface_point));
-#endif
-  Output(v);
+  Output(Value(Weight(), part_0.r, s, n, base));
 }
 
 #else
 
-void WriteParts(vec3 d, float s[kMaxLights]) {
+void WriteParts(float a, float s[kMaxLights]) {
 #if PART_MODE == 1
-  out_part_0 = vec4(d, s[0]);
-#if NUM_LIGHTS > 1
-  out_part_1 = vec4(s[1], s[2], s[3], 0.0);
+  out_part_0 = vec4(a, s[0], s[1], s[2]);
+#if NUM_LIGHTS > 3
+  out_part_1 = vec4(s[3], 0.0, 0.0, 0.0);
 #endif
 #endif
 }
@@ -243,43 +253,30 @@ void WriteParts(vec3 d, float s[kMaxLights]) {
 void main() {
   float s[kMaxLights] = float[](0.0, 0.0, 0.0, 0.0);
   // What gives 0 first, cheapest first (a GPU skips the rest; a CPU driver runs it under a
-  // mask anyway): a back face, blend weight 0 (another projector lights the point) and
-  // theta_p beyond theta_max.
+  // mask anyway): a back face, theta_p beyond theta_max and, where no part is kept (which
+  // must hold for any weights), blend weight 0 (another projector lights the point).
   vec3 n, base;
   int slot;
   float reflectance;
   ReadSurface(n, base, slot, reflectance);
   if (slot < 0) {
-    WriteParts(vec3(0.0), s);
+    WriteParts(0.0, s);
     Output(vec3(0.0));
     return;
   }
-#if HAS_WEIGHTS
-  ivec2 pixel = ivec2(gl_FragCoord.xy) / supersampling;  // GL window origin: bottom row first
-  pixel.y = textureSize(weight_texture, 0).y - 1 - pixel.y;
-  float weight = texelFetch(weight_texture, pixel, 0).r;
-#else
-  float weight = 1.0;
-#endif
-  float adjustment = RadianceAdjustment(surface_point, n, projector_centre, reflectance, cos_theta_max);
-  if (weight <= 0.0 || adjustment <= 0.0) {
-    WriteParts(vec3(0.0), s);
+  float weight = Weight();
+  float a = RadianceAdjustment(surface_point, n, projector_centre, reflectance, cos_theta_max);
+  if (a <= 0.0 || (PART_MODE == 0 && weight <= 0.0)) {
+    WriteParts(0.0, s);
     Output(vec3(0.0));
     return;
   }
-  float scale = weight * adjustment * inverse_max_intensity;
-  vec3 diffuse = ambient * base;
-  if (NUM_LIGHTS > 0) AddLight(0, n, base, scale, diffuse, s[0]);
-  if (NUM_LIGHTS > 1) AddLight(1, n, base, scale, diffuse, s[1]);
-  if (NUM_LIGHTS > 2) AddLight(2, n, base, scale, diffuse, s[2]);
-  if (NUM_LIGHTS > 3) AddLight(3, n, base, scale, diffuse, s[3]);
-  vec3 d = scale * diffuse * inverse_gain;
-  WriteParts(d, s);
-  vec3 v = d;
-#if HAS_SPECULAR
-  v += Lobes(s, n, normalize(viewer_position - surface_point));
-#endif
-  Output(v);
+  if (NUM_LIGHTS > 0) s[0] = LightScale(0, n, a);
+  if (NUM_LIGHTS > 1) s[1] = LightScale(1, n, a);
+  if (NUM_LIGHTS > 2) s[2] = LightScale(2, n, a);
+  if (NUM_LIGHTS > 3) s[3] = LightScale(3, n, a);
+  WriteParts(a, s);
+  Output(Value(weight, a, s, n, base));
 }
 
 #endif
