@@ -1132,6 +1132,7 @@ void ProjectorRenderer::DrawLinearFrame(const PinholeCamera& camera_in, const Ri
   SetVec3(program, "inverse_gain", options.response.gain.cwiseInverse());
   SetInt(program, "weight_texture", 1);
   SetInt(program, "supersampling", k);
+  SetInt(program, "weight_rows", camera_in.height);
   SetFloat(program, "brightness", encode_brightness.value_or(1.0));
   SetResponse(program, options.response, 6);
   SetInt(program, "part_lights_0", 7);

@@ -63,6 +63,7 @@ uniform float inverse_max_intensity;  // 1 / the response's maximum intensity
 uniform vec3 inverse_gain;            // 1 / the response's gain
 uniform int supersampling;
 uniform sampler2D weight_texture;  // the weight image's rows top first (row y at texel row y)
+uniform int weight_rows;           // its height
 uniform float brightness;  // s, with ENCODE_OUTPUT
 uniform sampler2D part_lights_0;  // mode 2: a, S_0, S_1, S_2
 uniform sampler2D part_lights_1;  // mode 2: S_3 (r)
@@ -191,8 +192,15 @@ float LightScale(int i, vec3 n, float a) {
 // The pixel's blend weight (1 without weights).
 float Weight() {
 #if HAS_WEIGHTS
-  ivec2 pixel = ivec2(gl_FragCoord.xy) / supersampling;  // GL window origin: bottom row first
-  pixel.y = textureSize(weight_texture, 0).y - 1 - pixel.y;
+  // The weight texel under the pixel's centre (x + 0.5) / k, in rows top first (the GL window
+  // origin is the bottom row). A kept part is never supersampled; the float divide stays
+  // vectorised on a CPU driver, where an integer one runs lane by lane.
+#if PART_MODE == 0
+  ivec2 pixel = ivec2(gl_FragCoord.xy / float(supersampling));
+#else
+  ivec2 pixel = ivec2(gl_FragCoord.xy);
+#endif
+  pixel.y = weight_rows - 1 - pixel.y;
   return texelFetch(weight_texture, pixel, 0).r;
 #else
   return 1.0;
