@@ -8,10 +8,11 @@
 // specular lobes are shaded anew each time while the view-independent part is kept
 // (RendererOptions::cached_views); frames whose weights or light's intensity change too (the
 // part still kept); and, for comparison, every frame shaded from scratch (no kept part), and
-// a frame whose theta_max changed (the part shaded anew from the view's kept geometry pass). Where a frame shaded from scratch spends its time: the same frames with
-// the light's shadows off, with a 1024 x 1024 shadow map instead of 4096 x 4096, and with no
-// lights at all (what is left: the geometry pass, radiance adjustment, weights, ambient and
-// the encoding). Smaller shadow maps against the width of their shadow edges in projector
+// a frame whose theta_max changed (the part shaded anew from the view's kept geometry pass).
+// Where a frame shaded from scratch spends its time: the same frames with the light's
+// shadows off, with a 1024 x 1024 shadow map instead of 4096 x 4096, and with no lights at
+// all (what is left: the geometry pass, radiance adjustment, weights, ambient and the
+// encoding). Smaller shadow maps against the width of their shadow edges in projector
 // pixels (edge_px).
 #include <benchmark/benchmark.h>
 

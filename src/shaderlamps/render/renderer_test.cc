@@ -1,6 +1,7 @@
 #include "shaderlamps/render/renderer.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -703,6 +704,58 @@ TEST(ProjectorRenderer, KeptPartFramesEqualFramesShadedFromScratch) {
               worst_linear, worst_drive);
   EXPECT_LE(worst_linear, 1e-5);
   EXPECT_LE(worst_drive, 2);
+}
+
+// Two kept views taking turns, each with its own weights (a live show's projectors, drawn one
+// after the other every frame): each view's part keeps its own weights, so frames reuse their
+// parts and equal frames shaded from scratch, also after one view's weights change.
+TEST(ProjectorRenderer, KeptViewsTakingTurnsKeepTheirOwnWeights) {
+  Context();
+  const auto scene = LoadScene("vase_2proj.json");
+  RendererOptions options_kept;
+  options_kept.cached_views = 2;
+  options_kept.shadow_map_size = 1024;
+  RendererOptions options_scratch = options_kept;
+  options_scratch.cached_views = 0;
+  ProjectorRenderer kept(scene->meshes, scene->reflectance, scene->appearance, options_kept);
+  ProjectorRenderer scratch(scene->meshes, scene->reflectance, scene->appearance, options_scratch);
+  Projector second = scene->project.projectors[1];
+  second.Resize(scene->camera.width);
+  const std::array<PinholeCamera, 2> cameras = {scene->camera, *second.intrinsics};
+  const std::array<Rigid3d, 2> poses = {scene->proj_from_world, *second.proj_from_world};
+  // Weights ramping across the frame, one way for the first view and the other way for the
+  // second, so that either's weights in the other's frame would show.
+  std::array<ImageF, 2> weights;
+  for (int v = 0; v < 2; ++v) {
+    weights[v] = ImageF(cameras[v].width, cameras[v].height, 1);
+    for (int y = 0; y < cameras[v].height; ++y) {
+      for (int x = 0; x < cameras[v].width; ++x) {
+        const float t = float(x) / float(cameras[v].width - 1);
+        weights[v].at(x, y) = v == 0 ? t : 1.0f - t;
+      }
+    }
+  }
+  FrameOptions options = ViewerFrameOptions(*scene);
+  double worst = 0;
+  for (int round = 0; round < 4; ++round) {
+    if (round == 2) {
+      for (float& w : weights[1].values()) w *= 0.5f;  // the second view re-blended
+    }
+    for (int v = 0; v < 2; ++v) {
+      options.viewer_position = scene->project.viewers[0].position + Vec3d(0.03 * round, 0.0, 0.01 * v);
+      options.weights = &weights[v];
+      const ImageF expected = scratch.RenderLinearFrame(cameras[v], poses[v], options);
+      const ImageF actual = kept.RenderLinearFrame(cameras[v], poses[v], options);
+      EXPECT_EQ(kept.LastFrameReusedPart(), round > 0) << "round " << round << ", view " << v;
+      double peak = 0;
+      for (float value : expected.values()) peak = std::max(peak, double(value));
+      ASSERT_GT(peak, 0.0);
+      for (size_t i = 0; i < actual.values().size(); ++i) {
+        worst = std::max(worst, std::abs(double(actual.values()[i]) - expected.values()[i]) / peak);
+      }
+    }
+  }
+  EXPECT_LE(worst, 1e-6);
 }
 
 // A renderer whose lights are replaced (SetLights) draws the frames of a renderer made with
