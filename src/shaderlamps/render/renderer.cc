@@ -387,8 +387,9 @@ struct ProjectorRenderer::Impl {
   // GL objects kept from frame to frame (a live show renders the same projectors every
   // frame; creating and freeing them per frame costs more than drawing on a CPU driver):
   // render targets by format and size (RGBA32F linear frames, RGBA16 drive values), the
-  // weight texture of frames without a kept part (uploaded every frame, its storage kept;
-  // a kept part has its own), the lens pre-distortion map of the last distorted camera, the last response LUT.
+  // weight texture of frames without a kept part (uploaded every frame, its storage kept; a
+  // kept part has its own), the lens pre-distortion map of the last distorted camera, the
+  // last response LUT.
   std::map<std::tuple<GLenum, int, int, bool>, RenderTarget> targets;
   // The kept target of this format and size, with or without a depth buffer, cleared.
   RenderTarget& ClearedTarget(GLenum format, int w, int h, bool with_depth = false) {
