@@ -12,6 +12,7 @@
 #include <cctype>
 #include <fstream>
 #include <sstream>
+#include <string_view>
 #include <memory>
 
 #include <assimp/BaseImporter.h>
@@ -347,30 +348,82 @@ std::string FormatToCheck(const Assimp::Importer& importer, const std::string& p
   return "";
 }
 
+// What an OFF header declares, read as Assimp's OFF parser reads it (the counts it allocates
+// for): after blank and '#' comment lines, the optional keyword ([ST][C][N][4][n]OFF, which
+// the first count may follow with nothing between, as in "OFF8 12 0"), the dimension where
+// the keyword has n, then the vertex and face counts, each after any blanks, line ends and
+// comment lines, each a run of digits taken modulo 2^32 as Assimp's strtoul10 does. Without
+// the keyword the counts come first. `ends_in_header`: `text` ended before the face count
+// did (a file's first bytes may hold only part of its header).
+struct OffCounts {
+  uint32_t vertices = 0, faces = 0;
+  bool ends_in_header = false;
+};
+OffCounts ReadOffCounts(std::string_view text) {
+  size_t at = 0;
+  const auto skip_blanks = [&] {  // Assimp's NextToken
+    for (;;) {
+      while (at < text.size() && (text[at] == ' ' || text[at] == '\t' || text[at] == '\r' || text[at] == '\n')) ++at;
+      if (at >= text.size() || text[at] != '#') return;
+      while (at < text.size() && text[at] != '\n') ++at;
+    }
+  };
+  const auto number = [&] {
+    uint32_t value = 0;
+    while (at < text.size() && text[at] >= '0' && text[at] <= '9') value = value * 10u + uint32_t(text[at++] - '0');
+    return value;
+  };
+  const auto starts = [&](std::string_view prefix) { return text.substr(at, prefix.size()) == prefix; };
+  skip_blanks();
+  if (starts("ST")) at += 2;
+  if (starts("C")) ++at;
+  if (starts("N")) ++at;
+  if (starts("4")) ++at;
+  bool has_dimension = false;
+  if (starts("n")) {
+    has_dimension = true;
+    ++at;
+  }
+  if (starts("OFF")) {
+    at += 3;
+    skip_blanks();
+    if (has_dimension) number();
+  }
+  skip_blanks();
+  OffCounts counts;
+  counts.vertices = number();
+  skip_blanks();
+  counts.faces = number();
+  counts.ends_in_header = at >= text.size();
+  return counts;
+}
+
 void CheckDeclaredCounts(const std::string& path, const std::string& ext, uintmax_t file_size) {
   if (ext != ".ply" && ext != ".off") return;
+  // Binary PLY layouts and OFF headers after long comments are read in full; files in the
+  // gigabytes are not (Assimp's own limits apply there).
+  constexpr uintmax_t kLargestReadInFull = uintmax_t(1) << 31;
   if (ext == ".ply") {
-    // Binary PLY layouts are walked in full; files in the gigabytes are not (Assimp's own
-    // limits apply there).
-    if (file_size > (uintmax_t(1) << 31)) return;
+    if (file_size > kLargestReadInFull) return;
     CheckPly(path, ReadFileToString(path));
     return;
   }
+  // A header's counts lie in its first few bytes unless comment lines come first.
   std::ifstream in(path, std::ios::binary);
-  std::string header(std::min<uintmax_t>(file_size, 64 * 1024), '\0');
-  in.read(header.data(), static_cast<std::streamsize>(header.size()));
-  header.resize(static_cast<size_t>(in.gcount()));
-  std::istringstream lines(header);
-  std::string line;
-  std::getline(lines, line);  // "OFF"
-  double vertices = 0, faces = 0;
-  if (lines >> vertices >> faces) {
-    const double minimum_bytes = 6 * vertices + 8 * faces;
-    if (minimum_bytes > double(file_size)) {
-      throw FileError(path, fmt::format("its header declares elements needing at least {:.0f} bytes, "
-                                        "but the file has {} bytes (truncated or absurd counts)",
-                                        minimum_bytes, file_size));
-    }
+  std::string head(std::min<uintmax_t>(file_size, 64 * 1024), '\0');
+  in.read(head.data(), static_cast<std::streamsize>(head.size()));
+  head.resize(static_cast<size_t>(in.gcount()));
+  OffCounts counts = ReadOffCounts(head);
+  if (counts.ends_in_header && head.size() < file_size) {
+    if (file_size > kLargestReadInFull) return;
+    counts = ReadOffCounts(ReadFileToString(path));
+  }
+  // At least "0 0 0\n" per vertex and "3 0 1 2\n" per face.
+  const double minimum_bytes = 6.0 * counts.vertices + 8.0 * counts.faces;
+  if (minimum_bytes > double(file_size)) {
+    throw FileError(path, fmt::format("its header declares {} vertices and {} faces, needing at least {:.0f} bytes, "
+                                      "but the file has {} bytes (truncated or absurd counts)",
+                                      counts.vertices, counts.faces, minimum_bytes, file_size));
   }
 }
 

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <string>
+#include <tuple>
 
 #include <assimp/Importer.hpp>
 #include <assimp/importerdesc.h>
@@ -143,6 +145,41 @@ TEST(ImportMesh, PlyHeaderFollowsTheSpecification) {
     ADD_FAILURE() << "expected an InputError";
   } catch (const InputError& e) {
     EXPECT_EQ(std::string(e.what()), nul + ": PLY header line 7: control character 0x00, expected text");
+  }
+}
+
+// An OFF header's counts are read where Assimp's OFF parser reads them, so that the check of
+// the file's size against them sees what Assimp would allocate for: glued to the keyword,
+// after comment lines, with no keyword at all, after 64 KB of comments, and past 2^32
+// (Assimp takes them modulo 2^32). A fuzzer's find: "OFF" then 69 digits made Assimp
+// allocate 28 GB, as the check read the counts from the next line.
+TEST(ImportMesh, OffHeaderCountsAreCheckedWhereAssimpReadsThem) {
+  const std::string body = "0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n";
+  const std::string comments(70 * 1024, '#');
+  for (const auto& [name, header] : {std::pair<std::string, std::string>{"glued.off", "OFF4 4 0\n"},
+                                     {"commented.off", "# made by hand\nOFF\n# counts next\n4 4 0\n"},
+                                     {"no_keyword.off", "5 4 0\n1 1 1\n"},  // not "4 ...": Assimp takes a 4 as 4OFF's
+                                     {"long_comment.off", comments + "\nOFF\n4 4 0\n"}}) {
+    const std::string path = OutPath(name);
+    WriteFileAtomically(path, header + body);
+    EXPECT_EQ(ImportMesh(path).num_triangles(), 4u) << name;
+  }
+  const std::string digits(69, '2');  // 2386092942 modulo 2^32
+  for (const auto& [name, header, declared] :
+       {std::tuple<std::string, std::string, std::string>{"glued_absurd.off", "OFF" + digits + "\n4 4 0\n",
+                                                          "2386092942 vertices and 4 faces"},
+        {"commented_absurd.off", "# made by hand\nOFF\n# counts next\n3000000000 4 0\n", "3000000000 vertices and 4 faces"},
+        {"no_keyword_absurd.off", "5 3000000000 0\n", "5 vertices and 3000000000 faces"},
+        {"long_comment_absurd.off", comments + "\nOFF 3000000000 4 0\n", "3000000000 vertices and 4 faces"}}) {
+    const std::string path = OutPath(name);
+    WriteFileAtomically(path, header + body);
+    try {
+      ImportMesh(path);
+      ADD_FAILURE() << "expected an InputError for " << name;
+    } catch (const InputError& e) {
+      EXPECT_EQ(std::string(e.what()).rfind(path + ": its header declares " + declared + ", needing at least ", 0), 0u)
+          << e.what();
+    }
   }
 }
 
