@@ -121,6 +121,7 @@ void CheckPly(const std::string& path, const std::string& text) {
   // that is exactly end_header. `offset` ends at the data's first byte.
   constexpr size_t kMaxHeader = 64 * 1024;
   size_t offset = 0;
+  int data_line = 0;  // the number of the data's first line
   bool ended = false;
   for (int number = 1; !ended; ++number) {
     const size_t newline = text.find('\n', offset);
@@ -149,6 +150,7 @@ void CheckPly(const std::string& path, const std::string& text) {
       std::string rest;
       if (words >> rest) throw FileError(path, fmt::format("PLY header line {}: text after end_header", number));
       ended = true;
+      data_line = number + 1;
       continue;
     }
     if (keyword == "comment" || keyword == "obj_info") continue;
@@ -208,19 +210,21 @@ void CheckPly(const std::string& path, const std::string& text) {
   }
   if (!has_vertices) throw FileError(path, "PLY file declares no vertices");
   if (format == "ascii") {
-    // Walk the data: every scalar one number, every list a count and that many numbers.
-    std::istringstream data(text.substr(offset));
-    std::string token;
-    auto next_number = [&](const std::string& element, uint64_t index) {
-      if (!(data >> token)) {
+    // Walk the data as Assimp's parser reads it, one line per element instance (a face's
+    // list that ran on into the next line left Assimp an empty face on that line, which
+    // aborted it): every scalar one number, every list a count and that many numbers, and
+    // nothing more on the line.
+    size_t at = offset;
+    int line_number = data_line - 1;
+    const auto next_line = [&](const std::string& element, uint64_t index) {
+      if (at >= text.size()) {
         throw FileError(path, fmt::format("ASCII PLY ends inside element '{}' {} (truncated)", element, index));
       }
-      char* end = nullptr;
-      const double value = std::strtod(token.c_str(), &end);
-      if (end != token.c_str() + token.size()) {
-        throw FileError(path, fmt::format("ASCII PLY element '{}' {}: '{}' is not a number", element, index, token));
-      }
-      return value;
+      const size_t newline = std::min(text.find('\n', at), text.size());
+      std::string line = text.substr(at, newline - at);
+      at = newline + 1;
+      ++line_number;
+      return line;
     };
     for (const Element& e : elements) {
       if (e.count > double(text.size() - offset)) {
@@ -228,16 +232,35 @@ void CheckPly(const std::string& path, const std::string& text) {
                                           e.name, text.size() - offset));
       }
       for (uint64_t i = 0; i < static_cast<uint64_t>(e.count); ++i) {
+        std::istringstream numbers(next_line(e.name, i));
+        std::string token;
+        const auto next_number = [&] {
+          if (!(numbers >> token)) {
+            throw FileError(path, fmt::format("ASCII PLY line {}: element '{}' {} has fewer numbers than its "
+                                              "properties (one element per line)", line_number, e.name, i));
+          }
+          char* end = nullptr;
+          const double value = std::strtod(token.c_str(), &end);
+          if (end != token.c_str() + token.size()) {
+            throw FileError(path, fmt::format("ASCII PLY line {}: element '{}' {}: '{}' is not a number", line_number,
+                                              e.name, i, token));
+          }
+          return value;
+        };
         for (size_t k = 0; k < e.properties.size(); ++k) {
           const Property& p = e.properties[k];
           if (p.count_size == 0) {
-            next_number(e.name, i);
+            next_number();
             continue;
           }
-          const double n = next_number(e.name, i);
+          const double n = next_number();
           if (!(n >= 0 && n <= 1e6)) throw FileError(path, fmt::format("ASCII PLY list of {} entries in '{}' {}", n, e.name, i));
           if (n == 0) CheckFaceNotEmpty(path, e.name, e.property_names[k], i);
-          for (int j = 0; j < static_cast<int>(n); ++j) next_number(e.name, i);
+          for (int j = 0; j < static_cast<int>(n); ++j) next_number();
+        }
+        if (numbers >> token) {
+          throw FileError(path, fmt::format("ASCII PLY line {}: element '{}' {} has more numbers than its properties "
+                                            "(one element per line)", line_number, e.name, i));
         }
       }
     }

@@ -183,6 +183,40 @@ TEST(ImportMesh, OffHeaderCountsAreCheckedWhereAssimpReadsThem) {
   }
 }
 
+// Assimp reads an ASCII PLY one element per line, so its data is checked that way: a line
+// with more or fewer numbers than the element's properties, or a blank line among the
+// elements, is an error naming the line. A fuzzer's find (face_list_across_lines.ply): a
+// face line "1 0 1 2" then "0" left Assimp an empty face, which aborted the process in its
+// triangulation, while the check, reading numbers across lines, saw two faces of one index.
+TEST(ImportMesh, AsciiPlyIsCheckedOneElementPerLine) {
+  const std::string header =
+      "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\n"
+      "element face 2\nproperty list uchar int vertex_indices\nend_header\n";  // 9 lines
+  const std::string vertices = "0 0 0\n1 0 0\n1 1 0\n0 1 0\n";
+  const std::string fine = OutPath("trailing_blank_lines.ply");
+  WriteFileAtomically(fine, header + vertices + "3 0 1 2\n3 0 2 3\n\n\n");
+  EXPECT_EQ(ImportMesh(fine).num_triangles(), 2u);
+  const std::string corpus = std::string(SL_SOURCE_DIR) + "/tests/data/broken/face_list_across_lines.ply";
+  for (const auto& [path, message] :
+       {std::pair<std::string, std::string>{corpus, "ASCII PLY line 13: element 'face' 0 has more numbers than its "
+                                                    "properties (one element per line)"},
+        {OutPath("face_across_lines.ply"), "ASCII PLY line 14: element 'face' 0 has fewer numbers than its "
+                                           "properties (one element per line)"},
+        {OutPath("blank_line.ply"), "ASCII PLY line 12: element 'vertex' 2 has fewer numbers than its properties "
+                                    "(one element per line)"}}) {
+    if (path == OutPath("face_across_lines.ply")) WriteFileAtomically(path, header + vertices + "3 0 1\n2\n3 0 2 3\n");
+    if (path == OutPath("blank_line.ply")) {
+      WriteFileAtomically(path, header + "0 0 0\n1 0 0\n\n1 1 0\n0 1 0\n3 0 1 2\n3 0 2 3\n");
+    }
+    try {
+      ImportMesh(path);
+      ADD_FAILURE() << "expected an InputError for " << path;
+    } catch (const InputError& e) {
+      EXPECT_EQ(std::string(e.what()), path + ": " + message);
+    }
+  }
+}
+
 // A face without vertex indices aborted the process in Assimp's triangulation (an assertion
 // Debian's build keeps; another fuzzer find): the header checks refuse it, ASCII and binary.
 TEST(ImportMesh, PlyFaceWithoutIndicesIsAnError) {
