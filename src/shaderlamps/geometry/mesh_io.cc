@@ -421,6 +421,32 @@ OffCounts ReadOffCounts(std::string_view text) {
   return counts;
 }
 
+// Found by fuzzing: for a binary glTF (a file starting with the magic "glTF", whatever its
+// name) Assimp allocates the length its header declares for the JSON content before reading
+// it, and does so each time an importer's probe or the read opens the file: a 1 KB file
+// declaring a 2 GB chunk took 9 s and 2 GB of memory to refuse. So the declared content must
+// lie within the file: glTF 2's first chunk (its length after the 12-byte header and the
+// chunk's 8-byte head), glTF 1's content (after its 20-byte header).
+void CheckGlbHeader(const std::string& path, uintmax_t file_size) {
+  std::ifstream in(path, std::ios::binary);
+  unsigned char head[20] = {};
+  in.read(reinterpret_cast<char*>(head), sizeof(head));
+  const auto got = static_cast<size_t>(in.gcount());
+  if (got < 4 || std::memcmp(head, "glTF", 4) != 0) return;
+  const auto word = [&](int at) {
+    return uint32_t(head[at]) | uint32_t(head[at + 1]) << 8 | uint32_t(head[at + 2]) << 16 | uint32_t(head[at + 3]) << 24;
+  };
+  if (got < 20) throw FileError(path, fmt::format("binary glTF of {} bytes, shorter than its 20-byte header", got));
+  const uint32_t version = word(4);
+  if (version != 1 && version != 2) return;  // Assimp names the version it does not read
+  const uint64_t content = word(12);  // glTF 2: the first chunk's length; glTF 1: the content's length
+  if (20 + content > file_size) {
+    throw FileError(path, fmt::format("binary glTF {} header declares {} bytes of JSON content, but the file has {} "
+                                      "bytes (truncated or absurd length)",
+                                      version, content, file_size));
+  }
+}
+
 void CheckDeclaredCounts(const std::string& path, const std::string& ext, uintmax_t file_size) {
   if (ext != ".ply" && ext != ".off") return;
   // Binary PLY layouts and OFF headers after long comments are read in full; files in the
@@ -461,6 +487,7 @@ TriangleMesh ImportMesh(const std::string& path, const MeshImportOptions& option
   if (std::filesystem::is_directory(path, ec)) throw FileError(path, "is a directory, expected a mesh file");
   const uintmax_t file_size = std::filesystem::file_size(path, ec);
   if (file_size == 0) throw FileError(path, "is empty, expected a mesh");
+  CheckGlbHeader(path, file_size);
   Assimp::Importer importer;
   CheckDeclaredCounts(path, FormatToCheck(importer, path), file_size);
 

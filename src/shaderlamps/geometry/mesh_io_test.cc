@@ -217,6 +217,36 @@ TEST(ImportMesh, AsciiPlyIsCheckedOneElementPerLine) {
   }
 }
 
+// A binary glTF's declared JSON content must lie within the file, whatever the file's name:
+// Assimp allocated what the header declared at each probe of the file (a fuzzer's find,
+// absurd_json_chunk.glb: 1199 bytes declaring 2 GB took 9 s and 2 GB of memory to refuse).
+TEST(ImportMesh, BinaryGltfContentMustLieWithinTheFile) {
+  const std::string corpus = std::string(SL_SOURCE_DIR) + "/tests/data/broken/absurd_json_chunk.glb";
+  const std::string renamed = OutPath("absurd_json_chunk.obj");
+  std::filesystem::copy_file(corpus, renamed, std::filesystem::copy_options::overwrite_existing);
+  for (const std::string& path : {corpus, renamed}) {
+    try {
+      ImportMesh(path);
+      ADD_FAILURE() << "expected an InputError for " << path;
+    } catch (const InputError& e) {
+      EXPECT_EQ(std::string(e.what()), path + ": binary glTF 2 header declares 2080375552 bytes of JSON content, "
+                                              "but the file has 1199 bytes (truncated or absurd length)");
+    }
+  }
+  // A sound GLB cut short after its header's JSON chunk length.
+  const std::string valid = std::string(SL_SOURCE_DIR) + "/tests/data/valid/tetrahedron.glb";
+  EXPECT_EQ(ImportMesh(valid).num_triangles(), 4u);
+  const std::string bytes = ReadFileToString(valid);
+  const std::string truncated = OutPath("truncated.glb");
+  WriteFileAtomically(truncated, bytes.substr(0, 100));
+  try {
+    ImportMesh(truncated);
+    ADD_FAILURE() << "expected an InputError for " << truncated;
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind(truncated + ": binary glTF 2 header declares ", 0), 0u) << e.what();
+  }
+}
+
 // A face without vertex indices aborted the process in Assimp's triangulation (an assertion
 // Debian's build keeps; another fuzzer find): the header checks refuse it, ASCII and binary.
 TEST(ImportMesh, PlyFaceWithoutIndicesIsAnError) {
