@@ -608,6 +608,22 @@ std::vector<VirtualLight> TwoMoreLights() {
   return {directional, unshadowed};
 }
 
+// A renderer keeping the parts of `cached_views` projector views and one keeping none, alike
+// otherwise (1024 x 1024 shadow maps), for comparing frames with a kept part against frames
+// shaded from scratch.
+struct KeptAndScratch {
+  ProjectorRenderer kept, scratch;
+  KeptAndScratch(const TestScene& scene, int cached_views)
+      : kept(scene.meshes, scene.reflectance, scene.appearance, Options(cached_views)),
+        scratch(scene.meshes, scene.reflectance, scene.appearance, Options(0)) {}
+  static RendererOptions Options(int cached_views) {
+    RendererOptions options;
+    options.cached_views = cached_views;
+    options.shadow_map_size = 1024;
+    return options;
+  }
+};
+
 // Frames drawn with a kept view-independent part equal frames shaded from scratch (a
 // renderer keeping none), through a moving viewer, weights changed in place (some to 0 and
 // back, which the kept part must hold for), a new gain and maximum intensity (all reusing the
@@ -623,13 +639,9 @@ TEST(ProjectorRenderer, KeptPartFramesEqualFramesShadedFromScratch) {
   fourth.intensity *= 0.4;
   scene->appearance.lights.push_back(fourth);
   ASSERT_EQ(scene->appearance.lights.size(), 4u);
-  RendererOptions options_kept;
-  options_kept.cached_views = 1;
-  options_kept.shadow_map_size = 1024;
-  RendererOptions options_scratch = options_kept;
-  options_scratch.cached_views = 0;
-  ProjectorRenderer kept(scene->meshes, scene->reflectance, scene->appearance, options_kept);
-  ProjectorRenderer scratch(scene->meshes, scene->reflectance, scene->appearance, options_scratch);
+  KeptAndScratch renderers(*scene, 1);
+  ProjectorRenderer& kept = renderers.kept;
+  ProjectorRenderer& scratch = renderers.scratch;
 
   Projector second = scene->project.projectors[1];
   second.Resize(160);
@@ -712,13 +724,9 @@ TEST(ProjectorRenderer, KeptPartFramesEqualFramesShadedFromScratch) {
 TEST(ProjectorRenderer, KeptViewsTakingTurnsKeepTheirOwnWeights) {
   Context();
   const auto scene = LoadScene("vase_2proj.json");
-  RendererOptions options_kept;
-  options_kept.cached_views = 2;
-  options_kept.shadow_map_size = 1024;
-  RendererOptions options_scratch = options_kept;
-  options_scratch.cached_views = 0;
-  ProjectorRenderer kept(scene->meshes, scene->reflectance, scene->appearance, options_kept);
-  ProjectorRenderer scratch(scene->meshes, scene->reflectance, scene->appearance, options_scratch);
+  KeptAndScratch renderers(*scene, 2);
+  ProjectorRenderer& kept = renderers.kept;
+  ProjectorRenderer& scratch = renderers.scratch;
   Projector second = scene->project.projectors[1];
   second.Resize(scene->camera.width);
   const std::array<PinholeCamera, 2> cameras = {scene->camera, *second.intrinsics};
