@@ -281,6 +281,23 @@ struct GeometryBuffer {
   }
 };
 
+// A weight image on the GPU (R32F, rows top first) with a copy of what it holds, uploaded
+// again only where a frame's weights differ from it bit for bit.
+struct KeptWeights {
+  ImageF image;
+  GlTexture texture;
+  const GlTexture& Holding(const ImageF& weights) {
+    if (image.width() != weights.width() || image.height() != weights.height()) {
+      texture = UploadTexture(weights, GL_R32F, false, false, RowOrder::kTopFirst);
+      image = weights;
+    } else if (std::memcmp(image.data(), weights.data(), weights.values().size() * sizeof(float)) != 0) {
+      UploadInto(weights, texture, RowOrder::kTopFirst);
+      image = weights;
+    }
+    return texture;
+  }
+};
+
 // The view-independent part of one projector view's frame (frame.frag's a and S) with the
 // geometry pass of its view, kept while what it depends on is unchanged: the view (camera
 // and pose), theta_max and where the lights are (SetLights). With it the weights its frames
@@ -297,8 +314,7 @@ struct FramePart {
   GlTexture lights_0, lights_1;  // RGBA32F: a, S_0, S_1, S_2; R32F: S_3 (made for four lights)
   bool has_lights_1 = false;
   GlFramebuffer write;           // output colour + parts + the geometry's depth
-  ImageF weights;                // what weight_texture holds, compared with a frame's bit for bit
-  GlTexture weight_texture;      // R32F, rows top first (made with the first weights)
+  KeptWeights weights;           // the weights of the view's last frame
 
   FramePart(const PinholeCamera& view_camera, const Rigid3d& view_pose, int num_lights)
       : camera(view_camera), proj_from_world(view_pose.ToMatrix3x4()), geometry(camera.width, camera.height) {
@@ -327,17 +343,6 @@ struct FramePart {
   void Keep(const FrameOptions& options) {
     theta_max_deg = options.theta_max_deg;
     valid = true;
-  }
-  // The weight texture holding `image` (the view's size), uploaded only where it changed.
-  const GlTexture& WeightTexture(const ImageF& image) {
-    if (weights.width() != image.width() || weights.height() != image.height()) {
-      weight_texture = UploadTexture(image, GL_R32F, false, false, RowOrder::kTopFirst);
-      weights = image;
-    } else if (std::memcmp(weights.data(), image.data(), image.values().size() * sizeof(float)) != 0) {
-      UploadInto(image, weight_texture, RowOrder::kTopFirst);
-      weights = image;
-    }
-    return weight_texture;
   }
 };
 
@@ -387,9 +392,8 @@ struct ProjectorRenderer::Impl {
   // GL objects kept from frame to frame (a live show renders the same projectors every
   // frame; creating and freeing them per frame costs more than drawing on a CPU driver):
   // render targets by format and size (RGBA32F linear frames, RGBA16 drive values), the
-  // weight texture of frames without a kept part (uploaded every frame, its storage kept; a
-  // kept part has its own), the lens pre-distortion map of the last distorted camera, the
-  // last response LUT.
+  // weights of the last frame without a kept part (a kept part has its own), the lens
+  // pre-distortion map of the last distorted camera, the last response LUT.
   std::map<std::tuple<GLenum, int, int, bool>, RenderTarget> targets;
   // The kept target of this format and size, with or without a depth buffer, cleared.
   RenderTarget& ClearedTarget(GLenum format, int w, int h, bool with_depth = false) {
@@ -400,8 +404,7 @@ struct ProjectorRenderer::Impl {
   // The geometry buffers of frames drawn without a kept part, by size.
   std::map<std::pair<int, int>, GeometryBuffer> geometry_buffers;
   GeometryBuffer& ScratchGeometryBuffer(int w, int h) { return geometry_buffers.try_emplace({w, h}, w, h).first->second; }
-  GlTexture weights;
-  int weights_width = 0, weights_height = 0;
+  KeptWeights weights;
   GlTexture remap;
   std::optional<PinholeCamera> remap_camera;
   // The last response LUT, uploaded again only when it changes.
@@ -1079,21 +1082,9 @@ void ProjectorRenderer::DrawLinearFrame(const PinholeCamera& camera_in, const Ri
   const int part_mode = part == nullptr ? 0 : part->Holds(options) ? 2 : 1;
   impl_->last_frame_reused_part = part_mode == 2;
   if (part_mode == 1) part->Keep(options);
-  // The weights: the part's texture (uploaded where they changed), or the renderer's.
-  GLuint weight_texture = 0;
-  if (has_weights && part != nullptr) {
-    weight_texture = part->WeightTexture(*options.weights).id();
-  } else if (has_weights) {
-    const ImageF& image = *options.weights;
-    if (impl_->weights_width != image.width() || impl_->weights_height != image.height()) {
-      impl_->weights = UploadTexture(image, GL_R32F, false, false, RowOrder::kTopFirst);
-      impl_->weights_width = image.width();
-      impl_->weights_height = image.height();
-    } else {
-      UploadInto(image, impl_->weights, RowOrder::kTopFirst);
-    }
-    weight_texture = impl_->weights.id();
-  }
+  // The weights: the part's (uploaded where they changed), or the renderer's.
+  const GLuint weight_texture =
+      has_weights ? (part != nullptr ? part->weights : impl_->weights).Holding(*options.weights).id() : 0;
   const bool lut = !options.response.lut.empty();
   GeometryBuffer& geometry = part != nullptr ? part->geometry : impl_->ScratchGeometryBuffer(w, h);
   glViewport(0, 0, w, h);
