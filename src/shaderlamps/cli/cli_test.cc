@@ -451,6 +451,33 @@ TEST(Cli, UnusableFlagValuesAreOneLine) {
   EXPECT_FALSE(std::filesystem::exists(out)) << "a refused command wrote " << out;
 }
 
+// SHADERLAMPS_GL_DEVICE (render/gl_context.h) picks the GL device; a value that names none is
+// one line before anything is written, and "software" renders on the CPU.
+TEST(Cli, ABadGlDeviceIsOneLineBeforeAnythingIsWritten) {
+  const std::string project = std::string(SL_SOURCE_DIR) + "/examples/vase_2proj.json";
+  const std::string out = CliDir() + "/gl_device";
+  std::filesystem::remove_all(out);
+  const std::string expected = "error: SHADERLAMPS_GL_DEVICE: 'gpu' is no device: expected auto, software or a device number (";
+  // The binary inherits this process's environment.
+  struct SetForTheTest {
+    explicit SetForTheTest(const char* value) { setenv("SHADERLAMPS_GL_DEVICE", value, 1); }
+    ~SetForTheTest() { unsetenv("SHADERLAMPS_GL_DEVICE"); }
+  };
+  SetForTheTest gpu("gpu");
+  for (const std::string command :
+       {"render " + project + " --out " + out, "evaluate --quick " + project + " --out " + out, "demo --quick --out " + out}) {
+    const Result r = RunBinary(command);
+    EXPECT_EQ(r.exit_code, 1) << command;
+    EXPECT_EQ(r.err.rfind(expected, 0), 0u) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(out)) << command;
+  }
+  SetForTheTest software_device("software");
+  const Result software = RunBinary("render " + project + " --out " + out);
+  ASSERT_EQ(software.exit_code, 0) << software.err;
+  EXPECT_NE(shaderlamps::ReadJsonFile(out + "/render.json")["gl"].get<std::string>().find("pipe"), std::string::npos);
+}
+
 TEST(Cli, UnknownSubcommandIsAnError) {
   EXPECT_NE(RunBinary("frobnicate").exit_code, 0);
   EXPECT_NE(RunBinary("").exit_code, 0);

@@ -18,6 +18,7 @@
 #include "shaderlamps/image/procedural_texture.h"
 #include "shaderlamps/pipeline/demo_projects.h"
 #include "shaderlamps/pipeline/evaluate_job.h"
+#include "shaderlamps/render/gl_context.h"
 
 namespace shaderlamps {
 
@@ -40,6 +41,8 @@ void PrintEvaluation(const ProjectEvaluation& e) {
 
 int RunDemo(const DemoOptions& options) {
   CheckPathGiven("--out", options.out_dir);
+  // The main job renders: a GL device that is not there fails before the objects are written.
+  ChooseEglDevice(ListEglDevices(), GlDeviceFromEnvironment());
   const std::filesystem::path out = options.out_dir;
   const std::filesystem::path objects_dir = out / "objects";
   std::error_code ec;

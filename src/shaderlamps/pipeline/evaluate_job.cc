@@ -34,6 +34,8 @@ ProjectEvaluation EvaluateJob(Project project, const EvaluateOptions& options) {
   ProjectEvaluation evaluation;
   evaluation.name = project.name;
   evaluation.dir = project.name;
+  // The GL context (steps 2 to 4) first: a device that cannot be had fails before anything is written.
+  HeadlessGlContext context;
   const std::filesystem::path dir = std::filesystem::path(options.out_dir) / project.name;
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
@@ -99,7 +101,6 @@ ProjectEvaluation EvaluateJob(Project project, const EvaluateOptions& options) {
   const std::vector<PinholeCamera> cameras = ProjectorCameras(project);
   const std::vector<Rigid3d> poses = ProjectorPoses(project);
   const ResolvedAppearance appearance = ResolveSceneAppearance(project, scene);
-  HeadlessGlContext context;
   ProjectorRenderer renderer(scene.meshes, scene.reflectance, appearance, RendererOptionsFor(project, scene, cameras, poses));
   std::vector<Coverage> coverages;
   for (size_t p = 0; p < cameras.size(); ++p) {

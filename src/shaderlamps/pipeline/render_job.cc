@@ -128,7 +128,9 @@ RenderJobReport RenderJob(const Project& project, const RenderJobOptions& option
   const std::vector<Rigid3d> poses = ProjectorPoses(project);
   const ResolvedAppearance appearance = ResolveSceneAppearance(project, scene);
 
-  // The output folder first, so that one that cannot be made fails before the work.
+  // The GL context, then the output folder, so that a device or a folder that cannot be had
+  // fails before anything is written or done.
+  HeadlessGlContext context;
   const std::filesystem::path dir = options.out_dir;
   if (options.write_files) {
     std::error_code ec;
@@ -137,7 +139,6 @@ RenderJobReport RenderJob(const Project& project, const RenderJobOptions& option
   }
 
   RenderJobReport report;
-  HeadlessGlContext context;
   report.gl_description = context.Description();
   const RendererOptions renderer_options = RendererOptionsFor(project, scene, cameras, poses);
   report.shadow_map_size = renderer_options.shadow_map_size;
