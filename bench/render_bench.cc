@@ -2,7 +2,9 @@
 // OpenGL: the bare textured render (albedo only) against the full frame pass (shading with
 // the viewer as shading view, shadow-map lookups, radiance adjustment, blend weights, the
 // response encoding), both reading the frame back into an image kept from frame to frame.
-// Issue target: the full pass costs at most 1.3x the bare render.
+// Issue target: the full pass costs at most 1.3x the bare render. The GL device is the
+// headless context's (a GPU where there is one; SHADERLAMPS_GL_DEVICE picks), and the bare
+// render's label names it.
 //
 // The full pass as a live show runs it: the tracked viewer moves every frame, so the
 // specular lobes are shaded anew each time while the view-independent part is kept
@@ -223,6 +225,7 @@ void BM_PalaceBareTexturedRender(benchmark::State& state) {
     benchmark::DoNotOptimize(albedo.data());
   }
   state.counters["fps"] = benchmark::Counter(1, benchmark::Counter::kIsIterationInvariantRate);
+  state.SetLabel(rig.context.Description());  // the device every figure of the run comes from
 }
 BENCHMARK(BM_PalaceBareTexturedRender)->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseRealTime()->ComputeStatistics("min", Min);
 
