@@ -54,6 +54,7 @@ enum class Variant {
   kSpotLampMap2048,          // from scratch, the lamp a spot light (SpotLamp: one view of its cone, 2048²)
   kKeptPartSpotLampMap2048,  // the same spot, the kept part
   kKeptPartWideSpotLampMap2048,  // the kept part, the lamp a spot of 75 degrees (a cube map, its faces outside the cone not drawn)
+  kKeptPartFourLights,  // the kept part, automatic maps, FourLights()
   kCount,
 };
 
@@ -61,8 +62,9 @@ struct VariantOptions {
   bool kept_part = false;
   int shadow_map_size = RendererOptions().shadow_map_size;  // 0: AutomaticShadowMapSize for the rig's projector
   bool shadows = true, lights = true;
-  // The palace's light, or in its place Lamp(), SpotLamp() or SpotLamp() widened to 75 degrees.
-  enum class Light { kPalace, kLamp, kSpotLamp, kWideSpotLamp } light = Light::kPalace;
+  // The palace's light, or in its place Lamp(), SpotLamp() or SpotLamp() widened to 75
+  // degrees, or FourLights().
+  enum class Light { kPalace, kLamp, kSpotLamp, kWideSpotLamp, kFour } light = Light::kPalace;
 };
 
 // A point light among the palace's objects: on the plinth between the hall and the +x edge,
@@ -87,6 +89,23 @@ VirtualLight SpotLamp() {
   return spot;
 }
 
+// The palace's light with three more, all casting shadows: a second directional light from the
+// other side, SpotLamp() and a point light above the hall (a cone about the scene).
+std::vector<VirtualLight> FourLights(const std::vector<VirtualLight>& palace) {
+  std::vector<VirtualLight> lights = palace;
+  VirtualLight other = palace.at(0);
+  other.direction = Vec3d(0.5, -0.3, -0.8).normalized();
+  other.intensity = 0.3 * palace.at(0).intensity;
+  lights.push_back(other);
+  lights.push_back(SpotLamp());
+  VirtualLight above = Lamp();
+  above.position = Vec3d(-0.3, 0.4, 1.2);
+  above.intensity = 0.3 * Vec3d::Ones();
+  lights.push_back(above);
+  for (VirtualLight& light : lights) light.shadows = true;
+  return lights;
+}
+
 VariantOptions OptionsOf(Variant variant) {
   switch (variant) {
     case Variant::kKeptPart: return {.kept_part = true};
@@ -107,6 +126,7 @@ VariantOptions OptionsOf(Variant variant) {
       return {.kept_part = true, .shadow_map_size = 2048, .light = VariantOptions::Light::kSpotLamp};
     case Variant::kKeptPartWideSpotLampMap2048:
       return {.kept_part = true, .shadow_map_size = 2048, .light = VariantOptions::Light::kWideSpotLamp};
+    case Variant::kKeptPartFourLights: return {.kept_part = true, .shadow_map_size = 0, .light = VariantOptions::Light::kFour};
     case Variant::kCount: break;
   }
   return {};
@@ -136,6 +156,7 @@ struct PalaceRig {
         wide.outer_cone_deg = 75;
         return {wide};
       }
+      case VariantOptions::Light::kFour: return FourLights(appearance.lights);
     }
     return appearance.lights;
   }
@@ -192,7 +213,8 @@ PalaceRig& Rig(int width) {
     one_projector.projectors = {projector};
     rig->automatic_map_size = AutomaticShadowMapSize(BuildPhysicalScene(one_projector), rig->appearance.lights, {rig->camera},
                                                      {rig->pose});
-    for (const Variant variant : {Variant::kKeptPartAutomaticMap, Variant::kFromScratchAutomaticMap}) {
+    for (const Variant variant :
+         {Variant::kKeptPartAutomaticMap, Variant::kFromScratchAutomaticMap, Variant::kKeptPartFourLights}) {
       rig->renderers[static_cast<int>(variant)].reset();  // made again with this width's size
     }
     current = width;
@@ -275,8 +297,9 @@ BENCHMARK_CAPTURE(BM_PalaceFromScratch, without_lights, Variant::kWithoutLights)
 // BM_PalaceFullFramePassNewWeights: the part kept, the weights uploaded again), the light may
 // move (SetLights: its shadow map drawn again, the kept part shaded anew) or dim (SetLights:
 // the part kept), or theta_max may change (59.9 and 60 degrees in turn: the part shaded anew
-// from the kept geometry pass, no shadow map drawn).
-enum class Change { kViewer, kWeights, kLight, kLightIntensity, kThetaMax };
+// from the kept geometry pass, no shadow map drawn); or, of several lights, the first alone
+// may move (its shadow map drawn again, its S alone shaded anew).
+enum class Change { kViewer, kWeights, kLight, kLightIntensity, kThetaMax, kFirstLight };
 
 // `lights` turned by 0.01 rad per frame about the palace's vertical axis (a directional
 // light's direction, a point light's position), back where they started every 50 frames.
@@ -319,6 +342,11 @@ void BM_PalaceRatioToBare(benchmark::State& state, Variant variant, Change chang
     options.viewer_position = MovingViewer(rig, ++frame);
     if (change == Change::kWeights) weights.at(0, 0) = static_cast<float>(frame % 2);
     if (change == Change::kLight) full.SetLights(TurnedLights(lights, frame));
+    if (change == Change::kFirstLight) {
+      std::vector<VirtualLight> first_turned = lights;
+      first_turned[0] = TurnedLights({lights[0]}, frame)[0];
+      full.SetLights(first_turned);
+    }
     if (change == Change::kLightIntensity) full.SetLights(DimmedLights(rig, frame));
     if (change == Change::kThetaMax) options.theta_max_deg = frame % 2 == 0 ? 60.0 : 59.9;
     full.RenderEncodedFrame(rig.camera, rig.pose, options, 2.0, &drive);
@@ -331,7 +359,7 @@ void BM_PalaceRatioToBare(benchmark::State& state, Variant variant, Change chang
   }
   state.counters["bare_ms"] = 1e3 * bare_s / static_cast<double>(std::max<int64_t>(frame, 1));
   state.counters["ratio"] = bare_s > 0 ? full_s / bare_s : 0.0;
-  if (change == Change::kLight || change == Change::kLightIntensity) {
+  if (change == Change::kLight || change == Change::kLightIntensity || change == Change::kFirstLight) {
     full.SetLights(lights);  // as the other benchmarks expect
   }
   if (OptionsOf(variant).shadows && OptionsOf(variant).lights) {
@@ -383,6 +411,13 @@ BENCHMARK_CAPTURE(BM_PalaceRatioToBare, kept_part_moving_spot_lamp_map_2048, Var
 // The spot widened past 60 degrees: a cube map, the faces that see none of its cone cleared only.
 BENCHMARK_CAPTURE(BM_PalaceRatioToBare, kept_part_moving_wide_spot_lamp_map_2048, Variant::kKeptPartWideSpotLampMap2048,
                   Change::kLight)
+    ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime()->ComputeStatistics("min", Min);
+
+// Four lights with shadows (FourLights), the viewer moving, then the first light alone moving
+// as well.
+BENCHMARK_CAPTURE(BM_PalaceRatioToBare, kept_part_four_lights, Variant::kKeptPartFourLights, Change::kViewer)
+    ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime()->ComputeStatistics("min", Min);
+BENCHMARK_CAPTURE(BM_PalaceRatioToBare, kept_part_four_lights_one_moving, Variant::kKeptPartFourLights, Change::kFirstLight)
     ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime()->ComputeStatistics("min", Min);
 
 // Weights that change every frame (a re-blend): the view's kept part holds, the weights are

@@ -21,7 +21,7 @@ ProgramVariant GeometryProgramVariant(bool has_texture) {
 static_assert(kMaxVirtualLights == 4, "frame.frag is written for 4 lights");
 
 ProgramVariant FrameProgramVariant(const LightSetVariant& lights, bool specular, bool weights, bool encode, bool lut,
-                                   int part_mode) {
+                                   int part_mode, unsigned stale_lights) {
   return {{"fullscreen.vert"},
           {"shading.glsl", "response.glsl", "frame.frag"},
           {{"MAX_LIGHTS", kMaxVirtualLights},
@@ -35,6 +35,7 @@ ProgramVariant FrameProgramVariant(const LightSetVariant& lights, bool specular,
            {"ENCODE_OUTPUT", encode},
            {"RESPONSE_LUT", lut},
            {"PART_MODE", part_mode},
+           {"STALE_LIGHT_BITS", static_cast<int>(stale_lights)},
            {"AT_FAR_PLANE", 1}}};
 }
 
@@ -54,6 +55,11 @@ std::vector<ProgramVariant> EveryProgramVariant(const std::vector<LightSetVarian
     for (int bits = 0; bits < 16; ++bits) {
       for (int part_mode = 0; part_mode < 3; ++part_mode) {
         variants.push_back(FrameProgramVariant(lights, bits & 1, (bits >> 1) & 1, (bits >> 2) & 1, (bits >> 3) & 1, part_mode));
+      }
+      // Mode 3 (some light stale, not all) with the first light stale, and with the last.
+      if (lights.num_lights < 2) continue;
+      for (const int stale : {0, lights.num_lights - 1}) {
+        variants.push_back(FrameProgramVariant(lights, bits & 1, (bits >> 1) & 1, (bits >> 2) & 1, (bits >> 3) & 1, 3, 1u << stale));
       }
     }
   }

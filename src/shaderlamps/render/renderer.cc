@@ -300,13 +300,15 @@ struct KeptWeights {
 
 // The view-independent part of one projector view's frame (frame.frag's a and S) with the
 // geometry pass of its view, kept while what it depends on is unchanged: the view (camera
-// and pose), theta_max and where the lights are (SetLights). With it the weights its frames
-// were last drawn with, uploaded again when they change.
+// and pose), theta_max and where the lights are (SetLights; a light that moved makes only its
+// own S stale). With it the weights its frames were last drawn with, uploaded again when they
+// change.
 struct FramePart {
   PinholeCamera camera;
   Mat34d proj_from_world = Mat34d::Zero();
   double theta_max_deg = 0;
   bool valid = false;
+  unsigned stale_lights = 0;  // bit i: light i's S is for where the light was (a and the others' hold)
   uint64_t last_use = 0;
 
   GeometryBuffer geometry;
@@ -326,6 +328,7 @@ struct FramePart {
   // For the renderer's (new) lights: a and S to be shaded anew, with the textures they need.
   void SetNumLights(int num_lights) {
     valid = false;
+    stale_lights = 0;
     if (num_lights > 3 && !has_lights_1) {
       lights_1 = MakeTarget(GL_R32F, camera.width, camera.height);
       has_lights_1 = true;
@@ -337,12 +340,13 @@ struct FramePart {
   bool IsOf(const PinholeCamera& view_camera, const Rigid3d& view_pose) const {
     return camera == view_camera && proj_from_world == view_pose.ToMatrix3x4();
   }
-  // Whether the kept part is this frame's.
+  // Whether the kept part is this frame's, but for the S of its stale lights.
   bool Holds(const FrameOptions& options) const { return valid && theta_max_deg == options.theta_max_deg; }
   // Records what the part is about to be drawn for.
   void Keep(const FrameOptions& options) {
     theta_max_deg = options.theta_max_deg;
     valid = true;
+    stale_lights = 0;
   }
 };
 
@@ -384,8 +388,8 @@ struct ProjectorRenderer::Impl {
   const GlProgram& GeometryProgram(size_t m, int material_id) {
     return Variant(GeometryProgramVariant(HasTexture(m, material_id)));
   }
-  const GlProgram& FrameProgram(bool weights, bool encode, bool lut, int part_mode) {
-    return Variant(FrameProgramVariant(light_set, any_specular, weights, encode, lut, part_mode));
+  const GlProgram& FrameProgram(bool weights, bool encode, bool lut, int part_mode, unsigned stale_lights) {
+    return Variant(FrameProgramVariant(light_set, any_specular, weights, encode, lut, part_mode, stale_lights));
   }
   const GlProgram& EncodeProgram(bool remap, bool lut) { return Variant(EncodeProgramVariant(remap, lut)); }
 
@@ -426,6 +430,7 @@ struct ProjectorRenderer::Impl {
   std::vector<std::unique_ptr<FramePart>> frame_parts;
   uint64_t frame_count = 0;
   bool last_frame_reused_part = false;
+  unsigned last_frame_shaded_lights = 0;
   // The kept part of this view, or a new one (replacing the least recently used).
   FramePart& FramePartOf(const PinholeCamera& camera, const Rigid3d& proj_from_world) {
     ++frame_count;
@@ -970,11 +975,14 @@ void ProjectorRenderer::SetLights(const std::vector<VirtualLight>& lights) {
     if (impl_->shadow_maps[i].size > 0 && impl_->shadow_maps[i].cube()) set.cube_bits |= 1 << i;
   }
   // The kept parts' a and S hold for lights that changed only their intensities (S leaves
-  // them out); otherwise they were shaded for the old lights, and their geometry passes hold.
-  bool same_places = lights.size() == old_lights.size();
-  for (size_t i = 0; same_places && i < lights.size(); ++i) same_places = LitAlike(lights[i], old_lights[i]);
-  if (!same_places) {
+  // them out); a light that changed otherwise makes its own S stale, to be shaded anew from
+  // the kept geometry pass; a change in the number of lights, all of them.
+  if (lights.size() != old_lights.size()) {
     for (auto& part : impl_->frame_parts) part->SetNumLights(static_cast<int>(lights.size()));
+  } else {
+    unsigned moved = 0;
+    for (size_t i = 0; i < lights.size(); ++i) moved |= LitAlike(lights[i], old_lights[i]) ? 0u : 1u << i;
+    for (auto& part : impl_->frame_parts) part->stale_lights |= moved;
   }
 }
 
@@ -1077,11 +1085,21 @@ void ProjectorRenderer::DrawLinearFrame(const PinholeCamera& camera_in, const Ri
   }
 
   // Part mode (frame.frag): 0 without kept parts (or with supersampling), 2 where this view's
-  // kept part holds for this frame, 1 (shade all and keep the part) otherwise.
+  // kept part holds for this frame, 3 where it holds but for the S of lights that moved (and
+  // some light did not), 1 (shade all and keep the part) otherwise.
   FramePart* part = k == 1 && impl_->max_frame_parts > 0 ? &impl_->FramePartOf(camera, proj_from_world) : nullptr;
-  const int part_mode = part == nullptr ? 0 : part->Holds(options) ? 2 : 1;
+  const unsigned all_lights = (1u << impl_->appearance.lights.size()) - 1;
+  int part_mode = 0;
+  unsigned stale_lights = 0;
+  if (part != nullptr) {
+    stale_lights = part->stale_lights & all_lights;
+    part_mode = !part->Holds(options) || (stale_lights == all_lights && all_lights != 0) ? 1 : stale_lights != 0 ? 3 : 2;
+    if (part_mode != 3) stale_lights = 0;
+    if (part_mode == 1) part->Keep(options);
+    part->stale_lights = 0;  // this frame shades them
+  }
   impl_->last_frame_reused_part = part_mode == 2;
-  if (part_mode == 1) part->Keep(options);
+  impl_->last_frame_shaded_lights = part_mode == 2 ? 0 : part_mode == 3 ? stale_lights : all_lights;
   // The weights: the part's (uploaded where they changed), or the renderer's.
   const GLuint weight_texture =
       has_weights ? (part != nullptr ? part->weights : impl_->weights).Holding(*options.weights).id() : 0;
@@ -1111,7 +1129,7 @@ void ProjectorRenderer::DrawLinearFrame(const PinholeCamera& camera_in, const Ri
   }
 
   // The shading pass, once per covered pixel (frame.frag).
-  const GlProgram& program = impl_->FrameProgram(has_weights, encode_brightness.has_value(), lut, part_mode);
+  const GlProgram& program = impl_->FrameProgram(has_weights, encode_brightness.has_value(), lut, part_mode, stale_lights);
   program.Use();
   impl_->BindResponseLut(options.response, 6);
   const Eigen::Matrix3f world_ray_f = WorldRayFromWindow(camera, proj_from_world).cast<float>();
@@ -1162,12 +1180,14 @@ void ProjectorRenderer::DrawLinearFrame(const PinholeCamera& camera_in, const Ri
     glBindTextureUnit(static_cast<GLuint>(2 + i), map.size > 0 && !map.cube() ? map.depth.id() : 0);
     glBindTextureUnit(static_cast<GLuint>(11 + i), map.size > 0 && map.cube() ? map.cube_depth.id() : 0);
   }
-  glBindTextureUnit(7, part_mode == 2 ? part->lights_0.id() : 0);
-  glBindTextureUnit(8, part_mode == 2 ? part->lights_1.id() : 0);
+  const bool reads_part = part_mode == 2 || part_mode == 3;
+  glBindTextureUnit(7, reads_part ? part->lights_0.id() : 0);
+  glBindTextureUnit(8, reads_part ? part->lights_1.id() : 0);
   glBindTextureUnit(9, geometry.surface.id());
   glBindTextureUnit(10, impl_->material_table.id());
 
-  const GLuint framebuffer = part_mode == 1 ? part->write.id() : geometry.shade.id();
+  const bool writes_part = part_mode == 1 || part_mode == 3;
+  const GLuint framebuffer = writes_part ? part->write.id() : geometry.shade.id();
   glNamedFramebufferTexture(framebuffer, GL_COLOR_ATTACHMENT0, target_color, 0);
   glBindFramebuffer(GL_FRAMEBUFFER, framebuffer);
   glDepthMask(GL_FALSE);
@@ -1176,6 +1196,9 @@ void ProjectorRenderer::DrawLinearFrame(const PinholeCamera& camera_in, const Ri
   const WindowRect rect = WindowRectOfBounds(camera, proj_from_world, impl_->bounds);
   glEnable(GL_SCISSOR_TEST);
   glScissor(rect.x, rect.y, rect.width, rect.height);
+  // Mode 3 reads and writes the part's textures: each pixel reads its own texel once, then
+  // writes it, which GL 4.5 defines after a barrier (the part's last writes made visible).
+  if (part_mode == 3) glTextureBarrier();
   glBindVertexArray(impl_->empty_vao.id());
   glDrawArrays(GL_TRIANGLES, 0, 3);
   glBindVertexArray(0);
@@ -1286,6 +1309,8 @@ void ProjectorRenderer::EncodeTexture(unsigned source_texture, const PinholeCame
 }
 
 bool ProjectorRenderer::LastFrameReusedPart() const { return impl_->last_frame_reused_part; }
+
+unsigned ProjectorRenderer::LastFrameShadedLights() const { return impl_->last_frame_shaded_lights; }
 
 double ProjectorRenderer::ShadowNormalOffset(size_t light, const Vec3d& point) const {
   const ShadowMap& map = impl_->shadow_maps.at(light);

@@ -43,9 +43,9 @@ struct RendererOptions {
   // frame in any of: the viewer position (a tracked viewer in a live show), the brightness,
   // the weights (compared bit for bit, uploaded again when they differ), the response (its
   // maximum intensity, gain and curve) and the lights' intensities (SetLights). A change of
-  // theta_max, or lights that moved (SetLights), shades the factors anew from the kept
-  // geometry pass. Least recently used views make room; 0 draws everything every frame. Not
-  // with supersampling.
+  // theta_max shades the factors anew from the kept geometry pass; lights that moved
+  // (SetLights) shade their own factors anew (their shadow lookups), the others' kept. Least
+  // recently used views make room; 0 draws everything every frame. Not with supersampling.
   int cached_views = 4;
 };
 
@@ -86,10 +86,11 @@ class ProjectorRenderer {
   // and shadow flags): the shadow maps of lights that moved (or are new) are drawn again, at
   // RendererOptions::shadow_map_size; a light whose intensity alone changed keeps its map.
   // The kept parts' view-independent factors hold where the lights changed only their
-  // intensities (a dimming or colour-changing light: no shadow map and no part drawn again);
-  // otherwise they are for the old lights, so each kept view's next frame shades them anew
-  // from its kept geometry pass (no geometry drawn but the shadow maps). A moving virtual
-  // light is a SetLights per frame.
+  // intensities (a dimming or colour-changing light: no shadow map and no part drawn again).
+  // A light that changed otherwise (moved, turned, its cone or shadows changed) has its own
+  // factor shaded anew at each kept view's next frame, from the view's kept geometry pass
+  // (no geometry drawn but its shadow map); a change in the number of lights shades them
+  // all. A moving virtual light is a SetLights per frame.
   void SetLights(const std::vector<VirtualLight>& lights);
 
   // The GL producer of Coverage (same fields as ComputeCoverageRayCast).
@@ -118,6 +119,10 @@ class ProjectorRenderer {
   // Whether the last frame drawn (RenderLinearFrame, RenderEncodedFrame) used its view's kept
   // view-independent part (RendererOptions::cached_views) instead of shading it.
   bool LastFrameReusedPart() const;
+  // The lights (bit i for light i) whose view-independent factors the last frame shaded: all
+  // for a frame without a kept part or with one shaded anew, none for a part reused, those
+  // that moved (SetLights) since the view's last frame where others did not.
+  unsigned LastFrameShadedLights() const;
 
   // The world distance a shadow lookup moves `point` along its normal for light `i` (0 for a
   // light without shadows): 3 texels of the map where the point is, so for a point light in

@@ -869,6 +869,95 @@ TEST(ProjectorRenderer, SetLightsDrawsTheFramesOfARendererMadeWithThoseLights) {
   EXPECT_THROW(renderer.SetLights(five), CheckError);
 }
 
+// Lights that move among others (SetLights) have their own factors shaded anew at a kept
+// view's next frame, the others' kept: the frames equal frames shaded from scratch, through
+// one light moving, two, a light dimming (none shaded), a light's shadows turned off, a spot
+// turned (a type's change), views taking turns (each part shades what moved since its last
+// frame), every light moving (all shaded) and a new theta_max (all shaded).
+TEST(ProjectorRenderer, AKeptPartShadesOnlyTheLightsThatMoved) {
+  Context();
+  auto scene = LoadScene("vase_2proj.json");
+  for (const VirtualLight& light : TwoMoreLights()) scene->appearance.lights.push_back(light);
+  VirtualLight fourth = scene->appearance.lights[0];  // a second shadowed point light
+  fourth.position = fourth.position + Vec3d(-0.5, 0.3, 0.2);
+  fourth.intensity *= 0.4;
+  scene->appearance.lights.push_back(fourth);
+  std::vector<VirtualLight> lights = scene->appearance.lights;
+  ASSERT_EQ(lights.size(), 4u);
+  KeptAndScratch renderers(*scene, 2);
+  ProjectorRenderer& kept = renderers.kept;
+  ProjectorRenderer& scratch = renderers.scratch;
+  Projector second = scene->project.projectors[1];
+  second.Resize(scene->camera.width);
+
+  // Each step changes the lights (or not), then draws `view` (0: the first projector, 1: the
+  // second), whose frame shades `shaded`.
+  struct Step {
+    const char* what;
+    int view;
+    unsigned shaded;
+  };
+  const std::vector<Step> steps = {{"first frame", 0, 0b1111},
+                                   {"second view's first frame", 1, 0b1111},
+                                   {"viewer moved", 0, 0},
+                                   {"light 1 turned", 0, 0b0010},
+                                   {"viewer moved", 0, 0},
+                                   {"lights 0 and 3 moved", 0, 0b1001},
+                                   {"second view: all that moved since its last frame", 1, 0b1011},
+                                   {"light 2 dimmed", 0, 0},
+                                   {"light 3's shadows off", 0, 0b1000},
+                                   {"light 0 a spot", 0, 0b0001},
+                                   {"every light moved", 0, 0b1111},
+                                   {"viewer moved", 0, 0},
+                                   {"theta_max changed", 0, 0b1111}};
+  FrameOptions options = ViewerFrameOptions(*scene);
+  double worst = 0;
+  for (size_t k = 0; k < steps.size(); ++k) {
+    const std::string what = steps[k].what;
+    if (what == "light 1 turned") lights[1].direction = Vec3d(-0.2, 0.7, -0.7).normalized();
+    if (what == "lights 0 and 3 moved") {
+      lights[0].position += Vec3d(0.2, 0.1, 0.05);
+      lights[3].position += Vec3d(-0.1, 0.2, 0.0);
+    }
+    if (what == "light 2 dimmed") lights[2].intensity *= 0.5;
+    if (what == "light 3's shadows off") lights[3].shadows = false;
+    if (what == "light 0 a spot") {
+      lights[0].type = VirtualLight::Type::kSpot;
+      lights[0].direction = (Vec3d(0.0, 0.0, 0.15) - lights[0].position).normalized();
+      lights[0].inner_cone_deg = 10;
+      lights[0].outer_cone_deg = 20;
+    }
+    if (what == "every light moved") {
+      for (VirtualLight& light : lights) light.position += Vec3d(0.05, -0.05, 0.02);
+      lights[1].direction = Vec3d(0.3, 0.5, -0.8).normalized();
+    }
+    if (what == "theta_max changed") options.theta_max_deg = 55;
+    if (what.find("turned") != std::string::npos || what.find("moved") != std::string::npos ||
+        what.find("light") == 0 || what.find("every") == 0) {
+      kept.SetLights(lights);
+      scratch.SetLights(lights);
+    }
+    options.viewer_position = scene->project.viewers[0].position + Vec3d(0.02 * k, -0.01 * k, 0.0);
+    const PinholeCamera& camera = steps[k].view == 1 ? *second.intrinsics : scene->camera;
+    const Rigid3d& pose = steps[k].view == 1 ? *second.proj_from_world : scene->proj_from_world;
+    const ImageF expected = scratch.RenderLinearFrame(camera, pose, options);
+    const ImageF actual = kept.RenderLinearFrame(camera, pose, options);
+    EXPECT_EQ(kept.LastFrameShadedLights(), steps[k].shaded) << k << ": " << what;
+    EXPECT_EQ(kept.LastFrameReusedPart(), steps[k].shaded == 0) << k << ": " << what;
+    EXPECT_EQ(scratch.LastFrameShadedLights(), 0b1111u);
+    double peak = 0;
+    for (float v : expected.values()) peak = std::max(peak, double(v));
+    ASSERT_GT(peak, 0.0);
+    double step_worst = 0;
+    for (size_t i = 0; i < actual.values().size(); ++i) {
+      step_worst = std::max(step_worst, std::abs(double(actual.values()[i]) - expected.values()[i]) / peak);
+    }
+    EXPECT_LE(step_worst, 1e-6) << k << ": " << what;
+    worst = std::max(worst, step_worst);
+  }
+  std::printf("kept part with lights moving vs shaded from scratch: largest difference %.2g of the peak\n", worst);
+}
+
 // The material table holds 16384 materials over all meshes; more is a CheckError.
 TEST(ProjectorRenderer, MoreMaterialsThanTheTableHoldsIsACheckError) {
   Context();

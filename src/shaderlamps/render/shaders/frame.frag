@@ -11,7 +11,8 @@
 // are, not on the viewer, the weights, the response's range or the lights' intensities: a live
 // show keeps them per projector view on the GPU, and a frame whose viewer moved, whose weights
 // changed, whose lights dimmed or changed colour, or whose projector's gain or maximum
-// intensity changed, only combines them with the surface and the lobes.
+// intensity changed, only combines them with the surface and the lobes. Where some lights
+// moved, a frame shades their S alone (mode 3).
 //
 // Deferred: gbuffer.frag has drawn the geometry (nearest surface per pixel: unit normal,
 // projector-frame depth, base colour, material slot); this pass runs once per covered pixel
@@ -29,7 +30,11 @@
 //   HAS_SPECULAR                                            some material has specular reflection
 //   HAS_WEIGHTS, ENCODE_OUTPUT                              the frame's
 //   PART_MODE  0: shade everything; 1: shade everything and also write a and S (outputs 1, 2);
-//              2: read a and S (written by mode 1 for this projector view), combine them
+//              2: read a and S (written by mode 1 or 3 for this projector view), combine them;
+//              3: read a and S, shade anew the S of the lights in STALE_LIGHT_BITS (bit i for
+//              light i: lights that moved), write a and S, combine them. Each pixel reads its
+//              own texel of the textures it writes, once, before writing it (GL 4.5 defines
+//              that after glTextureBarrier)
 // and response.glsl's RESPONSE_LUT. A CPU driver such as llvmpipe runs both sides of every
 // branch under a mask, so what a variant leaves out costs nothing, where a uniform branch
 // would cost both sides.
@@ -65,11 +70,11 @@ uniform int supersampling;
 uniform sampler2D weight_texture;  // the weight image's rows top first (row y at texel row y)
 uniform int weight_rows;           // its height
 uniform float brightness;  // s, with ENCODE_OUTPUT
-uniform sampler2D part_lights_0;  // mode 2: a, S_0, S_1, S_2
-uniform sampler2D part_lights_1;  // mode 2: S_3 (r)
+uniform sampler2D part_lights_0;  // modes 2, 3: a, S_0, S_1, S_2
+uniform sampler2D part_lights_1;  // modes 2, 3: S_3 (r)
 
 layout(location = 0) out vec4 out_linear;
-#if PART_MODE == 1
+#if PART_MODE == 1 || PART_MODE == 3
 layout(location = 1) out vec4 out_part_0;
 #if NUM_LIGHTS > 3
 layout(location = 2) out vec4 out_part_1;
@@ -85,6 +90,7 @@ bool LightIsPoint(int i) { return ((LIGHT_POINT_BITS >> i) & 1) != 0; }
 bool LightHasShadow(int i) { return ((LIGHT_SHADOW_BITS >> i) & 1) != 0; }
 bool LightHasCubeShadow(int i) { return ((LIGHT_CUBE_BITS >> i) & 1) != 0; }
 bool LightIsSpot(int i) { return ((LIGHT_SPOT_BITS >> i) & 1) != 0; }
+bool LightIsStale(int i) { return ((STALE_LIGHT_BITS >> i) & 1) != 0; }
 
 // The unit direction from the fragment to light i.
 vec3 DirectionToLight(int i) {
@@ -234,29 +240,58 @@ void ReadSurface(out vec3 n, out vec3 base, out int slot, out float reflectance)
   reflectance = texelFetch(material_table, ivec2(max(slot, 0), 1), 0).r;
 }
 
-#if PART_MODE == 2
-
-void main() {
-  vec4 part_0 = texelFetch(part_lights_0, ivec2(gl_FragCoord.xy), 0);
-  float s_3 = NUM_LIGHTS > 3 ? texelFetch(part_lights_1, ivec2(gl_FragCoord.xy), 0).r : 0.0;
-  float s[kMaxLights] = float[](part_0.g, part_0.b, part_0.a, s_3);
-  vec3 n, base;
-  int slot;
-  float reflectance;
-  ReadSurface(n, base, slot, reflectance);
-  Output(Value(Weight(), part_0.r, s, n, base));
-}
-
-#else
-
 void WriteParts(float a, float s[kMaxLights]) {
-#if PART_MODE == 1
+#if PART_MODE == 1 || PART_MODE == 3
   out_part_0 = vec4(a, s[0], s[1], s[2]);
 #if NUM_LIGHTS > 3
   out_part_1 = vec4(s[3], 0.0, 0.0, 0.0);
 #endif
 #endif
 }
+
+// The kept part's a (returned) and S at this pixel.
+float ReadPart(out float s[kMaxLights]) {
+  vec4 part_0 = texelFetch(part_lights_0, ivec2(gl_FragCoord.xy), 0);
+  float s_3 = NUM_LIGHTS > 3 ? texelFetch(part_lights_1, ivec2(gl_FragCoord.xy), 0).r : 0.0;
+  s = float[](part_0.g, part_0.b, part_0.a, s_3);
+  return part_0.r;
+}
+
+#if PART_MODE == 2
+
+void main() {
+  float s[kMaxLights];
+  float a = ReadPart(s);
+  vec3 n, base;
+  int slot;
+  float reflectance;
+  ReadSurface(n, base, slot, reflectance);
+  Output(Value(Weight(), a, s, n, base));
+}
+
+#elif PART_MODE == 3
+
+void main() {
+  float s[kMaxLights];
+  float a = ReadPart(s);
+  vec3 n, base;
+  int slot;
+  float reflectance;
+  ReadSurface(n, base, slot, reflectance);
+  if (a <= 0.0) {  // a back face, or theta_p beyond theta_max: every S is 0, as mode 1 wrote it
+    WriteParts(a, s);
+    Output(vec3(0.0));
+    return;
+  }
+  if (NUM_LIGHTS > 0 && LightIsStale(0)) s[0] = LightScale(0, n, a);
+  if (NUM_LIGHTS > 1 && LightIsStale(1)) s[1] = LightScale(1, n, a);
+  if (NUM_LIGHTS > 2 && LightIsStale(2)) s[2] = LightScale(2, n, a);
+  if (NUM_LIGHTS > 3 && LightIsStale(3)) s[3] = LightScale(3, n, a);
+  WriteParts(a, s);
+  Output(Value(Weight(), a, s, n, base));
+}
+
+#else
 
 void main() {
   float s[kMaxLights] = float[](0.0, 0.0, 0.0, 0.0);
