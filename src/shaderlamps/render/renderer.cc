@@ -1093,9 +1093,13 @@ void ProjectorRenderer::DrawLinearFrame(const PinholeCamera& camera_in, const Ri
   unsigned stale_lights = 0;
   if (part != nullptr) {
     stale_lights = part->stale_lights & all_lights;
-    part_mode = !part->Holds(options) || (stale_lights == all_lights && all_lights != 0) ? 1 : stale_lights != 0 ? 3 : 2;
-    if (part_mode != 3) stale_lights = 0;
-    if (part_mode == 1) part->Keep(options);
+    if (!part->Holds(options) || (stale_lights == all_lights && all_lights != 0)) {
+      part_mode = 1;
+      stale_lights = 0;
+      part->Keep(options);
+    } else {
+      part_mode = stale_lights != 0 ? 3 : 2;
+    }
     part->stale_lights = 0;  // this frame shades them
   }
   impl_->last_frame_reused_part = part_mode == 2;
