@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
@@ -381,6 +382,13 @@ std::string FormatToCheck(const Assimp::Importer& importer, const std::string& p
 struct OffCounts {
   uint32_t vertices = 0, faces = 0;
   bool ends_in_header = false;
+  // What the keyword's prefixes make Assimp read from each vertex line, in its order:
+  // `dimensions` coordinates, w (4), a normal (N), colour components (C: it reads on to the
+  // fourth unless a '#' comes right after a number, and refuses a line that ends before),
+  // texture coordinates (ST).
+  uint32_t dimensions = 3;
+  bool homogeneous = false, normals = false, colors = false, texture_coords = false;
+  size_t body = 0;  // where the vertex lines start: past the edge count, blanks and comment lines
 };
 OffCounts ReadOffCounts(std::string_view text) {
   size_t at = 0;
@@ -397,11 +405,24 @@ OffCounts ReadOffCounts(std::string_view text) {
     return value;
   };
   const auto starts = [&](std::string_view prefix) { return text.substr(at, prefix.size()) == prefix; };
+  OffCounts counts;
   skip_blanks();
-  if (starts("ST")) at += 2;
-  if (starts("C")) ++at;
-  if (starts("N")) ++at;
-  if (starts("4")) ++at;
+  if (starts("ST")) {
+    counts.texture_coords = true;
+    at += 2;
+  }
+  if (starts("C")) {
+    counts.colors = true;
+    ++at;
+  }
+  if (starts("N")) {
+    counts.normals = true;
+    ++at;
+  }
+  if (starts("4")) {
+    counts.homogeneous = true;
+    ++at;
+  }
   bool has_dimension = false;
   if (starts("n")) {
     has_dimension = true;
@@ -410,15 +431,142 @@ OffCounts ReadOffCounts(std::string_view text) {
   if (starts("OFF")) {
     at += 3;
     skip_blanks();
-    if (has_dimension) number();
+    if (has_dimension) counts.dimensions = number();
+  } else {
+    counts.homogeneous = false;  // as Assimp, where the keyword is missing
   }
   skip_blanks();
-  OffCounts counts;
   counts.vertices = number();
   skip_blanks();
   counts.faces = number();
   counts.ends_in_header = at >= text.size();
+  skip_blanks();
+  number();  // the edge count
+  skip_blanks();
+  counts.body = at;
   return counts;
+}
+
+// Found by fuzzing: Assimp's OFF parser takes the lines after the header as they come. A face
+// line whose count is 0 or over 9 is dropped but still taken off the mesh's face count, so
+// more such lines than faces wrapped that count around (Assimp's post-processing then read
+// past its face array; a fuzzing campaign's heap was corrupted). Missing or non-numeric values
+// are read as 0 and out-of-range indices clamped without a word, and lines over 4095
+// characters are cut where its line buffer ends. So the lines are walked as its GetNextLine
+// splits them (at \r, \n and \f, blank lines skipped, the text ending at a NUL), and each of
+// the header's vertex and face lines must hold what Assimp reads from it. What follows them
+// (Assimp ignores it) is not looked at.
+// `token` for an error message: bytes outside printable ASCII as \xNN, at most 24 characters.
+std::string ForMessage(std::string_view token) {
+  std::string out;
+  for (const char c : token.substr(0, 24)) {
+    const auto byte = static_cast<unsigned char>(c);
+    out += byte >= 0x20 && byte < 0x7f ? std::string(1, c) : fmt::format("\\x{:02x}", byte);
+  }
+  return token.size() > 24 ? out + "..." : out;
+}
+
+void CheckOffBody(const std::string& path, std::string_view text, const OffCounts& counts) {
+  text = text.substr(0, text.find('\0'));
+  const auto is_line_end = [](char c) { return c == '\r' || c == '\n' || c == '\f'; };
+  size_t at = std::min(counts.body, text.size());
+  int line_number = 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(at), '\n'));
+  const auto next_line = [&](std::string_view* line) {
+    while (at < text.size() && is_line_end(text[at])) line_number += text[at++] == '\n';
+    if (at >= text.size()) return false;
+    const size_t start = at;
+    while (at < text.size() && !is_line_end(text[at])) ++at;
+    *line = text.substr(start, at - start);
+    return true;
+  };
+  const auto tokens_of = [](std::string_view line) {
+    std::vector<std::string_view> tokens;
+    size_t i = 0;
+    while (i < line.size()) {
+      while (i < line.size() && (line[i] == ' ' || line[i] == '\t')) ++i;
+      const size_t start = i;
+      while (i < line.size() && line[i] != ' ' && line[i] != '\t') ++i;
+      if (i > start) tokens.push_back(line.substr(start, i - start));
+    }
+    return tokens;
+  };
+  const auto is_number = [](std::string_view token) {
+    if (!token.empty() && token[0] == '+') token.remove_prefix(1);
+    double value = 0;
+    const auto [end, error] = std::from_chars(token.data(), token.data() + token.size(), value);
+    return error == std::errc() && end == token.data() + token.size();
+  };
+  const auto is_index = [](std::string_view token) {
+    return !token.empty() && std::all_of(token.begin(), token.end(), [](char c) { return c >= '0' && c <= '9'; });
+  };
+  const auto value_of = [](std::string_view digits) {  // UINT64_MAX past it
+    uint64_t value = 0;
+    const auto [end, error] = std::from_chars(digits.data(), digits.data() + digits.size(), value);
+    return error == std::errc() ? value : UINT64_MAX;
+  };
+  const auto check_length = [&](std::string_view line) {
+    if (line.size() > 4095) {
+      throw LineError(path, line_number,
+                      fmt::format("OFF line of {} characters, more than the 4095 Assimp's OFF reader takes", line.size()));
+    }
+  };
+  const size_t numbers_per_vertex = counts.dimensions + (counts.homogeneous ? 1 : 0) + (counts.normals ? 3 : 0) +
+                                    (counts.colors ? 4 : 0) + (counts.texture_coords ? 2 : 0);
+  std::string_view line;
+  for (uint32_t v = 0; v < counts.vertices; ++v) {
+    if (!next_line(&line)) {
+      throw FileError(path, fmt::format("its header declares {} vertices and {} faces, but the file ends after {} "
+                                        "vertex lines",
+                                        counts.vertices, counts.faces, v));
+    }
+    check_length(line);
+    const std::vector<std::string_view> tokens = tokens_of(line);
+    for (size_t k = 0; k < numbers_per_vertex; ++k) {
+      if (k >= tokens.size()) {
+        // A header without its edge count gives its first vertex's first number to Assimp as one.
+        const bool edge_count_missing = v == 0 && tokens.size() + 1 == numbers_per_vertex;
+        throw LineError(path, line_number,
+                        fmt::format("OFF vertex {} has {} numbers, expected {}{}", v, tokens.size(), numbers_per_vertex,
+                                    edge_count_missing ? " (if the header has no edge count, Assimp took this "
+                                                         "vertex's first number for it: add one, \"V F 0\")"
+                                                       : ""));
+      }
+      if (!is_number(tokens[k])) {
+        throw LineError(path, line_number, fmt::format("OFF vertex {}: '{}' is not a number", v, ForMessage(tokens[k])));
+      }
+    }
+  }
+  for (uint32_t f = 0; f < counts.faces; ++f) {
+    if (!next_line(&line)) {
+      throw FileError(path, fmt::format("its header declares {} faces, but the file ends after {} face lines",
+                                        counts.faces, f));
+    }
+    check_length(line);
+    const std::vector<std::string_view> tokens = tokens_of(line);
+    if (tokens.empty() || !is_index(tokens[0])) {
+      throw LineError(path, line_number, fmt::format("OFF face {}: expected its number of vertices, found '{}'", f,
+                                                     ForMessage(tokens.empty() ? std::string_view() : tokens[0])));
+    }
+    const uint64_t size = value_of(tokens[0]);
+    if (size < 1 || size > 9) {
+      throw LineError(path, line_number,
+                      fmt::format("OFF face {} has {} vertices; Assimp's OFF reader takes faces of 1 to 9", f,
+                                  ForMessage(tokens[0])));
+    }
+    for (size_t k = 1; k <= size; ++k) {
+      if (k >= tokens.size()) {
+        throw LineError(path, line_number,
+                        fmt::format("OFF face {} lists {} of its {} vertex indices", f, tokens.size() - 1, size));
+      }
+      if (!is_index(tokens[k])) {
+        throw LineError(path, line_number, fmt::format("OFF face {}: '{}' is not a vertex index", f, ForMessage(tokens[k])));
+      }
+      if (value_of(tokens[k]) >= counts.vertices) {
+        throw LineError(path, line_number, fmt::format("OFF face {}: vertex index {} is out of range ({} vertices)", f,
+                                                       ForMessage(tokens[k]), counts.vertices));
+      }
+    }
+  }
 }
 
 // Found by fuzzing: for a binary glTF (a file starting with the magic "glTF", whatever its
@@ -457,13 +605,15 @@ void CheckDeclaredCounts(const std::string& path, const std::string& ext, uintma
     CheckPly(path, ReadFileToString(path));
     return;
   }
-  // A header's counts lie in its first few bytes unless comment lines come first.
+  // A header's counts lie in its first few bytes unless comment lines come first; a file
+  // whose counts fit its size is then read in full for its lines.
   std::ifstream in(path, std::ios::binary);
   std::string head(std::min<uintmax_t>(file_size, 64 * 1024), '\0');
   in.read(head.data(), static_cast<std::streamsize>(head.size()));
   head.resize(static_cast<size_t>(in.gcount()));
   OffCounts counts = ReadOffCounts(head);
-  if (counts.ends_in_header && head.size() < file_size) {
+  const bool whole = head.size() == file_size;
+  if (counts.ends_in_header && !whole) {
     if (file_size > kLargestReadInFull) return;
     counts = ReadOffCounts(ReadFileToString(path));
   }
@@ -473,6 +623,11 @@ void CheckDeclaredCounts(const std::string& path, const std::string& ext, uintma
     throw FileError(path, fmt::format("its header declares {} vertices and {} faces, needing at least {:.0f} bytes, "
                                       "but the file has {} bytes (truncated or absurd counts)",
                                       counts.vertices, counts.faces, minimum_bytes, file_size));
+  }
+  if (whole) {
+    CheckOffBody(path, head, counts);
+  } else if (file_size <= kLargestReadInFull) {
+    CheckOffBody(path, ReadFileToString(path), counts);
   }
 }
 

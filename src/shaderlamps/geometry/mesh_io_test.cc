@@ -183,6 +183,80 @@ TEST(ImportMesh, OffHeaderCountsAreCheckedWhereAssimpReadsThem) {
   }
 }
 
+// An OFF file's vertex and face lines are checked as Assimp's OFF reader takes them (one
+// element per line, blank lines skipped): each must hold what the header makes it read, so
+// that nothing is read as 0, clamped or dropped without a word. A fuzzer's find
+// (off_faces_wrap_around.off): face lines without indices, then more lines of no face than
+// the header's faces, wrapped Assimp's face count around, and its post-processing read past
+// the face array (valgrind; a fuzzing campaign's heap was corrupted).
+TEST(ImportMesh, OffLinesAreCheckedAsAssimpReadsThem) {
+  const std::string vertices = "0 0 0\n1 0 0\n0 1 0\n0 0 1\n";
+  const std::string faces = "3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n";
+  // Sound files: blank lines, CRLF, what follows a line's values (a comment, a face's colour),
+  // a quad, lines after the last face, normals (NOFF) and colours (COFF) per vertex.
+  for (const auto& [name, text, triangles] : {
+           std::tuple<std::string, std::string, size_t>{"plain.off", "OFF\n4 4 0\n" + vertices + faces, 4},
+           {"blank_lines_crlf.off", "OFF\r\n4 4 0\r\n\r\n0 0 0\r\n1 0 0\r\n\n0 1 0\r\n0 0 1\r\n\r\n" + faces, 4},
+           {"after_values.off", "OFF\n4 4 0\n0 0 0 # apex\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1 255 0 0\n3 0 1 3\n3 0 3 2\n3 1 2 3\n"
+                                "# the end\nanything\n", 4},
+           {"quad.off", "OFF\n4 2 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3\n4 3 2 1 0\n", 4},
+           {"normals.off", "NOFF\n4 4 0\n0 0 0 0 0 1\n1 0 0 0 0 1\n0 1 0 0 0 1\n0 0 1 0 0 1\n" + faces, 4},
+           {"colours.off", "COFF\n4 4 0\n0 0 0 255 0 0 255\n1 0 0 0.5 0.5 0.5 1\n0 1 0 1 1 1 1\n0 0 1 0 0 0 1\n" + faces, 4}}) {
+    const std::string path = OutPath(name);
+    WriteFileAtomically(path, text);
+    EXPECT_EQ(ImportMesh(path).num_triangles(), triangles) << name;
+  }
+  const std::string long_line = "0 0 0" + std::string(5000, ' ') + "\n";
+  for (const auto& [name, text, expected] : {
+           std::tuple<std::string, std::string, std::string>{
+               "face_short.off", "OFF\n4 4 0\n" + vertices + "3 0 2 1\n5 0\n3 0 3 2\n3 1 2 3\n",
+               ":8: OFF face 1 lists 1 of its 5 vertex indices"},
+           {"face_fraction.off", "OFF\n4 4 0\n" + vertices + "3 0 2 1\n3 0 0.625 3\n3 0 3 2\n3 1 2 3\n",
+            ":8: OFF face 1: '0.625' is not a vertex index"},
+           {"face_negative.off", "OFF\n4 4 0\n" + vertices + "3 0 2 1\n3 0 -1 3\n3 0 3 2\n3 1 2 3\n",
+            ":8: OFF face 1: '-1' is not a vertex index"},
+           {"face_zero.off", "OFF\n4 4 0\n" + vertices + "3 0 2 1\n0\n3 0 3 2\n3 1 2 3\n",
+            ":8: OFF face 1 has 0 vertices; Assimp's OFF reader takes faces of 1 to 9"},
+           {"face_ten.off", "OFF\n4 4 0\n" + vertices + "10 0 1 2 3 0 1 2 3 0 1\n" + faces,
+            ":7: OFF face 0 has 10 vertices; Assimp's OFF reader takes faces of 1 to 9"},
+           {"face_out_of_range.off", "OFF\n4 4 0\n" + vertices + "3 0 2 4\n3 0 1 3\n3 0 3 2\n3 1 2 3\n",
+            ":7: OFF face 0: vertex index 4 is out of range (4 vertices)"},
+           {"face_text.off", "OFF\n4 4 0\n" + vertices + "3 0 2 1\nproperty\x1b float\n3 0 3 2\n3 1 2 3\n",
+            ":8: OFF face 1: expected its number of vertices, found 'property\\x1b'"},
+           {"no_edge_count.off", "OFF\n4 4\n" + vertices + faces,
+            ":3: OFF vertex 0 has 2 numbers, expected 3 (if the header has no edge count, Assimp took this vertex's "
+            "first number for it: add one, \"V F 0\")"},
+           {"vertex_text.off", "OFF\n4 4 0\n0 0 0\n1 x 0\n0 1 0\n0 0 1\n" + faces, ":4: OFF vertex 1: 'x' is not a number"},
+           {"normal_missing.off", "NOFF\n4 4 0\n0 0 0 0 0 1\n1 0 0\n0 1 0 0 0 1\n0 0 1 0 0 1\n" + faces,
+            ":4: OFF vertex 1 has 3 numbers, expected 6"},
+           {"colour_short.off", "COFF\n4 4 0\n0 0 0 255 0 0 255\n1 0 0 0.5 0.5 0.5\n0 1 0 1 1 1 1\n0 0 1 0 0 0 1\n" + faces,
+            ":4: OFF vertex 1 has 6 numbers, expected 7"},
+           {"comment_among_vertices.off", "OFF\n4 4 0\n0 0 0\n# the base\n1 0 0\n0 1 0\n0 0 1\n" + faces,
+            ":4: OFF vertex 1: '#' is not a number"},
+           {"long_line.off", "OFF\n4 4 0\n" + long_line + "1 0 0\n0 1 0\n0 0 1\n" + faces,
+            ":3: OFF line of 5005 characters, more than the 4095 Assimp's OFF reader takes"},
+           {"faces_missing.off", "OFF\n4 4 0\n0 0 0 # long enough for its header's counts\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n",
+            ": its header declares 4 faces, but the file ends after 2 face lines"},
+           {"nul_in_faces.off", "OFF\n4 4 0\n" + vertices + "3 0 2 1\n3 0 1 3\n" + std::string(1, '\0') + "3 0 3 2\n3 1 2 3\n",
+            ": its header declares 4 faces, but the file ends after 2 face lines"}}) {
+    const std::string path = OutPath(name);
+    WriteFileAtomically(path, text);
+    try {
+      ImportMesh(path);
+      ADD_FAILURE() << "expected an InputError for " << name;
+    } catch (const InputError& e) {
+      EXPECT_EQ(std::string(e.what()), path + expected) << name;
+    }
+  }
+  const std::string found = std::string(SL_SOURCE_DIR) + "/tests/data/broken/off_faces_wrap_around.off";
+  try {
+    ImportMesh(found);
+    ADD_FAILURE() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), found + ":6: OFF face 0 lists 0 of its 3 vertex indices");
+  }
+}
+
 // Assimp reads an ASCII PLY one element per line, so its data is checked that way: a line
 // with more or fewer numbers than the element's properties, or a blank line among the
 // elements, is an error naming the line. A fuzzer's find (face_list_across_lines.ply): a
