@@ -448,9 +448,9 @@ OffCounts ReadOffCounts(std::string_view text) {
 }
 
 // Found by fuzzing: Assimp's OFF parser takes the lines after the header as they come. A face
-// line whose count is 0 or over 9 is dropped but still taken off the mesh's face count, so
-// more such lines than faces wrapped that count around (Assimp's post-processing then read
-// past its face array; a fuzzing campaign's heap was corrupted). Missing or non-numeric values
+// line whose count is 0 or over 9 is dropped, and a fuzzer's file of face lines without
+// indices and lines of no face left Assimp 5.2.5 a face count above its face array (its
+// post-processing read past the array, valgrind says). Missing or non-numeric values
 // are read as 0 and out-of-range indices clamped without a word, and lines over 4095
 // characters are cut where its line buffer ends. So the lines are walked as its GetNextLine
 // splits them (at \r, \n and \f, blank lines skipped, the text ending at a NUL), and each of

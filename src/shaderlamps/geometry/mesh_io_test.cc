@@ -187,8 +187,8 @@ TEST(ImportMesh, OffHeaderCountsAreCheckedWhereAssimpReadsThem) {
 // element per line, blank lines skipped): each must hold what the header makes it read, so
 // that nothing is read as 0, clamped or dropped without a word. A fuzzer's find
 // (off_faces_wrap_around.off): face lines without indices, then more lines of no face than
-// the header's faces, wrapped Assimp's face count around, and its post-processing read past
-// the face array (valgrind; a fuzzing campaign's heap was corrupted).
+// the header's faces, left Assimp a face count above its face array, and its post-processing
+// read past the array (valgrind).
 TEST(ImportMesh, OffLinesAreCheckedAsAssimpReadsThem) {
   const std::string vertices = "0 0 0\n1 0 0\n0 1 0\n0 0 1\n";
   const std::string faces = "3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n";
