@@ -37,13 +37,20 @@ void EnableGlDebugOutput() {
 #endif
 }
 
-bool EglDeviceInfo::IsSoftware() const {
-  std::istringstream names(extensions);
+namespace {
+
+// Whether the space-separated extension list names `extension` (whole, not as a prefix).
+bool ListsExtension(const std::string& list, const std::string& extension) {
+  std::istringstream names(list);
   for (std::string name; names >> name;) {
-    if (name == "EGL_MESA_device_software") return true;
+    if (name == extension) return true;
   }
   return false;
 }
+
+}  // namespace
+
+bool EglDeviceInfo::IsSoftware() const { return ListsExtension(extensions, "EGL_MESA_device_software"); }
 
 std::string EglDeviceInfo::Describe() const {
   if (IsSoftware()) return "software";
@@ -140,9 +147,7 @@ EglDeviceInfo InfoOf(EGLDeviceEXT device) {
   EglDeviceInfo info;
   const char* extensions = eglQueryDeviceStringEXT(device, EGL_EXTENSIONS);
   if (extensions != nullptr) info.extensions = extensions;
-  std::istringstream names(info.extensions);
-  for (std::string name; names >> name;) {
-    if (name != "EGL_EXT_device_drm") continue;
+  if (ListsExtension(info.extensions, "EGL_EXT_device_drm")) {
     const char* file = eglQueryDeviceStringEXT(device, EGL_DRM_DEVICE_FILE_EXT);
     if (file != nullptr) info.drm_device_file = file;
   }
