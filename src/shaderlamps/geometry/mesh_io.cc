@@ -77,6 +77,16 @@ void WeldIdenticalVertices(TriangleMesh* mesh) {
   mesh->uvs = std::move(welded.uvs);
 }
 
+// `token` for an error message: bytes outside printable ASCII as \xNN, at most 24 characters.
+std::string ForMessage(std::string_view token) {
+  std::string out;
+  for (const char c : token.substr(0, 24)) {
+    const auto byte = static_cast<unsigned char>(c);
+    out += byte >= 0x20 && byte < 0x7f ? std::string(1, c) : fmt::format("\\x{:02x}", byte);
+  }
+  return token.size() > 24 ? out + "..." : out;
+}
+
 // Found by fuzzing: Assimp trusts PLY and OFF headers. It allocates what they declare before
 // reading any data (a few bytes claiming 4e9 vertices exhaust memory), hangs on a PLY header
 // without end_header, and reads past the end of a binary PLY whose lists run out. So the
@@ -162,13 +172,37 @@ void CheckPly(const std::string& path, const std::string& text) {
                                         "element, property, comment, obj_info or end_header)",
                                         number, shown));
     }
+    // Each line holds its keyword's words and nothing more.
+    const auto check_ends = [&](const char* what) {
+      std::string rest;
+      if (words >> rest) {
+        throw FileError(path, fmt::format("PLY header line {}: text after the {} ('{}')", number, what, ForMessage(rest)));
+      }
+    };
     if (keyword == "format") {
       words >> format >> version;
+      check_ends("format's version");
     } else if (keyword == "element") {
+      // Found by fuzzing: a count that was no number read as 0, and an element name given
+      // twice (two vertex elements, of 3 and then 4 vertices) made Assimp write the second's
+      // vertices past the array it had made for the first.
       Element element;
-      words >> element.name >> element.count;
+      std::string count;
+      words >> element.name >> count;
       if (element.name.empty()) throw FileError(path, fmt::format("PLY header line {}: element without a name", number));
-      if (!(element.count >= 0)) throw FileError(path, fmt::format("PLY header line {}: element '{}' has an invalid count", number, element.name));
+      if (count.empty() || !std::all_of(count.begin(), count.end(), [](char c) { return c >= '0' && c <= '9'; })) {
+        throw FileError(path, fmt::format("PLY header line {}: element '{}' has the count '{}', expected a whole number",
+                                          number, ForMessage(element.name), ForMessage(count)));
+      }
+      element.count = std::strtod(count.c_str(), nullptr);
+      check_ends("element's count");
+      for (const Element& earlier : elements) {
+        if (earlier.name == element.name) {
+          throw FileError(path, fmt::format("PLY header line {}: a second element '{}' (Assimp's reader takes one of "
+                                            "each name)",
+                                            number, ForMessage(element.name)));
+        }
+      }
       elements.push_back(element);
     } else if (keyword == "property") {
       if (elements.empty()) throw FileError(path, fmt::format("PLY header line {}: property before any element", number));
@@ -188,6 +222,12 @@ void CheckPly(const std::string& path, const std::string& text) {
         if (property.size == 0) throw FileError(path, fmt::format("PLY header line {}: property of unknown type '{}'", number, type));
       }
       if (name.empty()) throw FileError(path, fmt::format("PLY header line {}: property without a name", number));
+      check_ends("property's name");
+      const std::vector<std::string>& names = elements.back().property_names;
+      if (std::find(names.begin(), names.end(), name) != names.end()) {
+        throw FileError(path, fmt::format("PLY header line {}: a second property '{}' in element '{}'", number,
+                                          ForMessage(name), ForMessage(elements.back().name)));
+      }
       elements.back().properties.push_back(property);
       elements.back().property_names.push_back(name);
     }
@@ -456,16 +496,6 @@ OffCounts ReadOffCounts(std::string_view text) {
 // splits them (at \r, \n and \f, blank lines skipped, the text ending at a NUL), and each of
 // the header's vertex and face lines must hold what Assimp reads from it. What follows them
 // (Assimp ignores it) is not looked at.
-// `token` for an error message: bytes outside printable ASCII as \xNN, at most 24 characters.
-std::string ForMessage(std::string_view token) {
-  std::string out;
-  for (const char c : token.substr(0, 24)) {
-    const auto byte = static_cast<unsigned char>(c);
-    out += byte >= 0x20 && byte < 0x7f ? std::string(1, c) : fmt::format("\\x{:02x}", byte);
-  }
-  return token.size() > 24 ? out + "..." : out;
-}
-
 void CheckOffBody(const std::string& path, std::string_view text, const OffCounts& counts) {
   text = text.substr(0, text.find('\0'));
   const auto is_line_end = [](char c) { return c == '\r' || c == '\n' || c == '\f'; };

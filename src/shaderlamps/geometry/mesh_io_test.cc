@@ -148,6 +148,56 @@ TEST(ImportMesh, PlyHeaderFollowsTheSpecification) {
   }
 }
 
+// Each PLY header line holds its keyword's words and nothing more, element counts are whole
+// numbers, and no element or property of an element is named twice. A fuzzer's find
+// (two_vertex_elements.ply, valgrind): two vertex elements, of 3 and then 4 vertices, made
+// Assimp write the second's past the vertex array it had made for the first; in the fuzzer's
+// file an element line whose count was the word "list" had passed as a count of 0.
+TEST(ImportMesh, PlyHeaderLinesHoldTheirWordsAndNamesOnce) {
+  const auto ply = [](const std::string& format, const std::string& vertex, const std::string& x,
+                      const std::string& extra_property) {
+    return "ply\n" + format + "\n" + vertex + "\n" + x + "\nproperty float y\nproperty float z\n" + extra_property +
+           "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
+  };
+  const std::string format = "format ascii 1.0", vertex = "element vertex 3", x = "property float x";
+  const std::string sound = OutPath("sound_header.ply");
+  WriteFileAtomically(sound, ply(format, vertex, x, ""));
+  EXPECT_EQ(ImportMesh(sound).num_triangles(), 1u);
+  for (const auto& [name, text, expected] : {
+           std::tuple<std::string, std::string, std::string>{
+               "count_word.ply", ply(format, "element vertex list", x, ""),
+               "PLY header line 3: element 'vertex' has the count 'list', expected a whole number"},
+           {"count_fraction.ply", ply(format, "element vertex 3.5", x, ""),
+            "PLY header line 3: element 'vertex' has the count '3.5', expected a whole number"},
+           {"count_negative.ply", ply(format, "element vertex -3", x, ""),
+            "PLY header line 3: element 'vertex' has the count '-3', expected a whole number"},
+           {"element_extra.ply", ply(format, "element vertex 3 more", x, ""),
+            "PLY header line 3: text after the element's count ('more')"},
+           {"property_extra.ply", ply(format, vertex, "property float x y", ""),
+            "PLY header line 4: text after the property's name ('y')"},
+           {"format_extra.ply", ply("format ascii 1.0 x", vertex, x, ""),
+            "PLY header line 2: text after the format's version ('x')"},
+           {"property_twice.ply", ply(format, vertex, x, "property float x\n"),
+            "PLY header line 7: a second property 'x' in element 'vertex'"}}) {
+    const std::string path = OutPath(name);
+    WriteFileAtomically(path, text);
+    try {
+      ImportMesh(path);
+      ADD_FAILURE() << "expected an InputError for " << name;
+    } catch (const InputError& e) {
+      EXPECT_EQ(std::string(e.what()), path + ": " + expected) << name;
+    }
+  }
+  const std::string found = std::string(SL_SOURCE_DIR) + "/tests/data/broken/two_vertex_elements.ply";
+  try {
+    ImportMesh(found);
+    ADD_FAILURE() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              found + ": PLY header line 7: a second element 'vertex' (Assimp's reader takes one of each name)");
+  }
+}
+
 // An OFF header's counts are read where Assimp's OFF parser reads them, so that the check of
 // the file's size against them sees what Assimp would allocate for: glued to the keyword,
 // after comment lines, with no keyword at all, after 64 KB of comments, and past 2^32
