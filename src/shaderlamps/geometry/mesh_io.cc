@@ -198,8 +198,8 @@ void CheckPly(const std::string& path, const std::string& text) {
       check_ends("element's count");
       for (const Element& earlier : elements) {
         if (earlier.name == element.name) {
-          throw FileError(path, fmt::format("PLY header line {}: a second element '{}' (Assimp's reader takes one of "
-                                            "each name)",
+          throw FileError(path, fmt::format("PLY header line {}: a second element '{}' (Assimp's PLY reader does not "
+                                            "take an element twice)",
                                             number, ForMessage(element.name)));
         }
       }

@@ -194,7 +194,7 @@ TEST(ImportMesh, PlyHeaderLinesHoldTheirWordsAndNamesOnce) {
     ADD_FAILURE() << "expected an InputError";
   } catch (const InputError& e) {
     EXPECT_EQ(std::string(e.what()),
-              found + ": PLY header line 7: a second element 'vertex' (Assimp's reader takes one of each name)");
+              found + ": PLY header line 7: a second element 'vertex' (Assimp's PLY reader does not take an element twice)");
   }
 }
 
