@@ -1,9 +1,12 @@
 #include <string>
 
+#include "fuzz_util.h"
+
 #include "shaderlamps/core/csv.h"
 #include "shaderlamps/core/error.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  shaderlamps::fuzz::LogInput(data, size);
   const std::string text(reinterpret_cast<const char*>(data), size);
   try {
     const shaderlamps::CsvTable table = shaderlamps::ParseCsv(text, "fuzz.csv");

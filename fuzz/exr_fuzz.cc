@@ -3,6 +3,7 @@
 #include "shaderlamps/image/image_io.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  shaderlamps::fuzz::LogInput(data, size);
   const std::string path = shaderlamps::fuzz::WriteInput(data, size, ".exr");
   try {
     shaderlamps::ReadExr(path);

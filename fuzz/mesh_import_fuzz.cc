@@ -5,6 +5,7 @@
 #include "shaderlamps/geometry/mesh_repair.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  shaderlamps::fuzz::LogInput(data, size);
   if (size < 1) return 0;
   static const char* const kExtensions[] = {".stl", ".obj", ".ply", ".off", ".gltf", ".glb"};
   const std::string path = shaderlamps::fuzz::WriteInput(data + 1, size - 1, kExtensions[data[0] % 6]);
