@@ -464,7 +464,7 @@ TEST(Cli, ABadGlDeviceIsOneLineBeforeAnythingIsWritten) {
     ~SetForTheTest() { unsetenv("SHADERLAMPS_GL_DEVICE"); }
   };
   SetForTheTest gpu("gpu");
-  for (const std::string command :
+  for (const std::string& command :
        {"render " + project + " --out " + out, "evaluate --quick " + project + " --out " + out, "demo --quick --out " + out}) {
     const Result r = RunBinary(command);
     EXPECT_EQ(r.exit_code, 1) << command;
