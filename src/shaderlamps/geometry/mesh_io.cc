@@ -672,6 +672,13 @@ TriangleMesh ImportMesh(const std::string& path, const MeshImportOptions& option
   if (std::filesystem::is_directory(path, ec)) throw FileError(path, "is a directory, expected a mesh file");
   const uintmax_t file_size = std::filesystem::file_size(path, ec);
   if (file_size == 0) throw FileError(path, "is empty, expected a mesh");
+  // Found by valgrind on a fuzz campaign's inputs: on a 1-byte file named .gltf or .glb, one of
+  // Assimp's content probes reads bytes the file never gave it. No format holds a triangle in
+  // fewer bytes than this (the shortest, an OBJ's three v lines and an f line, takes 31).
+  constexpr uintmax_t kShortestMesh = 16;
+  if (file_size < kShortestMesh) {
+    throw FileError(path, fmt::format("is {} byte{}, too short to hold a mesh", file_size, file_size == 1 ? "" : "s"));
+  }
   CheckGlbHeader(path, file_size);
   Assimp::Importer importer;
   CheckDeclaredCounts(path, FormatToCheck(importer, path), file_size);

@@ -462,7 +462,7 @@ TEST(MeshImporterFor, IsTheImporterAssimpChooses) {
 // text names the path a second time and no format).
 TEST(ImportMesh, UnknownFormatSaysWhatWasExpected) {
   const std::string path = OutPath("notes.xyz123");
-  WriteFileAtomically(path, "not a mesh\n");
+  WriteFileAtomically(path, "these are notes, not a mesh\n");  // longer than AFileTooShortForAMeshIsRefused's
   try {
     ImportMesh(path);
     FAIL() << "expected an InputError";
@@ -475,6 +475,23 @@ TEST(ImportMesh, UnknownFormatSaysWhatWasExpected) {
 }
 
 // Every file in the broken corpus gives an InputError that starts with its path.
+// A file too short to hold a triangle in any format is refused before Assimp reads it: on a
+// 1-byte .gltf one of its content probes read bytes the file never gave it (valgrind, on a
+// fuzz campaign's inputs). The shortest OBJ triangle (31 bytes) still reads.
+TEST(ImportMesh, AFileTooShortForAMeshIsRefused) {
+  const std::string one = OutPath("one_byte.gltf");
+  WriteFileAtomically(one, "A");
+  try {
+    ImportMesh(one);
+    ADD_FAILURE() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), one + ": is 1 byte, too short to hold a mesh");
+  }
+  const std::string shortest = OutPath("shortest.obj");
+  WriteFileAtomically(shortest, "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3");
+  EXPECT_EQ(ImportMesh(shortest).num_triangles(), 1u);
+}
+
 TEST(ImportMesh, BrokenCorpusGivesClearErrors) {
   const std::filesystem::path dir = std::filesystem::path(SL_SOURCE_DIR) / "tests/data/broken";
   int checked = 0;
