@@ -24,6 +24,16 @@ std::string OutPath(const std::string& name) {
   return (dir / name).string();
 }
 
+// The text of the InputError ImportMesh(path) throws, "no error" where it reads the file.
+std::string ImportMeshError(const std::string& path) {
+  try {
+    ImportMesh(path);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
 TEST(ExportMesh, RoundTripsThroughEveryWrittenFormat) {
   const TriangleMesh vase = MakeVase();
   for (const char* ext : {".ply", ".obj", ".stl", ".glb"}) {
@@ -181,21 +191,11 @@ TEST(ImportMesh, PlyHeaderLinesHoldTheirWordsAndNamesOnce) {
             "PLY header line 7: a second property 'x' in element 'vertex'"}}) {
     const std::string path = OutPath(name);
     WriteFileAtomically(path, text);
-    try {
-      ImportMesh(path);
-      ADD_FAILURE() << "expected an InputError for " << name;
-    } catch (const InputError& e) {
-      EXPECT_EQ(std::string(e.what()), path + ": " + expected) << name;
-    }
+    EXPECT_EQ(ImportMeshError(path), path + ": " + expected) << name;
   }
   const std::string found = std::string(SL_SOURCE_DIR) + "/tests/data/broken/two_vertex_elements.ply";
-  try {
-    ImportMesh(found);
-    ADD_FAILURE() << "expected an InputError";
-  } catch (const InputError& e) {
-    EXPECT_EQ(std::string(e.what()),
-              found + ": PLY header line 7: a second element 'vertex' (Assimp's PLY reader does not take an element twice)");
-  }
+  EXPECT_EQ(ImportMeshError(found),
+            found + ": PLY header line 7: a second element 'vertex' (Assimp's PLY reader does not take an element twice)");
 }
 
 // An OFF header's counts are read where Assimp's OFF parser reads them, so that the check of
@@ -291,20 +291,10 @@ TEST(ImportMesh, OffLinesAreCheckedAsAssimpReadsThem) {
             ": its header declares 4 faces, but the file ends after 2 face lines"}}) {
     const std::string path = OutPath(name);
     WriteFileAtomically(path, text);
-    try {
-      ImportMesh(path);
-      ADD_FAILURE() << "expected an InputError for " << name;
-    } catch (const InputError& e) {
-      EXPECT_EQ(std::string(e.what()), path + expected) << name;
-    }
+    EXPECT_EQ(ImportMeshError(path), path + expected) << name;
   }
   const std::string found = std::string(SL_SOURCE_DIR) + "/tests/data/broken/off_faces_wrap_around.off";
-  try {
-    ImportMesh(found);
-    ADD_FAILURE() << "expected an InputError";
-  } catch (const InputError& e) {
-    EXPECT_EQ(std::string(e.what()), found + ":6: OFF face 0 lists 0 of its 3 vertex indices");
-  }
+  EXPECT_EQ(ImportMeshError(found), found + ":6: OFF face 0 lists 0 of its 3 vertex indices");
 }
 
 // Assimp reads an ASCII PLY one element per line, so its data is checked that way: a line
@@ -481,12 +471,7 @@ TEST(ImportMesh, UnknownFormatSaysWhatWasExpected) {
 TEST(ImportMesh, AFileTooShortForAMeshIsRefused) {
   const std::string one = OutPath("one_byte.gltf");
   WriteFileAtomically(one, "A");
-  try {
-    ImportMesh(one);
-    ADD_FAILURE() << "expected an InputError";
-  } catch (const InputError& e) {
-    EXPECT_EQ(std::string(e.what()), one + ": is 1 byte, too short to hold a mesh");
-  }
+  EXPECT_EQ(ImportMeshError(one), one + ": is 1 byte, too short to hold a mesh");
   const std::string shortest = OutPath("shortest.obj");
   WriteFileAtomically(shortest, "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3");
   EXPECT_EQ(ImportMesh(shortest).num_triangles(), 1u);
