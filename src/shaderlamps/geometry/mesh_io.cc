@@ -87,6 +87,12 @@ std::string ForMessage(std::string_view token) {
   return token.size() > 24 ? out + "..." : out;
 }
 
+// Whether `token` is a run of decimal digits (a count or an index as Assimp's strtoul10 reads
+// one, with nothing else in the token).
+bool IsDigits(std::string_view token) {
+  return !token.empty() && std::all_of(token.begin(), token.end(), [](char c) { return c >= '0' && c <= '9'; });
+}
+
 // Found by fuzzing: Assimp trusts PLY and OFF headers. It allocates what they declare before
 // reading any data (a few bytes claiming 4e9 vertices exhaust memory), hangs on a PLY header
 // without end_header, and reads past the end of a binary PLY whose lists run out. So the
@@ -190,7 +196,7 @@ void CheckPly(const std::string& path, const std::string& text) {
       std::string count;
       words >> element.name >> count;
       if (element.name.empty()) throw FileError(path, fmt::format("PLY header line {}: element without a name", number));
-      if (count.empty() || !std::all_of(count.begin(), count.end(), [](char c) { return c >= '0' && c <= '9'; })) {
+      if (!IsDigits(count)) {
         throw FileError(path, fmt::format("PLY header line {}: element '{}' has the count '{}', expected a whole number",
                                           number, ForMessage(element.name), ForMessage(count)));
       }
@@ -526,9 +532,6 @@ void CheckOffBody(const std::string& path, std::string_view text, const OffCount
     const auto [end, error] = std::from_chars(token.data(), token.data() + token.size(), value);
     return error == std::errc() && end == token.data() + token.size();
   };
-  const auto is_index = [](std::string_view token) {
-    return !token.empty() && std::all_of(token.begin(), token.end(), [](char c) { return c >= '0' && c <= '9'; });
-  };
   const auto value_of = [](std::string_view digits) {  // UINT64_MAX past it
     uint64_t value = 0;
     const auto [end, error] = std::from_chars(digits.data(), digits.data() + digits.size(), value);
@@ -573,7 +576,7 @@ void CheckOffBody(const std::string& path, std::string_view text, const OffCount
     }
     check_length(line);
     const std::vector<std::string_view> tokens = tokens_of(line);
-    if (tokens.empty() || !is_index(tokens[0])) {
+    if (tokens.empty() || !IsDigits(tokens[0])) {
       throw LineError(path, line_number, fmt::format("OFF face {}: expected its number of vertices, found '{}'", f,
                                                      ForMessage(tokens.empty() ? std::string_view() : tokens[0])));
     }
@@ -588,7 +591,7 @@ void CheckOffBody(const std::string& path, std::string_view text, const OffCount
         throw LineError(path, line_number,
                         fmt::format("OFF face {} lists {} of its {} vertex indices", f, tokens.size() - 1, size));
       }
-      if (!is_index(tokens[k])) {
+      if (!IsDigits(tokens[k])) {
         throw LineError(path, line_number, fmt::format("OFF face {}: '{}' is not a vertex index", f, ForMessage(tokens[k])));
       }
       if (value_of(tokens[k]) >= counts.vertices) {
@@ -625,40 +628,42 @@ void CheckGlbHeader(const std::string& path, uintmax_t file_size) {
   }
 }
 
-void CheckDeclaredCounts(const std::string& path, const std::string& ext, uintmax_t file_size) {
-  if (ext != ".ply" && ext != ".off") return;
-  // Binary PLY layouts and OFF headers after long comments are read in full; files in the
-  // gigabytes are not (Assimp's own limits apply there).
-  constexpr uintmax_t kLargestReadInFull = uintmax_t(1) << 31;
-  if (ext == ".ply") {
-    if (file_size > kLargestReadInFull) return;
-    CheckPly(path, ReadFileToString(path));
-    return;
-  }
-  // A header's counts lie in its first few bytes unless comment lines come first; a file
-  // whose counts fit its size is then read in full for its lines.
-  std::ifstream in(path, std::ios::binary);
-  std::string head(std::min<uintmax_t>(file_size, 64 * 1024), '\0');
-  in.read(head.data(), static_cast<std::streamsize>(head.size()));
-  head.resize(static_cast<size_t>(in.gcount()));
-  OffCounts counts = ReadOffCounts(head);
-  const bool whole = head.size() == file_size;
-  if (counts.ends_in_header && !whole) {
-    if (file_size > kLargestReadInFull) return;
-    counts = ReadOffCounts(ReadFileToString(path));
-  }
-  // At least "0 0 0\n" per vertex and "3 0 1 2\n" per face.
+// At least "0 0 0\n" per vertex and "3 0 1 2\n" per face: counts Assimp would allocate for
+// that the file cannot hold are refused before it allocates.
+void CheckOffCountsFitTheFile(const std::string& path, const OffCounts& counts, uintmax_t file_size) {
   const double minimum_bytes = 6.0 * counts.vertices + 8.0 * counts.faces;
   if (minimum_bytes > double(file_size)) {
     throw FileError(path, fmt::format("its header declares {} vertices and {} faces, needing at least {:.0f} bytes, "
                                       "but the file has {} bytes (truncated or absurd counts)",
                                       counts.vertices, counts.faces, minimum_bytes, file_size));
   }
-  if (whole) {
-    CheckOffBody(path, head, counts);
-  } else if (file_size <= kLargestReadInFull) {
-    CheckOffBody(path, ReadFileToString(path), counts);
+}
+
+void CheckDeclaredCounts(const std::string& path, const std::string& ext, uintmax_t file_size) {
+  if (ext != ".ply" && ext != ".off") return;
+  // PLY and OFF files are read in full for their checks; files in the gigabytes are not
+  // (Assimp's own limits apply there).
+  constexpr uintmax_t kLargestReadInFull = uintmax_t(1) << 31;
+  if (ext == ".ply") {
+    if (file_size > kLargestReadInFull) return;
+    CheckPly(path, ReadFileToString(path));
+    return;
   }
+  // Read once, for its header and its lines; of a larger file only the counts are checked,
+  // from its first bytes, where they lie unless comment lines come first.
+  if (file_size <= kLargestReadInFull) {
+    const std::string text = ReadFileToString(path);
+    const OffCounts counts = ReadOffCounts(text);
+    CheckOffCountsFitTheFile(path, counts, file_size);
+    CheckOffBody(path, text, counts);
+    return;
+  }
+  std::ifstream in(path, std::ios::binary);
+  std::string head(64 * 1024, '\0');
+  in.read(head.data(), static_cast<std::streamsize>(head.size()));
+  head.resize(static_cast<size_t>(in.gcount()));
+  const OffCounts counts = ReadOffCounts(head);
+  if (!counts.ends_in_header) CheckOffCountsFitTheFile(path, counts, file_size);
 }
 
 }  // namespace

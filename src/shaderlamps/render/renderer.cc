@@ -346,7 +346,6 @@ struct FramePart {
   void Keep(const FrameOptions& options) {
     theta_max_deg = options.theta_max_deg;
     valid = true;
-    stale_lights = 0;
   }
 };
 
