@@ -126,6 +126,7 @@ void CheckPly(const std::string& path, const std::string& text) {
   };
   struct Element {
     std::string name;
+    int line = 0;  // its header line
     double count = 0;
     std::vector<Property> properties;
     std::vector<std::string> property_names;
@@ -193,6 +194,7 @@ void CheckPly(const std::string& path, const std::string& text) {
       // twice (two vertex elements, of 3 and then 4 vertices) made Assimp write the second's
       // vertices past the array it had made for the first.
       Element element;
+      element.line = number;
       std::string count;
       words >> element.name >> count;
       if (element.name.empty()) throw FileError(path, fmt::format("PLY header line {}: element without a name", number));
@@ -241,6 +243,23 @@ void CheckPly(const std::string& path, const std::string& text) {
   if (version != "1.0") throw FileError(path, fmt::format("PLY format version '{}', expected 1.0", version));
   if (format != "ascii" && format != "binary_little_endian" && format != "binary_big_endian") {
     throw FileError(path, fmt::format("PLY format '{}', expected ascii, binary_little_endian or binary_big_endian", format));
+  }
+  // Found by fuzzing: Assimp 5.2's PLY reader misreads every element after one whose name it
+  // does not know (exactly vertex, face, tristrips, edge or material): such an element before
+  // the faces made its faces degenerate triangles, one before the vertices aborted it (an
+  // assertion in its triangulation). After the elements it reads, one is harmless.
+  const Element* unknown = nullptr;
+  for (const Element& e : elements) {
+    if (unknown != nullptr) {
+      throw FileError(path, fmt::format("PLY header line {}: element '{}' follows element '{}' (line {}), which "
+                                        "Assimp's PLY reader does not know and misreads what comes after; expected "
+                                        "'{}' after the vertex, face, tristrips, edge and material elements",
+                                        e.line, ForMessage(e.name), ForMessage(unknown->name), unknown->line,
+                                        ForMessage(unknown->name)));
+    }
+    static const char* const kKnown[] = {"vertex", "face", "tristrips", "edge", "material"};
+    const bool known = std::any_of(std::begin(kKnown), std::end(kKnown), [&](const char* k) { return e.name == k; });
+    if (!known && e.count > 0) unknown = &e;
   }
   bool has_vertices = false;
   for (const Element& e : elements) {

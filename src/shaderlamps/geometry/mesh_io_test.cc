@@ -198,6 +198,73 @@ TEST(ImportMesh, PlyHeaderLinesHoldTheirWordsAndNamesOnce) {
             found + ": PLY header line 7: a second element 'vertex' (Assimp's PLY reader does not take an element twice)");
 }
 
+// Assimp 5.2's PLY reader misreads every element after one it does not know: before the
+// faces it made them degenerate triangles, before the vertices it aborted (a fuzzer's find,
+// kept in tests/data/broken). Such an element is refused unless it comes after the elements
+// Assimp reads; there, and with no entries, it is harmless.
+TEST(ImportMesh, PlyElementsAssimpDoesNotKnowComeLast) {
+  const std::string vertex_header = "element vertex 3\nproperty float x\nproperty float y\nproperty float z\n";
+  const std::string face_header = "element face 1\nproperty list uchar int vertex_indices\n";
+  const std::string vertex_data = "0 0 0\n1 0 0\n0 1 0\n", face_data = "3 0 1 2\n";
+  // The file with `extra_header`/`extra_data` first, between the vertices and faces, or last.
+  const auto ascii = [&](const std::string& extra_header, const std::string& extra_data, int at) {
+    std::string header = "ply\nformat ascii 1.0\n", data;
+    for (int part = 0; part < 3; ++part) {
+      if (part == at) header += extra_header, data += extra_data;
+      header += part == 0 ? vertex_header : part == 1 ? face_header : "";
+      data += part == 0 ? vertex_data : part == 1 ? face_data : "";
+    }
+    return header + "end_header\n" + data;
+  };
+  const std::string foo = "element foo 2\nproperty float bar\n", foo_data = "5\n6\n";
+  for (const auto& [name, text] : {std::pair<std::string, std::string>{"unknown_last.ply", ascii(foo, foo_data, 2)},
+                                   {"unknown_empty_first.ply", ascii("element foo 0\nproperty float bar\n", "", 0)},
+                                   {"edge_first.ply", ascii("element edge 1\nproperty int vertex1\nproperty int vertex2\n",
+                                                            "0 1\n", 0)},
+                                   {"material_between.ply",
+                                    ascii("element material 1\nproperty float ambient_red\n", "0.5\n", 1)}}) {
+    const std::string path = OutPath(name);
+    WriteFileAtomically(path, text);
+    EXPECT_EQ(ImportMesh(path).num_triangles(), 1u) << name;
+  }
+  // Binary: the vertices, an unknown element of one float, the face.
+  std::string binary = "ply\nformat binary_little_endian 1.0\n" + vertex_header + "element foo 1\nproperty float bar\n" +
+                       face_header + "end_header\n";
+  const float vertices[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0}, bar = 5;
+  const int32_t indices[3] = {0, 1, 2};
+  binary.append(reinterpret_cast<const char*>(vertices), sizeof(vertices));
+  binary.append(reinterpret_cast<const char*>(&bar), sizeof(bar));
+  binary += char(3);
+  binary.append(reinterpret_cast<const char*>(indices), sizeof(indices));
+  for (const auto& [name, text, expected] : {
+           std::tuple<std::string, std::string, std::string>{
+               "unknown_first.ply", ascii(foo, foo_data, 0),
+               "PLY header line 5: element 'vertex' follows element 'foo' (line 3), which Assimp's PLY reader does "
+               "not know and misreads what comes after; expected 'foo' after the vertex, face, tristrips, edge and "
+               "material elements"},
+           {"unknown_between.ply", ascii(foo, foo_data, 1),
+            "PLY header line 9: element 'face' follows element 'foo' (line 7), which Assimp's PLY reader does not "
+            "know and misreads what comes after; expected 'foo' after the vertex, face, tristrips, edge and material "
+            "elements"},
+           {"capital_edge_between.ply", ascii("element Edge 1\nproperty float bar\n", "5\n", 1),
+            "PLY header line 9: element 'face' follows element 'Edge' (line 7), which Assimp's PLY reader does not "
+            "know and misreads what comes after; expected 'Edge' after the vertex, face, tristrips, edge and material "
+            "elements"},
+           {"unknown_between_binary.ply", binary,
+            "PLY header line 9: element 'face' follows element 'foo' (line 7), which Assimp's PLY reader does not "
+            "know and misreads what comes after; expected 'foo' after the vertex, face, tristrips, edge and material "
+            "elements"}}) {
+    const std::string path = OutPath(name);
+    WriteFileAtomically(path, text);
+    EXPECT_EQ(ImportMeshError(path), path + ": " + expected) << name;
+  }
+  const std::string found = std::string(SL_SOURCE_DIR) + "/tests/data/broken/unknown_element_before_faces.ply";
+  EXPECT_EQ(ImportMeshError(found),
+            found + ": PLY header line 11: element 'face' follows element 'verte\\x8cx' (line 7), which Assimp's PLY "
+                    "reader does not know and misreads what comes after; expected 'verte\\x8cx' after the vertex, "
+                    "face, tristrips, edge and material elements");
+}
+
 // An OFF header's counts are read where Assimp's OFF parser reads them, so that the check of
 // the file's size against them sees what Assimp would allocate for: glued to the keyword,
 // after comment lines, with no keyword at all, after 64 KB of comments, and past 2^32
