@@ -93,6 +93,19 @@ bool IsDigits(std::string_view token) {
   return !token.empty() && std::all_of(token.begin(), token.end(), [](char c) { return c >= '0' && c <= '9'; });
 }
 
+// The words of `line`, split at spaces and tabs, as Assimp's parsers split a line.
+std::vector<std::string_view> SplitAtBlanks(std::string_view line) {
+  std::vector<std::string_view> tokens;
+  size_t i = 0;
+  while (i < line.size()) {
+    while (i < line.size() && (line[i] == ' ' || line[i] == '\t')) ++i;
+    const size_t start = i;
+    while (i < line.size() && line[i] != ' ' && line[i] != '\t') ++i;
+    if (i > start) tokens.push_back(line.substr(start, i - start));
+  }
+  return tokens;
+}
+
 // Found by fuzzing: Assimp trusts PLY and OFF headers. It allocates what they declare before
 // reading any data (a few bytes claiming 4e9 vertices exhaust memory), hangs on a PLY header
 // without end_header, and reads past the end of a binary PLY whose lists run out. So the
@@ -424,8 +437,8 @@ const Assimp::BaseImporter* ImporterReadFileUses(const Assimp::Importer& importe
   return nullptr;
 }
 
-// The format whose declared counts CheckDeclaredCounts checks: ".ply" or ".off" when Assimp's
-// PLY or OFF parser will read the file, whatever its name. Assimp reads a file by its content
+// The format whose content CheckFileForAssimp checks: ".ply", ".off" or ".obj" when Assimp's
+// PLY, OFF or OBJ parser will read the file, whatever its name. Assimp reads a file by its content
 // when the importers of its extension refuse it, and its PLY parser takes any file with "ply"
 // in its first 200 bytes: a broken PLY named .glb made it hang, one named .gltf whose first
 // line was "ply\x02ply" made it crash (fuzzer finds).
@@ -434,6 +447,7 @@ std::string FormatToCheck(const Assimp::Importer& importer, const std::string& p
   if (chosen == nullptr) return "";
   if (ListsExtension(chosen->GetInfo(), "ply")) return ".ply";
   if (ListsExtension(chosen->GetInfo(), "off")) return ".off";
+  if (ListsExtension(chosen->GetInfo(), "obj")) return ".obj";
   return "";
 }
 
@@ -534,17 +548,6 @@ void CheckOffBody(const std::string& path, std::string_view text, const OffCount
     *line = text.substr(start, at - start);
     return true;
   };
-  const auto tokens_of = [](std::string_view line) {
-    std::vector<std::string_view> tokens;
-    size_t i = 0;
-    while (i < line.size()) {
-      while (i < line.size() && (line[i] == ' ' || line[i] == '\t')) ++i;
-      const size_t start = i;
-      while (i < line.size() && line[i] != ' ' && line[i] != '\t') ++i;
-      if (i > start) tokens.push_back(line.substr(start, i - start));
-    }
-    return tokens;
-  };
   const auto is_number = [](std::string_view token) {
     if (!token.empty() && token[0] == '+') token.remove_prefix(1);
     double value = 0;
@@ -572,7 +575,7 @@ void CheckOffBody(const std::string& path, std::string_view text, const OffCount
                                         counts.vertices, counts.faces, v));
     }
     check_length(line);
-    const std::vector<std::string_view> tokens = tokens_of(line);
+    const std::vector<std::string_view> tokens = SplitAtBlanks(line);
     for (size_t k = 0; k < numbers_per_vertex; ++k) {
       if (k >= tokens.size()) {
         // A header without its edge count gives its first vertex's first number to Assimp as one.
@@ -594,7 +597,7 @@ void CheckOffBody(const std::string& path, std::string_view text, const OffCount
                                         counts.faces, f));
     }
     check_length(line);
-    const std::vector<std::string_view> tokens = tokens_of(line);
+    const std::vector<std::string_view> tokens = SplitAtBlanks(line);
     if (tokens.empty() || !IsDigits(tokens[0])) {
       throw LineError(path, line_number, fmt::format("OFF face {}: expected its number of vertices, found '{}'", f,
                                                      ForMessage(tokens.empty() ? std::string_view() : tokens[0])));
@@ -647,6 +650,182 @@ void CheckGlbHeader(const std::string& path, uintmax_t file_size) {
   }
 }
 
+// Assimp 5.2's OBJ reader drops a vertex line without a word unless it holds 3, 4 or 6
+// numbers as it counts them (words beginning with a digit, a sign, "nan" or "inf"): "v .5 0 0"
+// or a fifth number lost that vertex and gave every face after it the wrong vertices. It
+// skips an indented line, so an indented vertex was lost the same way; it takes an
+// out-of-range texture coordinate index silently, a face of two vertices ends in a
+// validation message about lines, and its face errors name no line. So its lines are walked
+// as its stream buffer splits them (at \n, \r, \f and NUL, a backslash before a line end
+// joining the next line) and each vertex and face line must hold what Assimp reads from it.
+// Vertex colours, texture coordinates and normals of any count, and every other line (groups,
+// materials, lines and points, free-form geometry) are left to Assimp.
+void CheckObj(const std::string& path, std::string_view text) {
+  const auto is_line_end = [](char c) { return c == '\n' || c == '\r' || c == '\f' || c == '\0'; };
+  struct Line {
+    std::string text;
+    int number = 0;  // of its first physical line
+  };
+  std::vector<Line> lines;
+  {
+    size_t at = 0;
+    int number = 1;
+    while (at < text.size()) {
+      Line line;
+      line.number = number;
+      while (at < text.size() && !is_line_end(text[at])) {
+        if (text[at] == '\\' && at + 1 < text.size() && is_line_end(text[at + 1])) {
+          while (at < text.size() && text[at] != '\n') ++at;  // joined to the next line
+          if (at < text.size()) ++at, ++number;
+          continue;
+        }
+        line.text += text[at++];
+      }
+      if (at < text.size()) number += text[at++] == '\n';
+      if (!line.text.empty()) lines.push_back(std::move(line));
+    }
+  }
+  const auto starts_with_blank = [](const std::string& line, size_t at) {
+    return line.size() > at && (line[at] == ' ' || line[at] == '\t');
+  };
+  const auto assimp_counts = [](std::string_view word) {
+    const auto starts = [&](const char* prefix) {
+      return word.size() >= 3 && std::tolower(static_cast<unsigned char>(word[0])) == prefix[0] &&
+             std::tolower(static_cast<unsigned char>(word[1])) == prefix[1] &&
+             std::tolower(static_cast<unsigned char>(word[2])) == prefix[2];
+    };
+    return (word[0] >= '0' && word[0] <= '9') || word[0] == '-' || word[0] == '+' || starts("nan") || starts("inf");
+  };
+  // A number as Assimp's fast_atof reads one whole: a sign, digits, a decimal point (or comma)
+  // and digits, an exponent; or nan or inf (refused later as not finite).
+  const auto is_number = [](std::string_view word) {
+    size_t i = word[0] == '-' || word[0] == '+' ? 1 : 0;
+    std::string lower;
+    for (char c : word.substr(i)) lower += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    if (lower == "nan" || lower == "inf" || lower == "infinity") return true;
+    const auto digits = [&] {
+      const size_t start = i;
+      while (i < word.size() && word[i] >= '0' && word[i] <= '9') ++i;
+      return i - start;
+    };
+    size_t mantissa = digits();
+    if (i < word.size() && (word[i] == '.' || word[i] == ',')) {
+      ++i;
+      mantissa += digits();
+    }
+    if (mantissa == 0) return false;
+    if (i < word.size() && (word[i] == 'e' || word[i] == 'E')) {
+      ++i;
+      if (i < word.size() && (word[i] == '-' || word[i] == '+')) ++i;
+      if (digits() == 0) return false;
+    }
+    return i == word.size();
+  };
+  // Pass 1: the vertices, and how many of each kind the file holds (a face may refer ahead).
+  uint64_t vertices = 0, texture_coords = 0, normals = 0;
+  for (const Line& line : lines) {
+    const std::string& l = line.text;
+    if (l[0] == ' ' || l[0] == '\t') {
+      const std::vector<std::string_view> words = SplitAtBlanks(l);
+      static const char* const kKeywords[] = {"v", "vt", "vn", "f"};
+      if (!words.empty() && std::any_of(std::begin(kKeywords), std::end(kKeywords),
+                                        [&](const char* k) { return words[0] == k; })) {
+        throw LineError(path, line.number,
+                        fmt::format("OBJ '{}' line indented; Assimp's OBJ reader skips a line that does not begin "
+                                    "with its keyword (expected '{}' first on the line)",
+                                    words[0], words[0]));
+      }
+      continue;
+    }
+    if (l[0] != 'v') continue;
+    if (l.size() > 1 && l[1] == 't' && starts_with_blank(l, 2)) ++texture_coords;
+    if (l.size() > 1 && l[1] == 'n' && starts_with_blank(l, 2)) ++normals;
+    if (!starts_with_blank(l, 1)) continue;
+    const std::vector<std::string_view> words = SplitAtBlanks(std::string_view(l).substr(1));
+    const size_t counted = static_cast<size_t>(std::count_if(words.begin(), words.end(), assimp_counts));
+    if (counted != 3 && counted != 4 && counted != 6) {
+      std::string hint;  // for too few: the first word that did not count
+      const auto uncounted = std::find_if_not(words.begin(), words.end(), assimp_counts);
+      if (counted < 3 && uncounted != words.end()) {
+        hint = (*uncounted)[0] == '.' && is_number(std::string("0") + std::string(*uncounted))
+                   ? fmt::format(" ('{}' does not count: write 0{})", ForMessage(*uncounted), ForMessage(*uncounted))
+                   : fmt::format(" ('{}' is not a number)", ForMessage(*uncounted));
+      }
+      throw LineError(path, line.number,
+                      fmt::format("OBJ vertex of {} numbers as Assimp's OBJ reader counts them (words beginning "
+                                  "with a digit or a sign); it reads 3 (x y z), 4 (x y z w) or 6 (x y z r g b) and "
+                                  "drops any other vertex, which shifts the later ones{}",
+                                  counted, hint));
+    }
+    for (size_t k = 0; k < counted; ++k) {
+      if (!is_number(words[k])) {
+        throw LineError(path, line.number,
+                        fmt::format("OBJ vertex: '{}' is not a number (expected {} numbers, the vertex's {})",
+                                    ForMessage(words[k]), counted,
+                                    counted == 3 ? "x y z" : counted == 4 ? "x y z w" : "x y z r g b"));
+      }
+    }
+    ++vertices;
+  }
+  // Pass 2: the faces, a negative index counting back from the last vertex before its line.
+  uint64_t vertices_before = 0, texture_coords_before = 0, normals_before = 0;
+  for (const Line& line : lines) {
+    const std::string& l = line.text;
+    if (l[0] == 'v') {
+      if (starts_with_blank(l, 1)) ++vertices_before;
+      if (l.size() > 1 && l[1] == 't' && starts_with_blank(l, 2)) ++texture_coords_before;
+      if (l.size() > 1 && l[1] == 'n' && starts_with_blank(l, 2)) ++normals_before;
+      continue;
+    }
+    if (l[0] != 'f') continue;
+    const std::vector<std::string_view> words = SplitAtBlanks(l);  // the first is the keyword
+    if (words.size() < 4) {
+      throw LineError(path, line.number,
+                      fmt::format("OBJ face of {} vertices, expected 3 or more", words.size() - 1));
+    }
+    for (size_t k = 1; k < words.size(); ++k) {
+      const std::string_view word = words[k];
+      const auto bad = [&](const std::string& why) {
+        return LineError(path, line.number, fmt::format("OBJ face vertex '{}': {}", ForMessage(word), why));
+      };
+      // v, v/vt, v//vn or v/vt/vn; each index a run of digits, after a '-' for one counting back.
+      std::vector<std::string_view> parts;
+      for (size_t start = 0;;) {
+        const size_t slash = word.find('/', start);
+        parts.push_back(word.substr(start, slash == std::string_view::npos ? std::string_view::npos : slash - start));
+        if (slash == std::string_view::npos) break;
+        start = slash + 1;
+      }
+      if (parts.size() > 3 || parts[0].empty() || (parts.size() == 2 && parts[1].empty()) ||
+          (parts.size() == 3 && parts[2].empty())) {
+        throw bad("expected v, v/vt, v//vn or v/vt/vn (vertex, texture coordinate and normal indices; Assimp's OBJ "
+                  "reader takes no comment on a face line)");
+      }
+      static const char* const kKinds[] = {"vertex", "texture coordinate", "normal"};
+      const uint64_t totals[3] = {vertices, texture_coords, normals};
+      const uint64_t befores[3] = {vertices_before, texture_coords_before, normals_before};
+      for (size_t i = 0; i < parts.size(); ++i) {
+        std::string_view index = parts[i];
+        if (index.empty()) continue;  // v//vn
+        if (index[0] == '#') throw bad("a comment on a face line, which Assimp's OBJ reader refuses (expected it on a line of its own)");
+        const bool back = index[0] == '-';
+        if (back) index.remove_prefix(1);
+        if (!IsDigits(index)) throw bad(fmt::format("the {} index is not a whole number", kKinds[i]));
+        uint64_t value = 0;
+        const auto [end, error] = std::from_chars(index.data(), index.data() + index.size(), value);
+        if (error != std::errc() || value == 0) throw bad(fmt::format("{} index 0 or past 2^64; OBJ counts from 1", kKinds[i]));
+        // Assimp ignores the texture coordinate and normal indices of a file that has none.
+        if (i > 0 && totals[i] == 0) continue;
+        if (back ? value > befores[i] : value > totals[i]) {
+          throw bad(back ? fmt::format("{} index -{} counts back past the first {} ({} before this line)", kKinds[i],
+                                       value, kKinds[i], befores[i])
+                         : fmt::format("{} index {} is out of range (the file has {})", kKinds[i], value, totals[i]));
+        }
+      }
+    }
+  }
+}
+
 // At least "0 0 0\n" per vertex and "3 0 1 2\n" per face: counts Assimp would allocate for
 // that the file cannot hold are refused before it allocates.
 void CheckOffCountsFitTheFile(const std::string& path, const OffCounts& counts, uintmax_t file_size) {
@@ -658,11 +837,15 @@ void CheckOffCountsFitTheFile(const std::string& path, const OffCounts& counts, 
   }
 }
 
-void CheckDeclaredCounts(const std::string& path, const std::string& ext, uintmax_t file_size) {
-  if (ext != ".ply" && ext != ".off") return;
-  // PLY and OFF files are read in full for their checks; files in the gigabytes are not
+void CheckFileForAssimp(const std::string& path, const std::string& ext, uintmax_t file_size) {
+  if (ext != ".ply" && ext != ".off" && ext != ".obj") return;
+  // PLY, OFF and OBJ files are read in full for their checks; files in the gigabytes are not
   // (Assimp's own limits apply there).
   constexpr uintmax_t kLargestReadInFull = uintmax_t(1) << 31;
+  if (ext == ".obj") {
+    if (file_size <= kLargestReadInFull) CheckObj(path, ReadFileToString(path));
+    return;
+  }
   if (ext == ".ply") {
     if (file_size > kLargestReadInFull) return;
     CheckPly(path, ReadFileToString(path));
@@ -705,7 +888,7 @@ TriangleMesh ImportMesh(const std::string& path, const MeshImportOptions& option
   }
   CheckGlbHeader(path, file_size);
   Assimp::Importer importer;
-  CheckDeclaredCounts(path, FormatToCheck(importer, path), file_size);
+  CheckFileForAssimp(path, FormatToCheck(importer, path), file_size);
 
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
   const aiScene* scene = importer.ReadFile(

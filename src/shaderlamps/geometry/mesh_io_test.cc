@@ -265,6 +265,79 @@ TEST(ImportMesh, PlyElementsAssimpDoesNotKnowComeLast) {
                     "face, tristrips, edge and material elements");
 }
 
+// Assimp 5.2's OBJ reader drops a vertex line of other than 3, 4 or 6 numbers as it counts
+// them ("v .5 0 0", a fifth number) and skips an indented line, so a later face took the
+// wrong vertices without a word; it takes an out-of-range texture coordinate index silently,
+// and its face errors name no line. Every refused case below is one it misread or refused
+// without naming the line (tried on the release CLI); the sound files read as written.
+TEST(ImportMesh, ObjLinesAreCheckedAsAssimpReadsThem) {
+  const std::string tetrahedron = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\n";
+  const std::string blender =  // as Blender writes one, less the numbers' precision
+      "# Blender 3.4.1\nmtllib cube.mtl\no Tetrahedron\nv 0.000000 0.000000 0.000000\nv 1.000000 0.000000 0.000000\n"
+      "v 0.000000 1.000000 0.000000\nv 0.000000 0.000000 1.000000\nvn -0.0000 -0.0000 -1.0000\n"
+      "vn 0.5774 0.5774 0.5774\nvt 0.125 0.25\nvt 0.875 0.25\nvt 0.125 0.75\ns 0\nusemtl Material\n"
+      "f 1/1/1 3/3/1 2/2/1\nf 2/2/2 3/3/2 4/1/2\nf 1/1/1 4/1/1 3/3/1\nf 1/1/1 2/2/1 4/1/1\n";
+  const std::string various =  // CRLF, tabs, w, colours, a comma, counting back, ahead, joined lines
+      "v 0 0 0 1\r\nv\t2 0 0 2\r\nv 0 1 0 0.5 0.5 0.5\r\nf -3 -2 -1\r\nf 1 2 \\\r\n 4\r\nv 0,0 0 1 x\r\n"
+      "f 1/1 2 3\r\n";
+  for (const auto& [name, text, triangles, corner] :
+       {std::tuple<std::string, std::string, size_t, Vec3d>{"blender.obj", blender, 4, Vec3d(1, 1, 1)},
+        {"various.obj", various, 3, Vec3d(1, 1, 1)}}) {
+    const std::string path = OutPath(name);
+    WriteFileAtomically(path, text);
+    const TriangleMesh mesh = ImportMesh(path);
+    EXPECT_EQ(mesh.num_triangles(), triangles) << name;
+    EXPECT_NEAR((mesh.Bounds().max() - corner).norm(), 0.0, 1e-12) << name;
+    EXPECT_NEAR(mesh.Bounds().min().norm(), 0.0, 1e-12) << name;
+  }
+  const std::string face = "f 1 2 3\n";
+  for (const auto& [name, text, expected] : {
+           std::tuple<std::string, std::string, std::string>{
+               "leading_dot.obj", "v 0 0 0\nv .5 0 0\nv 0 1 0\n" + face,
+               ":2: OBJ vertex of 2 numbers as Assimp's OBJ reader counts them (words beginning with a digit or a "
+               "sign); it reads 3 (x y z), 4 (x y z w) or 6 (x y z r g b) and drops any other vertex, which shifts "
+               "the later ones ('.5' does not count: write 0.5)"},
+           {"five_numbers.obj", "v 0 0 0\nv 7 7 7 7 7\n" + tetrahedron + face,
+            ":2: OBJ vertex of 5 numbers as Assimp's OBJ reader counts them (words beginning with a digit or a "
+            "sign); it reads 3 (x y z), 4 (x y z w) or 6 (x y z r g b) and drops any other vertex, which shifts the "
+            "later ones"},
+           {"word.obj", "v 0 0 0\nv 1 x 0\nv 0 1 0\n" + face,
+            ":2: OBJ vertex of 2 numbers as Assimp's OBJ reader counts them (words beginning with a digit or a "
+            "sign); it reads 3 (x y z), 4 (x y z w) or 6 (x y z r g b) and drops any other vertex, which shifts the "
+            "later ones ('x' is not a number)"},
+           {"comment_counted.obj", "v 1 0 0 # 5\n" + tetrahedron + face,
+            ":1: OBJ vertex: '#' is not a number (expected 4 numbers, the vertex's x y z w)"},
+           {"indented_vertex.obj", "v 0 0 0\n  v 1 0 0\n" + tetrahedron + face,
+            ":2: OBJ 'v' line indented; Assimp's OBJ reader skips a line that does not begin with its keyword "
+            "(expected 'v' first on the line)"},
+           {"indented_face.obj", tetrahedron + "\tf 1 2 3\n",
+            ":5: OBJ 'f' line indented; Assimp's OBJ reader skips a line that does not begin with its keyword "
+            "(expected 'f' first on the line)"},
+           {"two_vertices.obj", tetrahedron + "f 1 2\n", ":5: OBJ face of 2 vertices, expected 3 or more"},
+           {"plus.obj", tetrahedron + "f 1 2 +3\n", ":5: OBJ face vertex '+3': the vertex index is not a whole number"},
+           {"zero.obj", tetrahedron + "f 0 1 2\n", ":5: OBJ face vertex '0': vertex index 0 or past 2^64; OBJ counts from 1"},
+           {"out_of_range.obj", tetrahedron + "f 1 2 9\n",
+            ":5: OBJ face vertex '9': vertex index 9 is out of range (the file has 4)"},
+           {"back_too_far.obj", "v 0 0 0\nv 1 0 0\nf 1 2 -3\nv 0 1 0\n",
+            ":3: OBJ face vertex '-3': vertex index -3 counts back past the first vertex (2 before this line)"},
+           {"texture_out_of_range.obj", tetrahedron + "vt 0 0\nf 1/2 2/1 3/1\n",
+            ":6: OBJ face vertex '1/2': texture coordinate index 2 is out of range (the file has 1)"},
+           {"normal_out_of_range.obj", tetrahedron + "vn 0 0 1\nf 1//1 2//2 3//1\n",
+            ":6: OBJ face vertex '2//2': normal index 2 is out of range (the file has 1)"},
+           {"four_parts.obj", tetrahedron + "f 1/1/1/1 2 3\n",
+            ":5: OBJ face vertex '1/1/1/1': expected v, v/vt, v//vn or v/vt/vn (vertex, texture coordinate and normal "
+            "indices; Assimp's OBJ reader takes no comment on a face line)"},
+           {"face_comment.obj", tetrahedron + "f 1 2 3 # the base\n",
+            ":5: OBJ face vertex '#': a comment on a face line, which Assimp's OBJ reader refuses (expected it on a "
+            "line of its own)"},
+           {"after_joined_lines.obj", "v 0 0 \\\n0\nv 1 0 0\nv 0 1 0\nf 1 2 \\\n3\nf 1 2 4\n",
+            ":7: OBJ face vertex '4': vertex index 4 is out of range (the file has 3)"}}) {
+    const std::string path = OutPath(name);
+    WriteFileAtomically(path, text);
+    EXPECT_EQ(ImportMeshError(path), path + expected) << name;
+  }
+}
+
 // An OFF header's counts are read where Assimp's OFF parser reads them, so that the check of
 // the file's size against them sees what Assimp would allocate for: glued to the keyword,
 // after comment lines, with no keyword at all, after 64 KB of comments, and past 2^32
