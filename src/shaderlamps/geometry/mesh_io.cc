@@ -93,17 +93,22 @@ bool IsDigits(std::string_view token) {
   return !token.empty() && std::all_of(token.begin(), token.end(), [](char c) { return c >= '0' && c <= '9'; });
 }
 
-// The words of `line`, split at spaces and tabs, as Assimp's parsers split a line.
-std::vector<std::string_view> SplitAtBlanks(std::string_view line) {
-  std::vector<std::string_view> tokens;
+// The words of `line`, split at spaces and tabs, as Assimp's parsers split a line, into
+// `words` (its storage kept from line to line).
+void SplitAtBlanks(std::string_view line, std::vector<std::string_view>* words) {
+  words->clear();
   size_t i = 0;
   while (i < line.size()) {
     while (i < line.size() && (line[i] == ' ' || line[i] == '\t')) ++i;
     const size_t start = i;
     while (i < line.size() && line[i] != ' ' && line[i] != '\t') ++i;
-    if (i > start) tokens.push_back(line.substr(start, i - start));
+    if (i > start) words->push_back(line.substr(start, i - start));
   }
-  return tokens;
+}
+std::vector<std::string_view> SplitAtBlanks(std::string_view line) {
+  std::vector<std::string_view> words;
+  SplitAtBlanks(line, &words);
+  return words;
 }
 
 // Found by fuzzing: Assimp trusts PLY and OFF headers. It allocates what they declare before
@@ -661,31 +666,36 @@ void CheckGlbHeader(const std::string& path, uintmax_t file_size) {
 // Vertex colours, texture coordinates and normals of any count, and every other line (groups,
 // materials, lines and points, free-form geometry) are left to Assimp.
 void CheckObj(const std::string& path, std::string_view text) {
-  const auto is_line_end = [](char c) { return c == '\n' || c == '\r' || c == '\f' || c == '\0'; };
-  struct Line {
-    std::string text;
-    int number = 0;  // of its first physical line
-  };
-  std::vector<Line> lines;
-  {
+  // Calls visit(line, number of its first physical line) for each line that is not empty.
+  const auto for_each_line = [&](const auto& visit) {
+    const auto is_line_end = [](char c) { return c == '\n' || c == '\r' || c == '\f' || c == '\0'; };
+    std::string joined;
     size_t at = 0;
     int number = 1;
     while (at < text.size()) {
-      Line line;
-      line.number = number;
+      const int first = number;
+      size_t start = at;
+      bool joining = false;
+      joined.clear();
       while (at < text.size() && !is_line_end(text[at])) {
         if (text[at] == '\\' && at + 1 < text.size() && is_line_end(text[at + 1])) {
-          while (at < text.size() && text[at] != '\n') ++at;  // joined to the next line
+          joined.append(text.substr(start, at - start));  // joined to the next line
+          joining = true;
+          while (at < text.size() && text[at] != '\n') ++at;
           if (at < text.size()) ++at, ++number;
+          start = at;
           continue;
         }
-        line.text += text[at++];
+        ++at;
       }
+      std::string_view line = text.substr(start, at - start);
+      if (joining) line = joined.append(line);
       if (at < text.size()) number += text[at++] == '\n';
-      if (!line.text.empty()) lines.push_back(std::move(line));
+      if (!line.empty()) visit(line, first);
     }
-  }
-  const auto starts_with_blank = [](const std::string& line, size_t at) {
+  };
+  std::vector<std::string_view> words;  // of the line at hand
+  const auto starts_with_blank = [](std::string_view line, size_t at) {
     return line.size() > at && (line[at] == ' ' || line[at] == '\t');
   };
   const auto assimp_counts = [](std::string_view word) {
@@ -723,25 +733,24 @@ void CheckObj(const std::string& path, std::string_view text) {
   };
   // Pass 1: the vertices, and how many of each kind the file holds (a face may refer ahead).
   uint64_t vertices = 0, texture_coords = 0, normals = 0;
-  for (const Line& line : lines) {
-    const std::string& l = line.text;
+  for_each_line([&](std::string_view l, int number) {
     if (l[0] == ' ' || l[0] == '\t') {
-      const std::vector<std::string_view> words = SplitAtBlanks(l);
+      SplitAtBlanks(l, &words);
       static const char* const kKeywords[] = {"v", "vt", "vn", "f"};
       if (!words.empty() && std::any_of(std::begin(kKeywords), std::end(kKeywords),
                                         [&](const char* k) { return words[0] == k; })) {
-        throw LineError(path, line.number,
+        throw LineError(path, number,
                         fmt::format("OBJ '{}' line indented; Assimp's OBJ reader skips a line that does not begin "
                                     "with its keyword (expected '{}' first on the line)",
                                     words[0], words[0]));
       }
-      continue;
+      return;
     }
-    if (l[0] != 'v') continue;
+    if (l[0] != 'v') return;
     if (l.size() > 1 && l[1] == 't' && starts_with_blank(l, 2)) ++texture_coords;
     if (l.size() > 1 && l[1] == 'n' && starts_with_blank(l, 2)) ++normals;
-    if (!starts_with_blank(l, 1)) continue;
-    const std::vector<std::string_view> words = SplitAtBlanks(std::string_view(l).substr(1));
+    if (!starts_with_blank(l, 1)) return;
+    SplitAtBlanks(l.substr(1), &words);
     const size_t counted = static_cast<size_t>(std::count_if(words.begin(), words.end(), assimp_counts));
     if (counted != 3 && counted != 4 && counted != 6) {
       std::string hint;  // for too few: the first word that did not count
@@ -751,7 +760,7 @@ void CheckObj(const std::string& path, std::string_view text) {
                    ? fmt::format(" ('{}' does not count: write 0{})", ForMessage(*uncounted), ForMessage(*uncounted))
                    : fmt::format(" ('{}' is not a number)", ForMessage(*uncounted));
       }
-      throw LineError(path, line.number,
+      throw LineError(path, number,
                       fmt::format("OBJ vertex of {} numbers as Assimp's OBJ reader counts them (words beginning "
                                   "with a digit or a sign); it reads 3 (x y z), 4 (x y z w) or 6 (x y z r g b) and "
                                   "drops any other vertex, which shifts the later ones{}",
@@ -759,52 +768,53 @@ void CheckObj(const std::string& path, std::string_view text) {
     }
     for (size_t k = 0; k < counted; ++k) {
       if (!is_number(words[k])) {
-        throw LineError(path, line.number,
+        throw LineError(path, number,
                         fmt::format("OBJ vertex: '{}' is not a number (expected {} numbers, the vertex's {})",
                                     ForMessage(words[k]), counted,
                                     counted == 3 ? "x y z" : counted == 4 ? "x y z w" : "x y z r g b"));
       }
     }
     ++vertices;
-  }
+  });
   // Pass 2: the faces, a negative index counting back from the last vertex before its line.
   uint64_t vertices_before = 0, texture_coords_before = 0, normals_before = 0;
-  for (const Line& line : lines) {
-    const std::string& l = line.text;
+  for_each_line([&](std::string_view l, int number) {
     if (l[0] == 'v') {
       if (starts_with_blank(l, 1)) ++vertices_before;
       if (l.size() > 1 && l[1] == 't' && starts_with_blank(l, 2)) ++texture_coords_before;
       if (l.size() > 1 && l[1] == 'n' && starts_with_blank(l, 2)) ++normals_before;
-      continue;
+      return;
     }
-    if (l[0] != 'f') continue;
-    const std::vector<std::string_view> words = SplitAtBlanks(l);  // the first is the keyword
+    if (l[0] != 'f') return;
+    SplitAtBlanks(l, &words);  // the first is the keyword
     if (words.size() < 4) {
-      throw LineError(path, line.number,
+      throw LineError(path, number,
                       fmt::format("OBJ face of {} vertices, expected 3 or more", words.size() - 1));
     }
     for (size_t k = 1; k < words.size(); ++k) {
       const std::string_view word = words[k];
       const auto bad = [&](const std::string& why) {
-        return LineError(path, line.number, fmt::format("OBJ face vertex '{}': {}", ForMessage(word), why));
+        return LineError(path, number, fmt::format("OBJ face vertex '{}': {}", ForMessage(word), why));
       };
       // v, v/vt, v//vn or v/vt/vn; each index a run of digits, after a '-' for one counting back.
-      std::vector<std::string_view> parts;
-      for (size_t start = 0;;) {
+      std::string_view parts[3];
+      size_t num_parts = 0;
+      for (size_t start = 0; num_parts <= 3;) {
         const size_t slash = word.find('/', start);
-        parts.push_back(word.substr(start, slash == std::string_view::npos ? std::string_view::npos : slash - start));
+        if (num_parts < 3) parts[num_parts] = word.substr(start, slash == std::string_view::npos ? slash : slash - start);
+        ++num_parts;
         if (slash == std::string_view::npos) break;
         start = slash + 1;
       }
-      if (parts.size() > 3 || parts[0].empty() || (parts.size() == 2 && parts[1].empty()) ||
-          (parts.size() == 3 && parts[2].empty())) {
+      if (num_parts > 3 || parts[0].empty() || (num_parts == 2 && parts[1].empty()) ||
+          (num_parts == 3 && parts[2].empty())) {
         throw bad("expected v, v/vt, v//vn or v/vt/vn (vertex, texture coordinate and normal indices; Assimp's OBJ "
                   "reader takes no comment on a face line)");
       }
       static const char* const kKinds[] = {"vertex", "texture coordinate", "normal"};
       const uint64_t totals[3] = {vertices, texture_coords, normals};
       const uint64_t befores[3] = {vertices_before, texture_coords_before, normals_before};
-      for (size_t i = 0; i < parts.size(); ++i) {
+      for (size_t i = 0; i < num_parts; ++i) {
         std::string_view index = parts[i];
         if (index.empty()) continue;  // v//vn
         if (index[0] == '#') throw bad("a comment on a face line, which Assimp's OBJ reader refuses (expected it on a line of its own)");
@@ -823,7 +833,7 @@ void CheckObj(const std::string& path, std::string_view text) {
         }
       }
     }
-  }
+  });
 }
 
 // At least "0 0 0\n" per vertex and "3 0 1 2\n" per face: counts Assimp would allocate for
