@@ -2,19 +2,19 @@
 
 #include <algorithm>
 #include <array>
+#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
-#include <unordered_map>
-#include <vector>
 #include <filesystem>
-#include <cctype>
 #include <fstream>
+#include <memory>
 #include <sstream>
 #include <string_view>
-#include <memory>
+#include <unordered_map>
+#include <vector>
 
 #include <assimp/BaseImporter.h>
 #include <assimp/Exporter.hpp>
@@ -440,6 +440,43 @@ const Assimp::BaseImporter* ImporterReadFileUses(const Assimp::Importer& importe
     if (importer.GetImporter(i)->CanRead(path, importer.GetIOHandler(), true)) return importer.GetImporter(i);
   }
   return nullptr;
+}
+
+// Found by fuzzing: where a file's extension names no importer, or several that all refuse its
+// content (.gltf and .glb have two, glTF 1 and 2), Assimp offers the file to every importer by
+// content, and a file named .gltf whose text held "indexarray" went to its OpenGEX reader,
+// which read past its buffer. So for such a file the importers are narrowed, before anything
+// asks Assimp, to those of the extension and those whose formats ImportMesh checks or the
+// fuzzer has covered (PLY, OFF, OBJ, STL, glTF/GLB); a file whose extension names exactly one
+// importer goes to that one, as before, whatever it holds. The importers taken out are
+// returned (Assimp hands their ownership back).
+std::vector<std::unique_ptr<Assimp::BaseImporter>> NarrowContentDetection(Assimp::Importer* importer,
+                                                                          const std::string& path) {
+  std::string name = std::filesystem::path(path).filename().string();
+  for (char& c : name) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  const auto lists_the_name = [&](const aiImporterDesc* info) {
+    for (const std::string& e : ListedExtensions(info)) {
+      if (name.size() > e.size() && name.compare(name.size() - e.size(), e.size(), e) == 0 &&
+          name[name.size() - e.size() - 1] == '.') {
+        return true;
+      }
+    }
+    return false;
+  };
+  size_t listing = 0;
+  for (size_t i = 0; i < importer->GetImporterCount(); ++i) listing += lists_the_name(importer->GetImporterInfo(i));
+  std::vector<std::unique_ptr<Assimp::BaseImporter>> removed;
+  if (listing == 1) return removed;
+  static const char* const kChecked[] = {"ply", "off", "obj", "stl", "gltf", "glb"};
+  for (size_t i = importer->GetImporterCount(); i-- > 0;) {
+    const aiImporterDesc* info = importer->GetImporterInfo(i);
+    const bool checked = std::any_of(std::begin(kChecked), std::end(kChecked),
+                                     [&](const char* ext) { return ListsExtension(info, ext); });
+    if (checked || lists_the_name(info)) continue;
+    Assimp::BaseImporter* other = importer->GetImporter(i);
+    if (importer->UnregisterLoader(other) == aiReturn_SUCCESS) removed.emplace_back(other);
+  }
+  return removed;
 }
 
 // The format whose content CheckFileForAssimp checks: ".ply", ".off" or ".obj" when Assimp's
@@ -898,6 +935,7 @@ TriangleMesh ImportMesh(const std::string& path, const MeshImportOptions& option
   }
   CheckGlbHeader(path, file_size);
   Assimp::Importer importer;
+  const auto removed = NarrowContentDetection(&importer, path);
   CheckFileForAssimp(path, FormatToCheck(importer, path), file_size);
 
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, aiPrimitiveType_POINT | aiPrimitiveType_LINE);
@@ -999,6 +1037,7 @@ TriangleMesh ImportMesh(const std::string& path, const MeshImportOptions& option
 
 std::string MeshImporterFor(const std::string& path) {
   Assimp::Importer importer;
+  const auto removed = NarrowContentDetection(&importer, path);
   const Assimp::BaseImporter* chosen = ImporterReadFileUses(importer, path);
   return chosen != nullptr && chosen->GetInfo() != nullptr && chosen->GetInfo()->mName != nullptr
              ? chosen->GetInfo()->mName

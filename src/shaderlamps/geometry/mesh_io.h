@@ -30,7 +30,8 @@ struct MeshImportOptions {
 // The name of the Assimp importer ImportMesh hands the file at `path` to ("Stanford Polygon
 // Library (PLY) Importer"), predicted before reading as Assimp chooses it: by the name's
 // extension, then by the content when the importers of the extension refuse the file or there
-// are none. Empty if no importer would take it. ImportMesh runs its PLY, OFF and OBJ checks
+// are none; by content only among the extension's importers and those of PLY, OFF, OBJ, STL
+// and glTF/GLB, whose files ImportMesh checks. Empty if no importer would take it. ImportMesh runs its PLY, OFF and OBJ checks
 // on what this predicts, whatever the file's name.
 std::string MeshImporterFor(const std::string& path);
 

@@ -588,6 +588,29 @@ TEST(MeshImporterFor, IsTheImporterAssimpChooses) {
   EXPECT_EQ(checked, 8 * 6);
 }
 
+// Where a file's extension names several importers that all refuse its content (.gltf: glTF 1
+// and 2) or none, Assimp offers it to every importer by content; a fuzzer's file named .gltf
+// whose text held "indexarray" went to the OpenGEX reader, which read past its buffer. Such a
+// file now goes only to the formats ImportMesh checks; under its own extension (one importer)
+// the same file still goes to OpenGEX, and a PLY under another name still reads as a PLY.
+TEST(MeshImporterFor, ContentDetectionStaysWithTheCheckedFormats) {
+  const std::string found = std::string(SL_SOURCE_DIR) + "/tests/data/broken/opengex_text_named_gltf.gltf";
+  EXPECT_EQ(MeshImporterFor(found), "");
+  EXPECT_EQ(ImportMeshError(found),
+            found + ": cannot read mesh: no importer reads it, by its extension '.gltf' or its content; expected a "
+                    "mesh (.ply, .obj, .stl, .off, .gltf, .glb, .fbx, .dae, .3ds or another format Assimp reads)");
+  const std::string named = OutPath("opengex_text.ogex");
+  WriteFileAtomically(named, ReadFileToString(found));
+  EXPECT_EQ(MeshImporterFor(named), "Open Game Engine Exchange");  // not read: the reader overruns on it
+  const std::string ply = std::string(SL_SOURCE_DIR) + "/tests/data/valid/tetrahedron_ascii.ply";
+  for (const std::string& ext : {".gltf", ".glb", ".dat"}) {
+    const std::string path = OutPath("tetrahedron_ply_as" + ext);
+    WriteFileAtomically(path, ReadFileToString(ply));
+    EXPECT_EQ(MeshImporterFor(path), "Stanford Polygon Library (PLY) Importer") << ext;
+    EXPECT_EQ(ImportMesh(path).num_triangles(), 4u) << ext;
+  }
+}
+
 // A file no Assimp importer takes, by name or content, says what was expected (Assimp's own
 // text names the path a second time and no format).
 TEST(ImportMesh, UnknownFormatSaysWhatWasExpected) {
