@@ -414,23 +414,35 @@ bool ListsExtension(const aiImporterDesc* info, const std::string& ext) {
   return std::find(listed.begin(), listed.end(), ext) != listed.end();
 }
 
+// `path`'s file name in lower case, as Assimp compares it with the extensions importers list.
+std::string LowerCaseFileName(const std::string& path) {
+  std::string name = std::filesystem::path(path).filename().string();
+  for (char& c : name) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return name;
+}
+
+// Whether `info` lists an extension the lower-case file `name` ends with after a dot
+// (".mesh.xml" as well as ".xml").
+bool ListsExtensionOf(const aiImporterDesc* info, const std::string& name) {
+  for (const std::string& e : ListedExtensions(info)) {
+    if (name.size() > e.size() && name.compare(name.size() - e.size(), e.size(), e) == 0 &&
+        name[name.size() - e.size() - 1] == '.') {
+      return true;
+    }
+  }
+  return false;
+}
+
 // The importer Importer::ReadFile will hand `path` to, chosen as Assimp 5.2 chooses it: the
 // one importer listing an extension the file's name ends with (".mesh.xml" as well as
 // ".xml"); of several, the first whose look at the content accepts the file; if none does, or
 // none lists the extension, the first importer of all whose look at the content accepts it
 // (null: none). mesh_io_test.cc checks this against the importer Assimp records using.
 const Assimp::BaseImporter* ImporterReadFileUses(const Assimp::Importer& importer, const std::string& path) {
-  std::string name = std::filesystem::path(path).filename().string();
-  for (char& c : name) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  const std::string name = LowerCaseFileName(path);
   std::vector<size_t> listing;
   for (size_t i = 0; i < importer.GetImporterCount(); ++i) {
-    for (const std::string& e : ListedExtensions(importer.GetImporterInfo(i))) {
-      if (name.size() > e.size() && name.compare(name.size() - e.size(), e.size(), e) == 0 &&
-          name[name.size() - e.size() - 1] == '.') {
-        listing.push_back(i);
-        break;
-      }
-    }
+    if (ListsExtensionOf(importer.GetImporterInfo(i), name)) listing.push_back(i);
   }
   if (listing.size() == 1) return importer.GetImporter(listing[0]);
   for (size_t i : listing) {
@@ -452,19 +464,9 @@ const Assimp::BaseImporter* ImporterReadFileUses(const Assimp::Importer& importe
 // returned (Assimp hands their ownership back).
 std::vector<std::unique_ptr<Assimp::BaseImporter>> NarrowContentDetection(Assimp::Importer* importer,
                                                                           const std::string& path) {
-  std::string name = std::filesystem::path(path).filename().string();
-  for (char& c : name) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  const auto lists_the_name = [&](const aiImporterDesc* info) {
-    for (const std::string& e : ListedExtensions(info)) {
-      if (name.size() > e.size() && name.compare(name.size() - e.size(), e.size(), e) == 0 &&
-          name[name.size() - e.size() - 1] == '.') {
-        return true;
-      }
-    }
-    return false;
-  };
+  const std::string name = LowerCaseFileName(path);
   size_t listing = 0;
-  for (size_t i = 0; i < importer->GetImporterCount(); ++i) listing += lists_the_name(importer->GetImporterInfo(i));
+  for (size_t i = 0; i < importer->GetImporterCount(); ++i) listing += ListsExtensionOf(importer->GetImporterInfo(i), name);
   std::vector<std::unique_ptr<Assimp::BaseImporter>> removed;
   if (listing == 1) return removed;
   static const char* const kChecked[] = {"ply", "off", "obj", "stl", "gltf", "glb"};
@@ -472,7 +474,7 @@ std::vector<std::unique_ptr<Assimp::BaseImporter>> NarrowContentDetection(Assimp
     const aiImporterDesc* info = importer->GetImporterInfo(i);
     const bool checked = std::any_of(std::begin(kChecked), std::end(kChecked),
                                      [&](const char* ext) { return ListsExtension(info, ext); });
-    if (checked || lists_the_name(info)) continue;
+    if (checked || ListsExtensionOf(info, name)) continue;
     Assimp::BaseImporter* other = importer->GetImporter(i);
     if (importer->UnregisterLoader(other) == aiReturn_SUCCESS) removed.emplace_back(other);
   }
@@ -480,10 +482,10 @@ std::vector<std::unique_ptr<Assimp::BaseImporter>> NarrowContentDetection(Assimp
 }
 
 // The format whose content CheckFileForAssimp checks: ".ply", ".off" or ".obj" when Assimp's
-// PLY, OFF or OBJ parser will read the file, whatever its name. Assimp reads a file by its content
-// when the importers of its extension refuse it, and its PLY parser takes any file with "ply"
-// in its first 200 bytes: a broken PLY named .glb made it hang, one named .gltf whose first
-// line was "ply\x02ply" made it crash (fuzzer finds).
+// PLY, OFF or OBJ parser will read the file, whatever its name. Assimp reads a file by its
+// content when the importers of its extension refuse it, and its PLY parser takes any file
+// with "ply" in its first 200 bytes: a broken PLY named .glb made it hang, one named .gltf
+// whose first line was "ply\x02ply" made it crash (fuzzer finds).
 std::string FormatToCheck(const Assimp::Importer& importer, const std::string& path) {
   const Assimp::BaseImporter* chosen = ImporterReadFileUses(importer, path);
   if (chosen == nullptr) return "";
