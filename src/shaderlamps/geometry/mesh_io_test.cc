@@ -603,8 +603,8 @@ TEST(MeshImporterFor, ContentDetectionStaysWithTheCheckedFormats) {
   WriteFileAtomically(named, ReadFileToString(found));
   EXPECT_EQ(MeshImporterFor(named), "Open Game Engine Exchange");  // not read: the reader overruns on it
   const std::string ply = std::string(SL_SOURCE_DIR) + "/tests/data/valid/tetrahedron_ascii.ply";
-  for (const std::string& ext : {".gltf", ".glb", ".dat"}) {
-    const std::string path = OutPath("tetrahedron_ply_as" + ext);
+  for (const char* ext : {".gltf", ".glb", ".dat"}) {
+    const std::string path = OutPath(std::string("tetrahedron_ply_as") + ext);
     WriteFileAtomically(path, ReadFileToString(ply));
     EXPECT_EQ(MeshImporterFor(path), "Stanford Polygon Library (PLY) Importer") << ext;
     EXPECT_EQ(ImportMesh(path).num_triangles(), 4u) << ext;
