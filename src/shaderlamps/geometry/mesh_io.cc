@@ -697,7 +697,8 @@ void CheckGlbHeader(const std::string& path, uintmax_t file_size) {
 // Assimp 5.2's OBJ reader drops a vertex line without a word unless it holds 3, 4 or 6
 // numbers as it counts them (words beginning with a digit, a sign, "nan" or "inf"): "v .5 0 0"
 // or a fifth number lost that vertex and gave every face after it the wrong vertices. It
-// skips an indented line, so an indented vertex was lost the same way; it takes an
+// skips an indented line, so an indented vertex was lost the same way (and a first line after
+// a UTF-8 byte order mark); it takes an
 // out-of-range texture coordinate index silently, a face of two vertices ends in a
 // validation message about lines, and its face errors name no line. So its lines are walked
 // as its stream buffer splits them (at \n, \r, \f and NUL, a backslash before a line end
@@ -772,16 +773,19 @@ void CheckObj(const std::string& path, std::string_view text) {
   };
   // Pass 1: the vertices, and how many of each kind the file holds (a face may refer ahead).
   uint64_t vertices = 0, texture_coords = 0, normals = 0;
+  constexpr std::string_view kByteOrderMark = "\xef\xbb\xbf";  // UTF-8's
   for_each_line([&](std::string_view l, int number) {
-    if (l[0] == ' ' || l[0] == '\t') {
-      SplitAtBlanks(l, &words);
+    const bool marked = number == 1 && l.substr(0, kByteOrderMark.size()) == kByteOrderMark;
+    if (l[0] == ' ' || l[0] == '\t' || marked) {
+      SplitAtBlanks(marked ? l.substr(kByteOrderMark.size()) : l, &words);
       static const char* const kKeywords[] = {"v", "vt", "vn", "f"};
       if (!words.empty() && std::any_of(std::begin(kKeywords), std::end(kKeywords),
                                         [&](const char* k) { return words[0] == k; })) {
         throw LineError(path, number,
-                        fmt::format("OBJ '{}' line indented; Assimp's OBJ reader skips a line that does not begin "
-                                    "with its keyword (expected '{}' first on the line)",
-                                    words[0], words[0]));
+                        fmt::format("OBJ '{}' line {}; Assimp's OBJ reader skips a line that does not begin "
+                                    "with its keyword (expected '{}' first on the line{})",
+                                    words[0], marked ? "after a UTF-8 byte order mark" : "indented", words[0],
+                                    marked ? ": save the file without the mark" : ""));
       }
       return;
     }

@@ -266,8 +266,8 @@ TEST(ImportMesh, PlyElementsAssimpDoesNotKnowComeLast) {
 }
 
 // Assimp 5.2's OBJ reader drops a vertex line of other than 3, 4 or 6 numbers as it counts
-// them ("v .5 0 0", a fifth number) and skips an indented line, so a later face took the
-// wrong vertices without a word; it takes an out-of-range texture coordinate index silently,
+// them ("v .5 0 0", a fifth number) and skips an indented line (and a first line after a
+// UTF-8 byte order mark), so a later face took the wrong vertices without a word; it takes an out-of-range texture coordinate index silently,
 // and its face errors name no line. Every refused case below is one it misread or refused
 // without naming the line (tried on the release CLI); the sound files read as written.
 TEST(ImportMesh, ObjLinesAreCheckedAsAssimpReadsThem) {
@@ -282,7 +282,9 @@ TEST(ImportMesh, ObjLinesAreCheckedAsAssimpReadsThem) {
       "f 1/1 2 3\r\n";
   for (const auto& [name, text, triangles, corner] :
        {std::tuple<std::string, std::string, size_t, Vec3d>{"blender.obj", blender, 4, Vec3d(1, 1, 1)},
-        {"various.obj", various, 3, Vec3d(1, 1, 1)}}) {
+        {"various.obj", various, 3, Vec3d(1, 1, 1)},
+        {"marked_comment.obj", "\xef\xbb\xbf# a byte order mark before a comment\n" + tetrahedron + "f 1 2 3\n", 1,
+         Vec3d(1, 1, 0)}}) {
     const std::string path = OutPath(name);
     WriteFileAtomically(path, text);
     const TriangleMesh mesh = ImportMesh(path);
@@ -313,6 +315,9 @@ TEST(ImportMesh, ObjLinesAreCheckedAsAssimpReadsThem) {
            {"indented_face.obj", tetrahedron + "\tf 1 2 3\n",
             ":5: OBJ 'f' line indented; Assimp's OBJ reader skips a line that does not begin with its keyword "
             "(expected 'f' first on the line)"},
+           {"byte_order_mark.obj", "\xef\xbb\xbfv 5 5 5\n" + tetrahedron + face,
+            ":1: OBJ 'v' line after a UTF-8 byte order mark; Assimp's OBJ reader skips a line that does not begin "
+            "with its keyword (expected 'v' first on the line: save the file without the mark)"},
            {"two_vertices.obj", tetrahedron + "f 1 2\n", ":5: OBJ face of 2 vertices, expected 3 or more"},
            {"plus.obj", tetrahedron + "f 1 2 +3\n", ":5: OBJ face vertex '+3': the vertex index is not a whole number"},
            {"zero.obj", tetrahedron + "f 0 1 2\n", ":5: OBJ face vertex '0': vertex index 0 or past 2^64; OBJ counts from 1"},
