@@ -1,8 +1,11 @@
 // Geometry throughput: Embree ray casting against the palace (21k triangles) on 1 and 2
 // threads, mesh repair of the real Taj Mahal STL, and what the renderer's back-face culling
 // sets up per closed mesh (IsClosedAndOutward, the mesh's own RayCaster) and asks per view
-// whose eye is inside the mesh's bounds (IsOutsideSolids).
+// whose eye is inside the mesh's bounds (IsOutsideSolids); and ImportMesh with Assimp's reader
+// in a child process (the default) against the reader in the caller, same run.
 #include <benchmark/benchmark.h>
+
+#include <filesystem>
 
 #include "shaderlamps/geometry/builtin_objects.h"
 #include "shaderlamps/geometry/mesh_io.h"
@@ -39,6 +42,24 @@ void BM_PalaceClosestHit1024x768(benchmark::State& state) {
   state.counters["Mrays/s"] = benchmark::Counter(double(rays.size()) * 1e-6, benchmark::Counter::kIsIterationInvariantRate);
 }
 BENCHMARK(BM_PalaceClosestHit1024x768)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// ImportMesh of the Taj Mahal STL (5,330 triangles) and of the palace written as OBJ (21.6k
+// triangles); range(1) = 1: Assimp's reader in a child process (`isolate_reader`), 0: in the
+// caller.
+void BM_ImportMesh(benchmark::State& state) {
+  std::string path = SL_SHARED_DATA_DIR "/taj/tajmahal.stl";
+  double unit_scale = 0.001;
+  if (state.range(0) == 1) {
+    path = (std::filesystem::temp_directory_path() / "shaderlamps_bench_palace.obj").string();
+    if (!std::filesystem::exists(path)) ExportMesh(path, MakePalace());
+    unit_scale = 1.0;
+  }
+  const MeshImportOptions options{.unit_scale = unit_scale, .isolate_reader = state.range(1) == 1};
+  for (auto _ : state) benchmark::DoNotOptimize(ImportMesh(path, options));
+  state.SetLabel(std::string(state.range(0) == 1 ? "palace.obj" : "tajmahal.stl") +
+                 (options.isolate_reader ? ", reader in a child process" : ", reader in the caller"));
+}
+BENCHMARK(BM_ImportMesh)->ArgsProduct({{0, 1}, {0, 1}})->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_RepairTajMahal(benchmark::State& state) {
   const TriangleMesh original = ImportMesh(SL_SHARED_DATA_DIR "/taj/tajmahal.stl", {.unit_scale = 0.001});

@@ -13,7 +13,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   constexpr size_t kFormats = sizeof(kExtensions) / sizeof(kExtensions[0]);
   const std::string path = shaderlamps::fuzz::WriteInput(data + 1, size - 1, kExtensions[data[0] % kFormats]);
   try {
-    shaderlamps::TriangleMesh mesh = shaderlamps::ImportMesh(path);
+    shaderlamps::MeshImportOptions options;
+    options.isolate_reader = false;  // a crash inside Assimp is what the fuzzer is to see
+    shaderlamps::TriangleMesh mesh = shaderlamps::ImportMesh(path, options);
     shaderlamps::RepairMesh(&mesh);
   } catch (const shaderlamps::InputError&) {
   }

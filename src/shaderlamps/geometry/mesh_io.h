@@ -25,6 +25,12 @@ struct MeshImportOptions {
   double unit_scale = 1.0;
   // A y-up file is rotated to z up: its (x, y, z) becomes (x, -z, y).
   UpAxis up_axis = UpAxis::kAuto;
+  // Runs Assimp's reader in a child process (fork), which sends the mesh back through a pipe:
+  // a crash inside Assimp on a broken file ends the child, and ImportMesh throws an InputError
+  // naming the file, the reader and the signal instead of the caller ending. Nothing the
+  // reader writes in memory reaches the caller. The fuzz targets turn it off, to see those
+  // crashes themselves.
+  bool isolate_reader = true;
 };
 
 // The name of the Assimp importer ImportMesh hands the file at `path` to ("Stanford Polygon
@@ -39,9 +45,10 @@ std::string MeshImporterFor(const std::string& path);
 UpAxis ResolvedUpAxis(const std::string& path, UpAxis up_axis);
 
 // Throws InputError naming `path` if the file cannot be read, is not a mesh, contains no
-// triangles or contains non-finite coordinates, and, before Assimp reads it, where a PLY, OFF
-// or OBJ file holds what Assimp would misread, crash on or refuse without naming the line
-// (docs/file_formats.md, "Meshes"); such errors name the line.
+// triangles or contains non-finite coordinates, if Assimp's reader crashes on it (with
+// `isolate_reader`), and, before Assimp reads it, where a PLY, OFF or OBJ file holds what
+// Assimp would misread, crash on or refuse without naming the line (docs/file_formats.md,
+// "Meshes"); such errors name the line.
 TriangleMesh ImportMesh(const std::string& path, const MeshImportOptions& options = {});
 
 // Writes atomically; the format follows the extension (.ply, .obj, .stl, .glb). A GLB file is

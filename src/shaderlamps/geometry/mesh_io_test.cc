@@ -616,6 +616,53 @@ TEST(MeshImporterFor, ContentDetectionStaysWithTheCheckedFormats) {
   }
 }
 
+// Assimp's reader runs in a child process: a fuzzer's Collada file (a float_array without its
+// count) made Assimp 5.2 dereference a null pointer, which in the caller ends the program; now
+// it is an InputError naming the file, the reader and the signal. The mesh and the errors
+// that come back from the child equal those of a read in the caller.
+TEST(ImportMesh, AReaderThatCrashesEndsOnlyItsChildProcess) {
+  const std::string found = std::string(SL_SOURCE_DIR) + "/tests/data/broken/collada_array_without_count.dae";
+  EXPECT_EQ(ImportMeshError(found),
+            found + ": cannot read mesh: Assimp's reader (Collada Importer) crashed on it (signal 11, Segmentation "
+                    "fault); the file is broken or holds what that reader cannot take");
+  std::vector<std::string> paths;
+  for (const char* dir : {"/tests/data/valid", "/fuzz/seeds"}) {
+    for (const auto& entry : std::filesystem::directory_iterator(std::string(SL_SOURCE_DIR) + dir)) {
+      if (entry.path().extension() != ".py") paths.push_back(entry.path().string());
+    }
+  }
+  paths.push_back(std::string(SL_SHARED_DATA_DIR) + "/taj/tajmahal.stl");
+  ASSERT_EQ(paths.size(), 12u);
+  MeshImportOptions in_caller;
+  in_caller.isolate_reader = false;
+  for (const std::string& path : paths) {
+    SCOPED_TRACE(path);
+    const TriangleMesh isolated = ImportMesh(path), direct = ImportMesh(path, in_caller);
+    ASSERT_GT(isolated.num_triangles(), 3u);
+    EXPECT_EQ(isolated.positions, direct.positions);
+    EXPECT_EQ(isolated.normals, direct.normals);
+    EXPECT_EQ(isolated.uvs, direct.uvs);
+    EXPECT_EQ(isolated.triangles, direct.triangles);
+    EXPECT_EQ(isolated.material_ids, direct.material_ids);
+    EXPECT_EQ(isolated.material_names, direct.material_names);
+  }
+  // An error the reader's conversion throws in the child arrives whole.
+  const std::string nan = std::string(SL_SOURCE_DIR) + "/tests/data/broken/nan.obj";
+  try {
+    ImportMesh(nan, in_caller);
+    FAIL() << "expected an InputError";
+  } catch (const InputError& direct) {
+    try {
+      ImportMesh(nan);
+      FAIL() << "expected an InputError";
+    } catch (const InputError& isolated) {
+      EXPECT_EQ(isolated.location(), direct.location());
+      EXPECT_EQ(isolated.message(), direct.message());
+      EXPECT_EQ(std::string(isolated.what()), nan + ": vertex 2 has a non-finite coordinate");
+    }
+  }
+}
+
 // A file no Assimp importer takes, by name or content, says what was expected (Assimp's own
 // text names the path a second time and no format).
 TEST(ImportMesh, UnknownFormatSaysWhatWasExpected) {
