@@ -1030,7 +1030,7 @@ template <typename T>
 void AppendArray(const std::vector<T>& values, std::string* out) {
   const uint64_t size = values.size();
   out->append(reinterpret_cast<const char*>(&size), sizeof(size));
-  out->append(reinterpret_cast<const char*>(values.data()), values.size() * sizeof(T));
+  if (!values.empty()) out->append(reinterpret_cast<const char*>(values.data()), values.size() * sizeof(T));
 }
 std::string SerializeMesh(const TriangleMesh& mesh) {
   static_assert(sizeof(Vec3f) == 12 && sizeof(Vec2f) == 8 && sizeof(Vec3i) == 12);
@@ -1060,7 +1060,7 @@ std::optional<TriangleMesh> DeserializeMesh(std::string_view bytes) {
     bytes.remove_prefix(sizeof(size));
     if (size > bytes.size() / sizeof(T)) return false;
     values->resize(size);
-    std::memcpy(static_cast<void*>(values->data()), bytes.data(), size * sizeof(T));  // plain floats and ints
+    if (size > 0) std::memcpy(static_cast<void*>(values->data()), bytes.data(), size * sizeof(T));  // plain numbers
     bytes.remove_prefix(size * sizeof(T));
     return true;
   };
