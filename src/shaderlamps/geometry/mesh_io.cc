@@ -490,13 +490,12 @@ std::vector<std::unique_ptr<Assimp::BaseImporter>> NarrowContentDetection(Assimp
   return removed;
 }
 
-// The format whose content CheckFileForAssimp checks: ".ply", ".off" or ".obj" when Assimp's
-// PLY, OFF or OBJ parser will read the file, whatever its name. Assimp reads a file by its
+// The format whose content CheckFileForAssimp checks: ".ply", ".off" or ".obj" when `chosen`
+// (ImporterReadFileUses) is Assimp's PLY, OFF or OBJ parser, whatever the file's name. Assimp reads a file by its
 // content when the importers of its extension refuse it, and its PLY parser takes any file
 // with "ply" in its first 200 bytes: a broken PLY named .glb made it hang, one named .gltf
 // whose first line was "ply\x02ply" made it crash (fuzzer finds).
-std::string FormatToCheck(const Assimp::Importer& importer, const std::string& path) {
-  const Assimp::BaseImporter* chosen = ImporterReadFileUses(importer, path);
+std::string FormatToCheck(const Assimp::BaseImporter* chosen) {
   if (chosen == nullptr) return "";
   if (ListsExtension(chosen->GetInfo(), "ply")) return ".ply";
   if (ListsExtension(chosen->GetInfo(), "off")) return ".off";
@@ -1178,12 +1177,12 @@ TriangleMesh ImportMesh(const std::string& path, const MeshImportOptions& option
   CheckGlbHeader(path, file_size);
   Assimp::Importer importer;
   const auto removed = NarrowContentDetection(&importer, path);
-  CheckFileForAssimp(path, FormatToCheck(importer, path), file_size);
+  const Assimp::BaseImporter* chosen = ImporterReadFileUses(importer, path);
+  CheckFileForAssimp(path, FormatToCheck(chosen), file_size);
 
-  TriangleMesh mesh = options.isolate_reader
-                          ? ReadInChildProcess(path, MeshImporterName(ImporterReadFileUses(importer, path)),
-                                               [&] { return ReadWithAssimp(&importer, path); })
-                          : ReadWithAssimp(&importer, path);
+  TriangleMesh mesh = options.isolate_reader ? ReadInChildProcess(path, MeshImporterName(chosen),
+                                                                  [&] { return ReadWithAssimp(&importer, path); })
+                                             : ReadWithAssimp(&importer, path);
   if (mesh.triangles.empty()) throw FileError(path, "contains no triangles");
   WeldIdenticalVertices(&mesh);
 
