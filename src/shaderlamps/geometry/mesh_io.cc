@@ -5,24 +5,17 @@
 #include <cctype>
 #include <charconv>
 #include <cmath>
-#include <csignal>
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <functional>
 #include <memory>
 #include <optional>
 #include <sstream>
 #include <string_view>
-#include <type_traits>
 #include <unordered_map>
 #include <vector>
-
-#include <fcntl.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <assimp/BaseImporter.h>
 #include <assimp/Exporter.hpp>
@@ -32,8 +25,8 @@
 #include <fmt/format.h>
 
 #include "shaderlamps/core/atomic_file.h"
-#include "shaderlamps/core/check.h"
 #include "shaderlamps/core/error.h"
+#include "shaderlamps/geometry/isolated_read.h"
 
 namespace shaderlamps {
 namespace {
@@ -1023,139 +1016,6 @@ std::string MeshImporterName(const Assimp::BaseImporter* importer) {
              : "";
 }
 
-// A TriangleMesh as bytes through the pipe from the child: each array's size, then its
-// elements as they lie in memory (the same program on both sides), then the material names.
-template <typename T>
-void AppendArray(const std::vector<T>& values, std::string* out) {
-  const uint64_t size = values.size();
-  out->append(reinterpret_cast<const char*>(&size), sizeof(size));
-  if (!values.empty()) out->append(reinterpret_cast<const char*>(values.data()), values.size() * sizeof(T));
-}
-std::string SerializeMesh(const TriangleMesh& mesh) {
-  static_assert(sizeof(Vec3f) == 12 && sizeof(Vec2f) == 8 && sizeof(Vec3i) == 12);
-  std::string out;
-  AppendArray(mesh.positions, &out);
-  AppendArray(mesh.normals, &out);
-  AppendArray(mesh.uvs, &out);
-  AppendArray(mesh.triangles, &out);
-  AppendArray(mesh.material_ids, &out);
-  std::vector<uint64_t> lengths;
-  std::string names;
-  for (const std::string& name : mesh.material_names) {
-    lengths.push_back(name.size());
-    names += name;
-  }
-  AppendArray(lengths, &out);
-  out += names;
-  return out;
-}
-// The mesh SerializeMesh wrote, or nullopt where `bytes` do not hold one whole.
-std::optional<TriangleMesh> DeserializeMesh(std::string_view bytes) {
-  const auto take = [&](auto* values) {
-    using T = typename std::remove_reference_t<decltype(*values)>::value_type;
-    uint64_t size = 0;
-    if (bytes.size() < sizeof(size)) return false;
-    std::memcpy(&size, bytes.data(), sizeof(size));
-    bytes.remove_prefix(sizeof(size));
-    if (size > bytes.size() / sizeof(T)) return false;
-    values->resize(size);
-    if (size > 0) std::memcpy(static_cast<void*>(values->data()), bytes.data(), size * sizeof(T));  // plain numbers
-    bytes.remove_prefix(size * sizeof(T));
-    return true;
-  };
-  TriangleMesh mesh;
-  std::vector<uint64_t> lengths;
-  if (!take(&mesh.positions) || !take(&mesh.normals) || !take(&mesh.uvs) || !take(&mesh.triangles) ||
-      !take(&mesh.material_ids) || !take(&lengths)) {
-    return std::nullopt;
-  }
-  for (const uint64_t length : lengths) {
-    if (length > bytes.size()) return std::nullopt;
-    mesh.material_names.emplace_back(bytes.substr(0, length));
-    bytes.remove_prefix(length);
-  }
-  if (!bytes.empty()) return std::nullopt;
-  return mesh;
-}
-
-// Runs `read` in a child process (fork) and returns the mesh it sent back; an InputError it
-// threw is thrown here. Found by fuzzing: Assimp 5.2's Collada reader dereferenced a null
-// pointer on a float_array without its count, ending the whole program, and its PLY and OFF
-// readers wrote and read past their arrays (caught by the checks above, but formats without
-// such checks remain). In the child a crash ends only the child: it becomes an InputError
-// naming the file, `reader` and the signal. Where the system cannot fork, `read` runs here.
-TriangleMesh ReadInChildProcess(const std::string& path, const std::string& reader,
-                                const std::function<TriangleMesh()>& read) {
-  int fds[2];
-  if (pipe2(fds, O_CLOEXEC) != 0) return read();
-  const pid_t pid = fork();
-  if (pid < 0) {
-    close(fds[0]);
-    close(fds[1]);
-    return read();
-  }
-  if (pid == 0) {
-    // The child: one tagged message, then _exit (no atexit handlers, no stdio flushed twice).
-    // A crash ends it by its signal, not through a handler the caller installed (a crash
-    // reporter's, or AddressSanitizer's, which would exit with a status instead).
-    close(fds[0]);
-    for (const int crash : {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT}) std::signal(crash, SIG_DFL);
-    std::string message;
-    try {
-      message = "M" + SerializeMesh(read());
-    } catch (const InputError& e) {
-      message = "E" + e.location() + '\0' + e.message();
-    } catch (const std::exception& e) {
-      message = std::string("X") + e.what();
-    } catch (...) {
-      message = "X";
-    }
-    for (size_t written = 0; written < message.size();) {
-      const ssize_t n = write(fds[1], message.data() + written, message.size() - written);
-      if (n < 0 && errno == EINTR) continue;
-      if (n <= 0) _exit(3);
-      written += static_cast<size_t>(n);
-    }
-    _exit(0);
-  }
-  close(fds[1]);
-  std::string received;
-  char buffer[1 << 16];
-  for (;;) {
-    const ssize_t n = ::read(fds[0], buffer, sizeof(buffer));
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) break;
-    received.append(buffer, static_cast<size_t>(n));
-  }
-  close(fds[0]);
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-  }
-  const std::string which = reader.empty() ? "Assimp's reader" : fmt::format("Assimp's reader ({})", reader);
-  if (WIFSIGNALED(status)) {
-    throw FileError(path, fmt::format("cannot read mesh: {} crashed on it (signal {}, {}); the file is broken or "
-                                      "holds what that reader cannot take",
-                                      which, WTERMSIG(status), strsignal(WTERMSIG(status))));
-  }
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0 || received.empty()) {
-    throw FileError(path, fmt::format("cannot read mesh: {} ended without a result (exit status {}); the file is "
-                                      "broken or holds what that reader cannot take",
-                                      which, WIFEXITED(status) ? WEXITSTATUS(status) : -1));
-  }
-  const char tag = received[0];
-  const std::string_view rest = std::string_view(received).substr(1);
-  if (tag == 'E') {
-    const size_t split = rest.find('\0');
-    throw InputError(std::string(rest.substr(0, split)),
-                     split == std::string_view::npos ? std::string() : std::string(rest.substr(split + 1)));
-  }
-  if (tag == 'X') throw std::runtime_error(std::string(rest));
-  std::optional<TriangleMesh> mesh = DeserializeMesh(rest);
-  SL_CHECK_MSG(tag == 'M' && mesh.has_value(), "the mesh reader's child process sent {} bytes that hold no mesh",
-               received.size());
-  return std::move(*mesh);
-}
-
 }  // namespace
 
 TriangleMesh ImportMesh(const std::string& path, const MeshImportOptions& options) {
@@ -1180,7 +1040,7 @@ TriangleMesh ImportMesh(const std::string& path, const MeshImportOptions& option
   const Assimp::BaseImporter* chosen = ImporterReadFileUses(importer, path);
   CheckFileForAssimp(path, FormatToCheck(chosen), file_size);
 
-  TriangleMesh mesh = options.isolate_reader ? ReadInChildProcess(path, MeshImporterName(chosen),
+  TriangleMesh mesh = options.isolate_reader ? ReadMeshInChildProcess(path, MeshImporterName(chosen),
                                                                   [&] { return ReadWithAssimp(&importer, path); })
                                              : ReadWithAssimp(&importer, path);
   if (mesh.triangles.empty()) throw FileError(path, "contains no triangles");

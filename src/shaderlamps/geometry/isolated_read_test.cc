@@ -1,0 +1,90 @@
+#include "shaderlamps/geometry/isolated_read.h"
+
+#include <csignal>
+#include <cstdlib>
+#include <stdexcept>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "shaderlamps/core/error.h"
+#include "shaderlamps/geometry/builtin_objects.h"
+
+namespace shaderlamps {
+namespace {
+
+// The error ReadMeshInChildProcess throws for `read`, or "" if it returned a mesh.
+std::string ChildError(const std::function<TriangleMesh()>& read) {
+  try {
+    ReadMeshInChildProcess("model.dae", "Collada Importer", read);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// The mesh comes back from the child array by array, material names included, also with
+// the optional arrays empty.
+TEST(ReadMeshInChildProcess, ReturnsTheMeshTheChildRead) {
+  TriangleMesh vase = MakeVase();
+  vase.material_names.push_back("a second group, with\ta tab and \xc3\xa9");
+  for (const bool with_optional_arrays : {true, false}) {
+    TriangleMesh sent = vase;
+    if (!with_optional_arrays) sent.normals.clear(), sent.uvs.clear();
+    ASSERT_EQ(sent.has_normals(), with_optional_arrays);
+    const TriangleMesh received = ReadMeshInChildProcess("vase.ply", "", [&] { return sent; });
+    EXPECT_EQ(received.positions, sent.positions);
+    EXPECT_EQ(received.normals, sent.normals);
+    EXPECT_EQ(received.uvs, sent.uvs);
+    EXPECT_EQ(received.triangles, sent.triangles);
+    EXPECT_EQ(received.material_ids, sent.material_ids);
+    EXPECT_EQ(received.material_names, sent.material_names);
+  }
+  EXPECT_EQ(ReadMeshInChildProcess("empty.ply", "", [] { return TriangleMesh(); }).num_vertices(), 0u);
+}
+
+// A crash ends only the child, whatever handler the caller installed for the signal.
+TEST(ReadMeshInChildProcess, ACrashInTheChildIsAnErrorNamingTheReaderAndTheSignal) {
+  EXPECT_EQ(ChildError([]() -> TriangleMesh {
+              std::raise(SIGSEGV);
+              return {};
+            }),
+            "model.dae: cannot read mesh: Assimp's reader (Collada Importer) crashed on it (signal 11, "
+            "Segmentation fault); the file is broken or holds what that reader cannot take");
+  EXPECT_EQ(ChildError([]() -> TriangleMesh { std::abort(); }),
+            "model.dae: cannot read mesh: Assimp's reader (Collada Importer) crashed on it (signal 6, Aborted); the "
+            "file is broken or holds what that reader cannot take");
+  const auto previous = std::signal(SIGSEGV, [](int) { std::_Exit(0); });  // a handler that would hide it
+  EXPECT_EQ(ChildError([]() -> TriangleMesh {
+              std::raise(SIGSEGV);
+              return {};
+            }),
+            "model.dae: cannot read mesh: Assimp's reader (Collada Importer) crashed on it (signal 11, "
+            "Segmentation fault); the file is broken or holds what that reader cannot take");
+  std::signal(SIGSEGV, previous);
+  EXPECT_EQ(ChildError([]() -> TriangleMesh { std::_Exit(7); }),
+            "model.dae: cannot read mesh: Assimp's reader (Collada Importer) ended without a result (exit status "
+            "7); the file is broken or holds what that reader cannot take");
+}
+
+// What the child throws arrives as it was thrown.
+TEST(ReadMeshInChildProcess, ErrorsInTheChildArriveWhole) {
+  try {
+    ReadMeshInChildProcess("m.obj", "", []() -> TriangleMesh { throw LineError("m.obj", 12, "a bad face"); });
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.location(), "m.obj:12");
+    EXPECT_EQ(e.message(), "a bad face");
+  }
+  try {
+    ReadMeshInChildProcess("m.obj", "", []() -> TriangleMesh { throw std::logic_error("a bug"); });
+    FAIL() << "expected a runtime_error";
+  } catch (const InputError&) {
+    FAIL() << "a bug is not bad input";
+  } catch (const std::runtime_error& e) {
+    EXPECT_EQ(std::string(e.what()), "a bug");
+  }
+}
+
+}  // namespace
+}  // namespace shaderlamps
