@@ -23,6 +23,7 @@
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 #include <fmt/format.h>
+#include <pugixml.hpp>
 
 #include "shaderlamps/core/atomic_file.h"
 #include "shaderlamps/core/error.h"
@@ -79,14 +80,15 @@ void WeldIdenticalVertices(TriangleMesh* mesh) {
   mesh->uvs = std::move(welded.uvs);
 }
 
-// `token` for an error message: bytes outside printable ASCII as \xNN, at most 24 characters.
-std::string ForMessage(std::string_view token) {
+// `token` for an error message: bytes outside printable ASCII as \xNN, at most `max_length`
+// characters of it.
+std::string ForMessage(std::string_view token, size_t max_length = 24) {
   std::string out;
-  for (const char c : token.substr(0, 24)) {
+  for (const char c : token.substr(0, max_length)) {
     const auto byte = static_cast<unsigned char>(c);
     out += byte >= 0x20 && byte < 0x7f ? std::string(1, c) : fmt::format("\\x{:02x}", byte);
   }
-  return token.size() > 24 ? out + "..." : out;
+  return token.size() > max_length ? out + "..." : out;
 }
 
 // Whether `token` is a run of decimal digits (a count or an index as Assimp's strtoul10 reads
@@ -461,7 +463,7 @@ const Assimp::BaseImporter* ImporterReadFileUses(const Assimp::Importer& importe
 // content, and a file named .gltf whose text held "indexarray" went to its OpenGEX reader,
 // which read past its buffer. So for such a file the importers are narrowed, before anything
 // asks Assimp, to those of the extension and those whose formats ImportMesh checks or the
-// fuzzer has covered (PLY, OFF, OBJ, STL, glTF/GLB); a file whose extension names exactly one
+// fuzzer has covered (PLY, OFF, OBJ, Collada, STL, glTF/GLB); a file whose extension names exactly one
 // importer goes to that one, as before, whatever it holds. The importers taken out are
 // returned (Assimp hands their ownership back).
 std::vector<std::unique_ptr<Assimp::BaseImporter>> NarrowContentDetection(Assimp::Importer* importer,
@@ -471,7 +473,7 @@ std::vector<std::unique_ptr<Assimp::BaseImporter>> NarrowContentDetection(Assimp
   for (size_t i = 0; i < importer->GetImporterCount(); ++i) listing += ListsExtensionOf(importer->GetImporterInfo(i), name);
   std::vector<std::unique_ptr<Assimp::BaseImporter>> removed;
   if (listing == 1) return removed;
-  static const char* const kChecked[] = {"ply", "off", "obj", "stl", "gltf", "glb"};
+  static const char* const kChecked[] = {"ply", "off", "obj", "dae", "stl", "gltf", "glb"};
   for (size_t i = importer->GetImporterCount(); i-- > 0;) {
     const aiImporterDesc* info = importer->GetImporterInfo(i);
     const bool checked = std::any_of(std::begin(kChecked), std::end(kChecked),
@@ -483,8 +485,9 @@ std::vector<std::unique_ptr<Assimp::BaseImporter>> NarrowContentDetection(Assimp
   return removed;
 }
 
-// The format whose content CheckFileForAssimp checks: ".ply", ".off" or ".obj" when `chosen`
-// (ImporterReadFileUses) is Assimp's PLY, OFF or OBJ parser, whatever the file's name. Assimp reads a file by its
+// The format whose content CheckFileForAssimp checks: ".ply", ".off", ".obj" or ".dae" when
+// `chosen` (ImporterReadFileUses) is Assimp's PLY, OFF, OBJ or Collada parser, whatever the
+// file's name. Assimp reads a file by its
 // content when the importers of its extension refuse it, and its PLY parser takes any file
 // with "ply" in its first 200 bytes: a broken PLY named .glb made it hang, one named .gltf
 // whose first line was "ply\x02ply" made it crash (fuzzer finds).
@@ -493,6 +496,7 @@ std::string FormatToCheck(const Assimp::BaseImporter* chosen) {
   if (ListsExtension(chosen->GetInfo(), "ply")) return ".ply";
   if (ListsExtension(chosen->GetInfo(), "off")) return ".off";
   if (ListsExtension(chosen->GetInfo(), "obj")) return ".obj";
+  if (ListsExtension(chosen->GetInfo(), "dae")) return ".dae";
   return "";
 }
 
@@ -880,6 +884,78 @@ void CheckObj(const std::string& path, std::string_view text) {
   });
 }
 
+// Found by fuzzing: Assimp 5.2's Collada reader trusts each array's count. A float_array
+// without one made it dereference a null pointer; one whose count read as less than the
+// values it holds ("3?" for 36) made the accessors read past the array, and the mesh came
+// out with coordinates such as 4.6e27 taken from other memory (valgrind). So each array
+// element (float_array, int_array, ...) must have a whole-number count equal to the number
+// of values it holds, and each accessor must lie within the array it reads.
+void CheckCollada(const std::string& path, const std::string& text) {
+  if (text.rfind("PK\x03\x04", 0) == 0) return;  // a zipped Collada file (.zae): Assimp unpacks it
+  const auto line_of = [&](ptrdiff_t offset) {
+    const auto end = text.begin() + std::clamp<ptrdiff_t>(offset, 0, static_cast<ptrdiff_t>(text.size()));
+    return 1 + static_cast<int>(std::count(text.begin(), end, '\n'));
+  };
+  pugi::xml_document document;
+  const pugi::xml_parse_result parsed = document.load_buffer(text.data(), text.size());
+  if (!parsed) {
+    throw LineError(path, line_of(parsed.offset), fmt::format("Collada: {}, expected XML", parsed.description()));
+  }
+  std::unordered_map<std::string, uint64_t> values_of;  // array id -> its number of values
+  std::vector<pugi::xml_node> accessors;
+  std::vector<pugi::xml_node> pending{document.document_element()};
+  while (!pending.empty()) {
+    const pugi::xml_node node = pending.back();
+    pending.pop_back();
+    for (pugi::xml_node child = node.first_child(); child; child = child.next_sibling()) {
+      if (child.type() == pugi::node_element) pending.push_back(child);
+    }
+    const std::string_view name = node.name();
+    if (name == "accessor") accessors.push_back(node);
+    static const char* const kArrays[] = {"float_array", "int_array",   "bool_array", "Name_array",
+                                          "IDREF_array", "SIDREF_array", "token_array"};
+    if (std::none_of(std::begin(kArrays), std::end(kArrays), [&](const char* a) { return name == a; })) continue;
+    const int line = line_of(node.offset_debug());
+    const pugi::xml_attribute count = node.attribute("count");
+    if (!count) {
+      throw LineError(path, line, fmt::format("Collada {} without its count (expected count=\"N\", its number "
+                                              "of values)",
+                                              name));
+    }
+    const uint64_t values = SplitAtBlanks(node.child_value()).size();
+    const std::string declared = count.value();
+    if (!IsDigits(declared) || std::strtoull(declared.c_str(), nullptr, 10) != values) {
+      throw LineError(path, line, fmt::format("Collada {} with count \"{}\" holds {} values (expected its count "
+                                              "to be the number of its values)",
+                                              name, ForMessage(declared), values));
+    }
+    if (node.attribute("id")) values_of[node.attribute("id").value()] = values;
+  }
+  for (const pugi::xml_node& accessor : accessors) {
+    const std::string source = accessor.attribute("source").value();
+    if (source.empty() || source[0] != '#') continue;  // an array in another file: Assimp reports it
+    const auto array = values_of.find(source.substr(1));
+    if (array == values_of.end()) continue;
+    const auto number = [&](const char* attribute, const char* fallback) {
+      const std::string value = accessor.attribute(attribute).as_string(fallback);
+      if (!IsDigits(value)) {
+        throw LineError(path, line_of(accessor.offset_debug()),
+                        fmt::format("Collada accessor's {} \"{}\", expected a whole number", attribute,
+                                    ForMessage(value)));
+      }
+      return std::strtoull(value.c_str(), nullptr, 10);
+    };
+    const uint64_t count = number("count", ""), stride = number("stride", "1"), offset = number("offset", "0");
+    const double needed = count == 0 ? 0.0 : double(offset) + double(count) * double(stride);
+    if (needed > double(array->second)) {
+      throw LineError(path, line_of(accessor.offset_debug()),
+                      fmt::format("Collada accessor of {} entries of {} from value {} reads past its source '{}', "
+                                  "which holds {} values",
+                                  count, stride, offset, ForMessage(source.substr(1), 80), array->second));
+    }
+  }
+}
+
 // At least "0 0 0\n" per vertex and "3 0 1 2\n" per face: counts Assimp would allocate for
 // that the file cannot hold are refused before it allocates.
 void CheckOffCountsFitTheFile(const std::string& path, const OffCounts& counts, uintmax_t file_size) {
@@ -892,12 +968,14 @@ void CheckOffCountsFitTheFile(const std::string& path, const OffCounts& counts, 
 }
 
 void CheckFileForAssimp(const std::string& path, const std::string& ext, uintmax_t file_size) {
-  if (ext != ".ply" && ext != ".off" && ext != ".obj") return;
-  // PLY, OFF and OBJ files are read in full for their checks; files in the gigabytes are not
-  // (Assimp's own limits apply there).
+  if (ext != ".ply" && ext != ".off" && ext != ".obj" && ext != ".dae") return;
+  // PLY, OFF, OBJ and Collada files are read in full for their checks; files in the gigabytes
+  // are not (Assimp's own limits apply there).
   constexpr uintmax_t kLargestReadInFull = uintmax_t(1) << 31;
-  if (ext == ".obj") {
-    if (file_size <= kLargestReadInFull) CheckObj(path, ReadFileToString(path));
+  if (ext == ".obj" || ext == ".dae") {
+    if (file_size > kLargestReadInFull) return;
+    if (ext == ".obj") CheckObj(path, ReadFileToString(path));
+    if (ext == ".dae") CheckCollada(path, ReadFileToString(path));
     return;
   }
   if (ext == ".ply") {

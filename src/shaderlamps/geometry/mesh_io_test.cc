@@ -616,15 +616,9 @@ TEST(MeshImporterFor, ContentDetectionStaysWithTheCheckedFormats) {
   }
 }
 
-// Assimp's reader runs in a child process: a fuzzer's Collada file (a float_array without its
-// count) made Assimp 5.2 dereference a null pointer, which in the caller ends the program; now
-// it is an InputError naming the file, the reader and the signal. The mesh and the errors
-// that come back from the child equal those of a read in the caller.
-TEST(ImportMesh, AReaderThatCrashesEndsOnlyItsChildProcess) {
-  const std::string found = std::string(SL_SOURCE_DIR) + "/tests/data/broken/collada_array_without_count.dae";
-  EXPECT_EQ(ImportMeshError(found),
-            found + ": cannot read mesh: Assimp's reader (Collada Importer) crashed on it (signal 11, Segmentation "
-                    "fault); the file is broken or holds what that reader cannot take");
+// Assimp's reader runs in a child process (isolated_read_test.cc has the crashes): the mesh
+// and the errors that come back from the child equal those of a read in the caller.
+TEST(ImportMesh, AReadInAChildProcessEqualsOneInTheCaller) {
   std::vector<std::string> paths;
   for (const char* dir : {"/tests/data/valid", "/fuzz/seeds"}) {
     for (const auto& entry : std::filesystem::directory_iterator(std::string(SL_SOURCE_DIR) + dir)) {
@@ -661,6 +655,45 @@ TEST(ImportMesh, AReaderThatCrashesEndsOnlyItsChildProcess) {
       EXPECT_EQ(std::string(isolated.what()), nan + ": vertex 2 has a non-finite coordinate");
     }
   }
+}
+
+// Collada arrays are checked before Assimp reads them. Fuzzer finds, both files kept: a
+// float_array without its count made Assimp 5.2 dereference a null pointer (the CLI died of
+// SIGSEGV), one whose count read as 3 for 36 values made its accessors read past the array
+// (valgrind), the mesh's coordinates taken from other memory (4.6e27).
+TEST(ImportMesh, ColladaArraysAreCheckedBeforeAssimpReads) {
+  const std::string seed = ReadFileToString(std::string(SL_SOURCE_DIR) + "/fuzz/seeds/tetrahedron.dae");
+  EXPECT_EQ(ImportMesh(std::string(SL_SOURCE_DIR) + "/fuzz/seeds/tetrahedron.dae").num_triangles(), 4u);
+  const auto edited = [&](const std::string& from, const std::string& to) {
+    std::string text = seed;
+    const size_t at = text.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    return at == std::string::npos ? text : text.replace(at, from.size(), to);
+  };
+  const std::string positions = "<float_array id=\"defaultobject_1-positions-array\" count=\"36\">";
+  for (const auto& [name, text, expected] : {
+           std::tuple<std::string, std::string, std::string>{
+               "fewer.dae",
+               edited(positions, "<float_array id=\"defaultobject_1-positions-array\" count=\"30\">"),
+               ":58: Collada float_array with count \"30\" holds 36 values (expected its count to be the number of "
+               "its values)"},
+           {"accessor_past.dae", edited("<accessor count=\"12\" offset=\"0\" source=\"#defaultobject_1-positions-array\" stride=\"3\">",
+                                        "<accessor count=\"13\" offset=\"0\" source=\"#defaultobject_1-positions-array\" stride=\"3\">"),
+            ":60: Collada accessor of 13 entries of 3 from value 0 reads past its source "
+            "'defaultobject_1-positions-array', which holds 36 values"},
+           {"not_xml.dae", "<?xml version=\"1.0\"?>\n<COLLADA>\n<asset>\n</COLLADA>\n",
+            ":4: Collada: Start-end tags mismatch, expected XML"}}) {
+    const std::string path = OutPath(name);
+    WriteFileAtomically(path, text);
+    EXPECT_EQ(ImportMeshError(path), path + expected) << name;
+  }
+  const std::string dir = std::string(SL_SOURCE_DIR) + "/tests/data/broken/";
+  EXPECT_EQ(ImportMeshError(dir + "collada_array_without_count.dae"),
+            dir + "collada_array_without_count.dae:58: Collada float_array without its count (expected count=\"N\", "
+                  "its number of values)");
+  EXPECT_EQ(ImportMeshError(dir + "collada_count_below_its_values.dae"),
+            dir + "collada_count_below_its_values.dae:58: Collada float_array with count \"3?\" holds 36 values "
+                  "(expected its count to be the number of its values)");
 }
 
 // A file no Assimp importer takes, by name or content, says what was expected (Assimp's own
