@@ -616,6 +616,16 @@ TEST(MeshImporterFor, ContentDetectionStaysWithTheCheckedFormats) {
   }
 }
 
+// A fuzzer's FBX file (an ASCII FBX with a property line mangled) sends Assimp 5.2's FBX
+// reader into endless recursion; the stack overflow ends the child process, and ImportMesh
+// names the reader and the signal (the release CLI before the child process: SIGSEGV).
+TEST(ImportMesh, AReaderThatCrashesIsAnErrorNamingIt) {
+  const std::string found = std::string(SL_SOURCE_DIR) + "/tests/data/broken/fbx_endless_recursion.fbx";
+  EXPECT_EQ(ImportMeshError(found),
+            found + ": cannot read mesh: Assimp's reader (Autodesk FBX Importer) crashed on it (signal 11, "
+                    "Segmentation fault); the file is broken or holds what that reader cannot take");
+}
+
 // Assimp's reader runs in a child process (isolated_read_test.cc has the crashes): the mesh
 // and the errors that come back from the child equal those of a read in the caller.
 TEST(ImportMesh, AReadInAChildProcessEqualsOneInTheCaller) {
