@@ -79,11 +79,12 @@ std::optional<TriangleMesh> DeserializeMesh(std::string_view bytes) {
 
 }  // namespace
 
-// Found by fuzzing: Assimp 5.2's Collada reader dereferenced a null pointer on a float_array
-// without its count, ending the whole program, and its PLY and OFF readers wrote and read
-// past their arrays (each caught by a check in mesh_io.cc since, but not every format has one).
+// Found by fuzzing: Assimp 5.2's FBX reader recursed without end on a mangled property line
+// and its Collada reader dereferenced a null pointer, either ending the whole program, and
+// its PLY and OFF readers wrote and read past their arrays (mesh_io.cc checks those files
+// now, but not every format can be checked before Assimp reads it).
 TriangleMesh ReadMeshInChildProcess(const std::string& path, const std::string& reader,
-                                const std::function<TriangleMesh()>& read) {
+                                    const std::function<TriangleMesh()>& read) {
   int fds[2];
   if (pipe2(fds, O_CLOEXEC) != 0) return read();
   const pid_t pid = fork();
@@ -153,6 +154,5 @@ TriangleMesh ReadMeshInChildProcess(const std::string& path, const std::string& 
                received.size());
   return std::move(*mesh);
 }
-
 
 }  // namespace shaderlamps
