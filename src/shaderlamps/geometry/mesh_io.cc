@@ -915,17 +915,23 @@ void CheckCollada(const std::string& path, const std::string& text) {
     static const char* const kArrays[] = {"float_array", "int_array",   "bool_array", "Name_array",
                                           "IDREF_array", "SIDREF_array", "token_array"};
     if (std::none_of(std::begin(kArrays), std::end(kArrays), [&](const char* a) { return name == a; })) continue;
-    const int line = line_of(node.offset_debug());
     const pugi::xml_attribute count = node.attribute("count");
     if (!count) {
-      throw LineError(path, line, fmt::format("Collada {} without its count (expected count=\"N\", its number "
+      throw LineError(path, line_of(node.offset_debug()), fmt::format("Collada {} without its count (expected count=\"N\", its number "
                                               "of values)",
                                               name));
     }
-    const uint64_t values = SplitAtBlanks(node.child_value()).size();
+    // The values, separated by any XML white space (an exporter may break an array's lines).
+    uint64_t values = 0;
+    bool in_value = false;
+    for (const char* c = node.child_value(); *c != '\0'; ++c) {
+      const bool blank = *c == ' ' || *c == '\t' || *c == '\n' || *c == '\r';
+      values += !blank && !in_value;
+      in_value = !blank;
+    }
     const std::string declared = count.value();
     if (!IsDigits(declared) || std::strtoull(declared.c_str(), nullptr, 10) != values) {
-      throw LineError(path, line, fmt::format("Collada {} with count \"{}\" holds {} values (expected its count "
+      throw LineError(path, line_of(node.offset_debug()), fmt::format("Collada {} with count \"{}\" holds {} values (expected its count "
                                               "to be the number of its values)",
                                               name, ForMessage(declared), values));
     }

@@ -680,6 +680,11 @@ TEST(ImportMesh, ColladaArraysAreCheckedBeforeAssimpReads) {
     EXPECT_NE(at, std::string::npos) << from;
     return at == std::string::npos ? text : text.replace(at, from.size(), to);
   };
+  // An array's values may run over several lines, tabs and CRLF among the blanks.
+  const std::string wrapped = OutPath("wrapped.dae");
+  WriteFileAtomically(wrapped, edited("> 0 0 0 0 1 0 1 0 0 0 0 0 1 0 0 0 0 1 0 0 0 0 0 1 0 1 0 1 0 0 0 1 0 0 0 1 <",
+                                      ">\n0 0 0\t0 1 0\r\n1 0 0 0 0 0 1 0 0 0 0 1 0 0 0 0 0 1 0 1 0 1 0 0 0 1 0 0 0 1\n<"));
+  EXPECT_EQ(ImportMesh(wrapped).num_triangles(), 4u);
   const std::string positions = "<float_array id=\"defaultobject_1-positions-array\" count=\"36\">";
   for (const auto& [name, text, expected] : {
            std::tuple<std::string, std::string, std::string>{
