@@ -463,8 +463,8 @@ const Assimp::BaseImporter* ImporterReadFileUses(const Assimp::Importer& importe
 // content, and a file named .gltf whose text held "indexarray" went to its OpenGEX reader,
 // which read past its buffer. So for such a file the importers are narrowed, before anything
 // asks Assimp, to those of the extension and those whose formats ImportMesh checks or the
-// fuzzer has covered (PLY, OFF, OBJ, Collada, STL, glTF/GLB); a file whose extension names exactly one
-// importer goes to that one, as before, whatever it holds. The importers taken out are
+// fuzzer has covered (PLY, OFF, OBJ, Collada, STL, glTF/GLB); a file whose extension names
+// exactly one importer goes to that one, as before, whatever it holds. The importers taken out are
 // returned (Assimp hands their ownership back).
 std::vector<std::unique_ptr<Assimp::BaseImporter>> NarrowContentDetection(Assimp::Importer* importer,
                                                                           const std::string& path) {
@@ -487,9 +487,8 @@ std::vector<std::unique_ptr<Assimp::BaseImporter>> NarrowContentDetection(Assimp
 
 // The format whose content CheckFileForAssimp checks: ".ply", ".off", ".obj" or ".dae" when
 // `chosen` (ImporterReadFileUses) is Assimp's PLY, OFF, OBJ or Collada parser, whatever the
-// file's name. Assimp reads a file by its
-// content when the importers of its extension refuse it, and its PLY parser takes any file
-// with "ply" in its first 200 bytes: a broken PLY named .glb made it hang, one named .gltf
+// file's name. Assimp reads a file by its content when the importers of its extension refuse
+// it, and its PLY parser takes any file with "ply" in its first 200 bytes: a broken PLY named .glb made it hang, one named .gltf
 // whose first line was "ply\x02ply" made it crash (fuzzer finds).
 std::string FormatToCheck(const Assimp::BaseImporter* chosen) {
   if (chosen == nullptr) return "";
@@ -703,9 +702,9 @@ void CheckGlbHeader(const std::string& path, uintmax_t file_size) {
 // numbers as it counts them (words beginning with a digit, a sign, "nan" or "inf"): "v .5 0 0"
 // or a fifth number lost that vertex and gave every face after it the wrong vertices. It
 // skips an indented line, so an indented vertex was lost the same way (and a first line after
-// a UTF-8 byte order mark); it takes an
-// out-of-range texture coordinate index silently, a face of two vertices ends in a
-// validation message about lines, and its face errors name no line. So its lines are walked
+// a UTF-8 byte order mark); it takes an out-of-range texture coordinate index silently, a
+// face of two vertices ends in a validation message about lines, and its face errors name no
+// line. So its lines are walked
 // as its stream buffer splits them (at \n, \r, \f and NUL, a backslash before a line end
 // joining the next line) and each vertex and face line must hold what Assimp reads from it.
 // Vertex colours, texture coordinates and normals of any count, and every other line (groups,
@@ -743,6 +742,14 @@ void CheckObj(const std::string& path, std::string_view text) {
   const auto starts_with_blank = [](std::string_view line, size_t at) {
     return line.size() > at && (line[at] == ' ' || line[at] == '\t');
   };
+  // 0 for a vertex line, 1 for a texture coordinate's, 2 for a normal's, -1 for any other.
+  const auto kind_of = [&](std::string_view line) {
+    if (line[0] != 'v') return -1;
+    if (starts_with_blank(line, 1)) return 0;
+    if (line.size() > 1 && line[1] == 't' && starts_with_blank(line, 2)) return 1;
+    if (line.size() > 1 && line[1] == 'n' && starts_with_blank(line, 2)) return 2;
+    return -1;
+  };
   const auto assimp_counts = [](std::string_view word) {
     const auto starts = [&](const char* prefix) {
       return word.size() >= 3 && std::tolower(static_cast<unsigned char>(word[0])) == prefix[0] &&
@@ -755,9 +762,15 @@ void CheckObj(const std::string& path, std::string_view text) {
   // and digits, an exponent; or nan or inf (refused later as not finite).
   const auto is_number = [](std::string_view word) {
     size_t i = word[0] == '-' || word[0] == '+' ? 1 : 0;
-    std::string lower;
-    for (char c : word.substr(i)) lower += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    if (lower == "nan" || lower == "inf" || lower == "infinity") return true;
+    const std::string_view unsigned_word = word.substr(i);
+    for (const std::string_view special : {"nan", "inf", "infinity"}) {
+      if (unsigned_word.size() == special.size() &&
+          std::equal(special.begin(), special.end(), unsigned_word.begin(), [](char a, char b) {
+            return a == std::tolower(static_cast<unsigned char>(b));
+          })) {
+        return true;
+      }
+    }
     const auto digits = [&] {
       const size_t start = i;
       while (i < word.size() && word[i] >= '0' && word[i] <= '9') ++i;
@@ -777,7 +790,7 @@ void CheckObj(const std::string& path, std::string_view text) {
     return i == word.size();
   };
   // Pass 1: the vertices, and how many of each kind the file holds (a face may refer ahead).
-  uint64_t vertices = 0, texture_coords = 0, normals = 0;
+  uint64_t totals[3] = {0, 0, 0};  // vertices, texture coordinates, normals
   constexpr std::string_view kByteOrderMark = "\xef\xbb\xbf";  // UTF-8's
   for_each_line([&](std::string_view l, int number) {
     const bool marked = number == 1 && l.substr(0, kByteOrderMark.size()) == kByteOrderMark;
@@ -794,10 +807,10 @@ void CheckObj(const std::string& path, std::string_view text) {
       }
       return;
     }
-    if (l[0] != 'v') return;
-    if (l.size() > 1 && l[1] == 't' && starts_with_blank(l, 2)) ++texture_coords;
-    if (l.size() > 1 && l[1] == 'n' && starts_with_blank(l, 2)) ++normals;
-    if (!starts_with_blank(l, 1)) return;
+    const int kind = kind_of(l);
+    if (kind < 0) return;
+    ++totals[kind];
+    if (kind > 0) return;
     SplitAtBlanks(l.substr(1), &words);
     const size_t counted = static_cast<size_t>(std::count_if(words.begin(), words.end(), assimp_counts));
     if (counted != 3 && counted != 4 && counted != 6) {
@@ -822,17 +835,11 @@ void CheckObj(const std::string& path, std::string_view text) {
                                     counted == 3 ? "x y z" : counted == 4 ? "x y z w" : "x y z r g b"));
       }
     }
-    ++vertices;
   });
   // Pass 2: the faces, a negative index counting back from the last vertex before its line.
-  uint64_t vertices_before = 0, texture_coords_before = 0, normals_before = 0;
+  uint64_t befores[3] = {0, 0, 0};
   for_each_line([&](std::string_view l, int number) {
-    if (l[0] == 'v') {
-      if (starts_with_blank(l, 1)) ++vertices_before;
-      if (l.size() > 1 && l[1] == 't' && starts_with_blank(l, 2)) ++texture_coords_before;
-      if (l.size() > 1 && l[1] == 'n' && starts_with_blank(l, 2)) ++normals_before;
-      return;
-    }
+    if (const int kind = kind_of(l); kind >= 0) ++befores[kind];
     if (l[0] != 'f') return;
     SplitAtBlanks(l, &words);  // the first is the keyword
     if (words.size() < 4) {
@@ -860,8 +867,6 @@ void CheckObj(const std::string& path, std::string_view text) {
                   "reader takes no comment on a face line)");
       }
       static const char* const kKinds[] = {"vertex", "texture coordinate", "normal"};
-      const uint64_t totals[3] = {vertices, texture_coords, normals};
-      const uint64_t befores[3] = {vertices_before, texture_coords_before, normals_before};
       for (size_t i = 0; i < num_parts; ++i) {
         std::string_view index = parts[i];
         if (index.empty()) continue;  // v//vn
@@ -978,26 +983,21 @@ void CheckFileForAssimp(const std::string& path, const std::string& ext, uintmax
   // PLY, OFF, OBJ and Collada files are read in full for their checks; files in the gigabytes
   // are not (Assimp's own limits apply there).
   constexpr uintmax_t kLargestReadInFull = uintmax_t(1) << 31;
-  if (ext == ".obj" || ext == ".dae") {
-    if (file_size > kLargestReadInFull) return;
-    if (ext == ".obj") CheckObj(path, ReadFileToString(path));
-    if (ext == ".dae") CheckCollada(path, ReadFileToString(path));
-    return;
-  }
-  if (ext == ".ply") {
-    if (file_size > kLargestReadInFull) return;
-    CheckPly(path, ReadFileToString(path));
-    return;
-  }
-  // Read once, for its header and its lines; of a larger file only the counts are checked,
-  // from its first bytes, where they lie unless comment lines come first.
   if (file_size <= kLargestReadInFull) {
     const std::string text = ReadFileToString(path);
-    const OffCounts counts = ReadOffCounts(text);
-    CheckOffCountsFitTheFile(path, counts, file_size);
-    CheckOffBody(path, text, counts);
+    if (ext == ".ply") CheckPly(path, text);
+    if (ext == ".obj") CheckObj(path, text);
+    if (ext == ".dae") CheckCollada(path, text);
+    if (ext == ".off") {  // its header and its lines
+      const OffCounts counts = ReadOffCounts(text);
+      CheckOffCountsFitTheFile(path, counts, file_size);
+      CheckOffBody(path, text, counts);
+    }
     return;
   }
+  if (ext != ".off") return;
+  // Of a larger OFF file only the counts are checked, from its first bytes, where they lie
+  // unless comment lines come first.
   std::ifstream in(path, std::ios::binary);
   std::string head(64 * 1024, '\0');
   in.read(head.data(), static_cast<std::streamsize>(head.size()));
