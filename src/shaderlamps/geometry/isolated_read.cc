@@ -1,10 +1,14 @@
 #include "shaderlamps/geometry/isolated_read.h"
 
 #include <fcntl.h>
+#include <poll.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
+#include <chrono>
+#include <cmath>
 #include <csignal>
 #include <cstdint>
 #include <cstring>
@@ -84,7 +88,8 @@ std::optional<TriangleMesh> DeserializeMesh(std::string_view bytes) {
 // its PLY and OFF readers wrote and read past their arrays (mesh_io.cc checks those files
 // now, but not every format can be checked before Assimp reads it).
 TriangleMesh ReadMeshInChildProcess(const std::string& path, const std::string& reader,
-                                    const std::function<TriangleMesh()>& read) {
+                                    const std::function<TriangleMesh()>& read, double time_limit_s) {
+  SL_CHECK_MSG(time_limit_s > 0, "the mesh reader's time limit {} s must be > 0", time_limit_s);
   int fds[2];
   if (pipe2(fds, O_CLOEXEC) != 0) return read();
   const pid_t pid = fork();
@@ -118,19 +123,47 @@ TriangleMesh ReadMeshInChildProcess(const std::string& path, const std::string& 
     _exit(0);
   }
   close(fds[1]);
+  const std::string which = reader.empty() ? "Assimp's reader" : fmt::format("Assimp's reader ({})", reader);
+  // A limit beyond 1e9 s (31 years, infinity among them) is none; the cap keeps the deadline
+  // within the clock's range.
+  const bool limited = time_limit_s < 1e9;
+  using Clock = std::chrono::steady_clock;
+  const Clock::time_point deadline =
+      Clock::now() +
+      std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(std::min(time_limit_s, 1e9)));
   std::string received;
+  bool timed_out = false;
   char buffer[1 << 16];
   for (;;) {
+    int timeout_ms = -1;  // poll's "no limit"
+    if (limited) {
+      const double remaining_ms = std::chrono::duration<double, std::milli>(deadline - Clock::now()).count();
+      if (remaining_ms <= 0) {
+        timed_out = true;
+        break;
+      }
+      timeout_ms = static_cast<int>(std::min(std::ceil(remaining_ms), 1e9));
+    }
+    pollfd ready{.fd = fds[0], .events = POLLIN, .revents = 0};
+    const int polled = poll(&ready, 1, timeout_ms);
+    if (polled < 0 && errno == EINTR) continue;
+    if (polled == 0) continue;  // the deadline, checked above
+    // Readable, or poll failed otherwise (no memory for it): a read that may block.
     const ssize_t n = ::read(fds[0], buffer, sizeof(buffer));
     if (n < 0 && errno == EINTR) continue;
     if (n <= 0) break;
     received.append(buffer, static_cast<size_t>(n));
   }
   close(fds[0]);
+  if (timed_out) kill(pid, SIGKILL);
   int status = 0;
   while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
   }
-  const std::string which = reader.empty() ? "Assimp's reader" : fmt::format("Assimp's reader ({})", reader);
+  if (timed_out) {
+    throw FileError(path, fmt::format("cannot read mesh: {} did not finish within {:g} s and was stopped; the file "
+                                      "is broken (the reader caught in a loop) or too large to read in that time",
+                                      which, time_limit_s));
+  }
   if (WIFSIGNALED(status)) {
     throw FileError(path, fmt::format("cannot read mesh: {} crashed on it (signal {}, {}); the file is broken or "
                                       "holds what that reader cannot take",

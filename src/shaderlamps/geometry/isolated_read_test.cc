@@ -1,7 +1,13 @@
 #include "shaderlamps/geometry/isolated_read.h"
 
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <csignal>
+#include <cstdint>
 #include <cstdlib>
+#include <functional>
 #include <stdexcept>
 #include <string>
 
@@ -84,6 +90,43 @@ TEST(ReadMeshInChildProcess, ErrorsInTheChildArriveWhole) {
   } catch (const std::runtime_error& e) {
     EXPECT_EQ(std::string(e.what()), "a bug");
   }
+}
+
+// A reader that never finishes, waiting or busy, is stopped at the limit and reaped; one that
+// finishes within it returns its mesh.
+TEST(ReadMeshInChildProcess, AReaderPastItsTimeLimitIsStoppedAndNamed) {
+  const std::string stopped =
+      "model.dae: cannot read mesh: Assimp's reader (Collada Importer) did not finish within 0.2 s and was stopped; "
+      "the file is broken (the reader caught in a loop) or too large to read in that time";
+  const auto waiting = []() -> TriangleMesh {
+    for (;;) pause();
+  };
+  const auto busy = []() -> TriangleMesh {
+    volatile uint64_t spins = 0;
+    for (;;) spins = spins + 1;
+  };
+  const std::function<TriangleMesh()> never_finishing[] = {waiting, busy};
+  for (const std::function<TriangleMesh()>& read : never_finishing) {
+    try {
+      ReadMeshInChildProcess("model.dae", "Collada Importer", read, 0.2);
+      FAIL() << "expected an InputError";
+    } catch (const InputError& e) {
+      EXPECT_EQ(std::string(e.what()), stopped);
+    }
+    errno = 0;
+    EXPECT_EQ(waitpid(-1, nullptr, WNOHANG), -1) << "a child is left";
+    EXPECT_EQ(errno, ECHILD);
+  }
+  const TriangleMesh vase = MakeVase();
+  const TriangleMesh received = ReadMeshInChildProcess(
+      "vase.ply", "",
+      [&] {
+        usleep(50'000);
+        return vase;
+      },
+      30.0);
+  EXPECT_EQ(received.positions, vase.positions);
+  EXPECT_EQ(received.triangles, vase.triangles);
 }
 
 }  // namespace

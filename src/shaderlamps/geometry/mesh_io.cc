@@ -1106,6 +1106,10 @@ TriangleMesh ImportMesh(const std::string& path, const MeshImportOptions& option
   if (!(std::isfinite(options.unit_scale) && options.unit_scale > 0)) {
     throw FileError(path, fmt::format("unit scale {} must be finite and > 0", options.unit_scale));
   }
+  if (!(options.reader_time_limit_s >= 0)) {
+    throw FileError(path, fmt::format("reader time limit {} s must be > 0, or 0 for the automatic one",
+                                      options.reader_time_limit_s));
+  }
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) throw FileError(path, "cannot open: no such file");
   if (std::filesystem::is_directory(path, ec)) throw FileError(path, "is a directory, expected a mesh file");
@@ -1124,9 +1128,12 @@ TriangleMesh ImportMesh(const std::string& path, const MeshImportOptions& option
   const Assimp::BaseImporter* chosen = ImporterReadFileUses(importer, path);
   CheckFileForAssimp(path, FormatToCheck(chosen), file_size);
 
-  TriangleMesh mesh = options.isolate_reader ? ReadMeshInChildProcess(path, MeshImporterName(chosen),
-                                                                  [&] { return ReadWithAssimp(&importer, path); })
-                                             : ReadWithAssimp(&importer, path);
+  const double time_limit_s =
+      options.reader_time_limit_s > 0 ? options.reader_time_limit_s : ReaderTimeLimit(file_size);
+  TriangleMesh mesh = options.isolate_reader
+                          ? ReadMeshInChildProcess(path, MeshImporterName(chosen),
+                                                   [&] { return ReadWithAssimp(&importer, path); }, time_limit_s)
+                          : ReadWithAssimp(&importer, path);
   if (mesh.triangles.empty()) throw FileError(path, "contains no triangles");
   WeldIdenticalVertices(&mesh);
 
@@ -1142,6 +1149,8 @@ TriangleMesh ImportMesh(const std::string& path, const MeshImportOptions& option
   mesh.Validate();
   return mesh;
 }
+
+double ReaderTimeLimit(uintmax_t file_bytes) { return 60.0 + 2.0 * static_cast<double>(file_bytes) / 1e6; }
 
 std::string MeshImporterFor(const std::string& path) {
   Assimp::Importer importer;

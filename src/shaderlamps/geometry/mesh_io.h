@@ -4,6 +4,7 @@
 // below; it never returns NaN positions. Export writes PLY, OBJ (+ .mtl), STL or GLB.
 #pragma once
 
+#include <cstdint>
 #include <optional>
 #include <string>
 
@@ -31,7 +32,16 @@ struct MeshImportOptions {
   // reader writes in memory reaches the caller. The fuzz targets turn it off, to see those
   // crashes themselves.
   bool isolate_reader = true;
+  // With isolate_reader, the child is stopped once it has run this many seconds, and
+  // ImportMesh throws an InputError saying so: a reader caught in a loop on a broken file ends
+  // instead of hanging the caller. 0: ReaderTimeLimit(the file's size); infinity: no limit.
+  double reader_time_limit_s = 0;
 };
+
+// The automatic time limit for reading a file of `file_bytes`: 60 s plus 2 s per MB (1e6
+// bytes). Assimp's OBJ reader takes about 0.07 s per MB in a child process here
+// (docs/performance.md): a sound file meets the limit only on a machine some 30 times slower.
+double ReaderTimeLimit(uintmax_t file_bytes);
 
 // The name of the Assimp importer ImportMesh hands the file at `path` to ("Stanford Polygon
 // Library (PLY) Importer"), predicted before reading as Assimp chooses it: by the name's
@@ -47,7 +57,7 @@ UpAxis ResolvedUpAxis(const std::string& path, UpAxis up_axis);
 
 // Throws InputError naming `path` if the file cannot be read, is not a mesh, contains no
 // triangles or contains non-finite coordinates, if Assimp's reader crashes on it (with
-// `isolate_reader`), and, before Assimp reads it, where a PLY, OFF, OBJ or Collada file
+// `isolate_reader`) or runs past its time limit, and, before Assimp reads it, where a PLY, OFF, OBJ or Collada file
 // holds what Assimp would misread, crash on or refuse without naming the line
 // (docs/file_formats.md, "Meshes"); such errors name the line.
 TriangleMesh ImportMesh(const std::string& path, const MeshImportOptions& options = {});

@@ -626,6 +626,30 @@ TEST(ImportMesh, AReaderThatCrashesIsAnErrorNamingIt) {
                     "Segmentation fault); the file is broken or holds what that reader cannot take");
 }
 
+// The child process reading the file is stopped at the time limit (isolated_read_test.cc has
+// readers that never finish); the automatic limit grows with the file.
+TEST(ImportMesh, AReadPastItsTimeLimitIsAnErrorNamingTheReader) {
+  const std::string path = std::string(SL_SOURCE_DIR) + "/tests/data/valid/tetrahedron.obj";
+  MeshImportOptions options;
+  options.reader_time_limit_s = 1e-6;  // a fork alone takes longer
+  try {
+    ImportMesh(path, options);
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), path + ": cannot read mesh: Assimp's reader (Wavefront Object Importer) did not "
+                                            "finish within 1e-06 s and was stopped; the file is broken (the reader "
+                                            "caught in a loop) or too large to read in that time");
+  }
+  options.reader_time_limit_s = -1;
+  EXPECT_THROW(ImportMesh(path, options), InputError);
+  options.reader_time_limit_s = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(ImportMesh(path, options), InputError);
+  options.reader_time_limit_s = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(ImportMesh(path, options).num_triangles(), 4u);
+  EXPECT_EQ(ReaderTimeLimit(0), 60.0);
+  EXPECT_EQ(ReaderTimeLimit(20'700'000), 101.4);
+}
+
 // Assimp's reader runs in a child process (isolated_read_test.cc has the crashes): the mesh
 // and the errors that come back from the child equal those of a read in the caller.
 TEST(ImportMesh, AReadInAChildProcessEqualsOneInTheCaller) {
