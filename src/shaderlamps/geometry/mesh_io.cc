@@ -485,17 +485,19 @@ std::vector<std::unique_ptr<Assimp::BaseImporter>> NarrowContentDetection(Assimp
   return removed;
 }
 
-// The format whose content CheckFileForAssimp checks: ".ply", ".off", ".obj" or ".dae" when
-// `chosen` (ImporterReadFileUses) is Assimp's PLY, OFF, OBJ or Collada parser, whatever the
-// file's name. Assimp reads a file by its content when the importers of its extension refuse
-// it, and its PLY parser takes any file with "ply" in its first 200 bytes: a broken PLY named .glb made it hang, one named .gltf
-// whose first line was "ply\x02ply" made it crash (fuzzer finds).
+// The format whose content CheckFileForAssimp checks: ".ply", ".off", ".obj", ".dae" or ".stl"
+// when `chosen` (ImporterReadFileUses) is Assimp's PLY, OFF, OBJ, Collada or STL parser,
+// whatever the file's name. Assimp reads a file by its content when the importers of its
+// extension refuse it, and its PLY parser takes any file with "ply" in its first 200 bytes: a
+// broken PLY named .glb made it hang, one named .gltf whose first line was "ply\x02ply" made
+// it crash (fuzzer finds).
 std::string FormatToCheck(const Assimp::BaseImporter* chosen) {
   if (chosen == nullptr) return "";
   if (ListsExtension(chosen->GetInfo(), "ply")) return ".ply";
   if (ListsExtension(chosen->GetInfo(), "off")) return ".off";
   if (ListsExtension(chosen->GetInfo(), "obj")) return ".obj";
   if (ListsExtension(chosen->GetInfo(), "dae")) return ".dae";
+  if (ListsExtension(chosen->GetInfo(), "stl")) return ".stl";
   return "";
 }
 
@@ -698,6 +700,39 @@ void CheckGlbHeader(const std::string& path, uintmax_t file_size) {
   }
 }
 
+// Whether `word` is one number whole as Assimp's fast_atof reads one (its OBJ and STL readers
+// alike): a sign, digits, a decimal point (or comma) and digits, an exponent; or nan or inf
+// (refused later as not finite).
+bool IsAssimpNumber(std::string_view word) {
+  if (word.empty()) return false;
+  size_t i = word[0] == '-' || word[0] == '+' ? 1 : 0;
+  const std::string_view unsigned_word = word.substr(i);
+  for (const std::string_view special : {"nan", "inf", "infinity"}) {
+    if (unsigned_word.size() == special.size() &&
+        std::equal(special.begin(), special.end(), unsigned_word.begin(),
+                   [](char a, char b) { return a == std::tolower(static_cast<unsigned char>(b)); })) {
+      return true;
+    }
+  }
+  const auto digits = [&] {
+    const size_t start = i;
+    while (i < word.size() && word[i] >= '0' && word[i] <= '9') ++i;
+    return i - start;
+  };
+  size_t mantissa = digits();
+  if (i < word.size() && (word[i] == '.' || word[i] == ',')) {
+    ++i;
+    mantissa += digits();
+  }
+  if (mantissa == 0) return false;
+  if (i < word.size() && (word[i] == 'e' || word[i] == 'E')) {
+    ++i;
+    if (i < word.size() && (word[i] == '-' || word[i] == '+')) ++i;
+    if (digits() == 0) return false;
+  }
+  return i == word.size();
+}
+
 // Assimp 5.2's OBJ reader drops a vertex line without a word unless it holds 3, 4 or 6
 // numbers as it counts them (words beginning with a digit, a sign, "nan" or "inf"): "v .5 0 0"
 // or a fifth number lost that vertex and gave every face after it the wrong vertices. It
@@ -758,37 +793,6 @@ void CheckObj(const std::string& path, std::string_view text) {
     };
     return (word[0] >= '0' && word[0] <= '9') || word[0] == '-' || word[0] == '+' || starts("nan") || starts("inf");
   };
-  // A number as Assimp's fast_atof reads one whole: a sign, digits, a decimal point (or comma)
-  // and digits, an exponent; or nan or inf (refused later as not finite).
-  const auto is_number = [](std::string_view word) {
-    size_t i = word[0] == '-' || word[0] == '+' ? 1 : 0;
-    const std::string_view unsigned_word = word.substr(i);
-    for (const std::string_view special : {"nan", "inf", "infinity"}) {
-      if (unsigned_word.size() == special.size() &&
-          std::equal(special.begin(), special.end(), unsigned_word.begin(), [](char a, char b) {
-            return a == std::tolower(static_cast<unsigned char>(b));
-          })) {
-        return true;
-      }
-    }
-    const auto digits = [&] {
-      const size_t start = i;
-      while (i < word.size() && word[i] >= '0' && word[i] <= '9') ++i;
-      return i - start;
-    };
-    size_t mantissa = digits();
-    if (i < word.size() && (word[i] == '.' || word[i] == ',')) {
-      ++i;
-      mantissa += digits();
-    }
-    if (mantissa == 0) return false;
-    if (i < word.size() && (word[i] == 'e' || word[i] == 'E')) {
-      ++i;
-      if (i < word.size() && (word[i] == '-' || word[i] == '+')) ++i;
-      if (digits() == 0) return false;
-    }
-    return i == word.size();
-  };
   // Pass 1: the vertices, and how many of each kind the file holds (a face may refer ahead).
   uint64_t totals[3] = {0, 0, 0};  // vertices, texture coordinates, normals
   constexpr std::string_view kByteOrderMark = "\xef\xbb\xbf";  // UTF-8's
@@ -817,7 +821,7 @@ void CheckObj(const std::string& path, std::string_view text) {
       std::string hint;  // for too few: the first word that did not count
       const auto uncounted = std::find_if_not(words.begin(), words.end(), assimp_counts);
       if (counted < 3 && uncounted != words.end()) {
-        hint = (*uncounted)[0] == '.' && is_number(std::string("0") + std::string(*uncounted))
+        hint = (*uncounted)[0] == '.' && IsAssimpNumber(std::string("0") + std::string(*uncounted))
                    ? fmt::format(" ('{}' does not count: write 0{})", ForMessage(*uncounted), ForMessage(*uncounted))
                    : fmt::format(" ('{}' is not a number)", ForMessage(*uncounted));
       }
@@ -828,7 +832,7 @@ void CheckObj(const std::string& path, std::string_view text) {
                                   counted, hint));
     }
     for (size_t k = 0; k < counted; ++k) {
-      if (!is_number(words[k])) {
+      if (!IsAssimpNumber(words[k])) {
         throw LineError(path, number,
                         fmt::format("OBJ vertex: '{}' is not a number (expected {} numbers, the vertex's {})",
                                     ForMessage(words[k]), counted,
@@ -887,6 +891,136 @@ void CheckObj(const std::string& path, std::string_view text) {
       }
     }
   });
+}
+
+// Whether Assimp reads an STL file of `file_size` bytes, `head` its first 84 or more, as
+// binary: where its size is 84 + 50 x the facet count at byte 80 (in Assimp's 32-bit
+// arithmetic), whatever its header says.
+bool AssimpReadsStlAsBinary(std::string_view head, uintmax_t file_size) {
+  if (file_size < 84 || head.size() < 84) return false;
+  uint32_t facets = 0;
+  std::memcpy(&facets, head.data() + 80, sizeof(facets));
+  return uint32_t{84} + uint32_t{50} * facets == file_size;
+}
+
+// Found by trying what exporters write: Assimp 5.2's STL reader takes the first three vertices
+// of a facet and drops the rest with a log line, lets a facet of fewer shift every later
+// vertex into the wrong triangle, drops a vertex outside a facet, skips a coordinate it cannot
+// place and stops at a NUL byte, all without an error. So an ASCII STL file (as Assimp tells
+// one: it begins with "solid" after blanks and its size is not that of a binary file with the
+// facet count at byte 80) is walked word by word as that reader walks it: each facet
+// ("facet", up to "endfacet", the next facet or the end of the solid) has "normal" and three
+// numbers on its line and exactly three vertices, each "vertex" and three numbers on its line
+// and no fourth; after an "endsolid" line only another solid may follow. Other words
+// ("outer loop", the solid's name) are Assimp's to skip.
+void CheckAsciiStl(const std::string& path, std::string_view text) {
+  if (AssimpReadsStlAsBinary(text, text.size())) return;
+  const size_t first = text.find_first_not_of(" \t");
+  if (first == std::string_view::npos || text.substr(first, 5) != "solid") return;  // Assimp refuses it
+  if (const size_t nul = text.find('\0'); nul != std::string_view::npos) {
+    const int nul_line = 1 + static_cast<int>(std::count(text.begin(), text.begin() + nul, '\n'));
+    throw LineError(path, nul_line,
+                    "a NUL byte in what Assimp reads as an ASCII STL file (it begins with \"solid\", and its size "
+                    "is not that of a binary STL with the facet count at byte 80); Assimp's STL reader stops there. "
+                    "A binary STL whose header begins with \"solid\", cut short or padded?");
+  }
+  // The next word and its line, or an empty word at the end; `same_line`: only a word on the
+  // current line (empty if the line ends first).
+  size_t at = first;
+  int line = 1, word_line = 1;
+  const auto next_word = [&](bool same_line) -> std::string_view {
+    for (; at < text.size(); ++at) {
+      const char c = text[at];
+      if (c == '\n') {
+        if (same_line) return {};
+        ++line;
+      } else if (c != ' ' && c != '\t' && c != '\r' && c != '\f' && c != '\v') {
+        break;
+      }
+    }
+    const size_t start = at;
+    while (at < text.size() && std::string_view(" \t\r\n\f\v").find(text[at]) == std::string_view::npos) ++at;
+    word_line = line;
+    return text.substr(start, at - start);
+  };
+  const auto numbers_on_the_line = [&](const char* what, int what_line) {
+    for (int k = 0; k < 3; ++k) {
+      const std::string_view word = next_word(/*same_line=*/true);
+      if (word.empty()) {
+        throw LineError(path, what_line, fmt::format("STL {} has {} number{} on its line, expected 3", what, k,
+                                                     k == 1 ? "" : "s"));
+      }
+      if (!IsAssimpNumber(word)) {
+        throw LineError(path, what_line, fmt::format("STL {}: '{}' is not a number", what, ForMessage(word)));
+      }
+    }
+  };
+  int facet_line = 0;  // the open facet's, 0 for none
+  int vertices = 0;    // in the open facet
+  const auto close_facet = [&] {
+    if (facet_line != 0 && vertices != 3) {
+      throw LineError(path, facet_line,
+                      fmt::format("STL facet of {} vertices, expected 3 (a facet is a triangle: Assimp's STL reader "
+                                  "would take the later file's vertices into the wrong triangles)",
+                                  vertices));
+    }
+    facet_line = 0;
+  };
+  std::string_view word = next_word(false);
+  for (;;) {  // one solid: `word` begins with "solid" (Assimp skips those 5 letters)
+    if (word == "solid") next_word(/*same_line=*/true);  // its name, if any
+    bool ended = false;
+    for (word = next_word(false); !word.empty(); word = next_word(false)) {
+      if (word == "facet") {
+        close_facet();
+        facet_line = word_line;
+        vertices = 0;
+        if (next_word(/*same_line=*/true) != "normal") {
+          throw LineError(path, facet_line, "STL facet without 'normal' and its three numbers after it");
+        }
+        numbers_on_the_line("facet normal", facet_line);
+      } else if (word == "vertex") {
+        const int vertex_line = word_line;
+        if (facet_line == 0) {
+          throw LineError(path, vertex_line,
+                          "STL vertex outside a facet (expected it between 'facet' and 'endfacet'; Assimp's STL "
+                          "reader would drop it)");
+        }
+        if (++vertices > 3) {
+          throw LineError(path, vertex_line,
+                          fmt::format("STL vertex {} of the facet of line {}; a facet is a triangle (3 vertices), and "
+                                      "Assimp's STL reader would drop this one and those after it",
+                                      vertices, facet_line));
+        }
+        numbers_on_the_line("vertex", vertex_line);
+        const size_t after = at;
+        const int after_line = line;
+        if (IsAssimpNumber(next_word(false))) {
+          throw LineError(path, vertex_line, "STL vertex of more than 3 numbers (Assimp's STL reader would skip the "
+                                             "rest)");
+        }
+        at = after, line = after_line;
+      } else if (word == "endfacet") {
+        close_facet();
+      } else if (word.substr(0, 8) == "endsolid") {
+        close_facet();
+        while (!next_word(/*same_line=*/true).empty()) {  // its name
+        }
+        ended = true;
+        break;
+      }
+    }
+    close_facet();
+    if (!ended) return;  // the file ended without "endsolid", which Assimp takes
+    word = next_word(false);
+    if (word.empty()) return;
+    if (word.substr(0, 5) != "solid") {
+      throw LineError(path, word_line,
+                      fmt::format("'{}' after 'endsolid', expected the end of the file or another 'solid' "
+                                  "(Assimp's STL reader ignores the rest of the file)",
+                                  ForMessage(word)));
+    }
+  }
 }
 
 // Found by fuzzing: Assimp 5.2's Collada reader trusts each array's count. A float_array
@@ -979,15 +1113,23 @@ void CheckOffCountsFitTheFile(const std::string& path, const OffCounts& counts, 
 }
 
 void CheckFileForAssimp(const std::string& path, const std::string& ext, uintmax_t file_size) {
-  if (ext != ".ply" && ext != ".off" && ext != ".obj" && ext != ".dae") return;
-  // PLY, OFF, OBJ and Collada files are read in full for their checks; files in the gigabytes
+  if (ext != ".ply" && ext != ".off" && ext != ".obj" && ext != ".dae" && ext != ".stl") return;
+  // PLY, OFF, OBJ, Collada and STL files are read in full for their checks; files in the gigabytes
   // are not (Assimp's own limits apply there).
   constexpr uintmax_t kLargestReadInFull = uintmax_t(1) << 31;
+  if (ext == ".stl") {  // a binary one, the common kind, is not read for the check
+    std::ifstream in(path, std::ios::binary);
+    std::string head(84, '\0');
+    in.read(head.data(), static_cast<std::streamsize>(head.size()));
+    head.resize(static_cast<size_t>(in.gcount()));
+    if (AssimpReadsStlAsBinary(head, file_size)) return;
+  }
   if (file_size <= kLargestReadInFull) {
     const std::string text = ReadFileToString(path);
     if (ext == ".ply") CheckPly(path, text);
     if (ext == ".obj") CheckObj(path, text);
     if (ext == ".dae") CheckCollada(path, text);
+    if (ext == ".stl") CheckAsciiStl(path, text);
     if (ext == ".off") {  // its header and its lines
       const OffCounts counts = ReadOffCounts(text);
       CheckOffCountsFitTheFile(path, counts, file_size);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <tuple>
@@ -688,6 +689,71 @@ TEST(ImportMesh, AReadInAChildProcessEqualsOneInTheCaller) {
       EXPECT_EQ(isolated.message(), direct.message());
       EXPECT_EQ(std::string(isolated.what()), nan + ": vertex 2 has a non-finite coordinate");
     }
+  }
+}
+
+// ASCII STL files are walked as Assimp's STL reader walks them (mesh_io.cc, CheckAsciiStl).
+// Each broken case was tried on Assimp alone: it dropped the vertices past a facet's third,
+// outside a facet, after a NUL byte or after an endsolid line, read "1.5x" as 1.5, skipped a
+// fourth number, or refused the file without naming a line.
+TEST(ImportMesh, StlFacetsAreCheckedAsAssimpReadsThem) {
+  const auto facet = [](const std::string& z) {
+    return "facet normal 0 0 1\n outer loop\n  vertex 0 0 " + z + "\n  vertex 1 0 " + z + "\n  vertex 0 1 " + z +
+           "\n endloop\nendfacet\n";
+  };
+  std::string blender = "solid Exported from Blender-3.4.1\n" + facet("0") + "endsolid Exported from Blender-3.4.1\n";
+  for (size_t at = 0; (at = blender.find("\n", at)) != std::string::npos; at += 2) blender.replace(at, 1, "\r\n");
+  blender.replace(blender.find("  vertex"), 2, "\t\t");
+  // A binary file whose 80-byte header begins with "solid", as some exporters write: binary by
+  // its size (84 + 50 per facet).
+  std::string binary = "solid written by a CAD tool";
+  binary.resize(80, ' ');
+  const uint32_t one = 1;
+  binary.append(reinterpret_cast<const char*>(&one), 4);
+  const float triangle[12] = {0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0};
+  binary.append(reinterpret_cast<const char*>(triangle), sizeof(triangle));
+  binary.append(2, '\0');
+  ASSERT_EQ(binary.size(), 134u);
+  for (const auto& [name, text, triangles] :
+       {std::tuple<std::string, std::string, size_t>{"blender.stl", blender, 1},
+        {"two_solids.stl", "solid a\n" + facet("0") + "endsolid a\nsolid b\n" + facet("1") + "endsolid b\n", 2},
+        {"no_endsolid.stl", "  solid\n" + facet("0") + facet("1"), 2},
+        {"binary_solid_header.stl", binary, 1}}) {
+    const std::string path = OutPath(name);
+    WriteFileAtomically(path, text);
+    EXPECT_EQ(ImportMesh(path).num_triangles(), triangles) << name;
+  }
+  const std::string quad = "facet normal 0 0 1\n outer loop\n  vertex 0 0 0\n  vertex 1 0 0\n  vertex 1 1 0\n"
+                           "  vertex 0 1 0\n endloop\nendfacet\n";
+  const std::string two = "facet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nendloop\nendfacet\n";
+  for (const auto& [name, text, expected] : {
+           std::tuple<std::string, std::string, std::string>{
+               "quad.stl", "solid q\n" + facet("1") + quad + "endsolid q\n",
+               ":14: STL vertex 4 of the facet of line 9; a facet is a triangle (3 vertices), and Assimp's STL reader "
+               "would drop this one and those after it"},
+           {"two_vertices.stl", "solid t\n" + two + two + two + "endsolid t\n",
+            ":2: STL facet of 2 vertices, expected 3 (a facet is a triangle: Assimp's STL reader would take the later "
+            "file's vertices into the wrong triangles)"},
+           {"outside.stl", "solid o\nvertex 5 5 5\n" + facet("0") + "endsolid o\n",
+            ":2: STL vertex outside a facet (expected it between 'facet' and 'endfacet'; Assimp's STL reader would "
+            "drop it)"},
+           {"two_numbers.stl", "solid n\n" + facet("0").replace(facet("0").find("0 0 0"), 5, "0 0") + "endsolid\n",
+            ":4: STL vertex has 2 numbers on its line, expected 3"},
+           {"four_numbers.stl", "solid n\n" + facet("0").replace(facet("0").find("0 0 0"), 5, "0 0 0 7") + "endsolid\n",
+            ":4: STL vertex of more than 3 numbers (Assimp's STL reader would skip the rest)"},
+           {"word.stl", "solid n\n" + facet("1.5x") + "endsolid n\n", ":4: STL vertex: '1.5x' is not a number"},
+           {"no_normal.stl", "solid n\nfacet\n" + facet("0").substr(facet("0").find('\n') + 1) + "endsolid n\n",
+            ":2: STL facet without 'normal' and its three numbers after it"},
+           {"after_endsolid.stl", "solid a\n" + facet("0") + "endsolid a\n" + facet("1"),
+            ":10: 'facet' after 'endsolid', expected the end of the file or another 'solid' (Assimp's STL reader "
+            "ignores the rest of the file)"},
+           {"nul.stl", "solid a\n" + facet("0") + std::string(1, '\0') + facet("1") + "endsolid a\n",
+            ":9: a NUL byte in what Assimp reads as an ASCII STL file (it begins with \"solid\", and its size is not "
+            "that of a binary STL with the facet count at byte 80); Assimp's STL reader stops there. A binary STL "
+            "whose header begins with \"solid\", cut short or padded?"}}) {
+    const std::string path = OutPath(name);
+    WriteFileAtomically(path, text);
+    EXPECT_EQ(ImportMeshError(path), path + expected) << name;
   }
 }
 
