@@ -75,9 +75,24 @@ void WriteFileAtomicallyWith(const std::string& path,
   CommitTemp(temp_path, path);
 }
 
-std::string ReadFileToString(const std::string& path) {
+void CheckRegularFile(const std::string& path, std::string_view expected) {
   std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) throw FileError(path, "is a directory, expected a file");
+  const std::filesystem::file_status status = std::filesystem::status(path, ec);
+  switch (status.type()) {
+    case std::filesystem::file_type::regular: return;
+    case std::filesystem::file_type::directory:
+      throw FileError(path, fmt::format("is a directory, expected {}", expected));
+    case std::filesystem::file_type::not_found:
+      throw FileError(path, "cannot open: no such file");
+    case std::filesystem::file_type::none:  // status failed otherwise: a directory on the way not searchable, ...
+      throw FileError(path, fmt::format("cannot open: {}", ec.message()));
+    default:
+      throw FileError(path, fmt::format("is not a regular file (a pipe, device or socket), expected {}", expected));
+  }
+}
+
+std::string ReadFileToString(const std::string& path) {
+  CheckRegularFile(path, "a file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw FileError(path, fmt::format("cannot open file: {}", std::strerror(errno)));
   std::ostringstream buffer;

@@ -1,6 +1,7 @@
 // Atomic file writes: the data goes to a temporary file in the same directory, is fsync'ed
 // and then renamed over the target, so a crash or a full disk never leaves a half-written
-// calibration or fiducial file behind. The old file stays intact until the rename.
+// calibration or fiducial file behind. The old file stays intact until the rename. And the
+// check every reader of a user's file makes first.
 #pragma once
 
 #include <functional>
@@ -18,7 +19,14 @@ void WriteFileAtomically(const std::string& path, std::string_view contents);
 void WriteFileAtomicallyWith(const std::string& path,
                              const std::function<void(const std::string& temp_path)>& write);
 
-// Reads a whole file. Throws InputError naming `path` if it cannot be read.
+// Throws InputError naming `path` unless it names a regular file (after symbolic links):
+// "cannot open: no such file", "is a directory, expected <expected>", or, for a pipe, device
+// or socket, "is not a regular file ..., expected <expected>" (reading a pipe would wait for
+// a writer that may never come). `expected` says what the caller reads: "a PNG file".
+void CheckRegularFile(const std::string& path, std::string_view expected);
+
+// Reads a whole regular file (CheckRegularFile). Throws InputError naming `path` if it cannot
+// be read.
 std::string ReadFileToString(const std::string& path);
 
 }  // namespace shaderlamps

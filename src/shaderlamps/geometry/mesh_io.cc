@@ -1252,9 +1252,8 @@ TriangleMesh ImportMesh(const std::string& path, const MeshImportOptions& option
     throw FileError(path, fmt::format("reader time limit {} s must be > 0, or 0 for the automatic one",
                                       options.reader_time_limit_s));
   }
+  CheckRegularFile(path, "a mesh file");
   std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) throw FileError(path, "cannot open: no such file");
-  if (std::filesystem::is_directory(path, ec)) throw FileError(path, "is a directory, expected a mesh file");
   const uintmax_t file_size = std::filesystem::file_size(path, ec);
   if (file_size == 0) throw FileError(path, "is empty, expected a mesh");
   // Found by valgrind on a fuzz campaign's inputs: on a 1-byte file named .gltf or .glb, one of

@@ -1,5 +1,7 @@
 #include "shaderlamps/geometry/mesh_io.h"
 
+#include <sys/stat.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -615,6 +617,15 @@ TEST(MeshImporterFor, ContentDetectionStaysWithTheCheckedFormats) {
     EXPECT_EQ(MeshImporterFor(path), "Stanford Polygon Library (PLY) Importer") << ext;
     EXPECT_EQ(ImportMesh(path).num_triangles(), 4u) << ext;
   }
+}
+
+// A pipe named like a mesh is refused before anything opens it (the read would wait for a
+// writer that never comes).
+TEST(ImportMesh, APipeIsNotAMesh) {
+  const std::string fifo = OutPath("pipe.obj");
+  std::filesystem::remove(fifo);
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+  EXPECT_EQ(ImportMeshError(fifo), fifo + ": is not a regular file (a pipe, device or socket), expected a mesh file");
 }
 
 // A fuzzer's FBX file (an ASCII FBX with a property line mangled) sends Assimp 5.2's FBX

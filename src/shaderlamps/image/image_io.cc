@@ -143,8 +143,7 @@ struct FileCloser {
 using FilePtr = std::unique_ptr<std::FILE, FileCloser>;
 
 PngReadResult ReadPngChecked(const std::string& path, bool want_16, bool header_only = false) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) throw FileError(path, "is a directory, expected a PNG file");
+  CheckRegularFile(path, "a PNG file");
   FilePtr file(std::fopen(path.c_str(), "rb"));
   if (!file) throw FileError(path, fmt::format("cannot open: {}", std::strerror(errno)));
   unsigned char signature[8] = {0};
@@ -259,8 +258,7 @@ std::vector<std::string> ExrChannelsToRead(const Imf::ChannelList& list) {
 // exceptions become FileError.
 template <typename Read>
 auto WithCheckedExr(const std::string& path, Read read) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) throw FileError(path, "cannot open: no such file");
+  CheckRegularFile(path, "an OpenEXR file");
   bool tiled = false;
   if (!Imf::isOpenExrFile(path.c_str(), tiled)) throw FileError(path, "not an OpenEXR file (wrong magic)");
   try {

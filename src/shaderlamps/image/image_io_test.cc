@@ -1,5 +1,7 @@
 #include "shaderlamps/image/image_io.h"
 
+#include <sys/stat.h>
+
 #include <filesystem>
 #include <fstream>
 
@@ -101,6 +103,16 @@ TEST(ImageReaders, BrokenFilesGiveClearErrors) {
   ExpectReadFails(dir + "empty.exr", "not an OpenEXR");
   ExpectReadFails(dir + "truncated.exr", "invalid EXR");
   ExpectReadFails(dir + "missing.png", "cannot open");
+  // A pipe is refused at once (the read would wait for a writer), a directory named.
+  for (const char* name : {"pipe.png", "pipe.exr"}) {
+    const std::string fifo = OutPath(name);
+    std::filesystem::remove(fifo);
+    ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+    ExpectReadFails(fifo, "is not a regular file (a pipe, device or socket)");
+  }
+  ExpectReadFails(dir, "is a directory");
+  std::filesystem::create_directories(OutPath("directory.exr"));
+  ExpectReadFails(OutPath("directory.exr"), "is a directory, expected an OpenEXR file");
   // The header reader: the same errors for what its header shows.
   for (const auto& [name, fragment] : {std::pair{"empty.png", "not a PNG"}, {"wrong_magic.png", "not a PNG"},
                                        {"absurd_size.png", "invalid PNG"}, {"missing.png", "cannot open"}}) {

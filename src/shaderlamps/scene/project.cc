@@ -136,8 +136,15 @@ std::string ResolveAgainst(const std::string& base_dir, const std::string& path)
 void ExpectFile(const JsonReader& reader, const std::string& key, const std::string& base_dir) {
   const std::string path = ResolveAgainst(base_dir, reader.GetString(key));
   std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) {
-    reader.Child(key).Fail(fmt::format("file '{}' does not exist", path));
+  switch (std::filesystem::status(path, ec).type()) {
+    case std::filesystem::file_type::regular: return;
+    case std::filesystem::file_type::directory:
+      reader.Child(key).Fail(fmt::format("'{}' is a directory, expected a file", path));
+    case std::filesystem::file_type::not_found:
+    case std::filesystem::file_type::none:  // cannot be looked at: as good as missing
+      reader.Child(key).Fail(fmt::format("file '{}' does not exist", path));
+    default:
+      reader.Child(key).Fail(fmt::format("'{}' is not a regular file (a pipe, device or socket)", path));
   }
 }
 

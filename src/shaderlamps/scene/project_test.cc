@@ -90,6 +90,10 @@ TEST(ProjectFromJson, ImpossibleValuesNameThePath) {
             "vase, palace, wall_occluder)");
   EXPECT_EQ(ErrorFor(R"({"schema_version": 1, "objects": [{"mesh": "nope.stl"}]})"),
             "p.json: at /objects/0/mesh: file '/tmp/nope.stl' does not exist");
+  EXPECT_EQ(ErrorFor(R"({"schema_version": 1, "objects": [{"mesh": "/dev/null"}]})"),
+            "p.json: at /objects/0/mesh: '/dev/null' is not a regular file (a pipe, device or socket)");
+  EXPECT_EQ(ErrorFor(R"({"schema_version": 1, "objects": [{"mesh": "/tmp"}]})"),
+            "p.json: at /objects/0/mesh: '/tmp' is a directory, expected a file");
   EXPECT_EQ(ErrorFor(R"({"schema_version": 1, "objects": [{"builtin": "vase"}], "render": {"frame_bits": 10}})"),
             "p.json: at /render/frame_bits: expected 8 or 16 bits per channel, found 10");
   EXPECT_EQ(ErrorFor(R"({"schema_version": 1, "objects": [{"builtin": "vase"}], "render": {"frame_bits": 8, "dither": false}})"),
