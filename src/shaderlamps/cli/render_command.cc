@@ -19,8 +19,8 @@ int RunRender(const RenderCommandOptions& options) {
   RenderJobOptions job;
   job.out_dir = options.out_dir;
   job.brightness = options.brightness;
-  if (options.brightness && !(std::isfinite(*options.brightness) && *options.brightness > 0)) {
-    throw InputError("--brightness", "expected a finite number > 0");
+  if (options.brightness && !BrightnessInRange(*options.brightness)) {
+    throw InputError("--brightness", fmt::format("expected {}, found {:g}", kBrightnessRange, *options.brightness));
   }
   if (!options.viewer.empty()) {
     const std::regex number(R"(\s*([-+0-9.eE]+)\s*,\s*([-+0-9.eE]+)\s*,\s*([-+0-9.eE]+)\s*)");

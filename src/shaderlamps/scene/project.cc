@@ -555,9 +555,12 @@ Project ProjectFromJson(const nlohmann::json& json, const std::string& file, con
     if (render->Has("brightness")) {
       const JsonReader b = render->Child("brightness");
       if (b.IsString()) {
-        if (b.AsString() != "auto") b.Fail("expected \"auto\" or a number > 0");
+        if (b.AsString() != "auto") b.Fail(fmt::format("expected \"auto\" or {}", kBrightnessRange));
       } else {
-        r.brightness = Positive(*render, "brightness", 1.0);
+        r.brightness = b.AsDouble();
+        if (!BrightnessInRange(*r.brightness)) {
+          b.Fail(fmt::format("expected \"auto\" or {}, found {:g}", kBrightnessRange, *r.brightness));
+        }
       }
     }
     r.clip_percentile = render->GetDouble("clip_percentile", r.clip_percentile);

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <array>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -203,9 +204,17 @@ inline constexpr const char* kFileNameRule =
 // intensities may also be 0), shininess, exposure, focal lengths in pixels, unit scales and the
 // discontinuity ratio. Wide enough for any unit, and narrow enough that the shaders' float
 // products and quotients of them stay finite and normal (a max_intensity of 1e40 gave black
-// frames; a shininess of 1e39 is infinite as a float). render.brightness is not bounded: the
-// automatic s spans what these scales multiply to.
+// frames; a shininess of 1e39 is infinite as a float). render.brightness is bounded only by a
+// float's normal range (BrightnessInRange): the automatic s spans what these scales multiply to.
 constexpr double kMaxScale = 1e6;
+
+// Whether a global brightness s given by the user (render.brightness, `render --brightness`)
+// is one the shaders can multiply by: a normal float, so neither 0 nor infinite there (1e39
+// is infinite as a float, and 0 times it NaN). kBrightnessRange says it.
+inline bool BrightnessInRange(double s) {
+  return s >= std::numeric_limits<float>::min() && s <= std::numeric_limits<float>::max();
+}
+inline constexpr const char* kBrightnessRange = "a number in [1.2e-38, 3.4e38] (a float's normal range)";
 
 Project ReadProject(const std::string& path);
 // `file` and `base_dir` are used for messages and relative paths.

@@ -94,6 +94,14 @@ TEST(ProjectFromJson, ImpossibleValuesNameThePath) {
             "p.json: at /objects/0/mesh: '/dev/null' is not a regular file (a pipe, device or socket)");
   EXPECT_EQ(ErrorFor(R"({"schema_version": 1, "objects": [{"mesh": "/tmp"}]})"),
             "p.json: at /objects/0/mesh: '/tmp' is a directory, expected a file");
+  EXPECT_EQ(ErrorFor(R"({"schema_version": 1, "objects": [{"builtin": "vase"}], "render": {"brightness": 1e39}})"),
+            "p.json: at /render/brightness: expected \"auto\" or a number in [1.2e-38, 3.4e38] (a float's normal "
+            "range), found 1e+39");
+  EXPECT_EQ(ErrorFor(R"({"schema_version": 1, "objects": [{"builtin": "vase"}], "render": {"brightness": 0}})"),
+            "p.json: at /render/brightness: expected \"auto\" or a number in [1.2e-38, 3.4e38] (a float's normal "
+            "range), found 0");
+  EXPECT_EQ(ErrorFor(R"({"schema_version": 1, "objects": [{"builtin": "vase"}], "render": {"brightness": 1e30}})"),
+            "no error");
   EXPECT_EQ(ErrorFor(R"({"schema_version": 1, "objects": [{"builtin": "vase"}], "render": {"frame_bits": 10}})"),
             "p.json: at /render/frame_bits: expected 8 or 16 bits per channel, found 10");
   EXPECT_EQ(ErrorFor(R"({"schema_version": 1, "objects": [{"builtin": "vase"}], "render": {"frame_bits": 8, "dither": false}})"),
