@@ -928,18 +928,19 @@ void CheckAsciiStl(const std::string& path, std::string_view text) {
   // current line (empty if the line ends first).
   size_t at = first;
   int line = 1, word_line = 1;
+  const auto is_blank = [](char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v'; };
   const auto next_word = [&](bool same_line) -> std::string_view {
     for (; at < text.size(); ++at) {
       const char c = text[at];
       if (c == '\n') {
         if (same_line) return {};
         ++line;
-      } else if (c != ' ' && c != '\t' && c != '\r' && c != '\f' && c != '\v') {
+      } else if (!is_blank(c)) {
         break;
       }
     }
     const size_t start = at;
-    while (at < text.size() && std::string_view(" \t\r\n\f\v").find(text[at]) == std::string_view::npos) ++at;
+    while (at < text.size() && text[at] != '\n' && !is_blank(text[at])) ++at;
     word_line = line;
     return text.substr(start, at - start);
   };
