@@ -164,6 +164,12 @@ TriangleMesh ReadMeshInChildProcess(const std::string& path, const std::string& 
                                       "is broken (the reader caught in a loop) or too large to read in that time",
                                       which, time_limit_s));
   }
+  if (WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL) {  // not by a fault of its own, nor by us
+    throw FileError(path, fmt::format("cannot read mesh: {} was killed (signal 9) while reading it: by the system "
+                                      "when out of memory (the file may hold or declare more than fits), or by "
+                                      "another process",
+                                      which));
+  }
   if (WIFSIGNALED(status)) {
     throw FileError(path, fmt::format("cannot read mesh: {} crashed on it (signal {}, {}); the file is broken or "
                                       "holds what that reader cannot take",

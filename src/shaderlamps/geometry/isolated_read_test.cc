@@ -68,6 +68,13 @@ TEST(ReadMeshInChildProcess, ACrashInTheChildIsAnErrorNamingTheReaderAndTheSigna
             "model.dae: cannot read mesh: Assimp's reader (Collada Importer) crashed on it (signal 11, "
             "Segmentation fault); the file is broken or holds what that reader cannot take");
   std::signal(SIGSEGV, previous);
+  EXPECT_EQ(ChildError([]() -> TriangleMesh {
+              std::raise(SIGKILL);  // as the out-of-memory killer ends a process
+              return {};
+            }),
+            "model.dae: cannot read mesh: Assimp's reader (Collada Importer) was killed (signal 9) while reading "
+            "it: by the system when out of memory (the file may hold or declare more than fits), or by another "
+            "process");
   EXPECT_EQ(ChildError([]() -> TriangleMesh { std::_Exit(7); }),
             "model.dae: cannot read mesh: Assimp's reader (Collada Importer) ended without a result (exit status "
             "7); the file is broken or holds what that reader cannot take");
