@@ -1029,7 +1029,11 @@ void CheckAsciiStl(const std::string& path, std::string_view text) {
 // values it holds ("3?" for 36) made the accessors read past the array, and the mesh came
 // out with coordinates such as 4.6e27 taken from other memory (valgrind). So each array
 // element (float_array, int_array, ...) must have a whole-number count equal to the number
-// of values it holds, and each accessor must lie within the array it reads.
+// of values it holds, and each accessor must lie within the array it reads. A primitive
+// element (triangles, polylist, ...) with indices must have an input of semantic VERTEX:
+// without one Assimp takes the index before each vertex's as its vertex, the first of them
+// read 8 bytes before the index list (valgrind on a fuzzer's file), and its error named an
+// index out of range ("Invalid data index (113/12)") instead of the missing input.
 void CheckCollada(const std::string& path, const std::string& text) {
   if (text.rfind("PK\x03\x04", 0) == 0) return;  // a zipped Collada file (.zae): Assimp unpacks it
   const auto line_of = [&](ptrdiff_t offset) {
@@ -1052,6 +1056,17 @@ void CheckCollada(const std::string& path, const std::string& text) {
     }
     const std::string_view name = node.name();
     if (name == "accessor") accessors.push_back(node);
+    static const char* const kPrimitives[] = {"lines",    "linestrips", "polygons", "polylist",
+                                              "triangles", "trifans",    "tristrips"};
+    if (std::any_of(std::begin(kPrimitives), std::end(kPrimitives), [&](const char* p) { return name == p; }) &&
+        std::string_view(node.parent().name()) == "mesh" && !std::string_view(node.child_value("p")).empty() &&
+        !node.find_child_by_attribute("input", "semantic", "VERTEX")) {
+      throw LineError(path, line_of(node.offset_debug()),
+                      fmt::format("Collada <{}> without an input of semantic VERTEX (expected <input "
+                                  "semantic=\"VERTEX\" source=\"#...\" offset=\"...\"/>, the mesh's vertices; "
+                                  "without it Assimp's Collada reader reads outside the file's indices)",
+                                  name));
+    }
     static const char* const kArrays[] = {"float_array", "int_array",   "bool_array", "Name_array",
                                           "IDREF_array", "SIDREF_array", "token_array"};
     if (std::none_of(std::begin(kArrays), std::end(kArrays), [&](const char* a) { return name == a; })) continue;

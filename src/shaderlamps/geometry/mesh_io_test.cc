@@ -772,7 +772,7 @@ TEST(ImportMesh, StlFacetsAreCheckedAsAssimpReadsThem) {
 // float_array without its count made Assimp 5.2 dereference a null pointer (the CLI died of
 // SIGSEGV), one whose count read as 3 for 36 values made its accessors read past the array
 // (valgrind), the mesh's coordinates taken from other memory (4.6e27).
-TEST(ImportMesh, ColladaArraysAreCheckedBeforeAssimpReads) {
+TEST(ImportMesh, ColladaArraysAndPrimitivesAreCheckedBeforeAssimpReads) {
   const std::string seed = ReadFileToString(std::string(SL_SOURCE_DIR) + "/fuzz/seeds/tetrahedron.dae");
   EXPECT_EQ(ImportMesh(std::string(SL_SOURCE_DIR) + "/fuzz/seeds/tetrahedron.dae").num_triangles(), 4u);
   const auto edited = [&](const std::string& from, const std::string& to) {
@@ -798,7 +798,12 @@ TEST(ImportMesh, ColladaArraysAreCheckedBeforeAssimpReads) {
             ":60: Collada accessor of 13 entries of 3 from value 0 reads past its source "
             "'defaultobject_1-positions-array', which holds 36 values"},
            {"not_xml.dae", "<?xml version=\"1.0\"?>\n<COLLADA>\n<asset>\n</COLLADA>\n",
-            ":4: Collada: Start-end tags mismatch, expected XML"}}) {
+            ":4: Collada: Start-end tags mismatch, expected XML"},
+           // A fuzzer's: Assimp read 8 bytes before the index list, then refused an index.
+           {"no_vertex_input.dae", edited("semantic=\"VERTEX\"", "semantic=\"VERT2X\""),
+            ":79: Collada <polylist> without an input of semantic VERTEX (expected <input semantic=\"VERTEX\" "
+            "source=\"#...\" offset=\"...\"/>, the mesh's vertices; without it Assimp's Collada reader reads "
+            "outside the file's indices)"}}) {
     const std::string path = OutPath(name);
     WriteFileAtomically(path, text);
     EXPECT_EQ(ImportMeshError(path), path + expected) << name;
