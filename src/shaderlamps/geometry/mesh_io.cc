@@ -1033,7 +1033,9 @@ void CheckAsciiStl(const std::string& path, std::string_view text) {
 // element (triangles, polylist, ...) with indices must have an input of semantic VERTEX:
 // without one Assimp takes the index before each vertex's as its vertex, the first of them
 // read 8 bytes before the index list (valgrind on a fuzzer's file), and its error named an
-// index out of range ("Invalid data index (113/12)") instead of the missing input.
+// index out of range ("Invalid data index (113/12)") instead of the missing input. A mesh's
+// vertices must have an input of semantic POSITION (without one Assimp's error was
+// "vector::_M_fill_insert").
 void CheckCollada(const std::string& path, const std::string& text) {
   if (text.rfind("PK\x03\x04", 0) == 0) return;  // a zipped Collada file (.zae): Assimp unpacks it
   const auto line_of = [&](ptrdiff_t offset) {
@@ -1066,6 +1068,13 @@ void CheckCollada(const std::string& path, const std::string& text) {
                                   "semantic=\"VERTEX\" source=\"#...\" offset=\"...\"/>, the mesh's vertices; "
                                   "without it Assimp's Collada reader reads outside the file's indices)",
                                   name));
+    }
+    if (name == "vertices" && std::string_view(node.parent().name()) == "mesh" &&
+        !node.find_child_by_attribute("input", "semantic", "POSITION")) {
+      throw LineError(path, line_of(node.offset_debug()),
+                      "Collada <vertices> without an input of semantic POSITION (expected <input "
+                      "semantic=\"POSITION\" source=\"#...\"/>, the positions' source; without it Assimp's "
+                      "Collada reader fails with \"vector::_M_fill_insert\")");
     }
     static const char* const kArrays[] = {"float_array", "int_array",   "bool_array", "Name_array",
                                           "IDREF_array", "SIDREF_array", "token_array"};

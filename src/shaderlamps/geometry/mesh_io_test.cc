@@ -803,7 +803,11 @@ TEST(ImportMesh, ColladaArraysAndPrimitivesAreCheckedBeforeAssimpReads) {
            {"no_vertex_input.dae", edited("semantic=\"VERTEX\"", "semantic=\"VERT2X\""),
             ":79: Collada <polylist> without an input of semantic VERTEX (expected <input semantic=\"VERTEX\" "
             "source=\"#...\" offset=\"...\"/>, the mesh's vertices; without it Assimp's Collada reader reads "
-            "outside the file's indices)"}}) {
+            "outside the file's indices)"},
+           {"no_position_input.dae", edited("semantic=\"POSITION\"", "semantic=\"POSITI0N\""),
+            ":76: Collada <vertices> without an input of semantic POSITION (expected <input semantic=\"POSITION\" "
+            "source=\"#...\"/>, the positions' source; without it Assimp's Collada reader fails with "
+            "\"vector::_M_fill_insert\")"}}) {
     const std::string path = OutPath(name);
     WriteFileAtomically(path, text);
     EXPECT_EQ(ImportMeshError(path), path + expected) << name;
