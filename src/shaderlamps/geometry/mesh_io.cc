@@ -1056,12 +1056,14 @@ void CheckCollada(const std::string& path, const std::string& text) {
     for (pugi::xml_node child = node.first_child(); child; child = child.next_sibling()) {
       if (child.type() == pugi::node_element) pending.push_back(child);
     }
-    const std::string_view name = node.name();
+    const std::string_view name = node.name(), parent = node.parent().name();
     if (name == "accessor") accessors.push_back(node);
-    static const char* const kPrimitives[] = {"lines",    "linestrips", "polygons", "polylist",
-                                              "triangles", "trifans",    "tristrips"};
-    if (std::any_of(std::begin(kPrimitives), std::end(kPrimitives), [&](const char* p) { return name == p; }) &&
-        std::string_view(node.parent().name()) == "mesh" && !std::string_view(node.child_value("p")).empty() &&
+    const auto is_primitive = [](std::string_view element) {
+      static const char* const kPrimitives[] = {"lines",    "linestrips", "polygons", "polylist",
+                                                "triangles", "trifans",    "tristrips"};
+      return std::any_of(std::begin(kPrimitives), std::end(kPrimitives), [&](const char* p) { return element == p; });
+    };
+    if (is_primitive(name) && parent == "mesh" && !std::string_view(node.child_value("p")).empty() &&
         !node.find_child_by_attribute("input", "semantic", "VERTEX")) {
       throw LineError(path, line_of(node.offset_debug()),
                       fmt::format("Collada <{}> without an input of semantic VERTEX (expected <input "
@@ -1069,7 +1071,24 @@ void CheckCollada(const std::string& path, const std::string& text) {
                                   "without it Assimp's Collada reader reads outside the file's indices)",
                                   name));
     }
-    if (name == "vertices" && std::string_view(node.parent().name()) == "mesh" &&
+    if ((name == "p" || name == "vcount") && is_primitive(parent)) {
+      // Whole numbers, as Assimp's strtol10 reads them: at a word it cannot read it stays put
+      // and loops, adding a 0 each time, without end; a negative index it takes as 0.
+      std::string_view values = node.child_value();
+      for (size_t start; (start = values.find_first_not_of(" \t\r\n")) != std::string_view::npos;) {
+        values.remove_prefix(start);
+        const std::string_view word = values.substr(0, values.find_first_of(" \t\r\n"));
+        if (!IsDigits(word)) {
+          throw LineError(path, line_of(node.offset_debug()),
+                          fmt::format("Collada <{}> of <{}> holds '{}', expected whole numbers (indices from 0){}",
+                                      name, parent, ForMessage(word),
+                                      word[0] == '-' ? "; Assimp's Collada reader takes a negative index as 0"
+                                                     : "; Assimp's Collada reader loops without end on it"));
+        }
+        values.remove_prefix(word.size());
+      }
+    }
+    if (name == "vertices" && parent == "mesh" &&
         !node.find_child_by_attribute("input", "semantic", "POSITION")) {
       throw LineError(path, line_of(node.offset_debug()),
                       "Collada <vertices> without an input of semantic POSITION (expected <input "

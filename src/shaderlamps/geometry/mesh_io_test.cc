@@ -804,6 +804,13 @@ TEST(ImportMesh, ColladaArraysAndPrimitivesAreCheckedBeforeAssimpReads) {
             ":79: Collada <polylist> without an input of semantic VERTEX (expected <input semantic=\"VERTEX\" "
             "source=\"#...\" offset=\"...\"/>, the mesh's vertices; without it Assimp's Collada reader reads "
             "outside the file's indices)"},
+           // Assimp looped without end on the word, adding a 0 to the indices each time.
+           {"word_in_indices.dae", edited("<p>0 1 2 3", "<p>0 1 x 3"),
+            ":83: Collada <p> of <polylist> holds 'x', expected whole numbers (indices from 0); Assimp's Collada "
+            "reader loops without end on it"},
+           {"negative_index.dae", edited("<p>0 1 2 3", "<p>0 -1 2 3"),
+            ":83: Collada <p> of <polylist> holds '-1', expected whole numbers (indices from 0); Assimp's Collada "
+            "reader takes a negative index as 0"},
            {"no_position_input.dae", edited("semantic=\"POSITION\"", "semantic=\"POSITI0N\""),
             ":76: Collada <vertices> without an input of semantic POSITION (expected <input semantic=\"POSITION\" "
             "source=\"#...\"/>, the positions' source; without it Assimp's Collada reader fails with "
