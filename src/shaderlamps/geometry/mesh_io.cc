@@ -1135,6 +1135,16 @@ void CheckCollada(const std::string& path, const std::string& text) {
       return std::strtoull(value.c_str(), nullptr, 10);
     };
     const uint64_t count = number("count", ""), stride = number("stride", "1"), offset = number("offset", "0");
+    // Each entry takes at least one value per param (a stride of 0 gave every vertex the first
+    // one's position, silently).
+    uint64_t params = 0;
+    for (pugi::xml_node param = accessor.child("param"); param; param = param.next_sibling("param")) ++params;
+    if (stride == 0 || stride < params) {
+      throw LineError(path, line_of(accessor.offset_debug()),
+                      fmt::format("Collada accessor's stride {} is below its {} param{}, expected at least one value "
+                                  "per param in each entry",
+                                  stride, params, params == 1 ? "" : "s"));
+    }
     const double needed = count == 0 ? 0.0 : double(offset) + double(count) * double(stride);
     if (needed > double(array->second)) {
       throw LineError(path, line_of(accessor.offset_debug()),

@@ -797,6 +797,9 @@ TEST(ImportMesh, ColladaArraysAndPrimitivesAreCheckedBeforeAssimpReads) {
                                         "<accessor count=\"13\" offset=\"0\" source=\"#defaultobject_1-positions-array\" stride=\"3\">"),
             ":60: Collada accessor of 13 entries of 3 from value 0 reads past its source "
             "'defaultobject_1-positions-array', which holds 36 values"},
+           {"stride_zero.dae", edited("stride=\"3\"", "stride=\"0\""),
+            ":60: Collada accessor's stride 0 is below its 3 params, expected at least one value per param in each "
+            "entry"},
            {"not_xml.dae", "<?xml version=\"1.0\"?>\n<COLLADA>\n<asset>\n</COLLADA>\n",
             ":4: Collada: Start-end tags mismatch, expected XML"},
            // A fuzzer's: Assimp read 8 bytes before the index list, then refused an index.
