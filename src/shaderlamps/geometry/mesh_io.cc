@@ -27,6 +27,7 @@
 
 #include "shaderlamps/core/atomic_file.h"
 #include "shaderlamps/core/error.h"
+#include "shaderlamps/core/json.h"
 #include "shaderlamps/geometry/isolated_read.h"
 
 namespace shaderlamps {
@@ -485,9 +486,9 @@ std::vector<std::unique_ptr<Assimp::BaseImporter>> NarrowContentDetection(Assimp
   return removed;
 }
 
-// The format whose content CheckFileForAssimp checks: ".ply", ".off", ".obj", ".dae" or ".stl"
-// when `chosen` (ImporterReadFileUses) is Assimp's PLY, OFF, OBJ, Collada or STL parser,
-// whatever the file's name. Assimp reads a file by its content when the importers of its
+// The format whose content CheckFileForAssimp checks: ".ply", ".off", ".obj", ".dae", ".stl"
+// or ".gltf" when `chosen` (ImporterReadFileUses) is Assimp's PLY, OFF, OBJ, Collada, STL or
+// glTF parser, whatever the file's name. Assimp reads a file by its content when the importers of its
 // extension refuse it, and its PLY parser takes any file with "ply" in its first 200 bytes: a
 // broken PLY named .glb made it hang, one named .gltf whose first line was "ply\x02ply" made
 // it crash (fuzzer finds).
@@ -498,6 +499,7 @@ std::string FormatToCheck(const Assimp::BaseImporter* chosen) {
   if (ListsExtension(chosen->GetInfo(), "obj")) return ".obj";
   if (ListsExtension(chosen->GetInfo(), "dae")) return ".dae";
   if (ListsExtension(chosen->GetInfo(), "stl")) return ".stl";
+  if (ListsExtension(chosen->GetInfo(), "gltf")) return ".gltf";  // glTF 1 or 2, text or binary
   return "";
 }
 
@@ -697,6 +699,88 @@ void CheckGlbHeader(const std::string& path, uintmax_t file_size) {
     throw FileError(path, fmt::format("binary glTF {} header declares {} bytes of JSON content, but the file has {} "
                                       "bytes (truncated or absurd length)",
                                       version, content, file_size));
+  }
+}
+
+// Found by trying hand-edited files: Assimp 5.2's glTF 2 reader takes a bufferView's
+// byteStride below the size of its accessors' elements (reading the elements overlapping) and
+// a primitive whose attributes have different counts (reading the shorter ones past their
+// end, into the buffer's other data), both without an error. So where the JSON (a .gltf file,
+// or a GLB's JSON chunk) parses and is glTF 2.0, each accessor's elements fit the byteStride
+// of its bufferView and each primitive's attributes have one count. JSON that does not parse,
+// indices out of range and the rest are left to Assimp, which names them.
+void CheckGltfJson(const std::string& path, std::string_view json_text) {
+  const nlohmann::json document = nlohmann::json::parse(json_text, nullptr, /*allow_exceptions=*/false);
+  if (document.is_discarded() || !document.is_object()) return;
+  const auto member = [](const nlohmann::json& object, const char* key) -> const nlohmann::json* {
+    if (!object.is_object()) return nullptr;
+    const auto it = object.find(key);
+    return it == object.end() ? nullptr : &*it;
+  };
+  const nlohmann::json* asset = member(document, "asset");
+  const nlohmann::json* version = asset != nullptr ? member(*asset, "version") : nullptr;
+  if (version == nullptr || !version->is_string() || version->get<std::string>().rfind("2", 0) != 0) return;
+  const JsonReader root(document, path);
+  const nlohmann::json* accessors = member(document, "accessors");
+  const nlohmann::json* views = member(document, "bufferViews");
+  // Accessor i's JSON, or nullptr for an index that is not one (Assimp names those).
+  const auto accessor_at = [&](const nlohmann::json& index) -> const nlohmann::json* {
+    if (accessors == nullptr || !accessors->is_array() || !index.is_number_unsigned()) return nullptr;
+    const uint64_t i = index.get<uint64_t>();
+    return i < accessors->size() && (*accessors)[i].is_object() ? &(*accessors)[i] : nullptr;
+  };
+  const auto whole = [](const nlohmann::json* value) -> std::optional<uint64_t> {
+    if (value == nullptr || !value->is_number_unsigned()) return std::nullopt;
+    return value->get<uint64_t>();
+  };
+  if (accessors != nullptr && accessors->is_array() && views != nullptr && views->is_array()) {
+    for (size_t a = 0; a < accessors->size(); ++a) {
+      const nlohmann::json& accessor = (*accessors)[a];
+      const std::optional<uint64_t> view_index = whole(member(accessor, "bufferView"));
+      if (!view_index || *view_index >= views->size()) continue;
+      const std::optional<uint64_t> stride = whole(member((*views)[*view_index], "byteStride"));
+      const nlohmann::json* type = member(accessor, "type");
+      const std::optional<uint64_t> component = whole(member(accessor, "componentType"));
+      if (!stride || type == nullptr || !type->is_string() || !component) continue;
+      static const std::pair<const char*, uint64_t> kComponents[] = {
+          {"SCALAR", 1}, {"VEC2", 2}, {"VEC3", 3}, {"VEC4", 4}, {"MAT2", 4}, {"MAT3", 9}, {"MAT4", 16}};
+      uint64_t components = 0;
+      for (const auto& [name, count] : kComponents) components = *type == name ? count : components;
+      const uint64_t bytes = *component == 5120 || *component == 5121   ? 1
+                             : *component == 5122 || *component == 5123 ? 2
+                             : *component == 5125 || *component == 5126 ? 4
+                                                                        : 0;
+      if (components * bytes > *stride) {
+        root.Child("bufferViews").At(*view_index).Child("byteStride").Fail(fmt::format(
+            "byteStride {} is less than the {} bytes of accessor {}'s elements ({} of component type {}); Assimp's "
+            "glTF reader would read them overlapping",
+            *stride, components * bytes, a, type->get<std::string>(), *component));
+      }
+    }
+  }
+  const nlohmann::json* meshes = member(document, "meshes");
+  if (meshes == nullptr || !meshes->is_array()) return;
+  for (size_t m = 0; m < meshes->size(); ++m) {
+    const nlohmann::json* primitives = member((*meshes)[m], "primitives");
+    if (primitives == nullptr || !primitives->is_array()) continue;
+    for (size_t p = 0; p < primitives->size(); ++p) {
+      const nlohmann::json* attributes = member((*primitives)[p], "attributes");
+      if (attributes == nullptr || !attributes->is_object()) continue;
+      const nlohmann::json* position = member(*attributes, "POSITION");
+      const nlohmann::json* position_accessor = position != nullptr ? accessor_at(*position) : nullptr;
+      const std::optional<uint64_t> vertices =
+          position_accessor != nullptr ? whole(member(*position_accessor, "count")) : std::nullopt;
+      if (!vertices) continue;
+      for (const auto& [name, index] : attributes->items()) {
+        const nlohmann::json* accessor = accessor_at(index);
+        const std::optional<uint64_t> count = accessor != nullptr ? whole(member(*accessor, "count")) : std::nullopt;
+        if (!count || *count == *vertices) continue;
+        root.Child("meshes").At(m).Child("primitives").At(p).Child("attributes").Child(name).Fail(fmt::format(
+            "its accessor {} has {} elements, POSITION's accessor {} has {}: a primitive's attributes have one "
+            "element per vertex (Assimp's glTF reader would read past the shorter one)",
+            index.get<uint64_t>(), *count, position->get<uint64_t>(), *vertices));
+      }
+    }
   }
 }
 
@@ -1167,8 +1251,8 @@ void CheckOffCountsFitTheFile(const std::string& path, const OffCounts& counts, 
 }
 
 void CheckFileForAssimp(const std::string& path, const std::string& ext, uintmax_t file_size) {
-  if (ext != ".ply" && ext != ".off" && ext != ".obj" && ext != ".dae" && ext != ".stl") return;
-  // PLY, OFF, OBJ, Collada and STL files are read in full for their checks; files in the gigabytes
+  if (ext != ".ply" && ext != ".off" && ext != ".obj" && ext != ".dae" && ext != ".stl" && ext != ".gltf") return;
+  // PLY, OFF, OBJ, Collada, STL and glTF files are read in full for their checks; files in the gigabytes
   // are not (Assimp's own limits apply there).
   constexpr uintmax_t kLargestReadInFull = uintmax_t(1) << 31;
   if (ext == ".stl") {  // a binary one, the common kind, is not read for the check
@@ -1184,6 +1268,20 @@ void CheckFileForAssimp(const std::string& path, const std::string& ext, uintmax
     if (ext == ".obj") CheckObj(path, text);
     if (ext == ".dae") CheckCollada(path, text);
     if (ext == ".stl") CheckAsciiStl(path, text);
+    if (ext == ".gltf") {  // the JSON: the whole file, or a binary glTF 2's first chunk if it is JSON
+      std::string_view json = text;
+      if (text.rfind("glTF", 0) == 0) {
+        const auto word = [&](size_t at) {
+          uint32_t value = 0;
+          std::memcpy(&value, text.data() + at, sizeof(value));
+          return value;  // little-endian, as the format and this machine are
+        };
+        constexpr uint32_t kJsonChunk = 0x4E4F534A;  // "JSON"
+        if (text.size() < 20 || word(4) != 2 || word(16) != kJsonChunk) return;
+        json = std::string_view(text).substr(20, word(12));
+      }
+      CheckGltfJson(path, json);
+    }
     if (ext == ".off") {  // its header and its lines
       const OffCounts counts = ReadOffCounts(text);
       CheckOffCountsFitTheFile(path, counts, file_size);

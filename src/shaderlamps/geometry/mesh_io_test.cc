@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <filesystem>
 #include <string>
 #include <tuple>
@@ -12,6 +13,7 @@
 #include <assimp/Importer.hpp>
 #include <assimp/importerdesc.h>
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "shaderlamps/core/atomic_file.h"
 #include "shaderlamps/core/error.h"
@@ -762,6 +764,53 @@ TEST(ImportMesh, StlFacetsAreCheckedAsAssimpReadsThem) {
             ":9: a NUL byte in what Assimp reads as an ASCII STL file (it begins with \"solid\", and its size is not "
             "that of a binary STL with the facet count at byte 80); Assimp's STL reader stops there. A binary STL "
             "whose header begins with \"solid\", cut short or padded?"}}) {
+    const std::string path = OutPath(name);
+    WriteFileAtomically(path, text);
+    EXPECT_EQ(ImportMeshError(path), path + expected) << name;
+  }
+}
+
+// glTF 2 files, text and binary, are checked where Assimp's glTF reader reads without an error
+// what it cannot read right (mesh_io.cc, CheckGltfJson): both cases tried on Assimp alone gave
+// a mesh, with overlapping positions or texture coordinates read past their accessor.
+TEST(ImportMesh, GltfAccessorsAreCheckedBeforeAssimpReads) {
+  const std::string valid = std::string(SL_SOURCE_DIR) + "/tests/data/valid/";
+  const nlohmann::json gltf = nlohmann::json::parse(ReadFileToString(valid + "tetrahedron.gltf"));
+  // A GLB of `json` and the valid file's binary chunk (the header's lengths and padding redone).
+  const std::string glb = ReadFileToString(valid + "tetrahedron.glb");
+  uint32_t json_length = 0;
+  std::memcpy(&json_length, glb.data() + 12, 4);
+  const std::string binary_chunk = glb.substr(20 + json_length);
+  const auto glb_of = [&](const nlohmann::json& json) {
+    std::string chunk = json.dump();
+    chunk.resize((chunk.size() + 3) / 4 * 4, ' ');
+    const uint32_t words[5] = {0x46546C67, 2, static_cast<uint32_t>(20 + chunk.size() + binary_chunk.size()),
+                               static_cast<uint32_t>(chunk.size()), 0x4E4F534A};
+    return std::string(reinterpret_cast<const char*>(words), sizeof(words)) + chunk + binary_chunk;
+  };
+  const nlohmann::json glb_json = nlohmann::json::parse(glb.substr(20, json_length));
+  WriteFileAtomically(OutPath("repacked.glb"), glb_of(glb_json));
+  EXPECT_EQ(ImportMesh(OutPath("repacked.glb")).num_triangles(), 4u);
+  nlohmann::json strided = gltf, short_uvs = gltf, glb_strided = glb_json;
+  strided["bufferViews"][0]["byteStride"] = 4;
+  glb_strided["bufferViews"][0]["byteStride"] = 8;
+  short_uvs["accessors"][2]["count"] = 2;
+  nlohmann::json wide_stride = gltf;  // a stride above the elements' size is sound
+  wide_stride["bufferViews"][0]["byteStride"] = 12;
+  WriteFileAtomically(OutPath("wide_stride.gltf"), wide_stride.dump());
+  EXPECT_EQ(ImportMesh(OutPath("wide_stride.gltf")).num_triangles(), 4u);
+  for (const auto& [name, text, expected] : {
+           std::tuple<std::string, std::string, std::string>{
+               "strided.gltf", strided.dump(),
+               ": at /bufferViews/0/byteStride: byteStride 4 is less than the 12 bytes of accessor 0's elements "
+               "(VEC3 of component type 5126); Assimp's glTF reader would read them overlapping"},
+           {"strided.glb", glb_of(glb_strided),
+            ": at /bufferViews/0/byteStride: byteStride 8 is less than the 12 bytes of accessor 0's elements (VEC3 "
+            "of component type 5126); Assimp's glTF reader would read them overlapping"},
+           {"short_uvs.gltf", short_uvs.dump(),
+            ": at /meshes/0/primitives/0/attributes/TEXCOORD_0: its accessor 2 has 2 elements, POSITION's accessor "
+            "0 has 4: a primitive's attributes have one element per vertex (Assimp's glTF reader would read past "
+            "the shorter one)"}}) {
     const std::string path = OutPath(name);
     WriteFileAtomically(path, text);
     EXPECT_EQ(ImportMeshError(path), path + expected) << name;
