@@ -75,20 +75,21 @@ void WriteFileAtomicallyWith(const std::string& path,
   CommitTemp(temp_path, path);
 }
 
-void CheckRegularFile(const std::string& path, std::string_view expected) {
+std::string RegularFileProblem(const std::string& path, std::string_view expected) {
   std::error_code ec;
-  const std::filesystem::file_status status = std::filesystem::status(path, ec);
-  switch (status.type()) {
-    case std::filesystem::file_type::regular: return;
-    case std::filesystem::file_type::directory:
-      throw FileError(path, fmt::format("is a directory, expected {}", expected));
-    case std::filesystem::file_type::not_found:
-      throw FileError(path, "cannot open: no such file");
+  switch (std::filesystem::status(path, ec).type()) {
+    case std::filesystem::file_type::regular: return "";
+    case std::filesystem::file_type::directory: return fmt::format("is a directory, expected {}", expected);
+    case std::filesystem::file_type::not_found: return "cannot open: no such file";
     case std::filesystem::file_type::none:  // status failed otherwise: a directory on the way not searchable, ...
-      throw FileError(path, fmt::format("cannot open: {}", ec.message()));
-    default:
-      throw FileError(path, fmt::format("is not a regular file (a pipe, device or socket), expected {}", expected));
+      return fmt::format("cannot open: {}", ec.message());
+    default: return fmt::format("is not a regular file (a pipe, device or socket), expected {}", expected);
   }
+}
+
+void CheckRegularFile(const std::string& path, std::string_view expected) {
+  const std::string problem = RegularFileProblem(path, expected);
+  if (!problem.empty()) throw FileError(path, problem);
 }
 
 std::string ReadFileToString(const std::string& path) {

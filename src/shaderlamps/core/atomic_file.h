@@ -19,10 +19,14 @@ void WriteFileAtomically(const std::string& path, std::string_view contents);
 void WriteFileAtomicallyWith(const std::string& path,
                              const std::function<void(const std::string& temp_path)>& write);
 
-// Throws InputError naming `path` unless it names a regular file (after symbolic links):
-// "cannot open: no such file", "is a directory, expected <expected>", or, for a pipe, device
-// or socket, "is not a regular file ..., expected <expected>" (reading a pipe would wait for
-// a writer that may never come). `expected` says what the caller reads: "a PNG file".
+// What is wrong with `path` as a file to read, or "" where it names a regular file (after
+// symbolic links): "cannot open: no such file", "is a directory, expected <expected>", or,
+// for a pipe, device or socket, "is not a regular file ..., expected <expected>" (reading a
+// pipe would wait for a writer that may never come). `expected` says what the caller reads:
+// "a PNG file".
+std::string RegularFileProblem(const std::string& path, std::string_view expected);
+
+// Throws InputError naming `path` with RegularFileProblem's text where it is not "".
 void CheckRegularFile(const std::string& path, std::string_view expected);
 
 // Reads a whole regular file (CheckRegularFile). Throws InputError naming `path` if it cannot

@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include "shaderlamps/core/atomic_file.h"
 #include "shaderlamps/core/check.h"
 #include "shaderlamps/geometry/builtin_objects.h"
 #include "shaderlamps/image/procedural_texture.h"
@@ -135,17 +136,8 @@ std::string ResolveAgainst(const std::string& base_dir, const std::string& path)
 
 void ExpectFile(const JsonReader& reader, const std::string& key, const std::string& base_dir) {
   const std::string path = ResolveAgainst(base_dir, reader.GetString(key));
-  std::error_code ec;
-  switch (std::filesystem::status(path, ec).type()) {
-    case std::filesystem::file_type::regular: return;
-    case std::filesystem::file_type::directory:
-      reader.Child(key).Fail(fmt::format("'{}' is a directory, expected a file", path));
-    case std::filesystem::file_type::not_found:
-    case std::filesystem::file_type::none:  // cannot be looked at: as good as missing
-      reader.Child(key).Fail(fmt::format("file '{}' does not exist", path));
-    default:
-      reader.Child(key).Fail(fmt::format("'{}' is not a regular file (a pipe, device or socket)", path));
-  }
+  const std::string problem = RegularFileProblem(path, "a file");
+  if (!problem.empty()) reader.Child(key).Fail(fmt::format("'{}' {}", path, problem));
 }
 
 PhysicalObject ReadObject(const JsonReader& reader, const std::string& base_dir) {

@@ -89,9 +89,10 @@ TEST(ProjectFromJson, ImpossibleValuesNameThePath) {
             "p.json: at /objects/0/builtin: unknown built-in object 'teapot' (expected one of: "
             "vase, palace, wall_occluder)");
   EXPECT_EQ(ErrorFor(R"({"schema_version": 1, "objects": [{"mesh": "nope.stl"}]})"),
-            "p.json: at /objects/0/mesh: file '/tmp/nope.stl' does not exist");
+            "p.json: at /objects/0/mesh: '/tmp/nope.stl' cannot open: no such file");
   EXPECT_EQ(ErrorFor(R"({"schema_version": 1, "objects": [{"mesh": "/dev/null"}]})"),
-            "p.json: at /objects/0/mesh: '/dev/null' is not a regular file (a pipe, device or socket)");
+            "p.json: at /objects/0/mesh: '/dev/null' is not a regular file (a pipe, device or socket), expected a "
+            "file");
   EXPECT_EQ(ErrorFor(R"({"schema_version": 1, "objects": [{"mesh": "/tmp"}]})"),
             "p.json: at /objects/0/mesh: '/tmp' is a directory, expected a file");
   EXPECT_EQ(ErrorFor(R"({"schema_version": 1, "objects": [{"builtin": "vase"}], "render": {"brightness": 1e39}})"),
