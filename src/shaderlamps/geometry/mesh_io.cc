@@ -1113,13 +1113,16 @@ void CheckAsciiStl(const std::string& path, std::string_view text) {
 // values it holds ("3?" for 36) made the accessors read past the array, and the mesh came
 // out with coordinates such as 4.6e27 taken from other memory (valgrind). So each array
 // element (float_array, int_array, ...) must have a whole-number count equal to the number
-// of values it holds, and each accessor must lie within the array it reads. A primitive
-// element (triangles, polylist, ...) with indices must have an input of semantic VERTEX:
+// of values it holds, and each accessor must lie within the array it reads, with a stride of
+// at least its params (found by trying: a stride of 0 gave every vertex the first one's
+// position). A primitive element (triangles, polylist, ...) with indices must have an input
+// of semantic VERTEX:
 // without one Assimp takes the index before each vertex's as its vertex, the first of them
 // read 8 bytes before the index list (valgrind on a fuzzer's file), and its error named an
 // index out of range ("Invalid data index (113/12)") instead of the missing input. A mesh's
 // vertices must have an input of semantic POSITION (without one Assimp's error was
-// "vector::_M_fill_insert").
+// "vector::_M_fill_insert"), and a primitive's p and vcount only whole numbers (on a word
+// Assimp looped without end, and it took -1 as 0).
 void CheckCollada(const std::string& path, const std::string& text) {
   if (text.rfind("PK\x03\x04", 0) == 0) return;  // a zipped Collada file (.zae): Assimp unpacks it
   const auto line_of = [&](ptrdiff_t offset) {
