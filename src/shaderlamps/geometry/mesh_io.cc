@@ -676,6 +676,13 @@ void CheckOffBody(const std::string& path, std::string_view text, const OffCount
   }
 }
 
+// The little-endian 32-bit word at byte `at` of `bytes` (which holds at least at + 4): binary
+// glTF's header words, a binary STL's facet count.
+uint32_t LittleEndianWord(std::string_view bytes, size_t at) {
+  const auto byte = [&](size_t i) { return uint32_t(static_cast<unsigned char>(bytes[at + i])); };
+  return byte(0) | byte(1) << 8 | byte(2) << 16 | byte(3) << 24;
+}
+
 // Found by fuzzing: for a binary glTF (a file starting with the magic "glTF", whatever its
 // name) Assimp allocates the length its header declares for the JSON content before reading
 // it, and does so each time an importer's probe or the read opens the file: a 1 KB file
@@ -684,13 +691,12 @@ void CheckOffBody(const std::string& path, std::string_view text, const OffCount
 // chunk's 8-byte head), glTF 1's content (after its 20-byte header).
 void CheckGlbHeader(const std::string& path, uintmax_t file_size) {
   std::ifstream in(path, std::ios::binary);
-  unsigned char head[20] = {};
-  in.read(reinterpret_cast<char*>(head), sizeof(head));
+  char bytes[20] = {};
+  in.read(bytes, sizeof(bytes));
   const auto got = static_cast<size_t>(in.gcount());
-  if (got < 4 || std::memcmp(head, "glTF", 4) != 0) return;
-  const auto word = [&](int at) {
-    return uint32_t(head[at]) | uint32_t(head[at + 1]) << 8 | uint32_t(head[at + 2]) << 16 | uint32_t(head[at + 3]) << 24;
-  };
+  const std::string_view head(bytes, got);
+  if (head.substr(0, 4) != "glTF") return;
+  const auto word = [&](size_t at) { return LittleEndianWord(head, at); };
   if (got < 20) throw FileError(path, fmt::format("binary glTF of {} bytes, shorter than its 20-byte header", got));
   const uint32_t version = word(4);
   if (version != 1 && version != 2) return;  // Assimp names the version it does not read
@@ -982,9 +988,7 @@ void CheckObj(const std::string& path, std::string_view text) {
 // arithmetic), whatever its header says.
 bool AssimpReadsStlAsBinary(std::string_view head, uintmax_t file_size) {
   if (file_size < 84 || head.size() < 84) return false;
-  uint32_t facets = 0;
-  std::memcpy(&facets, head.data() + 80, sizeof(facets));
-  return uint32_t{84} + uint32_t{50} * facets == file_size;
+  return uint32_t{84} + uint32_t{50} * LittleEndianWord(head, 80) == file_size;
 }
 
 // Found by trying what exporters write: Assimp 5.2's STL reader takes the first three vertices
@@ -1136,6 +1140,25 @@ void CheckCollada(const std::string& path, const std::string& text) {
   }
   std::unordered_map<std::string, uint64_t> values_of;  // array id -> its number of values
   std::vector<pugi::xml_node> accessors;
+  const auto is_primitive = [](std::string_view element) {
+    static const char* const kPrimitives[] = {"lines",    "linestrips", "polygons", "polylist",
+                                              "triangles", "trifans",    "tristrips"};
+    return std::any_of(std::begin(kPrimitives), std::end(kPrimitives), [&](const char* p) { return element == p; });
+  };
+  // Calls visit(word) for each word of `text`, the words separated by any XML white space (an
+  // exporter may break an array's lines).
+  const auto for_each_word = [](std::string_view text, const auto& visit) {
+    const auto blank = [](char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r'; };
+    for (size_t at = 0; at < text.size();) {
+      if (blank(text[at])) {
+        ++at;
+        continue;
+      }
+      const size_t start = at;
+      while (at < text.size() && !blank(text[at])) ++at;
+      visit(text.substr(start, at - start));
+    }
+  };
   std::vector<pugi::xml_node> pending{document.document_element()};
   while (!pending.empty()) {
     const pugi::xml_node node = pending.back();
@@ -1145,11 +1168,6 @@ void CheckCollada(const std::string& path, const std::string& text) {
     }
     const std::string_view name = node.name(), parent = node.parent().name();
     if (name == "accessor") accessors.push_back(node);
-    const auto is_primitive = [](std::string_view element) {
-      static const char* const kPrimitives[] = {"lines",    "linestrips", "polygons", "polylist",
-                                                "triangles", "trifans",    "tristrips"};
-      return std::any_of(std::begin(kPrimitives), std::end(kPrimitives), [&](const char* p) { return element == p; });
-    };
     if (is_primitive(name) && parent == "mesh" && !std::string_view(node.child_value("p")).empty() &&
         !node.find_child_by_attribute("input", "semantic", "VERTEX")) {
       throw LineError(path, line_of(node.offset_debug()),
@@ -1161,19 +1179,14 @@ void CheckCollada(const std::string& path, const std::string& text) {
     if ((name == "p" || name == "vcount") && is_primitive(parent)) {
       // Whole numbers, as Assimp's strtol10 reads them: at a word it cannot read it stays put
       // and loops, adding a 0 each time, without end; a negative index it takes as 0.
-      std::string_view values = node.child_value();
-      for (size_t start; (start = values.find_first_not_of(" \t\r\n")) != std::string_view::npos;) {
-        values.remove_prefix(start);
-        const std::string_view word = values.substr(0, values.find_first_of(" \t\r\n"));
-        if (!IsDigits(word)) {
-          throw LineError(path, line_of(node.offset_debug()),
-                          fmt::format("Collada <{}> of <{}> holds '{}', expected whole numbers (indices from 0){}",
-                                      name, parent, ForMessage(word),
-                                      word[0] == '-' ? "; Assimp's Collada reader takes a negative index as 0"
-                                                     : "; Assimp's Collada reader loops without end on it"));
-        }
-        values.remove_prefix(word.size());
-      }
+      for_each_word(node.child_value(), [&](std::string_view word) {
+        if (IsDigits(word)) return;
+        throw LineError(path, line_of(node.offset_debug()),
+                        fmt::format("Collada <{}> of <{}> holds '{}', expected whole numbers (indices from 0){}",
+                                    name, parent, ForMessage(word),
+                                    word[0] == '-' ? "; Assimp's Collada reader takes a negative index as 0"
+                                                   : "; Assimp's Collada reader loops without end on it"));
+      });
     }
     if (name == "vertices" && parent == "mesh" &&
         !node.find_child_by_attribute("input", "semantic", "POSITION")) {
@@ -1191,14 +1204,8 @@ void CheckCollada(const std::string& path, const std::string& text) {
                                               "of values)",
                                               name));
     }
-    // The values, separated by any XML white space (an exporter may break an array's lines).
     uint64_t values = 0;
-    bool in_value = false;
-    for (const char* c = node.child_value(); *c != '\0'; ++c) {
-      const bool blank = *c == ' ' || *c == '\t' || *c == '\n' || *c == '\r';
-      values += !blank && !in_value;
-      in_value = !blank;
-    }
+    for_each_word(node.child_value(), [&](std::string_view) { ++values; });
     const std::string declared = count.value();
     if (!IsDigits(declared) || std::strtoull(declared.c_str(), nullptr, 10) != values) {
       throw LineError(path, line_of(node.offset_debug()), fmt::format("Collada {} with count \"{}\" holds {} values (expected its count "
@@ -1253,10 +1260,11 @@ void CheckOffCountsFitTheFile(const std::string& path, const OffCounts& counts, 
   }
 }
 
+// Runs the check of `ext`, FormatToCheck's answer for the file ("" for none), on the file.
 void CheckFileForAssimp(const std::string& path, const std::string& ext, uintmax_t file_size) {
-  if (ext != ".ply" && ext != ".off" && ext != ".obj" && ext != ".dae" && ext != ".stl" && ext != ".gltf") return;
-  // PLY, OFF, OBJ, Collada, STL and glTF files are read in full for their checks; files in the gigabytes
-  // are not (Assimp's own limits apply there).
+  if (ext.empty()) return;
+  // The checked files are read in full for their checks; files in the gigabytes are not
+  // (Assimp's own limits apply there).
   constexpr uintmax_t kLargestReadInFull = uintmax_t(1) << 31;
   if (ext == ".stl") {  // a binary one, the common kind, is not read for the check
     std::ifstream in(path, std::ios::binary);
@@ -1274,14 +1282,9 @@ void CheckFileForAssimp(const std::string& path, const std::string& ext, uintmax
     if (ext == ".gltf") {  // the JSON: the whole file, or a binary glTF 2's first chunk if it is JSON
       std::string_view json = text;
       if (text.rfind("glTF", 0) == 0) {
-        const auto word = [&](size_t at) {
-          uint32_t value = 0;
-          std::memcpy(&value, text.data() + at, sizeof(value));
-          return value;  // little-endian, as the format and this machine are
-        };
         constexpr uint32_t kJsonChunk = 0x4E4F534A;  // "JSON"
-        if (text.size() < 20 || word(4) != 2 || word(16) != kJsonChunk) return;
-        json = std::string_view(text).substr(20, word(12));
+        if (text.size() < 20 || LittleEndianWord(text, 4) != 2 || LittleEndianWord(text, 16) != kJsonChunk) return;
+        json = std::string_view(text).substr(20, LittleEndianWord(text, 12));
       }
       CheckGltfJson(path, json);
     }
