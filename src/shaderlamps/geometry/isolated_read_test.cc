@@ -15,6 +15,7 @@
 
 #include "shaderlamps/core/error.h"
 #include "shaderlamps/geometry/builtin_objects.h"
+#include "shaderlamps/geometry/triangle_mesh_testing.h"
 
 namespace shaderlamps {
 namespace {
@@ -38,13 +39,7 @@ TEST(ReadMeshInChildProcess, ReturnsTheMeshTheChildRead) {
     TriangleMesh sent = vase;
     if (!with_optional_arrays) sent.normals.clear(), sent.uvs.clear();
     ASSERT_EQ(sent.has_normals(), with_optional_arrays);
-    const TriangleMesh received = ReadMeshInChildProcess("vase.ply", "", [&] { return sent; });
-    EXPECT_EQ(received.positions, sent.positions);
-    EXPECT_EQ(received.normals, sent.normals);
-    EXPECT_EQ(received.uvs, sent.uvs);
-    EXPECT_EQ(received.triangles, sent.triangles);
-    EXPECT_EQ(received.material_ids, sent.material_ids);
-    EXPECT_EQ(received.material_names, sent.material_names);
+    ExpectSameMesh(ReadMeshInChildProcess("vase.ply", "", [&] { return sent; }), sent);
   }
   EXPECT_EQ(ReadMeshInChildProcess("empty.ply", "", [] { return TriangleMesh(); }).num_vertices(), 0u);
 }

@@ -19,6 +19,7 @@
 #include "shaderlamps/core/error.h"
 #include "shaderlamps/geometry/builtin_objects.h"
 #include "shaderlamps/geometry/mesh_repair.h"
+#include "shaderlamps/geometry/triangle_mesh_testing.h"
 
 namespace shaderlamps {
 namespace {
@@ -681,12 +682,7 @@ TEST(ImportMesh, AReadInAChildProcessEqualsOneInTheCaller) {
     SCOPED_TRACE(path);
     const TriangleMesh isolated = ImportMesh(path), direct = ImportMesh(path, in_caller);
     ASSERT_GT(isolated.num_triangles(), 3u);
-    EXPECT_EQ(isolated.positions, direct.positions);
-    EXPECT_EQ(isolated.normals, direct.normals);
-    EXPECT_EQ(isolated.uvs, direct.uvs);
-    EXPECT_EQ(isolated.triangles, direct.triangles);
-    EXPECT_EQ(isolated.material_ids, direct.material_ids);
-    EXPECT_EQ(isolated.material_names, direct.material_names);
+    ExpectSameMesh(isolated, direct);
   }
   // An error the reader's conversion throws in the child arrives whole.
   const std::string nan = std::string(SL_SOURCE_DIR) + "/tests/data/broken/nan.obj";
