@@ -8,6 +8,8 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(assimp 5 REQUIRED)
 # XML, for the check of a Collada file before Assimp reads it (geometry/mesh_io.cc).
 find_package(pugixml 1.11 REQUIRED)
+# zlib, for the compressed arrays of a binary FBX file checked before Assimp reads it (geometry/fbx_check.cc).
+find_package(ZLIB REQUIRED)
 find_package(embree 3 REQUIRED)
 find_package(Ceres 2 REQUIRED)
 find_package(PNG REQUIRED)

@@ -28,6 +28,8 @@
 #include "shaderlamps/core/atomic_file.h"
 #include "shaderlamps/core/error.h"
 #include "shaderlamps/core/json.h"
+#include "shaderlamps/geometry/assimp_words.h"
+#include "shaderlamps/geometry/fbx_check.h"
 #include "shaderlamps/geometry/isolated_read.h"
 
 namespace shaderlamps {
@@ -79,17 +81,6 @@ void WeldIdenticalVertices(TriangleMesh* mesh) {
   mesh->positions = std::move(welded.positions);
   mesh->normals = std::move(welded.normals);
   mesh->uvs = std::move(welded.uvs);
-}
-
-// `token` for an error message: bytes outside printable ASCII as \xNN, at most `max_length`
-// characters of it.
-std::string ForMessage(std::string_view token, size_t max_length = 24) {
-  std::string out;
-  for (const char c : token.substr(0, max_length)) {
-    const auto byte = static_cast<unsigned char>(c);
-    out += byte >= 0x20 && byte < 0x7f ? std::string(1, c) : fmt::format("\\x{:02x}", byte);
-  }
-  return token.size() > max_length ? out + "..." : out;
 }
 
 // Whether `token` is a run of decimal digits (a count or an index as Assimp's strtoul10 reads
@@ -464,7 +455,7 @@ const Assimp::BaseImporter* ImporterReadFileUses(const Assimp::Importer& importe
 // content, and a file named .gltf whose text held "indexarray" went to its OpenGEX reader,
 // which read past its buffer. So for such a file the importers are narrowed, before anything
 // asks Assimp, to those of the extension and those whose formats ImportMesh checks or the
-// fuzzer has covered (PLY, OFF, OBJ, Collada, STL, glTF/GLB); a file whose extension names
+// fuzzer has covered (PLY, OFF, OBJ, Collada, STL, glTF/GLB, FBX); a file whose extension names
 // exactly one importer goes to that one, as before, whatever it holds. The importers taken out are
 // returned (Assimp hands their ownership back).
 std::vector<std::unique_ptr<Assimp::BaseImporter>> NarrowContentDetection(Assimp::Importer* importer,
@@ -474,7 +465,7 @@ std::vector<std::unique_ptr<Assimp::BaseImporter>> NarrowContentDetection(Assimp
   for (size_t i = 0; i < importer->GetImporterCount(); ++i) listing += ListsExtensionOf(importer->GetImporterInfo(i), name);
   std::vector<std::unique_ptr<Assimp::BaseImporter>> removed;
   if (listing == 1) return removed;
-  static const char* const kChecked[] = {"ply", "off", "obj", "dae", "stl", "gltf", "glb"};
+  static const char* const kChecked[] = {"ply", "off", "obj", "dae", "stl", "gltf", "glb", "fbx"};
   for (size_t i = importer->GetImporterCount(); i-- > 0;) {
     const aiImporterDesc* info = importer->GetImporterInfo(i);
     const bool checked = std::any_of(std::begin(kChecked), std::end(kChecked),
@@ -486,9 +477,9 @@ std::vector<std::unique_ptr<Assimp::BaseImporter>> NarrowContentDetection(Assimp
   return removed;
 }
 
-// The format whose content CheckFileForAssimp checks: ".ply", ".off", ".obj", ".dae", ".stl"
-// or ".gltf" when `chosen` (ImporterReadFileUses) is Assimp's PLY, OFF, OBJ, Collada, STL or
-// glTF parser, whatever the file's name. Assimp reads a file by its content when the importers of its
+// The format whose content CheckFileForAssimp checks: ".ply", ".off", ".obj", ".dae", ".stl",
+// ".gltf" or ".fbx" when `chosen` (ImporterReadFileUses) is Assimp's PLY, OFF, OBJ, Collada,
+// STL, glTF or FBX parser, whatever the file's name. Assimp reads a file by its content when the importers of its
 // extension refuse it, and its PLY parser takes any file with "ply" in its first 200 bytes: a
 // broken PLY named .glb made it hang, one named .gltf whose first line was "ply\x02ply" made
 // it crash (fuzzer finds).
@@ -500,6 +491,7 @@ std::string FormatToCheck(const Assimp::BaseImporter* chosen) {
   if (ListsExtension(chosen->GetInfo(), "dae")) return ".dae";
   if (ListsExtension(chosen->GetInfo(), "stl")) return ".stl";
   if (ListsExtension(chosen->GetInfo(), "gltf")) return ".gltf";  // glTF 1 or 2, text or binary
+  if (ListsExtension(chosen->GetInfo(), "fbx")) return ".fbx";    // binary or ASCII
   return "";
 }
 
@@ -788,39 +780,6 @@ void CheckGltfJson(const std::string& path, std::string_view json_text) {
       }
     }
   }
-}
-
-// Whether `word` is one number whole as Assimp's fast_atof reads one (its OBJ and STL readers
-// alike): a sign, digits, a decimal point (or comma) and digits, an exponent; or nan or inf
-// (refused later as not finite).
-bool IsAssimpNumber(std::string_view word) {
-  if (word.empty()) return false;
-  size_t i = word[0] == '-' || word[0] == '+' ? 1 : 0;
-  const std::string_view unsigned_word = word.substr(i);
-  for (const std::string_view special : {"nan", "inf", "infinity"}) {
-    if (unsigned_word.size() == special.size() &&
-        std::equal(special.begin(), special.end(), unsigned_word.begin(),
-                   [](char a, char b) { return a == std::tolower(static_cast<unsigned char>(b)); })) {
-      return true;
-    }
-  }
-  const auto digits = [&] {
-    const size_t start = i;
-    while (i < word.size() && word[i] >= '0' && word[i] <= '9') ++i;
-    return i - start;
-  };
-  size_t mantissa = digits();
-  if (i < word.size() && (word[i] == '.' || word[i] == ',')) {
-    ++i;
-    mantissa += digits();
-  }
-  if (mantissa == 0) return false;
-  if (i < word.size() && (word[i] == 'e' || word[i] == 'E')) {
-    ++i;
-    if (i < word.size() && (word[i] == '-' || word[i] == '+')) ++i;
-    if (digits() == 0) return false;
-  }
-  return i == word.size();
 }
 
 // Assimp 5.2's OBJ reader drops a vertex line without a word unless it holds 3, 4 or 6
@@ -1279,6 +1238,7 @@ void CheckFileForAssimp(const std::string& path, const std::string& ext, uintmax
     if (ext == ".obj") CheckObj(path, text);
     if (ext == ".dae") CheckCollada(path, text);
     if (ext == ".stl") CheckAsciiStl(path, text);
+    if (ext == ".fbx") CheckFbx(path, text);
     if (ext == ".gltf") {  // the JSON: the whole file, or a binary glTF 2's first chunk if it is JSON
       std::string_view json = text;
       if (text.rfind("glTF", 0) == 0) {

@@ -7,6 +7,7 @@ from them. Run from this folder; the output is committed."""
 import base64
 import json
 import struct
+import zlib
 
 POSITIONS = [(0, 0, 0), (1, 0, 0), (0, 1, 0), (0, 0, 1)]
 TRIANGLES = [(0, 2, 1), (0, 1, 3), (0, 3, 2), (1, 2, 3)]  # counter-clockwise seen from outside
@@ -72,6 +73,91 @@ def gltf_document(buffer, uri):
     }
 
 
+# FBX: the polygons' vertex indices with each polygon's last index i written as -(i + 1); the
+# texture coordinates per polygon corner through an index (ByPolygonVertex, IndexToDirect), as
+# Blender and Maya write them; the file's up axis z (GlobalSettings' UpAxis 2).
+FBX_INDICES = [i if k < 2 else -i - 1 for t in TRIANGLES for k, i in enumerate(t)]
+FBX_UV_INDICES = [i for t in TRIANGLES for i in t]
+
+
+def fbx_tree():
+    """The FBX 7.4 document as (name, properties, children) nodes; a property is
+    ("I" | "L" | "S" | "d" | "i", value)."""
+    geometry = ("Geometry", [("L", 100), ("S", b"tetrahedron\0\x01Geometry"), ("S", b"Mesh")], [
+        ("Vertices", [("d", [c for p in POSITIONS for c in p])], []),
+        ("PolygonVertexIndex", [("i", FBX_INDICES)], []),
+        ("LayerElementUV", [("I", 0)], [
+            ("MappingInformationType", [("S", b"ByPolygonVertex")], []),
+            ("ReferenceInformationType", [("S", b"IndexToDirect")], []),
+            ("UV", [("d", [c for uv in UVS for c in uv])], []),
+            ("UVIndex", [("i", FBX_UV_INDICES)], [])]),
+        ("Layer", [("I", 0)], [
+            ("LayerElement", [], [("Type", [("S", b"LayerElementUV")], []), ("TypedIndex", [("I", 0)], [])])])])
+    model = ("Model", [("L", 200), ("S", b"tetrahedron\0\x01Model"), ("S", b"Mesh")], [("Version", [("I", 232)], [])])
+    return [
+        ("FBXHeaderExtension", [], [("FBXHeaderVersion", [("I", 1003)], []), ("FBXVersion", [("I", 7400)], [])]),
+        ("GlobalSettings", [], [("Version", [("I", 1000)], []), ("Properties70", [], [
+            ("P", [("S", b"UpAxis"), ("S", b"int"), ("S", b"Integer"), ("S", b""), ("I", 2)], []),
+            ("P", [("S", b"UnitScaleFactor"), ("S", b"double"), ("S", b"Number"), ("S", b""), ("D", 100.0)], [])])]),
+        ("Objects", [], [geometry, model]),
+        ("Connections", [], [("C", [("S", b"OO"), ("L", 200), ("L", 0)], []),
+                             ("C", [("S", b"OO"), ("L", 100), ("L", 200)], [])]),
+    ]
+
+
+def fbx_binary(nodes):
+    """Binary FBX 7.4 (32-bit record words), arrays zlib-compressed as the FBX SDK writes them."""
+    def property_bytes(kind, value):
+        if kind == "S":
+            return b"S" + struct.pack("<I", len(value)) + value
+        if kind in "di":
+            raw = struct.pack("<%d%s" % (len(value), kind), *value)
+            packed = zlib.compress(raw)
+            return kind.encode() + struct.pack("<III", len(value), 1, len(packed)) + packed
+        return kind.encode() + struct.pack({"I": "<i", "L": "<q", "D": "<d"}[kind], value)
+
+    def node_bytes(node, offset):
+        name, properties, children = node
+        listed = b"".join(property_bytes(*p) for p in properties)
+        body = listed
+        at = offset + 13 + len(name) + len(listed)
+        for child in children:
+            child_bytes = node_bytes(child, at)
+            body += child_bytes
+            at += len(child_bytes)
+        if children:
+            body += b"\0" * 13
+            at += 13
+        return struct.pack("<IIIB", at, len(properties), len(listed), len(name)) + name.encode() + body
+
+    out = b"Kaydara FBX Binary  \0\x1a\0" + struct.pack("<I", 7400)
+    for node in nodes:
+        out += node_bytes(node, len(out))
+    return out + b"\0" * 13
+
+
+def fbx_ascii(nodes, depth=0):
+    """ASCII FBX 7.4: arrays as '*N { a: ... }', strings in double quotes."""
+    def value_text(kind, value):
+        if kind == "S":  # a binary object name "name\0\x01Class" is "Class::name" in ASCII
+            name, _, class_name = value.partition(b"\0\x01")
+            return '"%s"' % ((class_name + b"::" + name) if class_name else name).decode()
+        return "%r" % value if kind == "D" else str(value)
+
+    text = ""
+    for name, properties, children in nodes:
+        tabs = "\t" * depth
+        arrays = [p for p in properties if p[0] in "di"]
+        if arrays:
+            values = arrays[0][1]
+            text += "%s%s: *%d {\n%s\ta: %s\n%s}\n" % (tabs, name, len(values), tabs,
+                                                    ",".join("%g" % v for v in values), tabs)
+            continue
+        line = "%s%s: %s" % (tabs, name, ", ".join(value_text(*p) for p in properties))
+        text += line.rstrip() + (" {\n%s%s}\n" % (fbx_ascii(children, depth + 1), tabs) if children else "\n")
+    return text
+
+
 def main():
     write_text("tetrahedron.obj", "# a unit tetrahedron\n" +
                "".join("v %g %g %g\n" % p for p in POSITIONS) +
@@ -111,6 +197,9 @@ def main():
     body = (struct.pack("<II", len(json_chunk), 0x4E4F534A) + json_chunk +
             struct.pack("<II", len(bin_chunk), 0x004E4942) + bin_chunk)
     write_bytes("tetrahedron.glb", struct.pack("<III", 0x46546C67, 2, 12 + len(body)) + body)
+
+    write_bytes("tetrahedron_binary.fbx", fbx_binary(fbx_tree()))
+    write_text("tetrahedron_ascii.fbx", "; FBX 7.4.0 project file\n" + fbx_ascii(fbx_tree()))
 
 
 if __name__ == "__main__":
