@@ -47,9 +47,9 @@ double ReaderTimeLimit(uintmax_t file_bytes);
 // Library (PLY) Importer"), predicted before reading as Assimp chooses it: by the name's
 // extension, then by the content when the importers of the extension refuse the file or there
 // are none; by content only among the extension's importers and those of PLY, OFF, OBJ,
-// Collada, STL and glTF/GLB, whose files ImportMesh checks or the fuzzer covers. Empty if no
-// importer would take it. ImportMesh runs its PLY, OFF, OBJ, Collada, STL and glTF checks on
-// what this predicts, whatever the file's name.
+// Collada, STL, glTF/GLB and FBX, whose files ImportMesh checks. Empty if no importer would
+// take it. ImportMesh runs its PLY, OFF, OBJ, Collada, STL, glTF and FBX checks on what this
+// predicts, whatever the file's name.
 std::string MeshImporterFor(const std::string& path);
 
 // The up axis `options` means for the file at `path`: kAuto resolved by its extension.
@@ -58,9 +58,9 @@ UpAxis ResolvedUpAxis(const std::string& path, UpAxis up_axis);
 // Throws InputError naming `path` if the file cannot be read, is not a mesh, contains no
 // triangles or contains non-finite coordinates, if Assimp's reader crashes on it (with
 // `isolate_reader`) or runs past its time limit, and, before Assimp reads it, where a PLY,
-// OFF, OBJ, Collada, ASCII STL or glTF 2 file holds what Assimp would misread, crash on or
-// refuse without naming the line (docs/file_formats.md, "Meshes"); such errors name the line
-// (the JSON path in a glTF file).
+// OFF, OBJ, Collada, ASCII STL, glTF 2 or FBX file holds what Assimp would misread, crash on
+// or refuse without naming the line (docs/file_formats.md, "Meshes"); such errors name the
+// line (the JSON path in a glTF file, the byte offset in a binary FBX file).
 TriangleMesh ImportMesh(const std::string& path, const MeshImportOptions& options = {});
 
 // Writes atomically; the format follows the extension (.ply, .obj, .stl, .glb). A GLB file is
