@@ -6,6 +6,8 @@
 #include <array>
 #include <bit>
 #include <charconv>
+#include <cmath>
+#include <cstdlib>
 #include <cstdint>
 #include <cstring>
 #include <functional>
@@ -157,7 +159,7 @@ class FbxChecker {
   FbxChecker(const std::string& path, std::string_view file)
       : path_(path), file_(file), binary_(file.substr(0, 18) == "Kaydara FBX Binary") {}
 
-  void Run() {
+  FbxFrame Run() {
     if (binary_) {
       ReadBinaryTree();
     } else {
@@ -166,7 +168,7 @@ class FbxChecker {
     const Node* header = Root("FBXHeaderExtension");
     const Node* version_node = header != nullptr ? header->Child("FBXVersion") : nullptr;
     const std::optional<int64_t> version = version_node != nullptr ? FirstInteger(*version_node) : std::nullopt;
-    if (!version || *version < kOldestReadVersion) return;  // Assimp refuses the file, naming why
+    if (!version || *version < kOldestReadVersion) return {};  // Assimp refuses the file, naming why
     if (const Node* objects = Root("Objects")) {
       for (const Node& object : objects->children) {
         if (object.name != "Geometry") continue;
@@ -175,6 +177,7 @@ class FbxChecker {
       }
     }
     CheckModelConnections();
+    return ReadFrame();
   }
 
  private:
@@ -777,6 +780,78 @@ class FbxChecker {
     }
   }
 
+  // ---- the frame: GlobalSettings' Properties70, P: "name", "type", "label", "flags", value ----
+
+  FbxFrame ReadFrame() const {
+    struct Axis {
+      const char* name;
+      const char* sign_name;
+      int64_t index, sign;  // the file's axis (0 x, 1 y, 2 z) and its sign
+      size_t at = 0;
+    };
+    Axis right{"CoordAxis", "CoordAxisSign", 0, 1}, up{"UpAxis", "UpAxisSign", 1, 1},
+        front{"FrontAxis", "FrontAxisSign", 2, 1};
+    double unit_cm = 1.0;
+    size_t settings_at = 0;
+    const Node* settings = Root("GlobalSettings");
+    const Node* properties = settings != nullptr ? settings->Child("Properties70") : nullptr;
+    if (properties != nullptr) {
+      settings_at = properties->at;
+      for (const Node& p : properties->children) {
+        if (p.name != "P") continue;
+        const std::vector<Value> values = Values(p);
+        if (values.size() < 5) continue;
+        const std::string_view name = AsString(values[0]).value_or("");
+        for (Axis* axis : {&right, &up, &front}) {
+          if (name != axis->name && name != axis->sign_name) continue;
+          const std::optional<int64_t> value = AsInt(values[4]);
+          const bool is_sign = name == axis->sign_name;
+          if (!value || (is_sign ? (*value != 1 && *value != -1) : (*value < 0 || *value > 2))) {
+            Fail(values[4].at, fmt::format("GlobalSettings' {} must be {}", name,
+                                           is_sign ? "1 or -1" : "0, 1 or 2 (the file's x, y or z axis)"));
+          }
+          (is_sign ? axis->sign : axis->index) = *value;
+          if (!is_sign) axis->at = values[4].at;
+        }
+        if (name == "UnitScaleFactor") {
+          const std::optional<double> value = AsNumber(values[4]);
+          if (!value || !(*value > 0) || !std::isfinite(*value)) {
+            Fail(values[4].at, "GlobalSettings' UnitScaleFactor must be a number > 0 (centimetres per unit)");
+          }
+          unit_cm = *value;
+        }
+      }
+    }
+    if (right.index == up.index || right.index == front.index || up.index == front.index) {
+      const size_t at = std::max({right.at, up.at, front.at, settings_at});
+      Fail(at, fmt::format("GlobalSettings' CoordAxis, UpAxis and FrontAxis ({}, {}, {}) must be three different axes",
+                           right.index, up.index, front.index));
+    }
+    // world = right * x + up * z + front * (-y), each the file's coordinate along that axis.
+    FbxFrame frame;
+    frame.world_from_file.setZero();
+    frame.world_from_file(0, right.index) = double(right.sign);
+    frame.world_from_file(2, up.index) = double(up.sign);
+    frame.world_from_file(1, front.index) = -double(front.sign);
+    frame.metres_per_unit = unit_cm / 100.0;
+    return frame;
+  }
+
+  // A number: an ASCII word as IsAssimpNumber has one, a binary D, F, I or L record.
+  static std::optional<double> AsNumber(const Value& value) {
+    switch (value.type) {
+      case 'D': return LittleEndian<double>(value.data, 0);
+      case 'F': return double(LittleEndian<float>(value.data, 0));
+      case 'I': return double(LittleEndian<int32_t>(value.data, 0));
+      case 'L': return double(LittleEndian<int64_t>(value.data, 0));
+      case 'w': {
+        if (!IsAssimpNumber(value.data)) return std::nullopt;
+        return std::strtod(std::string(value.data).c_str(), nullptr);
+      }
+      default: return std::nullopt;
+    }
+  }
+
   const std::string& path_;
   std::string_view file_;
   bool binary_;
@@ -786,6 +861,6 @@ class FbxChecker {
 
 }  // namespace
 
-void CheckFbx(const std::string& path, std::string_view file) { FbxChecker(path, file).Run(); }
+FbxFrame CheckFbx(const std::string& path, std::string_view file) { return FbxChecker(path, file).Run(); }
 
 }  // namespace shaderlamps

@@ -16,15 +16,34 @@
 // refers to (texture coordinates, normals, colours, tangents, binormals and materials) against
 // the vertices or polygon corners its mapping says it has; then Model connections must not
 // form a cycle. Files older than FBX 7.1, which Assimp refuses by name, are left to it.
+//
+// The same read gives the frame the file declares, which Assimp 5.2 leaves unapplied: the
+// axes and the unit of its GlobalSettings.
 #pragma once
 
 #include <string>
 #include <string_view>
 
+#include "shaderlamps/geometry/types.h"
+
 namespace shaderlamps {
 
+// The frame of an FBX file's coordinates, from its GlobalSettings: which file axis points
+// right (CoordAxis), up (UpAxis) and to the front, toward a viewer facing the model
+// (FrontAxis), each with its sign (the *AxisSign properties), and the unit (UnitScaleFactor
+// centimetres). What a file leaves out takes the FBX SDK's defaults, as Assimp's reader does:
+// x right, y up, +z to the front, centimetres (Maya's and Blender's frame).
+struct FbxFrame {
+  // The world's axes (x right, z up, -y to the front; right-handed) from the file's: a
+  // rotation, or a rotation and a mirror where the file's axes are left-handed (determinant -1).
+  Mat3d world_from_file = Mat3d::Identity();
+  double metres_per_unit = 0.01;
+};
+
 // Throws FileError naming `path` and the line (ASCII) or byte offset (binary) of the first
-// problem in `file`, the FBX file's bytes.
-void CheckFbx(const std::string& path, std::string_view file);
+// problem in `file`, the FBX file's bytes, among them GlobalSettings' axes that are not three
+// different ones of 0, 1, 2 with signs of 1 or -1, or a unit that is not a number > 0.
+// Returns the frame the file declares.
+FbxFrame CheckFbx(const std::string& path, std::string_view file);
 
 }  // namespace shaderlamps

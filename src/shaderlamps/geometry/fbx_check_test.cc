@@ -82,8 +82,10 @@ std::string Joined(const std::vector<T>& values) {
   return fmt::format("{}", fmt::join(values, ","));
 }
 
-// An ASCII FBX 7.4 file of `meshes`, one Model each, as Assimp's exporter and Blender write them.
-std::string AsciiFbx(const std::vector<FbxMesh>& meshes, const std::string& more_connections = "") {
+// An ASCII FBX 7.4 file of `meshes`, one Model each, as Assimp's exporter and Blender write them,
+// `settings` after its header (none: FBX's default frame, y up in centimetres).
+std::string AsciiFbx(const std::vector<FbxMesh>& meshes, const std::string& more_connections = "",
+                     const std::string& settings = "") {
   std::string objects, connections;
   for (size_t i = 0; i < meshes.size(); ++i) {
     const FbxMesh& m = meshes[i];
@@ -101,7 +103,7 @@ std::string AsciiFbx(const std::vector<FbxMesh>& meshes, const std::string& more
     connections += fmt::format("\tC: \"OO\", {}, 0\n\tC: \"OO\", {}, {}\n", 200 + i, 100 + i, 200 + i);
   }
   return "; FBX 7.4.0 project file\n"
-         "FBXHeaderExtension:  {\n\tFBXHeaderVersion: 1003\n\tFBXVersion: 7400\n}\n"
+         "FBXHeaderExtension:  {\n\tFBXHeaderVersion: 1003\n\tFBXVersion: 7400\n}\n" + settings +
          "Objects:  {\n" + objects + "}\n"
          "Connections:  {\n" + connections + more_connections + "}\n";
 }
@@ -232,7 +234,7 @@ TEST(CheckFbx, SoundFilesAreReadWhole) {
     const TriangleMesh mesh = ImportMesh(path);
     EXPECT_EQ(mesh.num_triangles(), 8u) << path;
     EXPECT_TRUE(mesh.has_uvs()) << path;
-    EXPECT_FLOAT_EQ(mesh.Bounds().max().x(), 3.0f) << path;
+    EXPECT_FLOAT_EQ(mesh.Bounds().max().x(), 0.03f) << path;  // no GlobalSettings: centimetres
   }
   // Files older than FBX 7.1 are Assimp's to refuse.
   std::string old = AsciiFbx(meshes);
@@ -370,6 +372,65 @@ TEST(CheckFbx, BinaryRecordsAndArraysAreChecked) {
     const std::string path = Write("deep_binary.fbx", BinaryFbxWriter(7400, false).Write({deep}));
     EXPECT_EQ(ImportMeshError(path), path + ": FBX byte 1435: nodes nested more than 64 deep");
   }
+}
+
+// GlobalSettings' P: "name", "int", "Integer", "", value lines for `values`.
+std::string Settings(const std::vector<std::pair<std::string, std::string>>& values) {
+  std::string text = "GlobalSettings:  {\n\tVersion: 1000\n\tProperties70:  {\n";
+  for (const auto& [name, value] : values) text += fmt::format("\t\tP: \"{}\", \"int\", \"Integer\", \"\",{}\n", name, value);
+  return text + "\t}\n}\n";
+}
+
+double SignedVolume(const TriangleMesh& mesh) {
+  double volume = 0;
+  for (const Vec3i& t : mesh.triangles) {
+    volume += mesh.positions[t[0]].cast<double>().dot(
+                  mesh.positions[t[1]].cast<double>().cross(mesh.positions[t[2]].cast<double>())) / 6;
+  }
+  return volume;
+}
+
+// Assimp leaves an FBX file's declared frame unapplied; ImportMesh applies it: the axes
+// (right, up, front) and the unit of GlobalSettings, FBX's default frame (y up, centimetres)
+// where the file declares none. Two unit tetrahedra, the second 2 along the file's x.
+TEST(CheckFbx, TheDeclaredFrameIsApplied) {
+  const std::vector<FbxMesh> meshes{Tetrahedron(0), Tetrahedron(2)};
+  const auto import = [&](const std::string& name, const std::string& settings, UpAxis up_axis = UpAxis::kAuto) {
+    return ImportMesh(Write(name, AsciiFbx(meshes, "", settings)), {.up_axis = up_axis});
+  };
+  const Vec3d extent(3, 1, 1);  // the file's
+  // y up, +z to the front, centimetres: the file's (x, y, z) is the world's 0.01 (x, -z, y).
+  const TriangleMesh y_up = import("frame_default.fbx", "");
+  EXPECT_LT((y_up.Bounds().max() - Vec3d(0.03, 0, 0.01)).norm(), 1e-7);
+  EXPECT_LT((y_up.Bounds().min() - Vec3d(0, -0.01, 0)).norm(), 1e-7);
+  EXPECT_NEAR(SignedVolume(y_up), 2e-6 / 6, 1e-12);
+  // 3ds Max's frame in metres: x right, z up, -y to the front; the world's.
+  const std::vector<std::pair<std::string, std::string>> z_up_m = {
+      {"UpAxis", "2"}, {"FrontAxis", "1"}, {"FrontAxisSign", "-1"}, {"CoordAxis", "0"}, {"UnitScaleFactor", "100"}};
+  const TriangleMesh z_up = import("frame_z_up.fbx", Settings(z_up_m));
+  EXPECT_LT((z_up.Bounds().max() - extent).norm(), 1e-6);
+  EXPECT_LT(z_up.Bounds().min().norm(), 1e-6);
+  EXPECT_NEAR(SignedVolume(z_up), 2.0 / 6, 1e-6);
+  // Left-handed axes (+z to the back): a mirror, (x, z, y); the winding reversed with it, so
+  // the solids keep their outside (a positive volume).
+  const TriangleMesh left = import("frame_left_handed.fbx", Settings({{"FrontAxisSign", "-1"}, {"UnitScaleFactor", "100"}}));
+  EXPECT_LT((left.Bounds().max() - extent).norm(), 1e-6);
+  EXPECT_NEAR(SignedVolume(left), 2.0 / 6, 1e-6);
+  // The caller's up axis replaces the file's axes, not its unit.
+  const TriangleMesh as_z = import("frame_default_as_z.fbx", "", UpAxis::kZ);
+  EXPECT_LT((as_z.Bounds().max() - 0.01 * extent).norm(), 1e-8);
+  // Axes and units that are no frame.
+  const auto error = [&](const std::string& name, const std::vector<std::pair<std::string, std::string>>& values) {
+    const std::string path = Write(name, AsciiFbx(meshes, "", Settings(values)));
+    return ImportMeshError(path).substr(path.size() + 2);
+  };
+  EXPECT_EQ(error("frame_axis_3.fbx", {{"UpAxis", "3"}}),
+            "FBX line 9: GlobalSettings' UpAxis must be 0, 1 or 2 (the file's x, y or z axis)");
+  EXPECT_EQ(error("frame_sign_0.fbx", {{"UpAxis", "1"}, {"UpAxisSign", "0"}}), "FBX line 10: GlobalSettings' UpAxisSign must be 1 or -1");
+  EXPECT_EQ(error("frame_same_axes.fbx", {{"UpAxis", "2"}}),
+            "FBX line 9: GlobalSettings' CoordAxis, UpAxis and FrontAxis (0, 2, 2) must be three different axes");
+  EXPECT_EQ(error("frame_unit_0.fbx", {{"UnitScaleFactor", "0"}}),
+            "FBX line 9: GlobalSettings' UnitScaleFactor must be a number > 0 (centimetres per unit)");
 }
 
 // A Model connected to itself as its parent sent Assimp's reader into endless recursion (a

@@ -1220,8 +1220,9 @@ void CheckOffCountsFitTheFile(const std::string& path, const OffCounts& counts, 
 }
 
 // Runs the check of `ext`, FormatToCheck's answer for the file ("" for none), on the file.
-void CheckFileForAssimp(const std::string& path, const std::string& ext, uintmax_t file_size) {
-  if (ext.empty()) return;
+// Returns the frame an FBX file declares (FBX's default frame for one too large to read).
+std::optional<FbxFrame> CheckFileForAssimp(const std::string& path, const std::string& ext, uintmax_t file_size) {
+  if (ext.empty()) return std::nullopt;
   // The checked files are read in full for their checks; files in the gigabytes are not
   // (Assimp's own limits apply there).
   constexpr uintmax_t kLargestReadInFull = uintmax_t(1) << 31;
@@ -1230,7 +1231,7 @@ void CheckFileForAssimp(const std::string& path, const std::string& ext, uintmax
     std::string head(84, '\0');
     in.read(head.data(), static_cast<std::streamsize>(head.size()));
     head.resize(static_cast<size_t>(in.gcount()));
-    if (AssimpReadsStlAsBinary(head, file_size)) return;
+    if (AssimpReadsStlAsBinary(head, file_size)) return std::nullopt;
   }
   if (file_size <= kLargestReadInFull) {
     const std::string text = ReadFileToString(path);
@@ -1238,12 +1239,14 @@ void CheckFileForAssimp(const std::string& path, const std::string& ext, uintmax
     if (ext == ".obj") CheckObj(path, text);
     if (ext == ".dae") CheckCollada(path, text);
     if (ext == ".stl") CheckAsciiStl(path, text);
-    if (ext == ".fbx") CheckFbx(path, text);
+    if (ext == ".fbx") return CheckFbx(path, text);
     if (ext == ".gltf") {  // the JSON: the whole file, or a binary glTF 2's first chunk if it is JSON
       std::string_view json = text;
       if (text.rfind("glTF", 0) == 0) {
         constexpr uint32_t kJsonChunk = 0x4E4F534A;  // "JSON"
-        if (text.size() < 20 || LittleEndianWord(text, 4) != 2 || LittleEndianWord(text, 16) != kJsonChunk) return;
+        if (text.size() < 20 || LittleEndianWord(text, 4) != 2 || LittleEndianWord(text, 16) != kJsonChunk) {
+          return std::nullopt;
+        }
         json = std::string_view(text).substr(20, LittleEndianWord(text, 12));
       }
       CheckGltfJson(path, json);
@@ -1253,9 +1256,10 @@ void CheckFileForAssimp(const std::string& path, const std::string& ext, uintmax
       CheckOffCountsFitTheFile(path, counts, file_size);
       CheckOffBody(path, text, counts);
     }
-    return;
+    return std::nullopt;
   }
-  if (ext != ".off") return;
+  if (ext == ".fbx") return FbxFrame{};
+  if (ext != ".off") return std::nullopt;
   // Of a larger OFF file only the counts are checked, from its first bytes, where they lie
   // unless comment lines come first.
   std::ifstream in(path, std::ios::binary);
@@ -1264,6 +1268,15 @@ void CheckFileForAssimp(const std::string& path, const std::string& ext, uintmax
   head.resize(static_cast<size_t>(in.gcount()));
   const OffCounts counts = ReadOffCounts(head);
   if (!counts.ends_in_header) CheckOffCountsFitTheFile(path, counts, file_size);
+  return std::nullopt;
+}
+
+// The up axis of a file that `format` (FormatToCheck's answer, or an extension) reads with
+// UpAxis::kAuto: y for glTF, as its specification has it, and for Collada, which Assimp turns
+// y up whatever the file's <up_axis> says (a SketchUp file's Z_UP included); y for FBX too,
+// its default frame (ImportMesh reads the frame an FBX file declares); z for the rest.
+UpAxis AutoUpAxis(const std::string& format) {
+  return format == ".gltf" || format == ".glb" || format == ".dae" || format == ".fbx" ? UpAxis::kY : UpAxis::kZ;
 }
 
 // Assimp's read of `path` and the conversion of its scene: the meshes with triangles, their
@@ -1385,7 +1398,8 @@ TriangleMesh ImportMesh(const std::string& path, const MeshImportOptions& option
   Assimp::Importer importer;
   const auto removed = NarrowContentDetection(&importer, path);
   const Assimp::BaseImporter* chosen = ImporterReadFileUses(importer, path);
-  CheckFileForAssimp(path, FormatToCheck(chosen), file_size);
+  const std::string format = FormatToCheck(chosen);
+  const std::optional<FbxFrame> fbx_frame = CheckFileForAssimp(path, format, file_size);
 
   const double time_limit_s =
       options.reader_time_limit_s > 0 ? options.reader_time_limit_s : ReaderTimeLimit(file_size);
@@ -1396,12 +1410,20 @@ TriangleMesh ImportMesh(const std::string& path, const MeshImportOptions& option
   if (mesh.triangles.empty()) throw FileError(path, "contains no triangles");
   WeldIdenticalVertices(&mesh);
 
-  // Convert to metres and z up: a y-up file's (x, y, z) becomes (x, -z, y).
-  Rigid3d world_from_file;
-  if (ResolvedUpAxis(path, options.up_axis) == UpAxis::kY) {
-    world_from_file = Rigid3d(Eigen::Quaterniond(Eigen::AngleAxisd(M_PI / 2, Vec3d::UnitX())), Vec3d::Zero());
+  // Convert to metres and z up: a y-up file's (x, y, z) becomes (x, -z, y); an FBX file's
+  // coordinates from the frame it declares, in its unit, unless the caller says its up axis.
+  Mat3d world_from_file = Mat3d::Identity();
+  double scale = options.unit_scale;
+  const UpAxis up_axis = options.up_axis != UpAxis::kAuto ? options.up_axis : AutoUpAxis(format);
+  if (fbx_frame && options.up_axis == UpAxis::kAuto) {
+    world_from_file = fbx_frame->world_from_file;
+  } else if (up_axis == UpAxis::kY) {
+    world_from_file = Eigen::AngleAxisd(M_PI / 2, Vec3d::UnitX()).toRotationMatrix();
   }
-  mesh.Transform(world_from_file, options.unit_scale);
+  if (fbx_frame) scale *= fbx_frame->metres_per_unit;
+  // A mirror (left-handed file axes) is the rotation -world_from_file and a negative scale.
+  const bool mirror = world_from_file.determinant() < 0;
+  mesh.Transform(Rigid3d(mirror ? Mat3d(-world_from_file) : world_from_file, Vec3d::Zero()), mirror ? -scale : scale);
   for (const Vec3f& p : mesh.positions) {
     if (!p.allFinite()) throw FileError(path, "coordinates overflow after unit scaling");
   }
@@ -1429,9 +1451,7 @@ std::optional<UpAxis> UpAxisFromName(const std::string& name) {
 }
 
 UpAxis ResolvedUpAxis(const std::string& path, UpAxis up_axis) {
-  if (up_axis != UpAxis::kAuto) return up_axis;
-  const std::string ext = Extension(path);
-  return ext == ".gltf" || ext == ".glb" ? UpAxis::kY : UpAxis::kZ;
+  return up_axis != UpAxis::kAuto ? up_axis : AutoUpAxis(Extension(path));
 }
 
 void ExportMesh(const std::string& path, const TriangleMesh& mesh) {

@@ -13,8 +13,11 @@
 namespace shaderlamps {
 
 // The axis that is up in a mesh file. kAuto is the format's own convention: +y for glTF and
-// GLB (the glTF 2.0 specification), +z for the rest (STL, PLY, OBJ and OFF define none; CAD
-// and 3D-printing tools write z up).
+// GLB (the glTF 2.0 specification) and for Collada (Assimp applies a Collada file's <up_axis>
+// and unit, turning it y up); for FBX the axes and unit the file declares (its GlobalSettings,
+// which Assimp leaves unapplied: fbx_check.h's FbxFrame); +z for the rest (STL, PLY, OBJ and
+// OFF define none; CAD and 3D-printing tools write z up). kZ or kY for an FBX file replace its
+// declared axes, not its unit.
 enum class UpAxis { kAuto, kZ, kY };
 
 // The names project files and the command line use: "auto", "z", "y" (nullopt for others).
@@ -22,7 +25,8 @@ const char* UpAxisName(UpAxis up_axis);
 std::optional<UpAxis> UpAxisFromName(const std::string& name);
 
 struct MeshImportOptions {
-  // Multiplies positions (0.001 for files in millimetres). Must be finite and > 0.
+  // Multiplies positions (0.001 for files in millimetres), after an FBX file's own unit has
+  // made them metres. Must be finite and > 0.
   double unit_scale = 1.0;
   // A y-up file is rotated to z up: its (x, y, z) becomes (x, -z, y).
   UpAxis up_axis = UpAxis::kAuto;
@@ -52,7 +56,8 @@ double ReaderTimeLimit(uintmax_t file_bytes);
 // predicts, whatever the file's name.
 std::string MeshImporterFor(const std::string& path);
 
-// The up axis `options` means for the file at `path`: kAuto resolved by its extension.
+// The up axis `up_axis` means for the file at `path`: kAuto resolved by its extension (y for
+// .fbx, FBX's default frame; ImportMesh reads the frame an FBX file declares).
 UpAxis ResolvedUpAxis(const std::string& path, UpAxis up_axis);
 
 // Throws InputError naming `path` if the file cannot be read, is not a mesh, contains no

@@ -531,15 +531,18 @@ TEST(ImportMesh, PlyFaceWithoutIndicesIsAnError) {
 // Python's standard library): each reader keeps the triangles, the positions and the
 // winding (signed volume +1/6, which RepairMesh then leaves as it is), and where the format
 // has texture coordinates, each vertex's, with v = 0 at the image's bottom whatever the
-// file's convention (glTF counts v from the top). The glTF files are y up, as glTF has it, and
-// come in z up by default.
+// file's convention (glTF counts v from the top). Each comes in z up and in metres by default,
+// from the frame its format or the file declares: the glTF files are y up, as glTF has it; the
+// Collada files Z_UP in metres (as SketchUp and Blender write them) and Y_UP in centimetres;
+// the FBX files declare Maya's frame (y up, centimetres; binary) and 3ds Max's (z up; ASCII).
 TEST(ImportMesh, ReadsTheSameTetrahedronInEveryFormat) {
   const std::filesystem::path dir = std::filesystem::path(SL_SOURCE_DIR) / "tests/data/valid";
   const Vec3f positions[4] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
   const Vec2f uvs[4] = {{0.125f, 0.25f}, {0.875f, 0.25f}, {0.125f, 0.75f}, {0.5f, 0.625f}};
   for (const char* name : {"tetrahedron_ascii.ply", "tetrahedron_binary.ply", "tetrahedron.obj",
                            "tetrahedron_ascii.stl", "tetrahedron_binary.stl", "tetrahedron.off",
-                           "tetrahedron.gltf", "tetrahedron.glb", "tetrahedron_ascii.fbx", "tetrahedron_binary.fbx"}) {
+                           "tetrahedron.gltf", "tetrahedron.glb", "tetrahedron_z_up.dae", "tetrahedron_y_up_cm.dae",
+                           "tetrahedron_ascii.fbx", "tetrahedron_binary.fbx"}) {
     SCOPED_TRACE(name);
     TriangleMesh mesh = ImportMesh((dir / name).string());
     ASSERT_EQ(mesh.num_triangles(), 4u);
@@ -596,7 +599,7 @@ TEST(MeshImporterFor, IsTheImporterAssimpChooses) {
       ++checked;
     }
   }
-  EXPECT_EQ(checked, 10 * 6);
+  EXPECT_EQ(checked, 12 * 6);
 }
 
 // Where a file's extension names several importers that all refuse its content (.gltf: glTF 1
@@ -665,7 +668,7 @@ TEST(ImportMesh, AReadInAChildProcessEqualsOneInTheCaller) {
     }
   }
   paths.push_back(std::string(SL_SHARED_DATA_DIR) + "/taj/tajmahal.stl");
-  ASSERT_EQ(paths.size(), 14u);
+  ASSERT_EQ(paths.size(), 16u);
   MeshImportOptions in_caller;
   in_caller.isolate_reader = false;
   for (const std::string& path : paths) {

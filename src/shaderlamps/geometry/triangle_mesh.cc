@@ -35,7 +35,8 @@ void TriangleMesh::Transform(const Rigid3d& b_from_a, double scale) {
   const Eigen::Matrix3f r = b_from_a.RotationMatrix().cast<float>();
   const Vec3f t = b_from_a.translation.cast<float>();
   for (Vec3f& p : positions) p = r * (static_cast<float>(scale) * p) + t;
-  for (Vec3f& n : normals) n = (r * n).normalized();
+  const float normal_sign = scale < 0 ? -1.0f : 1.0f;  // a mirror turns the normals with the surface
+  for (Vec3f& n : normals) n = (normal_sign * (r * n)).normalized();
   if (scale < 0) {
     // A mirror flips the winding; keep triangles counter-clockwise from outside.
     for (Vec3i& tri : triangles) std::swap(tri[1], tri[2]);

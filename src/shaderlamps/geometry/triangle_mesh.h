@@ -31,7 +31,9 @@ struct TriangleMesh {
   double TriangleArea(size_t i) const;
   double SurfaceArea() const;
 
-  // Applies p -> b_from_a * (scale * p) to positions and rotates normals.
+  // Applies p -> b_from_a * (scale * p) to positions and n -> b_from_a.rotation * sign(scale) n
+  // to normals; a negative scale (a mirror) also reverses each triangle's winding, so that
+  // triangles stay counter-clockwise seen from outside.
   void Transform(const Rigid3d& b_from_a, double scale = 1.0);
   // Appends `other`, merging material groups by name.
   void Append(const TriangleMesh& other);

@@ -75,16 +75,30 @@ def gltf_document(buffer, uri):
 
 # FBX: the polygons' vertex indices with each polygon's last index i written as -(i + 1); the
 # texture coordinates per polygon corner through an index (ByPolygonVertex, IndexToDirect), as
-# Blender and Maya write them; the file's up axis z (GlobalSettings' UpAxis 2).
+# Blender and Maya write them. The file's frame (GlobalSettings): Maya's and Blender's (x right,
+# y up, +z to the front; centimetres, so the coordinates are glTF's times 100), or 3ds Max's
+# (x right, z up, -y to the front; here in metres, UnitScaleFactor 100).
 FBX_INDICES = [i if k < 2 else -i - 1 for t in TRIANGLES for k, i in enumerate(t)]
 FBX_UV_INDICES = [i for t in TRIANGLES for i in t]
+FBX_FRAMES = {
+    "y_up_cm": {"positions": [100 * c for p in GLTF_POSITIONS for c in p], "UnitScaleFactor": 1.0,
+                "axes": [("UpAxis", 1), ("UpAxisSign", 1), ("FrontAxis", 2), ("FrontAxisSign", 1),
+                         ("CoordAxis", 0), ("CoordAxisSign", 1)]},
+    "z_up_m": {"positions": [c for p in POSITIONS for c in p], "UnitScaleFactor": 100.0,
+               "axes": [("UpAxis", 2), ("UpAxisSign", 1), ("FrontAxis", 1), ("FrontAxisSign", -1),
+                        ("CoordAxis", 0), ("CoordAxisSign", 1)]},
+}
 
 
-def fbx_tree():
+def fbx_tree(frame):
     """The FBX 7.4 document as (name, properties, children) nodes; a property is
-    ("I" | "L" | "S" | "d" | "i", value)."""
+    ("I" | "L" | "D" | "S" | "d" | "i", value)."""
+    settings = [("P", [("S", name.encode()), ("S", b"int"), ("S", b"Integer"), ("S", b""), ("I", value)], [])
+                for name, value in FBX_FRAMES[frame]["axes"]]
+    settings.append(("P", [("S", b"UnitScaleFactor"), ("S", b"double"), ("S", b"Number"), ("S", b""),
+                           ("D", FBX_FRAMES[frame]["UnitScaleFactor"])], []))
     geometry = ("Geometry", [("L", 100), ("S", b"tetrahedron\0\x01Geometry"), ("S", b"Mesh")], [
-        ("Vertices", [("d", [c for p in POSITIONS for c in p])], []),
+        ("Vertices", [("d", FBX_FRAMES[frame]["positions"])], []),
         ("PolygonVertexIndex", [("i", FBX_INDICES)], []),
         ("LayerElementUV", [("I", 0)], [
             ("MappingInformationType", [("S", b"ByPolygonVertex")], []),
@@ -96,9 +110,7 @@ def fbx_tree():
     model = ("Model", [("L", 200), ("S", b"tetrahedron\0\x01Model"), ("S", b"Mesh")], [("Version", [("I", 232)], [])])
     return [
         ("FBXHeaderExtension", [], [("FBXHeaderVersion", [("I", 1003)], []), ("FBXVersion", [("I", 7400)], [])]),
-        ("GlobalSettings", [], [("Version", [("I", 1000)], []), ("Properties70", [], [
-            ("P", [("S", b"UpAxis"), ("S", b"int"), ("S", b"Integer"), ("S", b""), ("I", 2)], []),
-            ("P", [("S", b"UnitScaleFactor"), ("S", b"double"), ("S", b"Number"), ("S", b""), ("D", 100.0)], [])])]),
+        ("GlobalSettings", [], [("Version", [("I", 1000)], []), ("Properties70", [], settings)]),
         ("Objects", [], [geometry, model]),
         ("Connections", [], [("C", [("S", b"OO"), ("L", 200), ("L", 0)], []),
                              ("C", [("S", b"OO"), ("L", 100), ("L", 200)], [])]),
@@ -158,6 +170,63 @@ def fbx_ascii(nodes, depth=0):
     return text
 
 
+def collada(positions, up_axis, metres_per_unit):
+    """COLLADA 1.4.1: positions and texture coordinates per vertex, one <triangles>, in the frame
+    its <asset> declares (SketchUp writes Z_UP in inches, Blender Z_UP in metres)."""
+    def floats(values):
+        return " ".join("%g" % v for v in values)
+    corners = " ".join("%d %d" % (i, i) for t in TRIANGLES for i in t)
+    return """<?xml version="1.0" encoding="utf-8"?>
+<COLLADA xmlns="http://www.collada.org/2005/11/COLLADASchema" version="1.4.1">
+  <asset>
+    <unit meter="%g"/>
+    <up_axis>%s</up_axis>
+  </asset>
+  <library_geometries>
+    <geometry id="tetrahedron">
+      <mesh>
+        <source id="positions">
+          <float_array id="positions-array" count="12">%s</float_array>
+          <technique_common>
+            <accessor source="#positions-array" count="4" stride="3">
+              <param name="X" type="float"/><param name="Y" type="float"/><param name="Z" type="float"/>
+            </accessor>
+          </technique_common>
+        </source>
+        <source id="uvs">
+          <float_array id="uvs-array" count="8">%s</float_array>
+          <technique_common>
+            <accessor source="#uvs-array" count="4" stride="2">
+              <param name="S" type="float"/><param name="T" type="float"/>
+            </accessor>
+          </technique_common>
+        </source>
+        <vertices id="vertices">
+          <input semantic="POSITION" source="#positions"/>
+        </vertices>
+        <triangles count="4">
+          <input semantic="VERTEX" source="#vertices" offset="0"/>
+          <input semantic="TEXCOORD" source="#uvs" offset="1" set="0"/>
+          <p>%s</p>
+        </triangles>
+      </mesh>
+    </geometry>
+  </library_geometries>
+  <library_visual_scenes>
+    <visual_scene id="scene">
+      <node id="tetrahedron-node">
+        <instance_geometry url="#tetrahedron"/>
+      </node>
+    </visual_scene>
+  </library_visual_scenes>
+  <scene>
+    <instance_visual_scene url="#scene"/>
+  </scene>
+</COLLADA>
+""" % (metres_per_unit, up_axis, floats(c for p in positions for c in p), floats(c for uv in UVS for c in uv),
+       corners)
+
+
 def main():
     write_text("tetrahedron.obj", "# a unit tetrahedron\n" +
                "".join("v %g %g %g\n" % p for p in POSITIONS) +
@@ -198,8 +267,10 @@ def main():
             struct.pack("<II", len(bin_chunk), 0x004E4942) + bin_chunk)
     write_bytes("tetrahedron.glb", struct.pack("<III", 0x46546C67, 2, 12 + len(body)) + body)
 
-    write_bytes("tetrahedron_binary.fbx", fbx_binary(fbx_tree()))
-    write_text("tetrahedron_ascii.fbx", "; FBX 7.4.0 project file\n" + fbx_ascii(fbx_tree()))
+    write_text("tetrahedron_z_up.dae", collada(POSITIONS, "Z_UP", 1))
+    write_text("tetrahedron_y_up_cm.dae", collada([tuple(100 * c for c in p) for p in GLTF_POSITIONS], "Y_UP", 0.01))
+    write_bytes("tetrahedron_binary.fbx", fbx_binary(fbx_tree("y_up_cm")))
+    write_text("tetrahedron_ascii.fbx", "; FBX 7.4.0 project file\n" + fbx_ascii(fbx_tree("z_up_m")))
 
 
 if __name__ == "__main__":
