@@ -19,6 +19,7 @@
 #include "shaderlamps/core/atomic_file.h"
 #include "shaderlamps/core/error.h"
 #include "shaderlamps/geometry/mesh_io.h"
+#include "shaderlamps/geometry/triangle_mesh_testing.h"
 
 namespace shaderlamps {
 namespace {
@@ -35,16 +36,6 @@ std::string Write(const std::string& name, const std::string& bytes) {
   const std::string path = OutPath(name);
   WriteFileAtomically(path, bytes);
   return path;
-}
-
-// The InputError's text ImportMesh throws on `path` ("no error" where it reads the file).
-std::string ImportMeshError(const std::string& path) {
-  try {
-    ImportMesh(path);
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "no error";
 }
 
 // The triangles Assimp 5.2 alone reads from `path` (-1: it refuses the file): the independent
@@ -379,15 +370,6 @@ std::string Settings(const std::vector<std::pair<std::string, std::string>>& val
   std::string text = "GlobalSettings:  {\n\tVersion: 1000\n\tProperties70:  {\n";
   for (const auto& [name, value] : values) text += fmt::format("\t\tP: \"{}\", \"int\", \"Integer\", \"\",{}\n", name, value);
   return text + "\t}\n}\n";
-}
-
-double SignedVolume(const TriangleMesh& mesh) {
-  double volume = 0;
-  for (const Vec3i& t : mesh.triangles) {
-    volume += mesh.positions[t[0]].cast<double>().dot(
-                  mesh.positions[t[1]].cast<double>().cross(mesh.positions[t[2]].cast<double>())) / 6;
-  }
-  return volume;
 }
 
 // Assimp leaves an FBX file's declared frame unapplied; ImportMesh applies it: the axes

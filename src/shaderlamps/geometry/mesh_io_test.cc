@@ -30,16 +30,6 @@ std::string OutPath(const std::string& name) {
   return (dir / name).string();
 }
 
-// The text of the InputError ImportMesh(path) throws, "no error" where it reads the file.
-std::string ImportMeshError(const std::string& path) {
-  try {
-    ImportMesh(path);
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "no error";
-}
-
 TEST(ExportMesh, RoundTripsThroughEveryWrittenFormat) {
   const TriangleMesh vase = MakeVase();
   for (const char* ext : {".ply", ".obj", ".stl", ".glb"}) {
@@ -555,13 +545,7 @@ TEST(ImportMesh, ReadsTheSameTetrahedronInEveryFormat) {
       ASSERT_LT(k, 4) << "vertex " << v;
       EXPECT_LT((mesh.uvs[v] - uvs[k]).norm(), 1e-6f) << "vertex " << v << ": " << mesh.uvs[v].transpose();
     }
-    double signed_volume = 0.0;
-    for (const auto& t : mesh.triangles) {
-      signed_volume += mesh.positions[t[0]].cast<double>().dot(
-                           mesh.positions[t[1]].cast<double>().cross(mesh.positions[t[2]].cast<double>())) /
-                       6.0;
-    }
-    EXPECT_NEAR(signed_volume, 1.0 / 6.0, 1e-7);
+    EXPECT_NEAR(SignedVolume(mesh), 1.0 / 6.0, 1e-7);
     EXPECT_NEAR(mesh.SurfaceArea(), 1.5 + std::sqrt(3.0) / 2.0, 1e-6);
     EXPECT_LT(mesh.Bounds().min().norm(), 1e-7);
     EXPECT_LT((mesh.Bounds().max() - Vec3d(1, 1, 1)).norm(), 1e-7);

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "shaderlamps/geometry/triangle_mesh_testing.h"
+
 namespace shaderlamps {
 namespace {
 
@@ -15,15 +17,6 @@ TriangleMesh Tetrahedron() {
   const Vec3f centre(0.25f, 0.25f, 0.25f);
   for (const Vec3f& p : mesh.positions) mesh.normals.push_back((p - centre).normalized());
   return mesh;
-}
-
-double SignedVolume(const TriangleMesh& mesh) {
-  double volume = 0;
-  for (const Vec3i& t : mesh.triangles) {
-    volume += mesh.positions[t[0]].cast<double>().dot(
-                  mesh.positions[t[1]].cast<double>().cross(mesh.positions[t[2]].cast<double>())) / 6;
-  }
-  return volume;
 }
 
 // A rotation keeps the outside; a mirror (a negative scale) moves every point and normal to
