@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <array>
-#include <bit>
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
@@ -24,8 +23,6 @@
 
 namespace shaderlamps {
 namespace {
-
-static_assert(std::endian::native == std::endian::little, "binary FBX is read as little-endian words");
 
 // Deeper than any FBX file nests (its schema goes some six levels down). Assimp's tokenizers
 // and parser recurse once per level, so a few hundred thousand levels overflow its stack.
@@ -65,13 +62,6 @@ struct Value {
   std::string_view data;  // a word, a string's text (no quotes or length), a scalar's or an array's bytes
   size_t at = 0;          // its line or byte offset
 };
-
-template <typename T>
-T LittleEndian(std::string_view bytes, size_t at) {
-  T value;
-  std::memcpy(&value, bytes.data() + at, sizeof(T));
-  return value;
-}
 
 // An ASCII FBX's tokens, as Assimp's Tokenize splits the text: blanks and line ends separate,
 // ';' starts a comment to the line's end, a string runs between double quotes (across lines),

@@ -479,10 +479,10 @@ std::vector<std::unique_ptr<Assimp::BaseImporter>> NarrowContentDetection(Assimp
 
 // The format whose content CheckFileForAssimp checks: ".ply", ".off", ".obj", ".dae", ".stl",
 // ".gltf" or ".fbx" when `chosen` (ImporterReadFileUses) is Assimp's PLY, OFF, OBJ, Collada,
-// STL, glTF or FBX parser, whatever the file's name. Assimp reads a file by its content when the importers of its
-// extension refuse it, and its PLY parser takes any file with "ply" in its first 200 bytes: a
-// broken PLY named .glb made it hang, one named .gltf whose first line was "ply\x02ply" made
-// it crash (fuzzer finds).
+// STL, glTF or FBX parser, whatever the file's name. Assimp reads a file by its content when
+// the importers of its extension refuse it, and its PLY parser takes any file with "ply" in
+// its first 200 bytes: a broken PLY named .glb made it hang, one named .gltf whose first line
+// was "ply\x02ply" made it crash (fuzzer finds).
 std::string FormatToCheck(const Assimp::BaseImporter* chosen) {
   if (chosen == nullptr) return "";
   if (ListsExtension(chosen->GetInfo(), "ply")) return ".ply";
@@ -668,13 +668,6 @@ void CheckOffBody(const std::string& path, std::string_view text, const OffCount
   }
 }
 
-// The little-endian 32-bit word at byte `at` of `bytes` (which holds at least at + 4): binary
-// glTF's header words, a binary STL's facet count.
-uint32_t LittleEndianWord(std::string_view bytes, size_t at) {
-  const auto byte = [&](size_t i) { return uint32_t(static_cast<unsigned char>(bytes[at + i])); };
-  return byte(0) | byte(1) << 8 | byte(2) << 16 | byte(3) << 24;
-}
-
 // Found by fuzzing: for a binary glTF (a file starting with the magic "glTF", whatever its
 // name) Assimp allocates the length its header declares for the JSON content before reading
 // it, and does so each time an importer's probe or the read opens the file: a 1 KB file
@@ -688,7 +681,7 @@ void CheckGlbHeader(const std::string& path, uintmax_t file_size) {
   const auto got = static_cast<size_t>(in.gcount());
   const std::string_view head(bytes, got);
   if (head.substr(0, 4) != "glTF") return;
-  const auto word = [&](size_t at) { return LittleEndianWord(head, at); };
+  const auto word = [&](size_t at) { return LittleEndian<uint32_t>(head, at); };
   if (got < 20) throw FileError(path, fmt::format("binary glTF of {} bytes, shorter than its 20-byte header", got));
   const uint32_t version = word(4);
   if (version != 1 && version != 2) return;  // Assimp names the version it does not read
@@ -947,7 +940,7 @@ void CheckObj(const std::string& path, std::string_view text) {
 // arithmetic), whatever its header says.
 bool AssimpReadsStlAsBinary(std::string_view head, uintmax_t file_size) {
   if (file_size < 84 || head.size() < 84) return false;
-  return uint32_t{84} + uint32_t{50} * LittleEndianWord(head, 80) == file_size;
+  return uint32_t{84} + uint32_t{50} * LittleEndian<uint32_t>(head, 80) == file_size;
 }
 
 // Found by trying what exporters write: Assimp 5.2's STL reader takes the first three vertices
@@ -1244,10 +1237,10 @@ std::optional<FbxFrame> CheckFileForAssimp(const std::string& path, const std::s
       std::string_view json = text;
       if (text.rfind("glTF", 0) == 0) {
         constexpr uint32_t kJsonChunk = 0x4E4F534A;  // "JSON"
-        if (text.size() < 20 || LittleEndianWord(text, 4) != 2 || LittleEndianWord(text, 16) != kJsonChunk) {
+        if (text.size() < 20 || LittleEndian<uint32_t>(text, 4) != 2 || LittleEndian<uint32_t>(text, 16) != kJsonChunk) {
           return std::nullopt;
         }
-        json = std::string_view(text).substr(20, LittleEndianWord(text, 12));
+        json = std::string_view(text).substr(20, LittleEndian<uint32_t>(text, 12));
       }
       CheckGltfJson(path, json);
     }
