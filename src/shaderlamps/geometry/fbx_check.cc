@@ -107,7 +107,7 @@ class AsciiLexer {
       token.raw = text_.substr(start, close + 1 - start);
       return token;
     }
-    while (at_ < text_.size() && !IsBlank(text_[at_]) && std::strchr(";{},:\"", text_[at_]) == nullptr) ++at_;
+    while (at_ < text_.size() && IsWordByte(text_[at_])) ++at_;
     token.text = token.raw = text_.substr(start, at_ - start);
     if (at_ < text_.size() && text_[at_] == '"') {
       fail_(line_, fmt::format("a '\"' inside the word '{}' (a string must stand alone)", ForMessage(token.text)));
@@ -123,6 +123,20 @@ class AsciiLexer {
  private:
   // Assimp's IsSpaceOrNewLine (NUL aside: the check refuses it first).
   static bool IsBlank(char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\f'; }
+
+  // Whether byte `c` continues a word: neither a blank nor one of ; { } , : ". A table, as the
+  // lexer asks it of nearly every byte of the file.
+  static bool IsWordByte(char c) {
+    static const std::array<bool, 256> kTable = [] {
+      std::array<bool, 256> table{};
+      for (int b = 0; b < 256; ++b) {
+        const char byte = static_cast<char>(b);
+        table[b] = !IsBlank(byte) && std::string_view(";{},:\"").find(byte) == std::string_view::npos;
+      }
+      return table;
+    }();
+    return kTable[static_cast<unsigned char>(c)];
+  }
 
   void SkipBlanksAndComments() {
     while (at_ < text_.size()) {
