@@ -37,7 +37,8 @@ nlohmann::json BoundsJson(const Box3d& b) {
 }
 
 int InspectMesh(const InspectOptions& options) {
-  TriangleMesh mesh = ImportMesh(options.path, options.import);
+  MeshImportReport import;
+  TriangleMesh mesh = ImportMesh(options.path, options.import, &import);
   const Box3d bounds = mesh.Bounds();
   MeshRepairOptions repair_options;
   repair_options.closed_pieces_inward = options.closed_pieces_inward;
@@ -45,6 +46,9 @@ int InspectMesh(const InspectOptions& options) {
   size_t bad_normals = 0;
   for (const Vec3f& n : mesh.normals) bad_normals += !n.allFinite();
   nlohmann::json j = {{"file", options.path},
+                      {"reader", import.reader},
+                      {"file_frame", DescribeFrame(import)},
+                      {"metres_per_file_unit", import.metres_per_unit},
                       {"bounds", BoundsJson(bounds)},
                       {"surface_area", mesh.SurfaceArea()},
                       {"materials", mesh.material_names},
@@ -64,6 +68,8 @@ int InspectMesh(const InspectOptions& options) {
   const MeshTopology& b = repair.before;
   const MeshTopology& a = repair.after;
   std::string text = fmt::format("{}: mesh\n", options.path);
+  text += fmt::format("  read by               {}\n", import.reader);
+  text += fmt::format("  file frame            {}\n", DescribeFrame(import));
   text += fmt::format("  triangles             {}\n", b.num_triangles);
   text += fmt::format("  vertices              {} ({} distinct positions)\n", b.num_vertices, b.num_welded_vertices);
   text += fmt::format("  bounds                [{:.4g}, {:.4g}] x [{:.4g}, {:.4g}] x [{:.4g}, {:.4g}]\n",

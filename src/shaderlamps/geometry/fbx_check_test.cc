@@ -377,8 +377,9 @@ std::string Settings(const std::vector<std::pair<std::string, std::string>>& val
 // where the file declares none. Two unit tetrahedra, the second 2 along the file's x.
 TEST(CheckFbx, TheDeclaredFrameIsApplied) {
   const std::vector<FbxMesh> meshes{Tetrahedron(0), Tetrahedron(2)};
+  MeshImportReport report;
   const auto import = [&](const std::string& name, const std::string& settings, UpAxis up_axis = UpAxis::kAuto) {
-    return ImportMesh(Write(name, AsciiFbx(meshes, "", settings)), {.up_axis = up_axis});
+    return ImportMesh(Write(name, AsciiFbx(meshes, "", settings)), {.up_axis = up_axis}, &report);
   };
   const Vec3d extent(3, 1, 1);  // the file's
   // y up, +z to the front, centimetres: the file's (x, y, z) is the world's 0.01 (x, -z, y).
@@ -386,6 +387,8 @@ TEST(CheckFbx, TheDeclaredFrameIsApplied) {
   EXPECT_LT((y_up.Bounds().max() - Vec3d(0.03, 0, 0.01)).norm(), 1e-7);
   EXPECT_LT((y_up.Bounds().min() - Vec3d(0, -0.01, 0)).norm(), 1e-7);
   EXPECT_NEAR(SignedVolume(y_up), 2e-6 / 6, 1e-12);
+  EXPECT_EQ(report.reader, "Autodesk FBX Importer");
+  EXPECT_EQ(DescribeFrame(report), "+y up, +z to the front, centimetres (the file's GlobalSettings)");
   // 3ds Max's frame in metres: x right, z up, -y to the front; the world's.
   const std::vector<std::pair<std::string, std::string>> z_up_m = {
       {"UpAxis", "2"}, {"FrontAxis", "1"}, {"FrontAxisSign", "-1"}, {"CoordAxis", "0"}, {"UnitScaleFactor", "100"}};
@@ -393,14 +396,17 @@ TEST(CheckFbx, TheDeclaredFrameIsApplied) {
   EXPECT_LT((z_up.Bounds().max() - extent).norm(), 1e-6);
   EXPECT_LT(z_up.Bounds().min().norm(), 1e-6);
   EXPECT_NEAR(SignedVolume(z_up), 2.0 / 6, 1e-6);
+  EXPECT_EQ(DescribeFrame(report), "+z up, -y to the front, metres (the file's GlobalSettings)");
   // Left-handed axes (+z to the back): a mirror, (x, z, y); the winding reversed with it, so
   // the solids keep their outside (a positive volume).
   const TriangleMesh left = import("frame_left_handed.fbx", Settings({{"FrontAxisSign", "-1"}, {"UnitScaleFactor", "100"}}));
   EXPECT_LT((left.Bounds().max() - extent).norm(), 1e-6);
   EXPECT_NEAR(SignedVolume(left), 2.0 / 6, 1e-6);
+  EXPECT_EQ(DescribeFrame(report), "+y up, -z to the front, metres (the file's GlobalSettings), left-handed: mirrored");
   // The caller's up axis replaces the file's axes, not its unit.
   const TriangleMesh as_z = import("frame_default_as_z.fbx", "", UpAxis::kZ);
   EXPECT_LT((as_z.Bounds().max() - 0.01 * extent).norm(), 1e-8);
+  EXPECT_EQ(DescribeFrame(report), "+z up, -y to the front, centimetres (the caller's up axis)");
   // Axes and units that are no frame.
   const auto error = [&](const std::string& name, const std::vector<std::pair<std::string, std::string>>& values) {
     const std::string path = Write(name, AsciiFbx(meshes, "", Settings(values)));

@@ -1368,7 +1368,7 @@ std::string MeshImporterName(const Assimp::BaseImporter* importer) {
 
 }  // namespace
 
-TriangleMesh ImportMesh(const std::string& path, const MeshImportOptions& options) {
+TriangleMesh ImportMesh(const std::string& path, const MeshImportOptions& options, MeshImportReport* report) {
   if (!(std::isfinite(options.unit_scale) && options.unit_scale > 0)) {
     throw FileError(path, fmt::format("unit scale {} must be finite and > 0", options.unit_scale));
   }
@@ -1413,7 +1413,8 @@ TriangleMesh ImportMesh(const std::string& path, const MeshImportOptions& option
   } else if (up_axis == UpAxis::kY) {
     world_from_file = Eigen::AngleAxisd(M_PI / 2, Vec3d::UnitX()).toRotationMatrix();
   }
-  if (fbx_frame) scale *= fbx_frame->metres_per_unit;
+  const double metres_per_unit = fbx_frame ? fbx_frame->metres_per_unit : 1.0;
+  scale *= metres_per_unit;
   // A mirror (left-handed file axes) is the rotation -world_from_file and a negative scale.
   const bool mirror = world_from_file.determinant() < 0;
   mesh.Transform(Rigid3d(mirror ? Mat3d(-world_from_file) : world_from_file, Vec3d::Zero()), mirror ? -scale : scale);
@@ -1421,7 +1422,41 @@ TriangleMesh ImportMesh(const std::string& path, const MeshImportOptions& option
     if (!p.allFinite()) throw FileError(path, "coordinates overflow after unit scaling");
   }
   mesh.Validate();
+  if (report != nullptr) {
+    report->reader = MeshImporterName(chosen);
+    report->world_from_file = world_from_file;
+    report->metres_per_unit = metres_per_unit;
+    report->unit_scale = options.unit_scale;
+    report->frame_from = options.up_axis != UpAxis::kAuto ? MeshImportReport::FrameFrom::kCaller
+                         : fbx_frame                      ? MeshImportReport::FrameFrom::kFile
+                         : format == ".dae"               ? MeshImportReport::FrameFrom::kReader
+                                                          : MeshImportReport::FrameFrom::kFormat;
+  }
   return mesh;
+}
+
+std::string DescribeFrame(const MeshImportReport& report) {
+  // The file axis (with its sign) that becomes the world's `world_axis` * `sign`.
+  const auto file_axis = [&](int world_axis, double sign) {
+    for (int j = 0; j < 3; ++j) {
+      const double value = sign * report.world_from_file(world_axis, j);
+      if (std::abs(value) > 0.5) return fmt::format("{}{}", value > 0 ? '+' : '-', "xyz"[j]);
+    }
+    return std::string("?");
+  };
+  std::string unit = fmt::format("1 unit = {:g} m", report.metres_per_unit);
+  for (const auto& [metres, name] : {std::pair{1.0, "metres"}, {0.01, "centimetres"}, {0.001, "millimetres"},
+                                     {0.0254, "inches"}, {0.3048, "feet"}}) {
+    if (std::abs(report.metres_per_unit - metres) <= 1e-9 * metres) unit = name;
+  }
+  using FrameFrom = MeshImportReport::FrameFrom;
+  const char* from = report.frame_from == FrameFrom::kCaller   ? "the caller's up axis"
+                     : report.frame_from == FrameFrom::kFile   ? "the file's GlobalSettings"
+                     : report.frame_from == FrameFrom::kReader ? "as Assimp's reader returns it, the file's up axis and unit applied"
+                                                               : "the format's convention";
+  return fmt::format("{} up, {} to the front, {} ({}){}{}", file_axis(2, 1), file_axis(1, -1), unit, from,
+                     report.world_from_file.determinant() < 0 ? ", left-handed: mirrored" : "",
+                     report.unit_scale != 1.0 ? fmt::format(", times {:g} (unit scale)", report.unit_scale) : "");
 }
 
 double ReaderTimeLimit(uintmax_t file_bytes) { return 60.0 + 2.0 * static_cast<double>(file_bytes) / 1e6; }

@@ -60,13 +60,32 @@ std::string MeshImporterFor(const std::string& path);
 // .fbx, FBX's default frame; ImportMesh reads the frame an FBX file declares).
 UpAxis ResolvedUpAxis(const std::string& path, UpAxis up_axis);
 
+// How ImportMesh read a file: which of Assimp's readers, and the frame it took the file's
+// coordinates in (world = world_from_file * (metres_per_unit * unit_scale * file)).
+struct MeshImportReport {
+  std::string reader;  // Assimp's importer ("Autodesk FBX Importer")
+  Mat3d world_from_file = Mat3d::Identity();
+  double metres_per_unit = 1.0;  // the file's unit: an FBX file's declared one, else 1 (Assimp
+                                 // has already made a Collada file's metres)
+  double unit_scale = 1.0;       // MeshImportOptions::unit_scale
+  // Where the axes came from: the caller's up axis, the format's convention, Assimp's reader
+  // (Collada: it applies the file's <up_axis> and <unit>), or the file (FBX's GlobalSettings).
+  enum class FrameFrom { kCaller, kFormat, kReader, kFile } frame_from = FrameFrom::kFormat;
+};
+
+// The frame of `report` in words: "+y up, +z to the front, centimetres (the file's
+// GlobalSettings)", with the mirror of left-handed axes and a unit scale other than 1.
+std::string DescribeFrame(const MeshImportReport& report);
+
 // Throws InputError naming `path` if the file cannot be read, is not a mesh, contains no
 // triangles or contains non-finite coordinates, if Assimp's reader crashes on it (with
 // `isolate_reader`) or runs past its time limit, and, before Assimp reads it, where a PLY,
 // OFF, OBJ, Collada, ASCII STL, glTF 2 or FBX file holds what Assimp would misread, crash on
 // or refuse without naming the line (docs/file_formats.md, "Meshes"); such errors name the
 // line (the JSON path in a glTF file, the byte offset in a binary FBX file).
-TriangleMesh ImportMesh(const std::string& path, const MeshImportOptions& options = {});
+// Fills `report` where given.
+TriangleMesh ImportMesh(const std::string& path, const MeshImportOptions& options = {},
+                        MeshImportReport* report = nullptr);
 
 // Writes atomically; the format follows the extension (.ply, .obj, .stl, .glb). A GLB file is
 // written y up, as glTF has it (ImportMesh with kAuto reads it back unchanged); the others z up.

@@ -534,10 +534,19 @@ TEST(ImportMesh, ReadsTheSameTetrahedronInEveryFormat) {
                            "tetrahedron.gltf", "tetrahedron.glb", "tetrahedron_z_up.dae", "tetrahedron_y_up_cm.dae",
                            "tetrahedron_ascii.fbx", "tetrahedron_binary.fbx"}) {
     SCOPED_TRACE(name);
-    TriangleMesh mesh = ImportMesh((dir / name).string());
+    MeshImportReport import;
+    TriangleMesh mesh = ImportMesh((dir / name).string(), {}, &import);
     ASSERT_EQ(mesh.num_triangles(), 4u);
     const std::string ext = std::filesystem::path(name).extension().string();
     ASSERT_EQ(mesh.has_uvs(), ext != ".stl" && ext != ".off");
+    const char* frame = ext == ".gltf" || ext == ".glb" ? "+y up, +z to the front, metres (the format's convention)"
+                        : ext == ".dae" ? "+y up, +z to the front, metres (as Assimp's reader returns it, the file's up "
+                                          "axis and unit applied)"
+                        : ext == ".fbx" ? (std::string(name) == "tetrahedron_binary.fbx"
+                                               ? "+y up, +z to the front, centimetres (the file's GlobalSettings)"
+                                               : "+z up, -y to the front, metres (the file's GlobalSettings)")
+                                        : "+z up, -y to the front, metres (the format's convention)";
+    EXPECT_EQ(DescribeFrame(import), frame);
     for (size_t v = 0; v < mesh.num_vertices() && mesh.has_uvs(); ++v) {
       const int k = int(std::find_if(positions, positions + 4,
                                      [&](const Vec3f& p) { return (p - mesh.positions[v]).norm() < 1e-6f; }) -
