@@ -1264,12 +1264,26 @@ std::optional<FbxFrame> CheckFileForAssimp(const std::string& path, const std::s
   return std::nullopt;
 }
 
-// The up axis of a file that `format` (FormatToCheck's answer, or an extension) reads with
-// UpAxis::kAuto: y for glTF, as its specification has it, and for Collada, which Assimp turns
-// y up whatever the file's <up_axis> says (a SketchUp file's Z_UP included); y for FBX too,
-// its default frame (ImportMesh reads the frame an FBX file declares); z for the rest.
+// Whether Assimp's reader of `format` (an extension) returns every file y up, whatever the file
+// says: its Collada reader applies a file's <up_axis> (a SketchUp file's Z_UP included) and
+// unit, its 3DS reader turns the format's z up (3ds Max's) to y up.
+bool ReaderTurnsFilesYUp(const std::string& format) { return format == ".dae" || format == ".3ds"; }
+
+// The extension of the format `chosen` (ImporterReadFileUses) reads, for the up axis: what
+// FormatToCheck says, or ".3ds".
+std::string ReaderFormat(const Assimp::BaseImporter* chosen) {
+  const std::string checked = FormatToCheck(chosen);
+  if (!checked.empty() || chosen == nullptr) return checked;
+  return ListsExtension(chosen->GetInfo(), "3ds") ? ".3ds" : "";
+}
+
+// The up axis of a file that `format` (ReaderFormat's answer, or an extension) reads with
+// UpAxis::kAuto: y for glTF, as its specification has it, and for the formats whose reader
+// turns files y up (ReaderTurnsFilesYUp); y for FBX too, its default frame (ImportMesh reads
+// the frame an FBX file declares); z for the rest.
 UpAxis AutoUpAxis(const std::string& format) {
-  return format == ".gltf" || format == ".glb" || format == ".dae" || format == ".fbx" ? UpAxis::kY : UpAxis::kZ;
+  return format == ".gltf" || format == ".glb" || format == ".fbx" || ReaderTurnsFilesYUp(format) ? UpAxis::kY
+                                                                                                   : UpAxis::kZ;
 }
 
 // Assimp's read of `path` and the conversion of its scene: the meshes with triangles, their
@@ -1407,7 +1421,8 @@ TriangleMesh ImportMesh(const std::string& path, const MeshImportOptions& option
   // coordinates from the frame it declares, in its unit, unless the caller says its up axis.
   Mat3d world_from_file = Mat3d::Identity();
   double scale = options.unit_scale;
-  const UpAxis up_axis = options.up_axis != UpAxis::kAuto ? options.up_axis : AutoUpAxis(format);
+  const std::string reader_format = ReaderFormat(chosen);
+  const UpAxis up_axis = options.up_axis != UpAxis::kAuto ? options.up_axis : AutoUpAxis(reader_format);
   if (fbx_frame && options.up_axis == UpAxis::kAuto) {
     world_from_file = fbx_frame->world_from_file;
   } else if (up_axis == UpAxis::kY) {
@@ -1429,7 +1444,7 @@ TriangleMesh ImportMesh(const std::string& path, const MeshImportOptions& option
     report->unit_scale = options.unit_scale;
     report->frame_from = options.up_axis != UpAxis::kAuto ? MeshImportReport::FrameFrom::kCaller
                          : fbx_frame                      ? MeshImportReport::FrameFrom::kFile
-                         : format == ".dae"               ? MeshImportReport::FrameFrom::kReader
+                         : ReaderTurnsFilesYUp(reader_format) ? MeshImportReport::FrameFrom::kReader
                                                           : MeshImportReport::FrameFrom::kFormat;
   }
   return mesh;
@@ -1452,7 +1467,7 @@ std::string DescribeFrame(const MeshImportReport& report) {
   using FrameFrom = MeshImportReport::FrameFrom;
   const char* from = report.frame_from == FrameFrom::kCaller   ? "the caller's up axis"
                      : report.frame_from == FrameFrom::kFile   ? "the file's GlobalSettings"
-                     : report.frame_from == FrameFrom::kReader ? "as Assimp's reader returns it, the file's up axis and unit applied"
+                     : report.frame_from == FrameFrom::kReader ? "as Assimp's reader returns every file of its format"
                                                                : "the format's convention";
   return fmt::format("{} up, {} to the front, {} ({}){}{}", file_axis(2, 1), file_axis(1, -1), unit, from,
                      report.world_from_file.determinant() < 0 ? ", left-handed: mirrored" : "",

@@ -13,11 +13,12 @@
 namespace shaderlamps {
 
 // The axis that is up in a mesh file. kAuto is the format's own convention: +y for glTF and
-// GLB (the glTF 2.0 specification) and for Collada (Assimp applies a Collada file's <up_axis>
-// and unit, turning it y up); for FBX the axes and unit the file declares (its GlobalSettings,
-// which Assimp leaves unapplied: fbx_check.h's FbxFrame); +z for the rest (STL, PLY, OBJ and
-// OFF define none; CAD and 3D-printing tools write z up). kZ or kY for an FBX file replace its
-// declared axes, not its unit.
+// GLB (the glTF 2.0 specification), and for Collada and 3DS as Assimp returns them (it applies
+// a Collada file's <up_axis> and unit and turns 3DS's z up, each to y up); for FBX the axes
+// and unit the file declares (its GlobalSettings, which Assimp leaves unapplied: fbx_check.h's
+// FbxFrame); +z for the rest (STL, PLY, OBJ and OFF define none; CAD and 3D-printing tools
+// write z up). kZ or kY for an FBX file replace its declared axes, not its unit; for Collada
+// and 3DS they describe Assimp's y-up result, not the file.
 enum class UpAxis { kAuto, kZ, kY };
 
 // The names project files and the command line use: "auto", "z", "y" (nullopt for others).
@@ -69,7 +70,8 @@ struct MeshImportReport {
                                  // has already made a Collada file's metres)
   double unit_scale = 1.0;       // MeshImportOptions::unit_scale
   // Where the axes came from: the caller's up axis, the format's convention, Assimp's reader
-  // (Collada: it applies the file's <up_axis> and <unit>), or the file (FBX's GlobalSettings).
+  // (it turns every Collada and 3DS file y up, a Collada file's <up_axis> and <unit>
+  // applied), or the file (FBX's GlobalSettings).
   enum class FrameFrom { kCaller, kFormat, kReader, kFile } frame_from = FrameFrom::kFormat;
 };
 

@@ -524,7 +524,8 @@ TEST(ImportMesh, PlyFaceWithoutIndicesIsAnError) {
 // file's convention (glTF counts v from the top). Each comes in z up and in metres by default,
 // from the frame its format or the file declares: the glTF files are y up, as glTF has it; the
 // Collada files Z_UP in metres (as SketchUp and Blender write them) and Y_UP in centimetres;
-// the FBX files declare Maya's frame (y up, centimetres; binary) and 3ds Max's (z up; ASCII).
+// 3DS z up, as 3ds Max writes it; the FBX files declare Maya's frame (y up, centimetres;
+// binary) and 3ds Max's (z up; ASCII).
 TEST(ImportMesh, ReadsTheSameTetrahedronInEveryFormat) {
   const std::filesystem::path dir = std::filesystem::path(SL_SOURCE_DIR) / "tests/data/valid";
   const Vec3f positions[4] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
@@ -532,7 +533,7 @@ TEST(ImportMesh, ReadsTheSameTetrahedronInEveryFormat) {
   for (const char* name : {"tetrahedron_ascii.ply", "tetrahedron_binary.ply", "tetrahedron.obj",
                            "tetrahedron_ascii.stl", "tetrahedron_binary.stl", "tetrahedron.off",
                            "tetrahedron.gltf", "tetrahedron.glb", "tetrahedron_z_up.dae", "tetrahedron_y_up_cm.dae",
-                           "tetrahedron_ascii.fbx", "tetrahedron_binary.fbx"}) {
+                           "tetrahedron.3ds", "tetrahedron_ascii.fbx", "tetrahedron_binary.fbx"}) {
     SCOPED_TRACE(name);
     MeshImportReport import;
     TriangleMesh mesh = ImportMesh((dir / name).string(), {}, &import);
@@ -540,8 +541,8 @@ TEST(ImportMesh, ReadsTheSameTetrahedronInEveryFormat) {
     const std::string ext = std::filesystem::path(name).extension().string();
     ASSERT_EQ(mesh.has_uvs(), ext != ".stl" && ext != ".off");
     const char* frame = ext == ".gltf" || ext == ".glb" ? "+y up, +z to the front, metres (the format's convention)"
-                        : ext == ".dae" ? "+y up, +z to the front, metres (as Assimp's reader returns it, the file's up "
-                                          "axis and unit applied)"
+                        : ext == ".dae" || ext == ".3ds"
+                            ? "+y up, +z to the front, metres (as Assimp's reader returns every file of its format)"
                         : ext == ".fbx" ? (std::string(name) == "tetrahedron_binary.fbx"
                                                ? "+y up, +z to the front, centimetres (the file's GlobalSettings)"
                                                : "+z up, -y to the front, metres (the file's GlobalSettings)")
@@ -571,15 +572,19 @@ TEST(ImportMesh, ReadsTheSameTetrahedronInEveryFormat) {
 // MeshImporterFor predicts the importer Assimp picks, checked against the one Assimp itself
 // records having used ("importerIndex"): for sound files under their own names and under
 // names that send Assimp to the content (another format's extension, one that two importers
-// list, none Assimp knows). Only files that Assimp reads safely are read here.
+// list, none Assimp knows). Only files that Assimp reads safely are read here. A 3DS file
+// reaches its reader only under its own extension (ContentDetectionStaysWithTheCheckedFormats
+// below), so it is compared only there.
 TEST(MeshImporterFor, IsTheImporterAssimpChooses) {
   const std::filesystem::path dir = std::filesystem::path(SL_SOURCE_DIR) / "tests/data/valid";
   int checked = 0;
   for (const auto& entry : std::filesystem::directory_iterator(dir)) {
     if (entry.path().extension() == ".py") continue;
     const std::string content = ReadFileToString(entry.path().string());
+    const bool by_content = entry.path().extension() != ".3ds";
     for (const std::string& ext : {entry.path().extension().string(), std::string(".gltf"), std::string(".glb"),
                                    std::string(".stl"), std::string(".dat"), std::string(".mesh.xml")}) {
+      if (!by_content && ext != entry.path().extension().string()) continue;
       const std::string path = OutPath(entry.path().filename().string() + "_as" + ext);
       WriteFileAtomically(path, content);
       SCOPED_TRACE(path);
@@ -592,7 +597,7 @@ TEST(MeshImporterFor, IsTheImporterAssimpChooses) {
       ++checked;
     }
   }
-  EXPECT_EQ(checked, 12 * 6);
+  EXPECT_EQ(checked, 12 * 6 + 1);
 }
 
 // Where a file's extension names several importers that all refuse its content (.gltf: glTF 1
@@ -661,7 +666,7 @@ TEST(ImportMesh, AReadInAChildProcessEqualsOneInTheCaller) {
     }
   }
   paths.push_back(std::string(SL_SHARED_DATA_DIR) + "/taj/tajmahal.stl");
-  ASSERT_EQ(paths.size(), 16u);
+  ASSERT_EQ(paths.size(), 17u);
   MeshImportOptions in_caller;
   in_caller.isolate_reader = false;
   for (const std::string& path : paths) {

@@ -227,6 +227,22 @@ def collada(positions, up_axis, metres_per_unit):
        corners)
 
 
+def three_ds():
+    """3DS (3ds Max's old format, z up): the main chunk, the editor's mesh version and one object
+    with its vertices, texture coordinates and faces (each chunk a 2-byte id and a 4-byte
+    length with its 6-byte head)."""
+    def chunk(chunk_id, payload):
+        return struct.pack("<HI", chunk_id, 6 + len(payload)) + payload
+    vertices = chunk(0x4110, struct.pack("<H", len(POSITIONS)) +
+                     b"".join(struct.pack("<3f", *p) for p in POSITIONS))
+    uvs = chunk(0x4140, struct.pack("<H", len(UVS)) + b"".join(struct.pack("<2f", *uv) for uv in UVS))
+    faces = chunk(0x4120, struct.pack("<H", len(TRIANGLES)) +
+                  b"".join(struct.pack("<4H", *t, 0) for t in TRIANGLES))
+    mesh = chunk(0x4000, b"tetrahedron\0" + chunk(0x4100, vertices + uvs + faces))
+    editor = chunk(0x3D3D, chunk(0x3D3E, struct.pack("<I", 3)) + mesh)
+    return chunk(0x4D4D, chunk(0x0002, struct.pack("<I", 3)) + editor)
+
+
 def main():
     write_text("tetrahedron.obj", "# a unit tetrahedron\n" +
                "".join("v %g %g %g\n" % p for p in POSITIONS) +
@@ -269,6 +285,7 @@ def main():
 
     write_text("tetrahedron_z_up.dae", collada(POSITIONS, "Z_UP", 1))
     write_text("tetrahedron_y_up_cm.dae", collada([tuple(100 * c for c in p) for p in GLTF_POSITIONS], "Y_UP", 0.01))
+    write_bytes("tetrahedron.3ds", three_ds())
     write_bytes("tetrahedron_binary.fbx", fbx_binary(fbx_tree("y_up_cm")))
     write_text("tetrahedron_ascii.fbx", "; FBX 7.4.0 project file\n" + fbx_ascii(fbx_tree("z_up_m")))
 
