@@ -901,9 +901,10 @@ TEST(ImportMesh, BrokenCorpusGivesClearErrors) {
   int checked = 0;
   for (const auto& entry : std::filesystem::directory_iterator(dir)) {
     const std::string ext = entry.path().extension().string();
-    if (ext != ".stl" && ext != ".obj" && ext != ".ply" && ext != ".off" && ext != ".glb" &&
-        ext != ".gltf")
+    if (ext != ".stl" && ext != ".obj" && ext != ".ply" && ext != ".off" && ext != ".glb" && ext != ".gltf" &&
+        ext != ".dae" && ext != ".fbx") {
       continue;
+    }
     const std::string path = entry.path().string();
     try {
       ImportMesh(path);
@@ -913,7 +914,7 @@ TEST(ImportMesh, BrokenCorpusGivesClearErrors) {
     }
     ++checked;
   }
-  EXPECT_GE(checked, 10);
+  EXPECT_GE(checked, 15);
 }
 
 }  // namespace
