@@ -457,8 +457,8 @@ class FbxChecker {
   // The number of values of array node `node` (Vertices, UV, PolygonVertexIndex, ...), checked
   // as Assimp's ParseVectorDataArray reads it: binary, one array record of a type it takes
   // (`types`), whose compressed data inflates to what it declares; ASCII, "*N" and a scope
-  // whose "a" holds the N values. `visit(word or element index, value's at)` sees each ASCII
-  // word, or with binary `elements` the inflated bytes.
+  // whose "a" holds the N values. `visit_word(value)` sees each ASCII value; a binary array's
+  // elements, inflated, go to `elements` where it is given.
   template <typename VisitWord>
   size_t ReadArray(const Node& node, const std::string& owner, std::string_view types, std::string* elements,
                    const VisitWord& visit_word) const {
@@ -579,7 +579,7 @@ class FbxChecker {
       }
       ints.push_back(static_cast<int32_t>(*parsed));
     });
-    if (binary_) {
+    if (binary_ && count > 0) {
       ints.resize(count);
       std::memcpy(ints.data(), elements.data(), count * sizeof(int32_t));
     }
