@@ -289,9 +289,8 @@ TEST(CheckFbx, AsciiWordsAreCheckedAsAssimpReadsThem) {
       {"long_number", "a: 2,0,0,3,0,0", "a: 2,0,0,3.000000000000000000000000000000,0,0", 8,
        "FBX line 36: Geometry 101 ('g1')'s Vertices holds the number '3.0000000000000000000000...' of 32 characters; "
        "Assimp's reader reads one of more than 31 as 0"},
-      {"fraction_index", "a: 0,2,-2,0,1,-4,0,3,-3,1,2,-4\n\t\t}\n\t\tLayerElementUV: 0 {\n\t\t\tMappingInformationType: \"ByPolygonVertex\"\n\t\t\tReferenceInformationType: \"IndexToDirect\"\n\t\t\tUV: *8 {\n\t\t\t\ta: 0,0,1,0,0,1,1,1\n\t\t\t}\n\t\t\tUVIndex: *12 {\n\t\t\t\ta: 0,1,2,0,2,3,0,3,1,2,1,3\n\t\t\t}\n\t\t}\n\t\tLayer: 0 {\n\t\t\tLayerElement:  {\n\t\t\t\tType: \"LayerElementUV\"\n\t\t\t\tTypedIndex: 0\n\t\t\t}\n\t\t}\n\t}\n\tModel: 201",
-       "a: 0,2,-2,0,1,-4,0,3,-3,1.5,2,-4\n\t\t}\n\t\tLayerElementUV: 0 {\n\t\t\tMappingInformationType: \"ByPolygonVertex\"\n\t\t\tReferenceInformationType: \"IndexToDirect\"\n\t\t\tUV: *8 {\n\t\t\t\ta: 0,0,1,0,0,1,1,1\n\t\t\t}\n\t\t\tUVIndex: *12 {\n\t\t\t\ta: 0,1,2,0,2,3,0,3,1,2,1,3\n\t\t\t}\n\t\t}\n\t\tLayer: 0 {\n\t\t\tLayerElement:  {\n\t\t\t\tType: \"LayerElementUV\"\n\t\t\t\tTypedIndex: 0\n\t\t\t}\n\t\t}\n\t}\n\tModel: 201",
-       4, "FBX line 39: Geometry 101 ('g1')'s PolygonVertexIndex holds '1.5', expected a whole number within 32 bits"},
+      {"fraction_index", "a: 0,2,-2,0,1,-4,0,3,-3,1,2,-4", "a: 0,2,-2,0,1,-4,0,3,-3,1.5,2,-4", 4,
+       "FBX line 39: Geometry 101 ('g1')'s PolygonVertexIndex holds '1.5', expected a whole number within 32 bits"},
       {"count_differs", "Vertices: *12 {\n\t\t\ta: 2", "Vertices: *13 {\n\t\t\ta: 2", 8,
        "FBX line 35: Geometry 101 ('g1')'s Vertices declares 13 values (*13) and holds 12"},
       {"stray_close", "Connections:  {", "}\nConnections:  {", -1,
@@ -302,7 +301,7 @@ TEST(CheckFbx, AsciiWordsAreCheckedAsAssimpReadsThem) {
   };
   for (const Case& c : cases) {
     std::string text = sound;
-    const size_t at = c.from.rfind("Model: 201") != std::string::npos ? text.find(c.from) : text.rfind(c.from);
+    const size_t at = text.rfind(c.from);  // the second mesh's, or the one place
     ASSERT_NE(at, std::string::npos) << c.name;
     text.replace(at, c.from.size(), c.to);
     const std::string path = Write(std::string(c.name) + ".fbx", text);
