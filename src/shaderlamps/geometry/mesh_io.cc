@@ -1419,34 +1419,31 @@ TriangleMesh ImportMesh(const std::string& path, const MeshImportOptions& option
 
   // Convert to metres and z up: a y-up file's (x, y, z) becomes (x, -z, y); an FBX file's
   // coordinates from the frame it declares, in its unit, unless the caller says its up axis.
-  Mat3d world_from_file = Mat3d::Identity();
-  double scale = options.unit_scale;
+  using FrameFrom = MeshImportReport::FrameFrom;
   const std::string reader_format = ReaderFormat(chosen);
-  const UpAxis up_axis = options.up_axis != UpAxis::kAuto ? options.up_axis : AutoUpAxis(reader_format);
-  if (fbx_frame && options.up_axis == UpAxis::kAuto) {
-    world_from_file = fbx_frame->world_from_file;
-  } else if (up_axis == UpAxis::kY) {
-    world_from_file = Eigen::AngleAxisd(M_PI / 2, Vec3d::UnitX()).toRotationMatrix();
+  MeshImportReport read;
+  read.reader = MeshImporterName(chosen);
+  read.unit_scale = options.unit_scale;
+  read.frame_from = options.up_axis != UpAxis::kAuto   ? FrameFrom::kCaller
+                    : fbx_frame                        ? FrameFrom::kFile
+                    : ReaderTurnsFilesYUp(reader_format) ? FrameFrom::kReader
+                                                         : FrameFrom::kFormat;
+  if (read.frame_from == FrameFrom::kFile) {
+    read.world_from_file = fbx_frame->world_from_file;
+  } else if ((read.frame_from == FrameFrom::kCaller ? options.up_axis : AutoUpAxis(reader_format)) == UpAxis::kY) {
+    read.world_from_file = Eigen::AngleAxisd(M_PI / 2, Vec3d::UnitX()).toRotationMatrix();
   }
-  const double metres_per_unit = fbx_frame ? fbx_frame->metres_per_unit : 1.0;
-  scale *= metres_per_unit;
+  if (fbx_frame) read.metres_per_unit = fbx_frame->metres_per_unit;
+  const double scale = read.metres_per_unit * options.unit_scale;
   // A mirror (left-handed file axes) is the rotation -world_from_file and a negative scale.
-  const bool mirror = world_from_file.determinant() < 0;
-  mesh.Transform(Rigid3d(mirror ? Mat3d(-world_from_file) : world_from_file, Vec3d::Zero()), mirror ? -scale : scale);
+  const bool mirror = read.world_from_file.determinant() < 0;
+  mesh.Transform(Rigid3d(mirror ? Mat3d(-read.world_from_file) : read.world_from_file, Vec3d::Zero()),
+                 mirror ? -scale : scale);
   for (const Vec3f& p : mesh.positions) {
     if (!p.allFinite()) throw FileError(path, "coordinates overflow after unit scaling");
   }
   mesh.Validate();
-  if (report != nullptr) {
-    report->reader = MeshImporterName(chosen);
-    report->world_from_file = world_from_file;
-    report->metres_per_unit = metres_per_unit;
-    report->unit_scale = options.unit_scale;
-    report->frame_from = options.up_axis != UpAxis::kAuto ? MeshImportReport::FrameFrom::kCaller
-                         : fbx_frame                      ? MeshImportReport::FrameFrom::kFile
-                         : ReaderTurnsFilesYUp(reader_format) ? MeshImportReport::FrameFrom::kReader
-                                                          : MeshImportReport::FrameFrom::kFormat;
-  }
+  if (report != nullptr) *report = read;
   return mesh;
 }
 
