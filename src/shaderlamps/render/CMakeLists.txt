@@ -24,7 +24,7 @@ add_custom_command(
 
 sl_add_module(
   NAME render
-  SOURCES gl_context.cc gl_window.cc program_variants.cc projector_view.cc renderer.cc shader.cc ${SL_EMBEDDED_SHADERS}
+  SOURCES gl_context.cc gl_objects.cc gl_window.cc material_textures.cc program_variants.cc projector_view.cc renderer.cc shader.cc ${SL_EMBEDDED_SHADERS}
   DEPS shaderlamps_blending shaderlamps_shading shaderlamps_geometry shaderlamps_image shaderlamps_core
   PRIVATE_DEPS PkgConfig::EPOXY PkgConfig::GLFW
   TESTS gl_context_test.cc projector_view_test.cc renderer_test.cc shader_test.cc

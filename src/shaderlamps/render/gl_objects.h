@@ -17,6 +17,11 @@ class GlResourceError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// Throws GlResourceError unless `texture` got the storage just asked for (GL leaves a
+// texture mutable, without storage, where glTextureStorage* fails: out of memory or beyond
+// GL_MAX_TEXTURE_SIZE): "the GL cannot hold a <width>x<height> <what> (...)".
+void CheckTextureStorage(GLuint texture, const char* what, int width, int height);
+
 template <void (*Create)(GLuint*), void (*Delete)(GLuint)>
 class GlObject {
  public:
@@ -49,6 +54,8 @@ inline void CreateFramebuffer(GLuint* id) { glCreateFramebuffers(1, id); }
 inline void DeleteFramebuffer(GLuint id) { glDeleteFramebuffers(1, &id); }
 inline void CreateTexture2D(GLuint* id) { glCreateTextures(GL_TEXTURE_2D, 1, id); }
 inline void CreateTexture2DArray(GLuint* id) { glCreateTextures(GL_TEXTURE_2D_ARRAY, 1, id); }
+// A texture name without an object yet, as glTextureView needs it.
+inline void GenTextureName(GLuint* id) { glGenTextures(1, id); }
 inline void DeleteTexture(GLuint id) { glDeleteTextures(1, &id); }
 inline void CreateRenderbuffer(GLuint* id) { glCreateRenderbuffers(1, id); }
 inline void DeleteRenderbuffer(GLuint id) { glDeleteRenderbuffers(1, &id); }
@@ -61,6 +68,8 @@ using GlVertexArray = GlObject<gl_internal::CreateVertexArray, gl_internal::Dele
 using GlFramebuffer = GlObject<gl_internal::CreateFramebuffer, gl_internal::DeleteFramebuffer>;
 using GlTexture = GlObject<gl_internal::CreateTexture2D, gl_internal::DeleteTexture>;
 using GlTextureArray = GlObject<gl_internal::CreateTexture2DArray, gl_internal::DeleteTexture>;
+// A name for glTextureView to make a view of another texture's storage (MaterialTextures).
+using GlTextureView = GlObject<gl_internal::GenTextureName, gl_internal::DeleteTexture>;
 using GlRenderbuffer = GlObject<gl_internal::CreateRenderbuffer, gl_internal::DeleteRenderbuffer>;
 
 }  // namespace shaderlamps

@@ -1,5 +1,6 @@
 #include "shaderlamps/render/program_variants.h"
 
+#include "shaderlamps/render/material_textures.h"
 #include "shaderlamps/scene/project.h"
 
 namespace shaderlamps {
@@ -12,8 +13,8 @@ ProgramVariant AlbedoProgramVariant(bool has_texture) {
   return {{"mesh.vert"}, {"albedo.frag"}, {{"HAS_TEXTURE", has_texture}}};
 }
 
-ProgramVariant GeometryProgramVariant(bool has_texture) {
-  return {{"mesh.vert"}, {"gbuffer.frag"}, {{"HAS_TEXTURE", has_texture}}};
+ProgramVariant GeometryProgramVariant(bool has_texture, bool deferred_texture) {
+  return {{"mesh.vert"}, {"gbuffer.frag"}, {{"HAS_TEXTURE", has_texture && !deferred_texture}, {"DEFERRED_TEXTURE", deferred_texture}}};
 }
 
 // frame.frag unrolls its lights one call each and keeps their S factors in two targets (four
@@ -21,7 +22,7 @@ ProgramVariant GeometryProgramVariant(bool has_texture) {
 static_assert(kMaxVirtualLights == 4, "frame.frag is written for 4 lights");
 
 ProgramVariant FrameProgramVariant(const LightSetVariant& lights, bool specular, bool weights, bool encode, bool lut,
-                                   int part_mode, unsigned stale_lights) {
+                                   int part_mode, unsigned stale_lights, int texture_groups) {
   return {{"fullscreen.vert"},
           {"shading.glsl", "response.glsl", "frame.frag"},
           {{"MAX_LIGHTS", kMaxVirtualLights},
@@ -36,6 +37,7 @@ ProgramVariant FrameProgramVariant(const LightSetVariant& lights, bool specular,
            {"RESPONSE_LUT", lut},
            {"PART_MODE", part_mode},
            {"STALE_LIGHT_BITS", static_cast<int>(stale_lights)},
+           {"TEXTURE_GROUPS", texture_groups},
            {"AT_FAR_PLANE", 1}}};
 }
 
@@ -63,10 +65,16 @@ std::vector<ProgramVariant> EveryProgramVariant(const std::vector<LightSetVarian
       }
     }
   }
+  // Deferred texture groups: each branch of frame.frag's SampleDeferredTexture, with the first
+  // light set's variants.
+  for (int groups = 1; groups <= MaterialTextures::kMaxDeferredGroups; ++groups) {
+    variants.push_back(FrameProgramVariant(light_sets.at(0), true, true, true, false, 0, 0, groups));
+  }
   for (const bool texture : {false, true}) {
-    variants.push_back(GeometryProgramVariant(texture));
+    variants.push_back(GeometryProgramVariant(texture, false));
     variants.push_back(AlbedoProgramVariant(texture));
   }
+  variants.push_back(GeometryProgramVariant(true, true));
   for (const bool remap : {false, true}) {
     for (const bool lut : {false, true}) variants.push_back(EncodeProgramVariant(remap, lut));
   }

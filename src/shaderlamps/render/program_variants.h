@@ -34,13 +34,15 @@ struct LightSetVariant {
 
 // The bare textured render (albedo.frag) of a material group with or without a texture.
 ProgramVariant AlbedoProgramVariant(bool has_texture);
-// The frame's geometry pass (gbuffer.frag) of a material group.
-ProgramVariant GeometryProgramVariant(bool has_texture);
+// The frame's geometry pass (gbuffer.frag) of a material group with or without a texture,
+// which the shading pass samples or not (MaterialTextures' deferred texturing).
+ProgramVariant GeometryProgramVariant(bool has_texture, bool deferred_texture);
 // The frame's shading pass (frame.frag): the renderer's lights, whether some material has a
 // specular colour, and the frame's weights, encoding in the same pass, response LUT, part
-// mode (0..3) and, for mode 3, the lights whose S it shades anew (bit i for light i).
+// mode (0..3), for mode 3 the lights whose S it shades anew (bit i for light i), and the
+// renderer's deferred texture groups (0..MaterialTextures::kMaxDeferredGroups).
 ProgramVariant FrameProgramVariant(const LightSetVariant& lights, bool specular, bool weights, bool encode, bool lut,
-                                   int part_mode, unsigned stale_lights = 0);
+                                   int part_mode, unsigned stale_lights = 0, int texture_groups = 0);
 // The encoding pass (encode.frag): lens pre-distortion or not, response LUT or gamma.
 ProgramVariant EncodeProgramVariant(bool remap, bool lut);
 // The coverage pass (coverage.frag).

@@ -19,6 +19,7 @@
 #include "shaderlamps/geometry/ray_caster.h"
 #include "shaderlamps/render/gl.h"
 #include "shaderlamps/render/gl_objects.h"
+#include "shaderlamps/render/material_textures.h"
 #include "shaderlamps/render/program_variants.h"
 #include "shaderlamps/render/projector_view.h"
 #include "shaderlamps/render/shader.h"
@@ -48,20 +49,6 @@ void SetInt(const GlProgram& program, const std::string& name, int v) {
 // image's row order, row y at texel row y, in one call (the shader then flips the row it
 // reads: for a 1024x768 weight image, one call per row cost about 1 ms a frame on llvmpipe).
 enum class RowOrder { kBottomFirst, kTopFirst };
-
-// Throws GlResourceError unless `texture` got the storage just asked for (GL leaves a
-// texture mutable, without storage, where glTextureStorage* fails: out of memory or beyond
-// GL_MAX_TEXTURE_SIZE).
-void CheckTextureStorage(GLuint texture, const char* what, int width, int height) {
-  GLint immutable = GL_FALSE;
-  glGetTextureParameteriv(texture, GL_TEXTURE_IMMUTABLE_FORMAT, &immutable);
-  if (immutable == GL_TRUE) return;
-  GLint max_size = 0;
-  glGetIntegerv(GL_MAX_TEXTURE_SIZE, &max_size);
-  throw GlResourceError(fmt::format("the GL cannot hold a {}x{} {} (out of memory, or beyond its largest texture of {} "
-                                    "per side)",
-                                    width, height, what, max_size));
-}
 
 // Allocates a depth renderbuffer's storage, GlResourceError where the GL cannot.
 void RenderbufferDepthStorage(const GlRenderbuffer& depth, int width, int height) {
@@ -133,20 +120,6 @@ GlTexture MakeTarget(GLenum internal_format, int width, int height) {
   glTextureParameteri(texture.id(), GL_TEXTURE_MAG_FILTER, GL_NEAREST);
   glTextureParameteri(texture.id(), GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
   glTextureParameteri(texture.id(), GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
-  return texture;
-}
-
-// A material's texture as the shaders read it: rgb the albedo factor. A gray (1-channel) or
-// gray + alpha (2-channel) image gives its gray in all three, as SampleTextureBilinear does
-// on the CPU (GL alone would give gray in red and 0 in green and blue, or alpha in green).
-// Stored as half floats: 11 bits of precision, finer than an 8-bit PNG's steps in linear
-// light, at half the memory of RGBA32F (128 MB for a 4096 x 4096 texture).
-GlTexture UploadAlbedoTexture(const ImageF& image) {
-  GlTexture texture = UploadTexture(image, GL_RGBA16F, true, true);
-  if (image.channels() < 3) {
-    const GLint gray[4] = {GL_RED, GL_RED, GL_RED, GL_ONE};
-    glTextureParameteriv(texture.id(), GL_TEXTURE_SWIZZLE_RGBA, gray);
-  }
   return texture;
 }
 
@@ -354,7 +327,7 @@ struct FramePart {
 struct ProjectorRenderer::Impl {
   std::vector<GpuMesh> meshes;
   std::vector<std::vector<const ResolvedMaterial*>> materials;
-  std::vector<std::vector<GlTexture>> textures;  // per mesh, per material (id 0 if none)
+  std::optional<MaterialTextures> textures;
   ResolvedAppearance appearance;
   Box3d bounds;
   GlProgram coverage = CompileProgram(CoverageProgramVariant());
@@ -363,8 +336,8 @@ struct ProjectorRenderer::Impl {
   std::vector<ShadowMap> shadow_maps;  // one per light (size 0 if no shadows)
   int shadow_map_size = 0;             // RendererOptions'
 
-  // Every (mesh, material) pair has a slot, a column of the material table (frame.frag):
-  // slot_base[m] + material id.
+  // Every (mesh, material) pair has a slot, a column of the material table (frame.frag's
+  // header says its rows): slot_base[m] + material id.
   std::vector<int> slot_base;
   GlTexture material_table;
   bool any_specular = false;
@@ -385,10 +358,11 @@ struct ProjectorRenderer::Impl {
     return Variant(AlbedoProgramVariant(HasTexture(m, material_id)));
   }
   const GlProgram& GeometryProgram(size_t m, int material_id) {
-    return Variant(GeometryProgramVariant(HasTexture(m, material_id)));
+    return Variant(GeometryProgramVariant(HasTexture(m, material_id), textures->Of(m, material_id).deferred));
   }
   const GlProgram& FrameProgram(bool weights, bool encode, bool lut, int part_mode, unsigned stale_lights) {
-    return Variant(FrameProgramVariant(light_set, any_specular, weights, encode, lut, part_mode, stale_lights));
+    return Variant(FrameProgramVariant(light_set, any_specular, weights, encode, lut, part_mode, stale_lights,
+                                       textures->num_deferred_groups()));
   }
   const GlProgram& EncodeProgram(bool remap, bool lut) { return Variant(EncodeProgramVariant(remap, lut)); }
 
@@ -488,13 +462,15 @@ struct ProjectorRenderer::Impl {
     }
   }
 
-  // A material group's albedo and texture (the other material values are the material
-  // table's).
+  // A material group's base colour (the other material values are the material table's), for
+  // the passes that sample it (the bare render; the geometry pass but for a deferred
+  // texture): its albedo, or 1 and its texture's layer, which holds the albedo times the
+  // texture.
   void BindMaterial(const GlProgram& program, size_t m, int material_id, GLuint unit) {
-    const ResolvedMaterial* material = materials[m][material_id];
-    SetVec3(program, "albedo", material->material.albedo);
+    const MaterialTextures::Placement& texture = textures->Of(m, material_id);
+    SetVec3(program, "albedo", texture.view != 0 ? Vec3d::Ones() : materials[m][material_id]->material.albedo);
     SetInt(program, "albedo_texture", static_cast<int>(unit));
-    glBindTextureUnit(unit, material->texture != nullptr ? textures[m][material_id].id() : 0);
+    glBindTextureUnit(unit, texture.view);
   }
 };
 
@@ -803,17 +779,14 @@ ProjectorRenderer::ProjectorRenderer(const std::vector<TriangleMesh>& meshes, co
     }
     impl_->meshes.push_back(std::move(gpu));
     std::vector<const ResolvedMaterial*> mesh_materials;
-    std::vector<GlTexture> mesh_textures;
-    for (const ResolvedMaterial& material : impl_->appearance.materials[m]) {
-      mesh_materials.push_back(&material);
-      mesh_textures.push_back(material.texture ? UploadAlbedoTexture(*material.texture) : GlTexture());
-    }
+    for (const ResolvedMaterial& material : impl_->appearance.materials[m]) mesh_materials.push_back(&material);
     impl_->materials.push_back(mesh_materials);
-    impl_->textures.push_back(std::move(mesh_textures));
   }
+  impl_->textures.emplace(impl_->materials, options.deferred_texture_sizes);
 
-  // The material table: per slot (column) the specular colour and shininess (row 0) and the
-  // mesh's reflectance (row 1).
+  // The material table: per slot (column) the specular colour and shininess (row 0), the
+  // mesh's reflectance and where the material's base colour is for the shading pass (row 1:
+  // the deferred group, -1 for none, and the layer).
   int num_slots = 0;
   for (size_t m = 0; m < meshes.size(); ++m) {
     impl_->slot_base.push_back(num_slots);
@@ -829,6 +802,9 @@ ProjectorRenderer::ProjectorRenderer(const std::vector<TriangleMesh>& meshes, co
       for (int c = 0; c < 3; ++c) table.at(slot, 0, c) = static_cast<float>(material.specular[c]);
       table.at(slot, 0, 3) = static_cast<float>(material.shininess);
       table.at(slot, 1, 0) = static_cast<float>(reflectance[m]);
+      const MaterialTextures::Placement& texture = impl_->textures->Of(m, i);
+      table.at(slot, 1, 1) = texture.deferred ? static_cast<float>(texture.group) : -1.f;
+      table.at(slot, 1, 2) = static_cast<float>(texture.layer);
       impl_->any_specular = impl_->any_specular || !material.specular.isZero();
     }
   }
@@ -1188,6 +1164,10 @@ void ProjectorRenderer::DrawLinearFrame(const PinholeCamera& camera_in, const Ri
   glBindTextureUnit(8, reads_part ? part->lights_1.id() : 0);
   glBindTextureUnit(9, geometry.surface.id());
   glBindTextureUnit(10, impl_->material_table.id());
+  for (int g = 0; g < impl_->textures->num_deferred_groups(); ++g) {
+    SetInt(program, fmt::format("deferred_textures[{}]", g), static_cast<int>(MaterialTextures::kFirstDeferredUnit) + g);
+  }
+  impl_->textures->BindDeferredGroups(MaterialTextures::kFirstDeferredUnit);
 
   const bool writes_part = part_mode == 1 || part_mode == 3;
   const GLuint framebuffer = writes_part ? part->write.id() : geometry.shade.id();

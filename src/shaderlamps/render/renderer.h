@@ -47,6 +47,12 @@ struct RendererOptions {
   // (SetLights) shade their own factors anew (their shadow lookups), the others' kept. Least
   // recently used views make room; 0 draws everything every frame. Not with supersampling.
   int cached_views = 4;
+  // Distinct texture sizes (width x height) whose textures the frame's shading pass samples,
+  // once per covered pixel, from coordinates the geometry pass stores (deferred texturing),
+  // instead of the geometry pass at each fragment it draws: at most 8, and at most
+  // GL_MAX_TEXTURE_IMAGE_UNITS - 16 (render/material_textures.h). Textures of further sizes
+  // are sampled in the geometry pass; 0 samples every texture there.
+  int deferred_texture_sizes = 8;
 };
 
 // A light's shadow map frames the scene: a point light's as a cone about the scene's bounding

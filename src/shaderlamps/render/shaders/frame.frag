@@ -15,10 +15,11 @@
 // moved, a frame shades their S alone (mode 3).
 //
 // Deferred: gbuffer.frag has drawn the geometry (nearest surface per pixel: unit normal,
-// projector-frame depth, base colour, material slot); this pass runs once per covered pixel
-// on a full-screen triangle at the far plane, the depth test (GL_GREATER against the
-// geometry pass's depth, before the shader) leaving out the pixels no surface covers. A
-// kept part comes with its geometry pass, so a frame of a moving viewer draws no geometry.
+// projector-frame depth, material slot, base colour or the coordinates of a texture this pass
+// samples); this pass runs once per covered pixel on a full-screen triangle at the far plane,
+// the depth test (GL_GREATER against the geometry pass's depth, before the shader) leaving
+// out the pixels no surface covers. A kept part comes with its geometry pass, so a frame of a
+// moving viewer draws no geometry (and samples its deferred textures anew).
 // The point is rebuilt from the depth along the pixel's ray (the point the geometry pass
 // interpolated, to float rounding).
 //
@@ -29,6 +30,8 @@
 //                                                           cube: its shadows from a cube map)
 //   HAS_SPECULAR                                            some material has specular reflection
 //   HAS_WEIGHTS, ENCODE_OUTPUT                              the frame's
+//   TEXTURE_GROUPS (0..8)                                   the renderer's deferred texture
+//                                                           groups (MaterialTextures)
 //   PART_MODE  0: shade everything; 1: shade everything and also write a and S (outputs 1, 2);
 //              2: read a and S (written by mode 1 or 3 for this projector view), combine them;
 //              3: read a and S, shade anew the S of the lights in STALE_LIGHT_BITS (bit i for
@@ -41,7 +44,12 @@
 layout(early_fragment_tests) in;
 
 uniform usampler2D gbuffer_surface;  // gbuffer.frag's output, at the frame's resolution
-uniform sampler2D material_table;  // texel (slot, 0): specular rgb, shininess; (slot, 1): reflectance
+// Texel (slot, 0): specular rgb, shininess; (slot, 1): reflectance, the deferred texture group
+// of the slot's base colour (-1: none, or sampled by the geometry pass) and its layer there.
+uniform sampler2D material_table;
+#if TEXTURE_GROUPS > 0
+uniform sampler2DArray deferred_textures[TEXTURE_GROUPS];  // MaterialTextures' deferred groups
+#endif
 uniform mat3 world_ray_from_fragcoord;  // (x, y, 1) in window pixels -> ray direction at unit projector depth
 
 uniform vec3 viewer_position;
@@ -221,9 +229,41 @@ void Output(vec3 v) {
 #endif
 }
 
+#if TEXTURE_GROUPS > 0
+// Deferred texture group g's array at (u, v, layer), rgb (one branch per group: the index of
+// a sampler array must be the same for every invocation).
+vec3 SampleDeferredTexture(int g, vec3 coord) {
+  vec3 texel = vec3(1.0);
+  if (g == 0) texel = textureLod(deferred_textures[0], coord, 0.0).rgb;
+#if TEXTURE_GROUPS > 1
+  else if (g == 1) texel = textureLod(deferred_textures[1], coord, 0.0).rgb;
+#endif
+#if TEXTURE_GROUPS > 2
+  else if (g == 2) texel = textureLod(deferred_textures[2], coord, 0.0).rgb;
+#endif
+#if TEXTURE_GROUPS > 3
+  else if (g == 3) texel = textureLod(deferred_textures[3], coord, 0.0).rgb;
+#endif
+#if TEXTURE_GROUPS > 4
+  else if (g == 4) texel = textureLod(deferred_textures[4], coord, 0.0).rgb;
+#endif
+#if TEXTURE_GROUPS > 5
+  else if (g == 5) texel = textureLod(deferred_textures[5], coord, 0.0).rgb;
+#endif
+#if TEXTURE_GROUPS > 6
+  else if (g == 6) texel = textureLod(deferred_textures[6], coord, 0.0).rgb;
+#endif
+#if TEXTURE_GROUPS > 7
+  else if (g == 7) texel = textureLod(deferred_textures[7], coord, 0.0).rgb;
+#endif
+  return texel;
+}
+#endif
+
 // Reads the geometry pass's outputs at this pixel: sets surface_point, specular and shininess,
-// returns the unit normal, the base colour, the material slot (-1 for a back face) and the
-// slot's reflectance.
+// returns the unit normal, the base colour (for a deferred texture, sampled here: its layer
+// holds the albedo times the texture), the material slot (-1 for a back face) and the slot's
+// reflectance.
 void ReadSurface(out vec3 n, out vec3 base, out int slot, out float reflectance) {
   ivec2 pixel = ivec2(gl_FragCoord.xy);
   uvec4 surface = texelFetch(gbuffer_surface, pixel, 0);
@@ -231,13 +271,21 @@ void ReadSurface(out vec3 n, out vec3 base, out int slot, out float reflectance)
   n = vec3(p, 1.0 - abs(p.x) - abs(p.y));  // gbuffer.frag's octahedral map, inverted
   if (n.z < 0.0) n.xy = (1.0 - abs(n.yx)) * vec2(n.x >= 0.0 ? 1.0 : -1.0, n.y >= 0.0 ? 1.0 : -1.0);
   n = normalize(n);
-  base = vec3(unpackHalf2x16(surface.z), unpackHalf2x16(surface.w & 0xffffu).x);
   slot = int(surface.w >> 16) - 1;
   surface_point = projector_centre + world_ray_from_fragcoord * (vec3(gl_FragCoord.xy, 1.0) * uintBitsToFloat(surface.y));
-  vec4 material = texelFetch(material_table, ivec2(max(slot, 0), 0), 0);
+  int column = max(slot, 0);
+  vec4 material = texelFetch(material_table, ivec2(column, 0), 0);
   specular = material.rgb;
   shininess = material.a;
-  reflectance = texelFetch(material_table, ivec2(max(slot, 0), 1), 0).r;
+  vec3 surface_material = texelFetch(material_table, ivec2(column, 1), 0).rgb;  // reflectance, group, layer
+  reflectance = surface_material.r;
+  base = vec3(unpackHalf2x16(surface.z), unpackHalf2x16(surface.w & 0xffffu).x);
+#if TEXTURE_GROUPS > 0
+  if (surface_material.g >= 0.0) {
+    vec2 uv = vec2(float(surface.z & 0xffffffu), float(((surface.z >> 24) << 16) | (surface.w & 0xffffu))) * (1.0 / 16777216.0);
+    base = SampleDeferredTexture(int(surface_material.g), vec3(uv, surface_material.b));
+  }
+#endif
 }
 
 void WriteParts(float a, float s[kMaxLights]) {

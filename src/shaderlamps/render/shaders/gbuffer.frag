@@ -1,21 +1,25 @@
 #version 450 core
 // Geometry pass of the frame (deferred shading): per pixel the nearest surface's unit normal,
-// its depth in the projector frame, its base colour (the material group's albedo times its
-// texture) and its material slot, packed into one RGBA32UI texel (16 bytes, as the bare
-// render's RGBA32F colour); frame.frag then shades each pixel once from these. The program
-// defines HAS_TEXTURE (0 or 1), the material group's.
-in vec3 v_position;
+// its depth in the projector frame, its material slot and either its base colour (the
+// material group's albedo times its texture, sampled here) or, for a texture the shading pass
+// samples (deferred texturing: once per covered pixel instead of at each of the fragments
+// this pass draws there), its texture coordinates; packed into one RGBA32UI texel (16 bytes,
+// as the bare render's RGBA32F colour). frame.frag then shades each pixel once from these.
+// The program defines HAS_TEXTURE (0 or 1: the group's texture sampled here) and
+// DEFERRED_TEXTURE (0 or 1: the group's texture coordinates stored).
+in float v_depth;  // mesh.vert's: z in the projector frame
 in vec3 v_normal;
 in vec2 v_uv;
 
 uniform vec3 albedo;
 uniform sampler2D albedo_texture;
-uniform uint slot;       // the group's column of the material table
-uniform vec4 depth_row;  // row 2 of proj_from_world: z in the projector frame
+uniform uint slot;  // the group's column of the material table
 
-// x: the normal, octahedral, two 16-bit snorms; y: the depth (float bits); z: base r, g
-// (half floats); w: base b (half float, low 16 bits), slot + 1 (high 16 bits; 0 for a back
-// face). Read by frame.frag's ReadSurface.
+// x: the normal, octahedral, two 16-bit snorms; y: the depth (float bits); w's high 16 bits:
+// slot + 1 (0 for a back face). Without DEFERRED_TEXTURE z: base r, g (half floats), w's low
+// 16 bits: base b (half float); with it the texture coordinates' fractional parts (the
+// textures repeat), 24 bits each: u in z's low 24 bits, v's high 8 bits in z's high 8, its
+// low 16 in w's low 16. Read by frame.frag's ReadSurface.
 layout(location = 0) out uvec4 out_surface;
 
 // The octahedral map of a direction to [-1, 1]^2 (n need not be unit: the map divides by its
@@ -28,11 +32,17 @@ vec2 OctahedralFromDirection(vec3 n) {
 }
 
 void main() {
+#if DEFERRED_TEXTURE
+  // 24-bit fixed point, truncated (fract rounds to 1.0 for a coordinate just below an integer).
+  uvec2 uv = min(uvec2(fract(v_uv) * 16777216.0), uvec2(0xffffffu));
+  uvec2 zw = uvec2(uv.x | ((uv.y >> 16) << 24), uv.y & 0xffffu);
+#else
   vec3 base = albedo;
 #if HAS_TEXTURE
   base *= texture(albedo_texture, v_uv).rgb;
 #endif
-  out_surface = uvec4(packSnorm2x16(OctahedralFromDirection(v_normal)),
-                      floatBitsToUint(dot(depth_row, vec4(v_position, 1.0))), packHalf2x16(base.rg),
-                      (packHalf2x16(vec2(base.b, 0.0)) & 0xffffu) | ((gl_FrontFacing ? slot + 1u : 0u) << 16));
+  uvec2 zw = uvec2(packHalf2x16(base.rg), packHalf2x16(vec2(base.b, 0.0)) & 0xffffu);
+#endif
+  out_surface = uvec4(packSnorm2x16(OctahedralFromDirection(v_normal)), floatBitsToUint(v_depth), zw.x,
+                      zw.y | ((gl_FrontFacing ? slot + 1u : 0u) << 16));
 }
