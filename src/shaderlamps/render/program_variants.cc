@@ -22,7 +22,7 @@ ProgramVariant GeometryProgramVariant(bool has_texture, bool deferred_texture) {
 static_assert(kMaxVirtualLights == 4, "frame.frag is written for 4 lights");
 
 ProgramVariant FrameProgramVariant(const LightSetVariant& lights, bool specular, bool weights, bool encode, bool lut,
-                                   int part_mode, unsigned stale_lights, int texture_groups) {
+                                   int part_mode, unsigned stale_lights, int texture_groups, bool resolve_surface) {
   return {{"fullscreen.vert"},
           {"shading.glsl", "response.glsl", "frame.frag"},
           {{"MAX_LIGHTS", kMaxVirtualLights},
@@ -38,6 +38,7 @@ ProgramVariant FrameProgramVariant(const LightSetVariant& lights, bool specular,
            {"PART_MODE", part_mode},
            {"STALE_LIGHT_BITS", static_cast<int>(stale_lights)},
            {"TEXTURE_GROUPS", texture_groups},
+           {"RESOLVE_SURFACE", resolve_surface},
            {"AT_FAR_PLANE", 1}}};
 }
 
@@ -69,6 +70,11 @@ std::vector<ProgramVariant> EveryProgramVariant(const std::vector<LightSetVarian
   // light set's variants.
   for (int groups = 1; groups <= MaterialTextures::kMaxDeferredGroups; ++groups) {
     variants.push_back(FrameProgramVariant(light_sets.at(0), true, true, true, false, 0, 0, groups));
+  }
+  // A kept part's first frame resolving its surface, with four lights (the outputs 0..3).
+  variants.push_back(FrameProgramVariant(light_sets.back(), true, true, true, false, 1, 0, 2, true));
+  for (const LightSetVariant& lights : light_sets) {
+    if (lights.num_lights > 3) variants.push_back(FrameProgramVariant(lights, true, true, true, false, 1, 0, 1, true));
   }
   for (const bool texture : {false, true}) {
     variants.push_back(GeometryProgramVariant(texture, false));

@@ -39,10 +39,12 @@ ProgramVariant AlbedoProgramVariant(bool has_texture);
 ProgramVariant GeometryProgramVariant(bool has_texture, bool deferred_texture);
 // The frame's shading pass (frame.frag): the renderer's lights, whether some material has a
 // specular colour, and the frame's weights, encoding in the same pass, response LUT, part
-// mode (0..3), for mode 3 the lights whose S it shades anew (bit i for light i), and the
-// renderer's deferred texture groups (0..MaterialTextures::kMaxDeferredGroups).
+// mode (0..3), for mode 3 the lights whose S it shades anew (bit i for light i), the deferred
+// texture groups it samples (0..MaterialTextures::kMaxDeferredGroups) and, for mode 1,
+// whether it writes the surface texels resolved (their base colours).
 ProgramVariant FrameProgramVariant(const LightSetVariant& lights, bool specular, bool weights, bool encode, bool lut,
-                                   int part_mode, unsigned stale_lights = 0, int texture_groups = 0);
+                                   int part_mode, unsigned stale_lights = 0, int texture_groups = 0,
+                                   bool resolve_surface = false);
 // The encoding pass (encode.frag): lens pre-distortion or not, response LUT or gamma.
 ProgramVariant EncodeProgramVariant(bool remap, bool lut);
 // The coverage pass (coverage.frag).

@@ -286,15 +286,20 @@ struct FramePart {
 
   GeometryBuffer geometry;
   bool geometry_drawn = false;  // the view's geometry pass, valid for the part's life once drawn
+  // Its surface texels hold every pixel's base colour (frame.frag's RESOLVE_SURFACE, written by
+  // the part's first frame), deferred textures sampled: later frames sample none.
+  bool surface_resolved = false;
   GlTexture lights_0, lights_1;  // RGBA32F: a, S_0, S_1, S_2; R32F: S_3 (made for four lights)
   bool has_lights_1 = false;
-  GlFramebuffer write;           // output colour + parts + the geometry's depth
+  bool writes_lights_1 = false;  // the renderer has four lights
+  GlFramebuffer write;           // output colour + parts + the geometry's surface and depth
   KeptWeights weights;           // the weights of the view's last frame
 
   FramePart(const PinholeCamera& view_camera, const Rigid3d& view_pose, int num_lights)
       : camera(view_camera), proj_from_world(view_pose.ToMatrix3x4()), geometry(camera.width, camera.height) {
     lights_0 = MakeTarget(GL_RGBA32F, camera.width, camera.height);
     glNamedFramebufferTexture(write.id(), GL_COLOR_ATTACHMENT1, lights_0.id(), 0);
+    glNamedFramebufferTexture(write.id(), GL_COLOR_ATTACHMENT3, geometry.surface.id(), 0);
     glNamedFramebufferRenderbuffer(write.id(), GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, geometry.depth.id());
     SetNumLights(num_lights);
   }
@@ -307,8 +312,15 @@ struct FramePart {
       has_lights_1 = true;
       glNamedFramebufferTexture(write.id(), GL_COLOR_ATTACHMENT2, lights_1.id(), 0);
     }
-    const GLenum buffers[3] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2};
-    glNamedFramebufferDrawBuffers(write.id(), num_lights > 3 ? 3 : 2, buffers);
+    writes_lights_1 = num_lights > 3;
+    DrawTo(false);
+  }
+  // The write framebuffer's outputs: the frame, the parts, and the resolved surface or not.
+  void DrawTo(bool resolving_surface) {
+    const GLenum buffers[4] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1,
+                               writes_lights_1 ? GLenum{GL_COLOR_ATTACHMENT2} : GLenum{GL_NONE},
+                               resolving_surface ? GLenum{GL_COLOR_ATTACHMENT3} : GLenum{GL_NONE}};
+    glNamedFramebufferDrawBuffers(write.id(), 4, buffers);
   }
   bool IsOf(const PinholeCamera& view_camera, const Rigid3d& view_pose) const {
     return camera == view_camera && proj_from_world == view_pose.ToMatrix3x4();
@@ -360,9 +372,12 @@ struct ProjectorRenderer::Impl {
   const GlProgram& GeometryProgram(size_t m, int material_id) {
     return Variant(GeometryProgramVariant(HasTexture(m, material_id), textures->Of(m, material_id).deferred));
   }
-  const GlProgram& FrameProgram(bool weights, bool encode, bool lut, int part_mode, unsigned stale_lights) {
+  // `surface_resolved`: the geometry pass's surface texels hold base colours everywhere (a kept
+  // part's after its first frame); `resolve_surface`: the frame writes them so (mode 1).
+  const GlProgram& FrameProgram(bool weights, bool encode, bool lut, int part_mode, unsigned stale_lights,
+                                bool surface_resolved, bool resolve_surface) {
     return Variant(FrameProgramVariant(light_set, any_specular, weights, encode, lut, part_mode, stale_lights,
-                                       textures->num_deferred_groups()));
+                                       surface_resolved ? 0 : textures->num_deferred_groups(), resolve_surface));
   }
   const GlProgram& EncodeProgram(bool remap, bool lut) { return Variant(EncodeProgramVariant(remap, lut)); }
 
@@ -1108,7 +1123,12 @@ void ProjectorRenderer::DrawLinearFrame(const PinholeCamera& camera_in, const Ri
   }
 
   // The shading pass, once per covered pixel (frame.frag).
-  const GlProgram& program = impl_->FrameProgram(has_weights, encode_brightness.has_value(), lut, part_mode, stale_lights);
+  // A kept part's first frame resolves its surface texels where some texture is deferred, so
+  // that its later frames sample no textures (modes 2 and 3 come after a mode 1).
+  const bool surface_resolved = part != nullptr && part->surface_resolved;
+  const bool resolve_surface = part_mode == 1 && !surface_resolved && impl_->textures->num_deferred_groups() > 0;
+  const GlProgram& program = impl_->FrameProgram(has_weights, encode_brightness.has_value(), lut, part_mode, stale_lights,
+                                                 surface_resolved, resolve_surface);
   program.Use();
   impl_->BindResponseLut(options.response, 6);
   const Eigen::Matrix3f world_ray_f = WorldRayFromWindow(camera, proj_from_world).cast<float>();
@@ -1170,6 +1190,7 @@ void ProjectorRenderer::DrawLinearFrame(const PinholeCamera& camera_in, const Ri
   impl_->textures->BindDeferredGroups(MaterialTextures::kFirstDeferredUnit);
 
   const bool writes_part = part_mode == 1 || part_mode == 3;
+  if (writes_part) part->DrawTo(resolve_surface);
   const GLuint framebuffer = writes_part ? part->write.id() : geometry.shade.id();
   glNamedFramebufferTexture(framebuffer, GL_COLOR_ATTACHMENT0, target_color, 0);
   glBindFramebuffer(GL_FRAMEBUFFER, framebuffer);
@@ -1179,11 +1200,13 @@ void ProjectorRenderer::DrawLinearFrame(const PinholeCamera& camera_in, const Ri
   const WindowRect rect = WindowRectOfBounds(camera, proj_from_world, impl_->bounds);
   glEnable(GL_SCISSOR_TEST);
   glScissor(rect.x, rect.y, rect.width, rect.height);
-  // Mode 3 reads and writes the part's textures: each pixel reads its own texel once, then
-  // writes it, which GL 4.5 defines after a barrier (the part's last writes made visible).
-  if (part_mode == 3) glTextureBarrier();
+  // Mode 3 reads and writes the part's textures, a resolving frame its surface texels: each
+  // pixel reads its own texel once, then writes it, which GL 4.5 defines after a barrier (the
+  // last writes made visible).
+  if (part_mode == 3 || resolve_surface) glTextureBarrier();
   glBindVertexArray(impl_->empty_vao.id());
   glDrawArrays(GL_TRIANGLES, 0, 3);
+  if (resolve_surface) part->surface_resolved = true;
   glBindVertexArray(0);
   glDisable(GL_SCISSOR_TEST);
   glDepthMask(GL_TRUE);

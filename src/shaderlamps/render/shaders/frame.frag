@@ -30,8 +30,16 @@
 //                                                           cube: its shadows from a cube map)
 //   HAS_SPECULAR                                            some material has specular reflection
 //   HAS_WEIGHTS, ENCODE_OUTPUT                              the frame's
-//   TEXTURE_GROUPS (0..8)                                   the renderer's deferred texture
-//                                                           groups (MaterialTextures)
+//   TEXTURE_GROUPS (0..8)                                   the deferred texture groups
+//                                                           (MaterialTextures) it samples: 0
+//                                                           where there are none, or the
+//                                                           surface texels are resolved
+//   RESOLVE_SURFACE                                         mode 1: also write the surface
+//                                                           texels resolved, each pixel's base
+//                                                           colour in place of its texture
+//                                                           coordinates (output 3; a kept
+//                                                           part's first frame, so that its
+//                                                           later ones sample no textures)
 //   PART_MODE  0: shade everything; 1: shade everything and also write a and S (outputs 1, 2);
 //              2: read a and S (written by mode 1 or 3 for this projector view), combine them;
 //              3: read a and S, shade anew the S of the lights in STALE_LIGHT_BITS (bit i for
@@ -87,6 +95,9 @@ layout(location = 1) out vec4 out_part_0;
 #if NUM_LIGHTS > 3
 layout(location = 2) out vec4 out_part_1;
 #endif
+#endif
+#if RESOLVE_SURFACE
+layout(location = 3) out uvec4 out_resolved_surface;  // gbuffer.frag's texel without DEFERRED_TEXTURE
 #endif
 
 // The pixel's surface point (world frame) and its material's specular terms, set by ReadSurface.
@@ -279,12 +290,19 @@ void ReadSurface(out vec3 n, out vec3 base, out int slot, out float reflectance)
   shininess = material.a;
   vec3 surface_material = texelFetch(material_table, ivec2(column, 1), 0).rgb;  // reflectance, group, layer
   reflectance = surface_material.r;
-  base = vec3(unpackHalf2x16(surface.z), unpackHalf2x16(surface.w & 0xffffu).x);
+  // The base colour as half floats (z, and w's low 16 bits), sampled here for a deferred
+  // texture: rounded alike, a resolved texel gives the colour this frame uses.
+  uvec2 colour = surface.zw;
 #if TEXTURE_GROUPS > 0
   if (surface_material.g >= 0.0) {
     vec2 uv = vec2(float(surface.z & 0xffffffu), float(((surface.z >> 24) << 16) | (surface.w & 0xffffu))) * (1.0 / 16777216.0);
-    base = SampleDeferredTexture(int(surface_material.g), vec3(uv, surface_material.b));
+    vec3 sampled = SampleDeferredTexture(int(surface_material.g), vec3(uv, surface_material.b));
+    colour = uvec2(packHalf2x16(sampled.rg), (packHalf2x16(vec2(sampled.b, 0.0)) & 0xffffu) | (surface.w & 0xffff0000u));
   }
+#endif
+  base = vec3(unpackHalf2x16(colour.x), unpackHalf2x16(colour.y & 0xffffu).x);
+#if RESOLVE_SURFACE
+  out_resolved_surface = uvec4(surface.xy, colour);
 #endif
 }
 
