@@ -27,7 +27,7 @@ sl_add_module(
   SOURCES gl_context.cc gl_objects.cc gl_window.cc material_textures.cc program_variants.cc projector_view.cc renderer.cc shader.cc ${SL_EMBEDDED_SHADERS}
   DEPS shaderlamps_blending shaderlamps_shading shaderlamps_geometry shaderlamps_image shaderlamps_core
   PRIVATE_DEPS PkgConfig::EPOXY PkgConfig::GLFW
-  TESTS gl_context_test.cc projector_view_test.cc renderer_test.cc shader_test.cc
+  TESTS gl_context_test.cc material_textures_test.cc projector_view_test.cc renderer_test.cc shader_test.cc
   TEST_DEPS PkgConfig::EPOXY
 )
 if(SL_BUILD_TESTS)

@@ -594,6 +594,67 @@ TEST(ProjectorRenderer, GrayTexturesShadeAsTheirGrayInEveryChannel) {
   }
 }
 
+// Deferred texturing (the shading pass samples each pixel's base colour at the texture
+// coordinates the geometry pass stored) gives the frames of sampling every texture in the
+// geometry pass, on the palace (its textures of one size) and on a mix: textures of two sizes
+// (with deferred_texture_sizes 1 the second size is sampled in the geometry pass), a gray
+// one, a material without, and two materials sharing one image with different albedos (two
+// layers). Either way the base colour is rounded to half floats; the texture coordinates
+// differ by the deferred ones' 24-bit fixed point.
+TEST(ProjectorRenderer, DeferredTexturesShadeAsTexturesSampledInTheGeometryPass) {
+  Context();
+  const auto scene = LoadScene("palace_3proj.json");
+  ResolvedAppearance mixed = scene->appearance;
+  std::vector<ResolvedMaterial>& materials = mixed.materials.at(0);
+  ASSERT_EQ(materials.size(), 5u);
+  const ImageF& first = *materials[0].texture;
+  auto smaller = std::make_shared<ImageF>(first.width() / 2, 3 * first.height() / 4, 3);
+  for (int y = 0; y < smaller->height(); ++y) {
+    for (int x = 0; x < smaller->width(); ++x) {
+      for (int c = 0; c < 3; ++c) smaller->at(x, y, c) = materials[1].texture->at(2 * x, y, c);
+    }
+  }
+  materials[1].texture = smaller;
+  materials[2].texture = nullptr;
+  materials[2].material.albedo = Vec3d(0.6, 0.5, 0.4);
+  auto gray = std::make_shared<ImageF>(first.width(), first.height(), 1);
+  for (int y = 0; y < gray->height(); ++y) {
+    for (int x = 0; x < gray->width(); ++x) gray->at(x, y) = materials[3].texture->at(x, y, 1);
+  }
+  materials[3].texture = gray;
+  materials[4].texture = materials[0].texture;
+  materials[4].material.albedo = Vec3d(0.7, 0.9, 0.8);
+  const FrameOptions options = ViewerFrameOptions(*scene);
+  for (const bool mix : {false, true}) {
+    auto frame = [&](int deferred_texture_sizes) {
+      RendererOptions renderer_options;
+      renderer_options.deferred_texture_sizes = deferred_texture_sizes;
+      renderer_options.shadow_map_size = 1024;
+      ProjectorRenderer renderer(scene->meshes, scene->reflectance, mix ? mixed : scene->appearance, renderer_options);
+      return renderer.RenderLinearFrame(scene->camera, scene->proj_from_world, options);
+    };
+    const ImageF in_geometry_pass = frame(0);
+    double peak = 0;
+    for (float v : in_geometry_pass.values()) peak = std::max<double>(peak, v);
+    ASSERT_GT(peak, 0.05);
+    for (const int sizes : {1, 8}) {
+      const ImageF deferred = frame(sizes);
+      double worst = 0;
+      size_t equal = 0;
+      for (size_t i = 0; i < deferred.values().size(); ++i) {
+        const double difference = std::abs(deferred.values()[i] - in_geometry_pass.values()[i]);
+        worst = std::max(worst, difference);
+        equal += difference == 0;
+      }
+      const double share = double(equal) / double(deferred.values().size());
+      std::printf("%s, %d deferred sizes: %.3f%% of values equal, worst %.2e of the peak\n", mix ? "mixed" : "palace", sizes,
+                  100 * share, worst / peak);
+      EXPECT_GE(share, 0.9995) << mix << " " << sizes;
+      EXPECT_LE(worst, peak / 2048) << mix << " " << sizes;  // a half float's step (11 bits) of a base colour
+    }
+  }
+}
+
 // Two lights to add to an example's one: a directional light with shadows and a point light
 // without, so that frames have every kind of light.
 std::vector<VirtualLight> TwoMoreLights() {
