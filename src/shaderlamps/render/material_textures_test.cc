@@ -6,16 +6,10 @@
 
 #include <gtest/gtest.h>
 
-#include "shaderlamps/render/gl_context.h"
+#include "shaderlamps/render/gl_context_testing.h"
 
 namespace shaderlamps {
 namespace {
-
-HeadlessGlContext& Context() {
-  static HeadlessGlContext context;
-  context.MakeCurrent();
-  return context;
-}
 
 // A w x h image of `channels` channels whose every value differs.
 std::shared_ptr<ImageF> Ramp(int w, int h, int channels, float offset) {
@@ -48,7 +42,7 @@ std::vector<float> ReadLayer(GLuint texture, int w, int h, int layer) {
 // the image's bottom row first, to half-float rounding; its view reads the same; the first
 // `max_deferred_groups` groups are deferred.
 TEST(MaterialTextures, OneLayerPerImageAndAlbedoInArraysBySize) {
-  Context();
+  TestGlContext();
   const auto a = Ramp(4, 2, 3, 0.1f);
   const auto gray = Ramp(4, 2, 1, 0.2f);
   const auto tall = Ramp(3, 5, 4, 0.3f);
@@ -101,7 +95,7 @@ TEST(MaterialTextures, OneLayerPerImageAndAlbedoInArraysBySize) {
 // The deferred groups are at most what the GL's texture units leave (llvmpipe has 32: 8), and
 // none where none are asked for.
 TEST(MaterialTextures, DeferredGroupsAreWhatTheTextureUnitsLeave) {
-  Context();
+  TestGlContext();
   GLint units = 0;
   glGetIntegerv(GL_MAX_TEXTURE_IMAGE_UNITS, &units);
   EXPECT_EQ(MaterialTextures::MaxDeferredGroups(), std::min(units - 16, MaterialTextures::kMaxDeferredGroups));

@@ -18,6 +18,7 @@
 #include "shaderlamps/geometry/mesh_repair.h"
 #include "shaderlamps/render/gl.h"
 #include "shaderlamps/render/gl_context.h"
+#include "shaderlamps/render/gl_context_testing.h"
 #include "shaderlamps/render/gl_objects.h"
 #include "shaderlamps/render/shader.h"
 #include "shaderlamps/shading/shading.h"
@@ -25,11 +26,7 @@
 namespace shaderlamps {
 namespace {
 
-HeadlessGlContext& Context() {
-  static HeadlessGlContext context;
-  context.MakeCurrent();
-  return context;
-}
+HeadlessGlContext& Context() { return TestGlContext(); }
 
 struct TestScene {
   Project project;
