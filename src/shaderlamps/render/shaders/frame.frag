@@ -19,7 +19,7 @@
 // samples); this pass runs once per covered pixel on a full-screen triangle at the far plane,
 // the depth test (GL_GREATER against the geometry pass's depth, before the shader) leaving
 // out the pixels no surface covers. A kept part comes with its geometry pass, so a frame of a
-// moving viewer draws no geometry (and samples its deferred textures anew).
+// moving viewer draws no geometry (and samples no textures: RESOLVE_SURFACE).
 // The point is rebuilt from the depth along the pixel's ray (the point the geometry pass
 // interpolated, to float rounding).
 //
