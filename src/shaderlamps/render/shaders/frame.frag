@@ -170,9 +170,15 @@ float ShadowVisibility(int i, vec3 point, vec3 normal) {
                    texture(light_cube_shadow_map[i], vec4(c.xy + vec2(h, h), c.zw)));
   }
   mat4 clip_from_world = light_clip_from_world[i];
-  vec4 w_row = vec4(clip_from_world[0][3], clip_from_world[1][3], clip_from_world[2][3], clip_from_world[3][3]);
-  vec4 clip = clip_from_world * vec4(point + (shadow_normal_offset[i] * dot(w_row, vec4(point, 1.0))) * normal, 1.0);
-  vec3 ndc = clip.xyz / clip.w;
+  vec3 ndc;
+  if (LightIsPoint(i)) {
+    vec4 w_row = vec4(clip_from_world[0][3], clip_from_world[1][3], clip_from_world[2][3], clip_from_world[3][3]);
+    vec4 clip = clip_from_world * vec4(point + (shadow_normal_offset[i] * dot(w_row, vec4(point, 1.0))) * normal, 1.0);
+    ndc = clip.xyz / clip.w;
+  } else {
+    // An orthographic view: clip w is 1.
+    ndc = (clip_from_world * vec4(point + shadow_normal_offset[i] * normal, 1.0)).xyz;
+  }
   vec3 coord = ndc * 0.5 + 0.5;
   if (any(lessThan(coord, vec3(0.0))) || any(greaterThan(coord, vec3(1.0)))) return 1.0;
   return 0.25 * (texture(light_shadow_map[i], vec3(coord.xy + vec2(-h, -h), coord.z)) +
