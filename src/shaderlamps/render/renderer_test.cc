@@ -596,8 +596,9 @@ TEST(ProjectorRenderer, GrayTexturesShadeAsTheirGrayInEveryChannel) {
 // geometry pass, on the palace (its textures of one size) and on a mix: textures of two sizes
 // (with deferred_texture_sizes 1 the second size is sampled in the geometry pass), a gray
 // one, a material without, and two materials sharing one image with different albedos (two
-// layers). Either way the base colour is rounded to half floats; the texture coordinates
-// differ by the deferred ones' 24-bit fixed point.
+// layers), its texture coordinates moved by whole repeats to below 0 for the deferred frames
+// (the textures repeat, so the frames are the same). Either way the base colour is rounded to
+// half floats; the texture coordinates differ by the deferred ones' 24-bit fixed point.
 TEST(ProjectorRenderer, DeferredTexturesShadeAsTexturesSampledInTheGeometryPass) {
   Context();
   const auto scene = LoadScene("palace_3proj.json");
@@ -621,21 +622,23 @@ TEST(ProjectorRenderer, DeferredTexturesShadeAsTexturesSampledInTheGeometryPass)
   materials[3].texture = gray;
   materials[4].texture = materials[0].texture;
   materials[4].material.albedo = Vec3d(0.7, 0.9, 0.8);
+  std::vector<TriangleMesh> moved = scene->meshes;
+  for (Vec2f& uv : moved.at(0).uvs) uv -= Vec2f(6.0f, 3.0f);  // the palace's run from 0 to 5 and 2
   const FrameOptions options = ViewerFrameOptions(*scene);
   for (const bool mix : {false, true}) {
-    auto frame = [&](int deferred_texture_sizes) {
+    auto frame = [&](int deferred_texture_sizes, const std::vector<TriangleMesh>& meshes) {
       RendererOptions renderer_options;
       renderer_options.deferred_texture_sizes = deferred_texture_sizes;
       renderer_options.shadow_map_size = 1024;
-      ProjectorRenderer renderer(scene->meshes, scene->reflectance, mix ? mixed : scene->appearance, renderer_options);
+      ProjectorRenderer renderer(meshes, scene->reflectance, mix ? mixed : scene->appearance, renderer_options);
       return renderer.RenderLinearFrame(scene->camera, scene->proj_from_world, options);
     };
-    const ImageF in_geometry_pass = frame(0);
+    const ImageF in_geometry_pass = frame(0, scene->meshes);
     double peak = 0;
     for (float v : in_geometry_pass.values()) peak = std::max<double>(peak, v);
     ASSERT_GT(peak, 0.05);
     for (const int sizes : {1, 8}) {
-      const ImageF deferred = frame(sizes);
+      const ImageF deferred = frame(sizes, mix ? moved : scene->meshes);
       double worst = 0;
       size_t equal = 0;
       for (size_t i = 0; i < deferred.values().size(); ++i) {
@@ -646,7 +649,7 @@ TEST(ProjectorRenderer, DeferredTexturesShadeAsTexturesSampledInTheGeometryPass)
       const double share = double(equal) / double(deferred.values().size());
       std::printf("%s, %d deferred sizes: %.3f%% of values equal, worst %.2e of the peak\n", mix ? "mixed" : "palace", sizes,
                   100 * share, worst / peak);
-      EXPECT_GE(share, 0.9995) << mix << " " << sizes;
+      EXPECT_GE(share, 0.999) << mix << " " << sizes;  // the moved coordinates are a few bits coarser
       EXPECT_LE(worst, peak / 2048) << mix << " " << sizes;  // a half float's step (11 bits) of a base colour
     }
   }
