@@ -14,7 +14,9 @@ ProgramVariant AlbedoProgramVariant(bool has_texture) {
 }
 
 ProgramVariant GeometryProgramVariant(bool has_texture, bool deferred_texture) {
-  return {{"mesh.vert"}, {"gbuffer.frag"}, {{"HAS_TEXTURE", has_texture && !deferred_texture}, {"DEFERRED_TEXTURE", deferred_texture}}};
+  return {{"mesh.vert"},
+          {"gbuffer.frag"},
+          {{"HAS_TEXTURE", has_texture && !deferred_texture}, {"DEFERRED_TEXTURE", deferred_texture}}};
 }
 
 // frame.frag unrolls its lights one call each and keeps their S factors in two targets (four
@@ -71,7 +73,8 @@ std::vector<ProgramVariant> EveryProgramVariant(const std::vector<LightSetVarian
   for (int groups = 1; groups <= MaterialTextures::kMaxDeferredGroups; ++groups) {
     variants.push_back(FrameProgramVariant(light_sets.at(0), true, true, true, false, 0, 0, groups));
   }
-  // A kept part's first frame resolving its surface, with four lights (the outputs 0..3).
+  // A kept part's first frame resolving its surface (output 3): with the last light set, and
+  // with each set of four lights (outputs 0..3).
   variants.push_back(FrameProgramVariant(light_sets.back(), true, true, true, false, 1, 0, 2, true));
   for (const LightSetVariant& lights : light_sets) {
     if (lights.num_lights > 3) variants.push_back(FrameProgramVariant(lights, true, true, true, false, 1, 0, 1, true));
