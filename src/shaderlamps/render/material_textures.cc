@@ -50,10 +50,11 @@ MaterialTextures::MaterialTextures(const std::vector<std::vector<const ResolvedM
   // use (a size with more layers than an array holds takes several groups).
   using Key = std::tuple<const ImageF*, double, double, double>;
   std::map<Key, Placement> layer_of;
-  placements_.resize(materials.size());
+  // Each material's entry of layer_of (map values stay where they are), null for none.
+  std::vector<std::vector<const Placement*>> layer_of_material(materials.size());
   for (size_t m = 0; m < materials.size(); ++m) {
     for (const ResolvedMaterial* material : materials[m]) {
-      Placement placement;
+      const Placement* placement = nullptr;
       const ImageF* image = material->texture.get();
       if (image != nullptr) {
         const Vec3d& albedo = material->material.albedo;
@@ -75,9 +76,9 @@ MaterialTextures::MaterialTextures(const std::vector<std::vector<const ResolvedM
           fresh.layer = static_cast<int>(group->layers.size()) - 1;
           it = layer_of.emplace(key, fresh).first;
         }
-        placement = it->second;
+        placement = &it->second;
       }
-      placements_[m].push_back(placement);
+      layer_of_material[m].push_back(placement);
     }
   }
   num_deferred_groups_ = std::clamp(std::min(max_deferred_groups, MaxDeferredGroups()), 0, num_groups());
@@ -91,7 +92,7 @@ MaterialTextures::MaterialTextures(const std::vector<std::vector<const ResolvedM
     for (GLsizei layer = 0; layer < layers; ++layer) UploadLayer(*group.layers[layer], group.array.id(), layer);
     group.layers.clear();
   }
-  // Each layer's view, and the placements' views.
+  // Each layer's view; then each material's placement.
   for (auto& [key, placement] : layer_of) {
     views_.emplace_back();
     placement.view = views_.back().id();
@@ -100,13 +101,9 @@ MaterialTextures::MaterialTextures(const std::vector<std::vector<const ResolvedM
     SetFiltering(placement.view);
     placement.deferred = placement.group < num_deferred_groups_;
   }
+  placements_.resize(materials.size());
   for (size_t m = 0; m < materials.size(); ++m) {
-    for (size_t i = 0; i < materials[m].size(); ++i) {
-      const ResolvedMaterial& material = *materials[m][i];
-      if (!material.texture) continue;
-      const Vec3d& albedo = material.material.albedo;
-      placements_[m][i] = layer_of.at(Key{material.texture.get(), albedo.x(), albedo.y(), albedo.z()});
-    }
+    for (const Placement* placement : layer_of_material[m]) placements_[m].push_back(placement ? *placement : Placement());
   }
 }
 

@@ -1184,10 +1184,12 @@ void ProjectorRenderer::DrawLinearFrame(const PinholeCamera& camera_in, const Ri
   glBindTextureUnit(8, reads_part ? part->lights_1.id() : 0);
   glBindTextureUnit(9, geometry.surface.id());
   glBindTextureUnit(10, impl_->material_table.id());
-  for (int g = 0; g < impl_->textures->num_deferred_groups(); ++g) {
-    SetInt(program, fmt::format("deferred_textures[{}]", g), static_cast<int>(MaterialTextures::kFirstDeferredUnit) + g);
+  if (!surface_resolved) {  // else the program samples no textures
+    for (int g = 0; g < impl_->textures->num_deferred_groups(); ++g) {
+      SetInt(program, fmt::format("deferred_textures[{}]", g), static_cast<int>(MaterialTextures::kFirstDeferredUnit) + g);
+    }
+    impl_->textures->BindDeferredGroups(MaterialTextures::kFirstDeferredUnit);
   }
-  impl_->textures->BindDeferredGroups(MaterialTextures::kFirstDeferredUnit);
 
   const bool writes_part = part_mode == 1 || part_mode == 3;
   if (writes_part) part->DrawTo(resolve_surface);
