@@ -55,6 +55,9 @@ enum class Variant {
   kKeptPartSpotLampMap2048,  // the same spot, the kept part
   kKeptPartWideSpotLampMap2048,  // the kept part, the lamp a spot of 75 degrees (a cube map, its faces outside the cone not drawn)
   kKeptPartFourLights,  // the kept part, automatic maps, FourLights()
+  kTimedBare,                  // RendererOptions::time_passes, for the bare render
+  kTimedFromScratchAutomaticMap,  // the same, from scratch, the automatic map
+  kTimedKeptPartAutomaticMap,     // the same, the kept part, the automatic map
   kCount,
 };
 
@@ -62,6 +65,7 @@ struct VariantOptions {
   bool kept_part = false;
   int shadow_map_size = RendererOptions().shadow_map_size;  // 0: AutomaticShadowMapSize for the rig's projector
   bool shadows = true, lights = true;
+  bool time_passes = false;  // RendererOptions::time_passes
   // The palace's light, or in its place Lamp(), SpotLamp() or SpotLamp() widened to 75
   // degrees, or FourLights().
   enum class Light { kPalace, kLamp, kSpotLamp, kWideSpotLamp, kFour } light = Light::kPalace;
@@ -127,6 +131,9 @@ VariantOptions OptionsOf(Variant variant) {
     case Variant::kKeptPartWideSpotLampMap2048:
       return {.kept_part = true, .shadow_map_size = 2048, .light = VariantOptions::Light::kWideSpotLamp};
     case Variant::kKeptPartFourLights: return {.kept_part = true, .shadow_map_size = 0, .light = VariantOptions::Light::kFour};
+    case Variant::kTimedBare: return {.kept_part = true, .time_passes = true};
+    case Variant::kTimedFromScratchAutomaticMap: return {.shadow_map_size = 0, .time_passes = true};
+    case Variant::kTimedKeptPartAutomaticMap: return {.kept_part = true, .shadow_map_size = 0, .time_passes = true};
     case Variant::kCount: break;
   }
   return {};
@@ -168,6 +175,7 @@ struct PalaceRig {
     ResolvedAppearance variant_appearance = appearance;
     RendererOptions options;
     if (!variant_options.kept_part) options.cached_views = 0;
+    options.time_passes = variant_options.time_passes;
     options.shadow_map_size = variant_options.shadow_map_size > 0 ? variant_options.shadow_map_size : automatic_map_size;
     variant_appearance.lights = LightsOf(variant);
     for (VirtualLight& light : variant_appearance.lights) light.shadows = variant_options.shadows;
@@ -213,8 +221,8 @@ PalaceRig& Rig(int width) {
     one_projector.projectors = {projector};
     rig->automatic_map_size = AutomaticShadowMapSize(BuildPhysicalScene(one_projector), rig->appearance.lights, {rig->camera},
                                                      {rig->pose});
-    for (const Variant variant :
-         {Variant::kKeptPartAutomaticMap, Variant::kFromScratchAutomaticMap, Variant::kKeptPartFourLights}) {
+    for (const Variant variant : {Variant::kKeptPartAutomaticMap, Variant::kFromScratchAutomaticMap, Variant::kKeptPartFourLights,
+                                  Variant::kTimedFromScratchAutomaticMap, Variant::kTimedKeptPartAutomaticMap}) {
       rig->renderers[static_cast<int>(variant)].reset();  // made again with this width's size
     }
     current = width;
@@ -419,6 +427,59 @@ BENCHMARK_CAPTURE(BM_PalaceRatioToBare, kept_part_four_lights, Variant::kKeptPar
     ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime()->ComputeStatistics("min", Min);
 BENCHMARK_CAPTURE(BM_PalaceRatioToBare, kept_part_four_lights_one_moving, Variant::kKeptPartFourLights, Change::kFirstLight)
     ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime()->ComputeStatistics("min", Min);
+
+// Where the time of BM_PalaceRatioToBare's frames goes, pass by pass (RendererOptions::
+// time_passes: the GL finishes the work before each pass and the pass before its clock
+// stops, which slows every frame by the waits, so the ratios stay BM_PalaceRatioToBare's).
+// Each iteration draws a bare frame and a full frame (viewer moving), the iteration time the
+// full frame's; counters, per frame in ms: the bare render's wall time (bare_ms) and its one
+// pass (bare_draw_ms), the full frame's wall time (frame_ms), its geometry pass (geometry_ms,
+// 0 for a kept part's frame) and shading pass (shading_ms); what is left of each (the rest:
+// the clear of the target, the read back and the copy into the frame, the waits) as
+// bare_rest_ms and frame_rest_ms.
+void BM_PalacePassTimes(benchmark::State& state, Variant variant) {
+  PalaceRig& rig = Rig(static_cast<int>(state.range(0)));
+  ProjectorRenderer& full = rig.Renderer(variant);
+  ProjectorRenderer& bare = rig.Renderer(Variant::kTimedBare);
+  FrameOptions options = FrameOptionsFor(rig);
+  ImageF albedo;
+  Image16 drive;
+  bare.RenderAlbedo(rig.camera, rig.pose, &albedo);
+  full.RenderEncodedFrame(rig.camera, rig.pose, options, 2.0, &drive);
+  using Clock = std::chrono::steady_clock;
+  double bare_s = 0, full_s = 0, bare_draw_ms = 0, geometry_ms = 0, shading_ms = 0;
+  int64_t frame = 0;
+  for (auto _ : state) {
+    const Clock::time_point start = Clock::now();
+    bare.RenderAlbedo(rig.camera, rig.pose, &albedo);
+    benchmark::DoNotOptimize(albedo.data());
+    const Clock::time_point middle = Clock::now();
+    options.viewer_position = MovingViewer(rig, ++frame);
+    full.RenderEncodedFrame(rig.camera, rig.pose, options, 2.0, &drive);
+    benchmark::DoNotOptimize(drive.data());
+    const Clock::time_point end = Clock::now();
+    const double full_frame_s = std::chrono::duration<double>(end - middle).count();
+    bare_s += std::chrono::duration<double>(middle - start).count();
+    full_s += full_frame_s;
+    bare_draw_ms += bare.LastPassTimes().geometry_ms;
+    const PassTimes times = full.LastPassTimes();
+    geometry_ms += times.geometry_ms;
+    shading_ms += times.shading_ms;
+    state.SetIterationTime(full_frame_s);
+  }
+  const double n = static_cast<double>(std::max<int64_t>(frame, 1));
+  state.counters["bare_ms"] = 1e3 * bare_s / n;
+  state.counters["bare_draw_ms"] = bare_draw_ms / n;
+  state.counters["bare_rest_ms"] = (1e3 * bare_s - bare_draw_ms) / n;
+  state.counters["frame_ms"] = 1e3 * full_s / n;
+  state.counters["geometry_ms"] = geometry_ms / n;
+  state.counters["shading_ms"] = shading_ms / n;
+  state.counters["frame_rest_ms"] = (1e3 * full_s - geometry_ms - shading_ms) / n;
+}
+BENCHMARK_CAPTURE(BM_PalacePassTimes, from_scratch_automatic_map, Variant::kTimedFromScratchAutomaticMap)
+    ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime();
+BENCHMARK_CAPTURE(BM_PalacePassTimes, kept_part_automatic_map, Variant::kTimedKeptPartAutomaticMap)
+    ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime();
 
 // Weights that change every frame (a re-blend): the view's kept part holds, the weights are
 // uploaded again.

@@ -53,6 +53,25 @@ struct RendererOptions {
   // GL_MAX_TEXTURE_IMAGE_UNITS - 16 (render/material_textures.h). Textures of further sizes
   // are sampled in the geometry pass; 0 samples every texture there.
   int deferred_texture_sizes = 8;
+  // Times each pass (PassTimes, LastPassTimes), waiting for the GL to finish (glFinish)
+  // before and after it: for a breakdown of where a frame's time goes (bench/render_bench),
+  // not for a show, whose frames it slows by the waits. GL timer queries would not wait, but
+  // llvmpipe's (Mesa 22.3) measure only the last tiles its threads drew.
+  bool time_passes = false;
+};
+
+// The wall time of each pass in milliseconds, with RendererOptions::time_passes (all 0
+// without), 0 for a pass that was not drawn: from the GL having finished the work before the
+// pass to its having finished the pass, so on a CPU driver such as llvmpipe the calling
+// thread's vertex processing and binning with its threads' drawing, on a GPU the time to
+// submit and execute it; neither the clearing of the frame's target nor its read back.
+struct PassTimes {
+  double shadow_maps_ms = 0;  // the shadow maps the last SetLights (or the constructor) drew, 0 where it drew none
+  // The last frame's (RenderLinearFrame, RenderEncodedFrame, EncodeFrame) or bare render's
+  // (RenderAlbedo, whose one pass counts as its geometry pass):
+  double geometry_ms = 0;  // 0 for a frame of a kept view (its geometry pass is kept)
+  double shading_ms = 0;   // frame.frag's pass, once per covered pixel
+  double encoding_ms = 0;  // the separate encoding pass (lens pre-distortion, EncodeFrame)
 };
 
 // A light's shadow map frames the scene: a point light's as a cone about the scene's bounding
@@ -129,6 +148,9 @@ class ProjectorRenderer {
   // for a frame without a kept part or with one shaded anew, none for a part reused, those
   // that moved (SetLights) since the view's last frame where others did not.
   unsigned LastFrameShadedLights() const;
+  // The times of the last frame's passes and of the last shadow maps drawn
+  // (RendererOptions::time_passes).
+  PassTimes LastPassTimes() const;
 
   // The world distance a shadow lookup moves `point` along its normal for light `i` (0 for a
   // light without shadows): 3 texels of the map where the point is, so for a point light in

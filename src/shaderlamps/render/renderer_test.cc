@@ -827,6 +827,80 @@ TEST(ProjectorRenderer, KeptViewsTakingTurnsKeepTheirOwnWeights) {
   EXPECT_LE(worst, 1e-6);
 }
 
+// With RendererOptions::time_passes, LastPassTimes has a time for each pass the last frame
+// drew and 0 for the others: a kept view's later frames draw no geometry, the encoding
+// pass comes with a lens to pre-distort for or EncodeFrame, the bare render is one pass, and
+// SetLights draws maps only for lights that moved. The queries change no frame, and a
+// renderer without them reports 0 throughout.
+TEST(ProjectorRenderer, TimedPassesAreThePassesEachFrameDraws) {
+  Context();
+  auto scene = LoadScene("vase_2proj.json");
+  ASSERT_TRUE(scene->appearance.lights.at(0).shadows);
+  RendererOptions options;
+  options.cached_views = 1;
+  options.shadow_map_size = 512;
+  RendererOptions timed_options = options;
+  timed_options.time_passes = true;
+  ProjectorRenderer timed(scene->meshes, scene->reflectance, scene->appearance, timed_options);
+  ProjectorRenderer untimed(scene->meshes, scene->reflectance, scene->appearance, options);
+  struct Drawn {
+    bool shadow_maps, geometry, shading, encoding;
+  };
+  const auto expect_drawn = [&](const Drawn& drawn, const std::string& what) {
+    const PassTimes times = timed.LastPassTimes();
+    EXPECT_EQ(times.shadow_maps_ms > 0, drawn.shadow_maps) << what << ": " << times.shadow_maps_ms;
+    EXPECT_EQ(times.geometry_ms > 0, drawn.geometry) << what << ": " << times.geometry_ms;
+    EXPECT_EQ(times.shading_ms > 0, drawn.shading) << what << ": " << times.shading_ms;
+    EXPECT_EQ(times.encoding_ms > 0, drawn.encoding) << what << ": " << times.encoding_ms;
+    for (const double ms : {times.shadow_maps_ms, times.geometry_ms, times.shading_ms, times.encoding_ms}) {
+      EXPECT_GE(ms, 0.0) << what;
+      EXPECT_LT(ms, 60e3) << what;  // a minute: far beyond any pass of this 160 x 120 frame
+    }
+    const PassTimes none = untimed.LastPassTimes();
+    for (const double ms : {none.shadow_maps_ms, none.geometry_ms, none.shading_ms, none.encoding_ms}) {
+      EXPECT_EQ(ms, 0.0) << what << " (untimed)";
+    }
+  };
+  expect_drawn({true, false, false, false}, "constructed");
+
+  FrameOptions frame = ViewerFrameOptions(*scene);
+  const auto frames_equal = [&](const std::string& what) {
+    const ImageF expected = untimed.RenderLinearFrame(scene->camera, scene->proj_from_world, frame);
+    const ImageF actual = timed.RenderLinearFrame(scene->camera, scene->proj_from_world, frame);
+    EXPECT_EQ(actual.values(), expected.values()) << what;
+  };
+  frames_equal("first frame");
+  expect_drawn({true, true, true, false}, "first frame");
+  frame.viewer_position += Vec3d(0.05, -0.02, 0.0);
+  frames_equal("viewer moved");
+  EXPECT_TRUE(timed.LastFrameReusedPart());
+  expect_drawn({true, false, true, false}, "viewer moved");
+
+  PinholeCamera distorted = scene->camera;
+  distorted.distortion.k1 = -0.08;
+  const Image16 drive = timed.RenderEncodedFrame(distorted, scene->proj_from_world, frame, 1.0);
+  EXPECT_EQ(drive.values(), untimed.RenderEncodedFrame(distorted, scene->proj_from_world, frame, 1.0).values());
+  expect_drawn({true, true, true, true}, "a distorted lens, another view");
+  const ImageF linear = timed.RenderLinearFrame(scene->camera, scene->proj_from_world, frame);
+  timed.EncodeFrame(linear, scene->camera, 1.0, frame.response);
+  expect_drawn({true, false, false, true}, "EncodeFrame");
+  EXPECT_EQ(timed.RenderAlbedo(scene->camera, scene->proj_from_world).values(),
+            untimed.RenderAlbedo(scene->camera, scene->proj_from_world).values());
+  expect_drawn({true, true, false, false}, "bare render");
+
+  std::vector<VirtualLight> lights = scene->appearance.lights;
+  lights[0].intensity *= 0.5;
+  timed.SetLights(lights);
+  untimed.SetLights(lights);
+  expect_drawn({false, true, false, false}, "a light dimmed (its map kept)");
+  lights[0].position += Vec3d(0.1, 0.0, 0.0);
+  timed.SetLights(lights);
+  untimed.SetLights(lights);
+  expect_drawn({true, true, false, false}, "a light moved");
+  frames_equal("a light moved");
+  expect_drawn({true, false, true, false}, "the frame after: its S shaded anew from the kept geometry");
+}
+
 // A renderer whose lights are replaced (SetLights) draws the frames of a renderer made with
 // the new lights, through more lights, lights dimmed and coloured (their shadow maps and the
 // kept part kept), a moved light and none, with its kept part shaded anew after each change
