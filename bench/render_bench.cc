@@ -149,6 +149,7 @@ struct PalaceRig {
   Rigid3d pose;
   ImageF weights;
   double pixel_on_scene = 0;  // the median size of a projector pixel on the palace, metres
+  int covered_pixels = 0;     // the projector's pixels that see the palace (the coverage pass's hits)
   int automatic_map_size = 0;  // pipeline's AutomaticShadowMapSize for the projector
 
   // The palace's lights, or the variant's lamp or spot in their place (shadows as the palace's).
@@ -215,6 +216,7 @@ PalaceRig& Rig(int width) {
     for (const float depth : coverage.depth) {
       if (std::isfinite(depth)) depths.push_back(depth);
     }
+    rig->covered_pixels = static_cast<int>(depths.size());
     std::nth_element(depths.begin(), depths.begin() + depths.size() / 2, depths.end());
     rig->pixel_on_scene = depths[depths.size() / 2] / rig->camera.fx;
     Project one_projector = rig->project;
@@ -436,7 +438,8 @@ BENCHMARK_CAPTURE(BM_PalaceRatioToBare, kept_part_four_lights_one_moving, Varian
 // pass (bare_draw_ms), the full frame's wall time (frame_ms), its geometry pass (geometry_ms,
 // 0 for a kept part's frame) and shading pass (shading_ms); what is left of each (the rest:
 // the clear of the target, the read back and the copy into the frame, the waits) as
-// bare_rest_ms and frame_rest_ms.
+// bare_rest_ms and frame_rest_ms; and the pixels that see the palace (covered_px), which the
+// shading pass runs for.
 void BM_PalacePassTimes(benchmark::State& state, Variant variant) {
   PalaceRig& rig = Rig(static_cast<int>(state.range(0)));
   ProjectorRenderer& full = rig.Renderer(variant);
@@ -475,6 +478,7 @@ void BM_PalacePassTimes(benchmark::State& state, Variant variant) {
   state.counters["geometry_ms"] = geometry_ms / n;
   state.counters["shading_ms"] = shading_ms / n;
   state.counters["frame_rest_ms"] = (1e3 * full_s - geometry_ms - shading_ms) / n;
+  state.counters["covered_px"] = rig.covered_pixels;
 }
 BENCHMARK_CAPTURE(BM_PalacePassTimes, from_scratch_automatic_map, Variant::kTimedFromScratchAutomaticMap)
     ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime();
