@@ -329,6 +329,43 @@ std::vector<VirtualLight> DimmedLights(const PalaceRig& rig, int64_t frame) {
   return lights;
 }
 
+// The wall times of frames drawn in pairs: in each iteration of `state` a bare frame by `bare`,
+// then a full frame by `full` with the viewer moving (after `before_full(frame)`, which may
+// change its weights or lights), then `after_pair()`; the iteration time is the full frame's.
+struct PairedFrames {
+  double bare_s = 0, full_s = 0;  // the sums of the bare and of the full frames' times
+  int64_t frames = 0;
+  double PerFrame(double sum) const { return sum / static_cast<double>(std::max<int64_t>(frames, 1)); }
+};
+template <typename BeforeFull, typename AfterPair>
+PairedFrames DrawPairedFrames(benchmark::State& state, const PalaceRig& rig, ProjectorRenderer& bare,
+                              ProjectorRenderer& full, FrameOptions& options, BeforeFull before_full,
+                              AfterPair after_pair) {
+  ImageF albedo;
+  Image16 drive;
+  bare.RenderAlbedo(rig.camera, rig.pose, &albedo);  // warm-up: shaders compiled, targets made
+  full.RenderEncodedFrame(rig.camera, rig.pose, options, 2.0, &drive);
+  using Clock = std::chrono::steady_clock;
+  PairedFrames times;
+  for (auto _ : state) {
+    const Clock::time_point start = Clock::now();
+    bare.RenderAlbedo(rig.camera, rig.pose, &albedo);
+    benchmark::DoNotOptimize(albedo.data());
+    const Clock::time_point middle = Clock::now();
+    options.viewer_position = MovingViewer(rig, ++times.frames);
+    before_full(times.frames);
+    full.RenderEncodedFrame(rig.camera, rig.pose, options, 2.0, &drive);
+    benchmark::DoNotOptimize(drive.data());
+    const Clock::time_point end = Clock::now();
+    const double full_frame_s = std::chrono::duration<double>(end - middle).count();
+    times.bare_s += std::chrono::duration<double>(middle - start).count();
+    times.full_s += full_frame_s;
+    state.SetIterationTime(full_frame_s);
+    after_pair();
+  }
+  return times;
+}
+
 void BM_PalaceRatioToBare(benchmark::State& state, Variant variant, Change change) {
   PalaceRig& rig = Rig(static_cast<int>(state.range(0)));
   ProjectorRenderer& full = rig.Renderer(variant);
@@ -337,19 +374,7 @@ void BM_PalaceRatioToBare(benchmark::State& state, Variant variant, Change chang
   FrameOptions options = FrameOptionsFor(rig);
   ImageF weights = rig.weights;
   options.weights = &weights;
-  ImageF albedo;
-  Image16 drive;
-  bare.RenderAlbedo(rig.camera, rig.pose, &albedo);
-  full.RenderEncodedFrame(rig.camera, rig.pose, options, 2.0, &drive);
-  using Clock = std::chrono::steady_clock;
-  double bare_s = 0, full_s = 0;
-  int64_t frame = 0;
-  for (auto _ : state) {
-    const Clock::time_point start = Clock::now();
-    bare.RenderAlbedo(rig.camera, rig.pose, &albedo);
-    benchmark::DoNotOptimize(albedo.data());
-    const Clock::time_point middle = Clock::now();
-    options.viewer_position = MovingViewer(rig, ++frame);
+  const auto before_full = [&](int64_t frame) {
     if (change == Change::kWeights) weights.at(0, 0) = static_cast<float>(frame % 2);
     if (change == Change::kLight) full.SetLights(TurnedLights(lights, frame));
     if (change == Change::kFirstLight) {
@@ -359,16 +384,10 @@ void BM_PalaceRatioToBare(benchmark::State& state, Variant variant, Change chang
     }
     if (change == Change::kLightIntensity) full.SetLights(DimmedLights(rig, frame));
     if (change == Change::kThetaMax) options.theta_max_deg = frame % 2 == 0 ? 60.0 : 59.9;
-    full.RenderEncodedFrame(rig.camera, rig.pose, options, 2.0, &drive);
-    benchmark::DoNotOptimize(drive.data());
-    const Clock::time_point end = Clock::now();
-    const double full_frame_s = std::chrono::duration<double>(end - middle).count();
-    bare_s += std::chrono::duration<double>(middle - start).count();
-    full_s += full_frame_s;
-    state.SetIterationTime(full_frame_s);
-  }
-  state.counters["bare_ms"] = 1e3 * bare_s / static_cast<double>(std::max<int64_t>(frame, 1));
-  state.counters["ratio"] = bare_s > 0 ? full_s / bare_s : 0.0;
+  };
+  const PairedFrames times = DrawPairedFrames(state, rig, bare, full, options, before_full, [] {});
+  state.counters["bare_ms"] = 1e3 * times.PerFrame(times.bare_s);
+  state.counters["ratio"] = times.bare_s > 0 ? times.full_s / times.bare_s : 0.0;
   if (change == Change::kLight || change == Change::kLightIntensity || change == Change::kFirstLight) {
     full.SetLights(lights);  // as the other benchmarks expect
   }
@@ -445,39 +464,20 @@ void BM_PalacePassTimes(benchmark::State& state, Variant variant) {
   ProjectorRenderer& full = rig.Renderer(variant);
   ProjectorRenderer& bare = rig.Renderer(Variant::kTimedBare);
   FrameOptions options = FrameOptionsFor(rig);
-  ImageF albedo;
-  Image16 drive;
-  bare.RenderAlbedo(rig.camera, rig.pose, &albedo);
-  full.RenderEncodedFrame(rig.camera, rig.pose, options, 2.0, &drive);
-  using Clock = std::chrono::steady_clock;
-  double bare_s = 0, full_s = 0, bare_draw_ms = 0, geometry_ms = 0, shading_ms = 0;
-  int64_t frame = 0;
-  for (auto _ : state) {
-    const Clock::time_point start = Clock::now();
-    bare.RenderAlbedo(rig.camera, rig.pose, &albedo);
-    benchmark::DoNotOptimize(albedo.data());
-    const Clock::time_point middle = Clock::now();
-    options.viewer_position = MovingViewer(rig, ++frame);
-    full.RenderEncodedFrame(rig.camera, rig.pose, options, 2.0, &drive);
-    benchmark::DoNotOptimize(drive.data());
-    const Clock::time_point end = Clock::now();
-    const double full_frame_s = std::chrono::duration<double>(end - middle).count();
-    bare_s += std::chrono::duration<double>(middle - start).count();
-    full_s += full_frame_s;
+  double bare_draw_ms = 0, geometry_ms = 0, shading_ms = 0;
+  const PairedFrames times = DrawPairedFrames(state, rig, bare, full, options, [](int64_t) {}, [&] {
     bare_draw_ms += bare.LastPassTimes().geometry_ms;
-    const PassTimes times = full.LastPassTimes();
-    geometry_ms += times.geometry_ms;
-    shading_ms += times.shading_ms;
-    state.SetIterationTime(full_frame_s);
-  }
-  const double n = static_cast<double>(std::max<int64_t>(frame, 1));
-  state.counters["bare_ms"] = 1e3 * bare_s / n;
-  state.counters["bare_draw_ms"] = bare_draw_ms / n;
-  state.counters["bare_rest_ms"] = (1e3 * bare_s - bare_draw_ms) / n;
-  state.counters["frame_ms"] = 1e3 * full_s / n;
-  state.counters["geometry_ms"] = geometry_ms / n;
-  state.counters["shading_ms"] = shading_ms / n;
-  state.counters["frame_rest_ms"] = (1e3 * full_s - geometry_ms - shading_ms) / n;
+    const PassTimes passes = full.LastPassTimes();
+    geometry_ms += passes.geometry_ms;
+    shading_ms += passes.shading_ms;
+  });
+  state.counters["bare_ms"] = 1e3 * times.PerFrame(times.bare_s);
+  state.counters["bare_draw_ms"] = times.PerFrame(bare_draw_ms);
+  state.counters["bare_rest_ms"] = times.PerFrame(1e3 * times.bare_s - bare_draw_ms);
+  state.counters["frame_ms"] = 1e3 * times.PerFrame(times.full_s);
+  state.counters["geometry_ms"] = times.PerFrame(geometry_ms);
+  state.counters["shading_ms"] = times.PerFrame(shading_ms);
+  state.counters["frame_rest_ms"] = times.PerFrame(1e3 * times.full_s - geometry_ms - shading_ms);
   state.counters["covered_px"] = rig.covered_pixels;
 }
 BENCHMARK_CAPTURE(BM_PalacePassTimes, from_scratch_automatic_map, Variant::kTimedFromScratchAutomaticMap)
