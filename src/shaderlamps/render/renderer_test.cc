@@ -830,8 +830,8 @@ TEST(ProjectorRenderer, KeptViewsTakingTurnsKeepTheirOwnWeights) {
 // With RendererOptions::time_passes, LastPassTimes has a time for each pass the last frame
 // drew and 0 for the others: a kept view's later frames draw no geometry, the encoding
 // pass comes with a lens to pre-distort for or EncodeFrame, the bare render is one pass, and
-// SetLights draws maps only for lights that moved. The queries change no frame, and a
-// renderer without them reports 0 throughout.
+// SetLights draws maps only for lights that moved. Timing changes no frame, and a renderer
+// that does not time its passes reports 0 throughout.
 TEST(ProjectorRenderer, TimedPassesAreThePassesEachFrameDraws) {
   Context();
   auto scene = LoadScene("vase_2proj.json");
