@@ -58,6 +58,8 @@ enum class Variant {
   kTimedBare,                  // RendererOptions::time_passes, for the bare render
   kTimedFromScratchAutomaticMap,  // the same, from scratch, the automatic map
   kTimedKeptPartAutomaticMap,     // the same, the kept part, the automatic map
+  kFilledFromScratchAutomaticMap,  // from scratch, the automatic map, the projector zoomed onto the palace (PalaceRig::filled)
+  kFilledKeptPartAutomaticMap,     // the same, the kept part
   kCount,
 };
 
@@ -66,6 +68,7 @@ struct VariantOptions {
   int shadow_map_size = RendererOptions().shadow_map_size;  // 0: AutomaticShadowMapSize for the rig's projector
   bool shadows = true, lights = true;
   bool time_passes = false;  // RendererOptions::time_passes
+  bool filled = false;       // the projector zoomed so that the palace fills its frame (PalaceRig::filled)
   // The palace's light, or in its place Lamp(), SpotLamp() or SpotLamp() widened to 75
   // degrees, or FourLights().
   enum class Light { kPalace, kLamp, kSpotLamp, kWideSpotLamp, kFour } light = Light::kPalace;
@@ -134,6 +137,8 @@ VariantOptions OptionsOf(Variant variant) {
     case Variant::kTimedBare: return {.kept_part = true, .time_passes = true};
     case Variant::kTimedFromScratchAutomaticMap: return {.shadow_map_size = 0, .time_passes = true};
     case Variant::kTimedKeptPartAutomaticMap: return {.kept_part = true, .shadow_map_size = 0, .time_passes = true};
+    case Variant::kFilledFromScratchAutomaticMap: return {.shadow_map_size = 0, .filled = true};
+    case Variant::kFilledKeptPartAutomaticMap: return {.kept_part = true, .shadow_map_size = 0, .filled = true};
     case Variant::kCount: break;
   }
   return {};
@@ -151,6 +156,18 @@ struct PalaceRig {
   double pixel_on_scene = 0;  // the median size of a projector pixel on the palace, metres
   int covered_pixels = 0;     // the projector's pixels that see the palace (the coverage pass's hits)
   int automatic_map_size = 0;  // pipeline's AutomaticShadowMapSize for the projector
+  // The same projector (pose, resolution) zoomed and its principal point moved so that the
+  // palace's bounding rectangle in its frame fills the frame, and its figures as above: the
+  // bare render's work over the whole frame then weighs less against the shading pass's over
+  // the covered pixels.
+  struct View {
+    PinholeCamera camera;
+    double pixel_on_scene = 0;
+    int covered_pixels = 0;
+    int automatic_map_size = 0;
+  } filled;
+
+  const PinholeCamera& CameraOf(Variant variant) const { return OptionsOf(variant).filled ? filled.camera : camera; }
 
   // The palace's lights, or the variant's lamp or spot in their place (shadows as the palace's).
   std::vector<VirtualLight> LightsOf(Variant variant) const {
@@ -177,7 +194,9 @@ struct PalaceRig {
     RendererOptions options;
     if (!variant_options.kept_part) options.cached_views = 0;
     options.time_passes = variant_options.time_passes;
-    options.shadow_map_size = variant_options.shadow_map_size > 0 ? variant_options.shadow_map_size : automatic_map_size;
+    options.shadow_map_size = variant_options.shadow_map_size > 0 ? variant_options.shadow_map_size
+                              : variant_options.filled       ? filled.automatic_map_size
+                                                             : automatic_map_size;
     variant_appearance.lights = LightsOf(variant);
     for (VirtualLight& light : variant_appearance.lights) light.shadows = variant_options.shadows;
     if (!variant_options.lights) variant_appearance.lights.clear();
@@ -192,7 +211,9 @@ struct PalaceRig {
     for (const TriangleMesh& mesh : meshes) bounds.extend(mesh.Bounds());
     const int size = OptionsOf(variant).shadow_map_size;
     const VirtualLight light = LightsOf(variant).at(0);
-    return ShadowEdgeWidth(bounds, light, size > 0 ? size : automatic_map_size) / pixel_on_scene;
+    const bool filled_view = OptionsOf(variant).filled;
+    const int automatic = filled_view ? filled.automatic_map_size : automatic_map_size;
+    return ShadowEdgeWidth(bounds, light, size > 0 ? size : automatic) / (filled_view ? filled.pixel_on_scene : pixel_on_scene);
   }
 };
 
@@ -208,23 +229,54 @@ PalaceRig& Rig(int width) {
   if (current != width) {
     Projector projector = rig->project.projectors[0];
     projector.Resize(width);
-    rig->camera = *projector.intrinsics;
     rig->pose = *projector.proj_from_world;
-    rig->weights = ImageF(rig->camera.width, rig->camera.height, 1, 0.5f);
-    const Coverage coverage = rig->Renderer(Variant::kKeptPart).RenderCoverage(rig->camera, rig->pose, 60.0);
-    std::vector<double> depths;
-    for (const float depth : coverage.depth) {
-      if (std::isfinite(depth)) depths.push_back(depth);
-    }
-    rig->covered_pixels = static_cast<int>(depths.size());
-    std::nth_element(depths.begin(), depths.begin() + depths.size() / 2, depths.end());
-    rig->pixel_on_scene = depths[depths.size() / 2] / rig->camera.fx;
-    Project one_projector = rig->project;
-    one_projector.projectors = {projector};
-    rig->automatic_map_size = AutomaticShadowMapSize(BuildPhysicalScene(one_projector), rig->appearance.lights, {rig->camera},
-                                                     {rig->pose});
+    rig->weights = ImageF(projector.intrinsics->width, projector.intrinsics->height, 1, 0.5f);
+    // A view's figures; the palace's bounding rectangle in its frame (pixel edges).
+    Eigen::AlignedBox2d covered_rect;
+    const auto measure = [&](const PinholeCamera& camera) {
+      PalaceRig::View view;
+      view.camera = camera;
+      const Coverage coverage = rig->Renderer(Variant::kKeptPart).RenderCoverage(camera, rig->pose, 60.0);
+      std::vector<double> depths;
+      covered_rect.setEmpty();
+      for (int y = 0; y < camera.height; ++y) {
+        for (int x = 0; x < camera.width; ++x) {
+          const float depth = coverage.depth[static_cast<size_t>(y) * camera.width + x];
+          if (!std::isfinite(depth)) continue;
+          depths.push_back(depth);
+          covered_rect.extend(Eigen::Vector2d(x, y));
+          covered_rect.extend(Eigen::Vector2d(x + 1, y + 1));
+        }
+      }
+      view.covered_pixels = static_cast<int>(depths.size());
+      std::nth_element(depths.begin(), depths.begin() + depths.size() / 2, depths.end());
+      view.pixel_on_scene = depths[depths.size() / 2] / camera.fx;
+      Project one_projector = rig->project;
+      one_projector.projectors = {projector};
+      one_projector.projectors[0].intrinsics = camera;
+      view.automatic_map_size =
+          AutomaticShadowMapSize(BuildPhysicalScene(one_projector), rig->appearance.lights, {camera}, {rig->pose});
+      return view;
+    };
+    const PalaceRig::View framed = measure(*projector.intrinsics);
+    rig->camera = framed.camera;
+    rig->pixel_on_scene = framed.pixel_on_scene;
+    rig->covered_pixels = framed.covered_pixels;
+    rig->automatic_map_size = framed.automatic_map_size;
+    // Zoomed about the rectangle's centre until its longer side (relative to the frame's) meets
+    // the frame's edges, 2 % short of them.
+    PinholeCamera zoomed = rig->camera;
+    const Eigen::Vector2d centre = covered_rect.center(), sizes = covered_rect.sizes();
+    const double zoom = 0.98 * std::min(zoomed.width / sizes.x(), zoomed.height / sizes.y());
+    zoomed.fx *= zoom;
+    zoomed.fy *= zoom;
+    zoomed.skew *= zoom;
+    zoomed.cx = 0.5 * zoomed.width - zoom * (centre.x() - rig->camera.cx);
+    zoomed.cy = 0.5 * zoomed.height - zoom * (centre.y() - rig->camera.cy);
+    rig->filled = measure(zoomed);
     for (const Variant variant : {Variant::kKeptPartAutomaticMap, Variant::kFromScratchAutomaticMap, Variant::kKeptPartFourLights,
-                                  Variant::kTimedFromScratchAutomaticMap, Variant::kTimedKeptPartAutomaticMap}) {
+                                  Variant::kTimedFromScratchAutomaticMap, Variant::kTimedKeptPartAutomaticMap,
+                                  Variant::kFilledFromScratchAutomaticMap, Variant::kFilledKeptPartAutomaticMap}) {
       rig->renderers[static_cast<int>(variant)].reset();  // made again with this width's size
     }
     current = width;
@@ -329,32 +381,33 @@ std::vector<VirtualLight> DimmedLights(const PalaceRig& rig, int64_t frame) {
   return lights;
 }
 
-// The wall times of frames drawn in pairs: in each iteration of `state` a bare frame by `bare`,
-// then a full frame by `full` with the viewer moving (after `before_full(frame)`, which may
-// change its weights or lights), then `after_pair()`; the iteration time is the full frame's.
+// The wall times of frames drawn in pairs from the rig's projector pose through `camera`: in
+// each iteration of `state` a bare frame by `bare`, then a full frame by `full` with the viewer
+// moving (after `before_full(frame)`, which may change its weights or lights), then
+// `after_pair()`; the iteration time is the full frame's.
 struct PairedFrames {
   double bare_s = 0, full_s = 0;  // the sums of the bare and of the full frames' times
   int64_t frames = 0;
   double PerFrame(double sum) const { return sum / static_cast<double>(std::max<int64_t>(frames, 1)); }
 };
 template <typename BeforeFull, typename AfterPair>
-PairedFrames DrawPairedFrames(benchmark::State& state, const PalaceRig& rig, ProjectorRenderer& bare,
-                              ProjectorRenderer& full, FrameOptions& options, BeforeFull before_full,
-                              AfterPair after_pair) {
+PairedFrames DrawPairedFrames(benchmark::State& state, const PalaceRig& rig, const PinholeCamera& camera,
+                              ProjectorRenderer& bare, ProjectorRenderer& full, FrameOptions& options,
+                              BeforeFull before_full, AfterPair after_pair) {
   ImageF albedo;
   Image16 drive;
-  bare.RenderAlbedo(rig.camera, rig.pose, &albedo);  // warm-up: shaders compiled, targets made
-  full.RenderEncodedFrame(rig.camera, rig.pose, options, 2.0, &drive);
+  bare.RenderAlbedo(camera, rig.pose, &albedo);  // warm-up: shaders compiled, targets made
+  full.RenderEncodedFrame(camera, rig.pose, options, 2.0, &drive);
   using Clock = std::chrono::steady_clock;
   PairedFrames times;
   for (auto _ : state) {
     const Clock::time_point start = Clock::now();
-    bare.RenderAlbedo(rig.camera, rig.pose, &albedo);
+    bare.RenderAlbedo(camera, rig.pose, &albedo);
     benchmark::DoNotOptimize(albedo.data());
     const Clock::time_point middle = Clock::now();
     options.viewer_position = MovingViewer(rig, ++times.frames);
     before_full(times.frames);
-    full.RenderEncodedFrame(rig.camera, rig.pose, options, 2.0, &drive);
+    full.RenderEncodedFrame(camera, rig.pose, options, 2.0, &drive);
     benchmark::DoNotOptimize(drive.data());
     const Clock::time_point end = Clock::now();
     const double full_frame_s = std::chrono::duration<double>(end - middle).count();
@@ -385,7 +438,7 @@ void BM_PalaceRatioToBare(benchmark::State& state, Variant variant, Change chang
     if (change == Change::kLightIntensity) full.SetLights(DimmedLights(rig, frame));
     if (change == Change::kThetaMax) options.theta_max_deg = frame % 2 == 0 ? 60.0 : 59.9;
   };
-  const PairedFrames times = DrawPairedFrames(state, rig, bare, full, options, before_full, [] {});
+  const PairedFrames times = DrawPairedFrames(state, rig, rig.CameraOf(variant), bare, full, options, before_full, [] {});
   state.counters["bare_ms"] = 1e3 * times.PerFrame(times.bare_s);
   state.counters["ratio"] = times.bare_s > 0 ? times.full_s / times.bare_s : 0.0;
   if (change == Change::kLight || change == Change::kLightIntensity || change == Change::kFirstLight) {
@@ -395,7 +448,10 @@ void BM_PalaceRatioToBare(benchmark::State& state, Variant variant, Change chang
     state.counters["edge_px"] = rig.ShadowEdgePixels(variant);
     state.counters["faces_drawn"] = full.ShadowMapFacesDrawn(0);
   }
-  if (OptionsOf(variant).shadow_map_size == 0) state.counters["map_size"] = rig.automatic_map_size;
+  if (OptionsOf(variant).shadow_map_size == 0) {
+    state.counters["map_size"] = OptionsOf(variant).filled ? rig.filled.automatic_map_size : rig.automatic_map_size;
+  }
+  state.counters["covered_px"] = OptionsOf(variant).filled ? rig.filled.covered_pixels : rig.covered_pixels;
 }
 BENCHMARK_CAPTURE(BM_PalaceRatioToBare, kept_part, Variant::kKeptPart, Change::kViewer)
     ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime()->ComputeStatistics("min", Min);
@@ -421,6 +477,13 @@ BENCHMARK_CAPTURE(BM_PalaceRatioToBare, kept_part_automatic_map, Variant::kKeptP
 BENCHMARK_CAPTURE(BM_PalaceRatioToBare, kept_part_moving_light_automatic_map, Variant::kKeptPartAutomaticMap, Change::kLight)
     ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime()->ComputeStatistics("min", Min);
 BENCHMARK_CAPTURE(BM_PalaceRatioToBare, from_scratch_automatic_map, Variant::kFromScratchAutomaticMap, Change::kViewer)
+    ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime()->ComputeStatistics("min", Min);
+// The projector zoomed onto the palace (PalaceRig::filled): how the ratios depend on how much
+// of the frame the object covers (covered_px).
+BENCHMARK_CAPTURE(BM_PalaceRatioToBare, filled_from_scratch_automatic_map, Variant::kFilledFromScratchAutomaticMap,
+                  Change::kViewer)
+    ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime()->ComputeStatistics("min", Min);
+BENCHMARK_CAPTURE(BM_PalaceRatioToBare, filled_kept_part_automatic_map, Variant::kFilledKeptPartAutomaticMap, Change::kViewer)
     ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime()->ComputeStatistics("min", Min);
 BENCHMARK_CAPTURE(BM_PalaceRatioToBare, from_scratch_map_2048, Variant::kShadowMap2048, Change::kViewer)
     ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime()->ComputeStatistics("min", Min);
@@ -465,7 +528,7 @@ void BM_PalacePassTimes(benchmark::State& state, Variant variant) {
   ProjectorRenderer& bare = rig.Renderer(Variant::kTimedBare);
   FrameOptions options = FrameOptionsFor(rig);
   double bare_draw_ms = 0, geometry_ms = 0, shading_ms = 0;
-  const PairedFrames times = DrawPairedFrames(state, rig, bare, full, options, [](int64_t) {}, [&] {
+  const PairedFrames times = DrawPairedFrames(state, rig, rig.CameraOf(variant), bare, full, options, [](int64_t) {}, [&] {
     bare_draw_ms += bare.LastPassTimes().geometry_ms;
     const PassTimes passes = full.LastPassTimes();
     geometry_ms += passes.geometry_ms;
