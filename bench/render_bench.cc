@@ -15,7 +15,9 @@
 // shadows off, with a 1024 x 1024 shadow map instead of 4096 x 4096, and with no lights at
 // all (what is left: the geometry pass, radiance adjustment, weights, ambient and the
 // encoding). Smaller shadow maps against the width of their shadow edges in projector
-// pixels (edge_px).
+// pixels (edge_px). The same ratios with the projector zoomed until the palace fills its
+// frame (the ratio grows with the share of the frame the object covers, covered_px), and
+// each frame's passes timed (BM_PalacePassTimes).
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
