@@ -152,24 +152,23 @@ struct PalaceRig {
   std::vector<TriangleMesh> meshes;
   ResolvedAppearance appearance;
   std::unique_ptr<ProjectorRenderer> renderers[static_cast<int>(Variant::kCount)];
-  PinholeCamera camera;
   Rigid3d pose;
   ImageF weights;
-  double pixel_on_scene = 0;  // the median size of a projector pixel on the palace, metres
-  int covered_pixels = 0;     // the projector's pixels that see the palace (the coverage pass's hits)
-  int automatic_map_size = 0;  // pipeline's AutomaticShadowMapSize for the projector
-  // The same projector (pose, resolution) zoomed and its principal point moved so that the
-  // palace's bounding rectangle in its frame fills the frame, and its figures as above: the
-  // bare render's work over the whole frame then weighs less against the shading pass's over
-  // the covered pixels.
+  // A view of the palace from the rig's projector pose, and its figures.
   struct View {
     PinholeCamera camera;
-    double pixel_on_scene = 0;
-    int covered_pixels = 0;
-    int automatic_map_size = 0;
-  } filled;
+    double pixel_on_scene = 0;   // the median size of a projector pixel on the palace, metres
+    int covered_pixels = 0;      // the pixels that see the palace (the coverage pass's hits)
+    Eigen::AlignedBox2d covered_rect;  // their bounding rectangle in the frame (pixel edges)
+    int automatic_map_size = 0;  // pipeline's AutomaticShadowMapSize for the view
+  };
+  // The project's first projector at the benchmark's width; and the same (pose, resolution)
+  // zoomed, its principal point moved, until the palace's bounding rectangle fills the frame:
+  // the bare render's work over the whole frame then weighs less against the shading pass's
+  // over the covered pixels.
+  View framed, filled;
 
-  const PinholeCamera& CameraOf(Variant variant) const { return OptionsOf(variant).filled ? filled.camera : camera; }
+  const View& ViewOf(Variant variant) const { return OptionsOf(variant).filled ? filled : framed; }
 
   // The palace's lights, or the variant's lamp or spot in their place (shadows as the palace's).
   std::vector<VirtualLight> LightsOf(Variant variant) const {
@@ -196,9 +195,8 @@ struct PalaceRig {
     RendererOptions options;
     if (!variant_options.kept_part) options.cached_views = 0;
     options.time_passes = variant_options.time_passes;
-    options.shadow_map_size = variant_options.shadow_map_size > 0 ? variant_options.shadow_map_size
-                              : variant_options.filled       ? filled.automatic_map_size
-                                                             : automatic_map_size;
+    options.shadow_map_size =
+        variant_options.shadow_map_size > 0 ? variant_options.shadow_map_size : ViewOf(variant).automatic_map_size;
     variant_appearance.lights = LightsOf(variant);
     for (VirtualLight& light : variant_appearance.lights) light.shadows = variant_options.shadows;
     if (!variant_options.lights) variant_appearance.lights.clear();
@@ -213,9 +211,8 @@ struct PalaceRig {
     for (const TriangleMesh& mesh : meshes) bounds.extend(mesh.Bounds());
     const int size = OptionsOf(variant).shadow_map_size;
     const VirtualLight light = LightsOf(variant).at(0);
-    const bool filled_view = OptionsOf(variant).filled;
-    const int automatic = filled_view ? filled.automatic_map_size : automatic_map_size;
-    return ShadowEdgeWidth(bounds, light, size > 0 ? size : automatic) / (filled_view ? filled.pixel_on_scene : pixel_on_scene);
+    const View& view = ViewOf(variant);
+    return ShadowEdgeWidth(bounds, light, size > 0 ? size : view.automatic_map_size) / view.pixel_on_scene;
   }
 };
 
@@ -233,21 +230,18 @@ PalaceRig& Rig(int width) {
     projector.Resize(width);
     rig->pose = *projector.proj_from_world;
     rig->weights = ImageF(projector.intrinsics->width, projector.intrinsics->height, 1, 0.5f);
-    // A view's figures; the palace's bounding rectangle in its frame (pixel edges).
-    Eigen::AlignedBox2d covered_rect;
     const auto measure = [&](const PinholeCamera& camera) {
       PalaceRig::View view;
       view.camera = camera;
       const Coverage coverage = rig->Renderer(Variant::kKeptPart).RenderCoverage(camera, rig->pose, 60.0);
       std::vector<double> depths;
-      covered_rect.setEmpty();
       for (int y = 0; y < camera.height; ++y) {
         for (int x = 0; x < camera.width; ++x) {
           const float depth = coverage.depth[static_cast<size_t>(y) * camera.width + x];
           if (!std::isfinite(depth)) continue;
           depths.push_back(depth);
-          covered_rect.extend(Eigen::Vector2d(x, y));
-          covered_rect.extend(Eigen::Vector2d(x + 1, y + 1));
+          view.covered_rect.extend(Eigen::Vector2d(x, y));
+          view.covered_rect.extend(Eigen::Vector2d(x + 1, y + 1));
         }
       }
       view.covered_pixels = static_cast<int>(depths.size());
@@ -260,21 +254,18 @@ PalaceRig& Rig(int width) {
           AutomaticShadowMapSize(BuildPhysicalScene(one_projector), rig->appearance.lights, {camera}, {rig->pose});
       return view;
     };
-    const PalaceRig::View framed = measure(*projector.intrinsics);
-    rig->camera = framed.camera;
-    rig->pixel_on_scene = framed.pixel_on_scene;
-    rig->covered_pixels = framed.covered_pixels;
-    rig->automatic_map_size = framed.automatic_map_size;
+    rig->framed = measure(*projector.intrinsics);
     // Zoomed about the rectangle's centre until its longer side (relative to the frame's) meets
     // the frame's edges, 2 % short of them.
-    PinholeCamera zoomed = rig->camera;
-    const Eigen::Vector2d centre = covered_rect.center(), sizes = covered_rect.sizes();
+    const PalaceRig::View& framed = rig->framed;
+    PinholeCamera zoomed = framed.camera;
+    const Eigen::Vector2d centre = framed.covered_rect.center(), sizes = framed.covered_rect.sizes();
     const double zoom = 0.98 * std::min(zoomed.width / sizes.x(), zoomed.height / sizes.y());
     zoomed.fx *= zoom;
     zoomed.fy *= zoom;
     zoomed.skew *= zoom;
-    zoomed.cx = 0.5 * zoomed.width - zoom * (centre.x() - rig->camera.cx);
-    zoomed.cy = 0.5 * zoomed.height - zoom * (centre.y() - rig->camera.cy);
+    zoomed.cx = 0.5 * zoomed.width - zoom * (centre.x() - framed.camera.cx);
+    zoomed.cy = 0.5 * zoomed.height - zoom * (centre.y() - framed.camera.cy);
     rig->filled = measure(zoomed);
     for (const Variant variant : {Variant::kKeptPartAutomaticMap, Variant::kFromScratchAutomaticMap, Variant::kKeptPartFourLights,
                                   Variant::kTimedFromScratchAutomaticMap, Variant::kTimedKeptPartAutomaticMap,
@@ -305,9 +296,9 @@ FrameOptions FrameOptionsFor(const PalaceRig& rig) {
 void BM_PalaceBareTexturedRender(benchmark::State& state) {
   PalaceRig& rig = Rig(static_cast<int>(state.range(0)));
   ImageF albedo;
-  rig.Renderer(Variant::kKeptPart).RenderAlbedo(rig.camera, rig.pose, &albedo);  // warm-up: shaders compiled, targets made
+  rig.Renderer(Variant::kKeptPart).RenderAlbedo(rig.framed.camera, rig.pose, &albedo);  // warm-up: shaders compiled, targets made
   for (auto _ : state) {
-    rig.Renderer(Variant::kKeptPart).RenderAlbedo(rig.camera, rig.pose, &albedo);
+    rig.Renderer(Variant::kKeptPart).RenderAlbedo(rig.framed.camera, rig.pose, &albedo);
     benchmark::DoNotOptimize(albedo.data());
   }
   state.counters["fps"] = benchmark::Counter(1, benchmark::Counter::kIsIterationInvariantRate);
@@ -320,10 +311,10 @@ void MovingViewerFrames(benchmark::State& state, const PalaceRig& rig, Projector
   FrameOptions options = FrameOptionsFor(rig);
   int64_t frame = 0;
   Image16 drive;
-  renderer.RenderEncodedFrame(rig.camera, rig.pose, options, 2.0, &drive);
+  renderer.RenderEncodedFrame(rig.framed.camera, rig.pose, options, 2.0, &drive);
   for (auto _ : state) {
     options.viewer_position = MovingViewer(rig, ++frame);
-    renderer.RenderEncodedFrame(rig.camera, rig.pose, options, 2.0, &drive);
+    renderer.RenderEncodedFrame(rig.framed.camera, rig.pose, options, 2.0, &drive);
     benchmark::DoNotOptimize(drive.data());
   }
   state.counters["fps"] = benchmark::Counter(1, benchmark::Counter::kIsIterationInvariantRate);
@@ -440,7 +431,7 @@ void BM_PalaceRatioToBare(benchmark::State& state, Variant variant, Change chang
     if (change == Change::kLightIntensity) full.SetLights(DimmedLights(rig, frame));
     if (change == Change::kThetaMax) options.theta_max_deg = frame % 2 == 0 ? 60.0 : 59.9;
   };
-  const PairedFrames times = DrawPairedFrames(state, rig, rig.CameraOf(variant), bare, full, options, before_full, [] {});
+  const PairedFrames times = DrawPairedFrames(state, rig, rig.ViewOf(variant).camera, bare, full, options, before_full, [] {});
   state.counters["bare_ms"] = 1e3 * times.PerFrame(times.bare_s);
   state.counters["ratio"] = times.bare_s > 0 ? times.full_s / times.bare_s : 0.0;
   if (change == Change::kLight || change == Change::kLightIntensity || change == Change::kFirstLight) {
@@ -450,10 +441,8 @@ void BM_PalaceRatioToBare(benchmark::State& state, Variant variant, Change chang
     state.counters["edge_px"] = rig.ShadowEdgePixels(variant);
     state.counters["faces_drawn"] = full.ShadowMapFacesDrawn(0);
   }
-  if (OptionsOf(variant).shadow_map_size == 0) {
-    state.counters["map_size"] = OptionsOf(variant).filled ? rig.filled.automatic_map_size : rig.automatic_map_size;
-  }
-  state.counters["covered_px"] = OptionsOf(variant).filled ? rig.filled.covered_pixels : rig.covered_pixels;
+  if (OptionsOf(variant).shadow_map_size == 0) state.counters["map_size"] = rig.ViewOf(variant).automatic_map_size;
+  state.counters["covered_px"] = rig.ViewOf(variant).covered_pixels;
 }
 BENCHMARK_CAPTURE(BM_PalaceRatioToBare, kept_part, Variant::kKeptPart, Change::kViewer)
     ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime()->ComputeStatistics("min", Min);
@@ -530,7 +519,7 @@ void BM_PalacePassTimes(benchmark::State& state, Variant variant) {
   ProjectorRenderer& bare = rig.Renderer(Variant::kTimedBare);
   FrameOptions options = FrameOptionsFor(rig);
   double bare_draw_ms = 0, geometry_ms = 0, shading_ms = 0;
-  const PairedFrames times = DrawPairedFrames(state, rig, rig.CameraOf(variant), bare, full, options, [](int64_t) {}, [&] {
+  const PairedFrames times = DrawPairedFrames(state, rig, rig.ViewOf(variant).camera, bare, full, options, [](int64_t) {}, [&] {
     bare_draw_ms += bare.LastPassTimes().geometry_ms;
     const PassTimes passes = full.LastPassTimes();
     geometry_ms += passes.geometry_ms;
@@ -543,7 +532,7 @@ void BM_PalacePassTimes(benchmark::State& state, Variant variant) {
   state.counters["geometry_ms"] = times.PerFrame(geometry_ms);
   state.counters["shading_ms"] = times.PerFrame(shading_ms);
   state.counters["frame_rest_ms"] = times.PerFrame(1e3 * times.full_s - geometry_ms - shading_ms);
-  state.counters["covered_px"] = rig.covered_pixels;
+  state.counters["covered_px"] = rig.ViewOf(variant).covered_pixels;
 }
 BENCHMARK_CAPTURE(BM_PalacePassTimes, from_scratch_automatic_map, Variant::kTimedFromScratchAutomaticMap)
     ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime();
@@ -562,7 +551,7 @@ void BM_PalaceFullFramePassNewWeights(benchmark::State& state) {
   for (auto _ : state) {
     weights.at(0, 0) = static_cast<float>(++frame % 2);
     options.viewer_position = MovingViewer(rig, frame);
-    rig.Renderer(Variant::kKeptPart).RenderEncodedFrame(rig.camera, rig.pose, options, 2.0, &drive);
+    rig.Renderer(Variant::kKeptPart).RenderEncodedFrame(rig.framed.camera, rig.pose, options, 2.0, &drive);
     benchmark::DoNotOptimize(drive.data());
   }
   state.counters["fps"] = benchmark::Counter(1, benchmark::Counter::kIsIterationInvariantRate);
@@ -577,8 +566,8 @@ void BM_PalaceFullFramePassTwoStep(benchmark::State& state) {
   int64_t frame = 0;
   for (auto _ : state) {
     options.viewer_position = MovingViewer(rig, ++frame);
-    const ImageF linear = rig.Renderer(Variant::kFromScratch).RenderLinearFrame(rig.camera, rig.pose, options);
-    benchmark::DoNotOptimize(rig.Renderer(Variant::kFromScratch).EncodeFrame(linear, rig.camera, 2.0, options.response));
+    const ImageF linear = rig.Renderer(Variant::kFromScratch).RenderLinearFrame(rig.framed.camera, rig.pose, options);
+    benchmark::DoNotOptimize(rig.Renderer(Variant::kFromScratch).EncodeFrame(linear, rig.framed.camera, 2.0, options.response));
   }
   state.counters["fps"] = benchmark::Counter(1, benchmark::Counter::kIsIterationInvariantRate);
 }
@@ -591,7 +580,7 @@ void BM_PalaceFramePassWithoutEncoding(benchmark::State& state) {
   int64_t frame = 0;
   for (auto _ : state) {
     options.viewer_position = MovingViewer(rig, ++frame);
-    benchmark::DoNotOptimize(rig.Renderer(Variant::kKeptPart).RenderLinearFrame(rig.camera, rig.pose, options));
+    benchmark::DoNotOptimize(rig.Renderer(Variant::kKeptPart).RenderLinearFrame(rig.framed.camera, rig.pose, options));
   }
   state.counters["fps"] = benchmark::Counter(1, benchmark::Counter::kIsIterationInvariantRate);
 }
