@@ -217,28 +217,28 @@ struct GpuMesh {
   }
 };
 
-// The wall time of one kind of pass (RendererOptions::time_passes): Begin waits for the work
-// before the pass (glFinish) and starts the clock, End waits for the pass and reads it, where
-// the renderer times passes (`timed`); Skip records that the pass was not drawn.
-class PassTimer {
+// The wall times of the passes (RendererOptions::time_passes, where `timed`): Begin waits for
+// the work before a pass (glFinish) and starts the clock, End(&PassTimes::x) waits for the
+// pass and records its time as x. Passes never nest, so one clock serves them all.
+class PassClock {
  public:
   bool timed = false;
+  PassTimes times;  // the latest of each kind of pass (0: not drawn)
   void Begin() {
     if (!timed) return;
     glFinish();
     start_ = std::chrono::steady_clock::now();
   }
-  void End() {
+  void End(double PassTimes::*pass) {
     if (!timed) return;
     glFinish();
-    ms_ = 1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    times.*pass = 1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   }
-  void Skip() { ms_ = 0; }
-  double ms() const { return ms_; }
+  // A new frame: its passes not drawn until they are.
+  void StartFrame() { times.geometry_ms = times.shading_ms = times.encoding_ms = 0; }
 
  private:
   std::chrono::steady_clock::time_point start_;
-  double ms_ = 0;
 };
 
 struct ShadowMap {
@@ -444,14 +444,7 @@ struct ProjectorRenderer::Impl {
   uint64_t frame_count = 0;
   bool last_frame_reused_part = false;
   unsigned last_frame_shaded_lights = 0;
-  // RendererOptions::time_passes: the last shadow maps drawn, the last frame's passes.
-  PassTimer shadow_maps_timer, geometry_timer, shading_timer, encoding_timer;
-  // A new frame: its passes not drawn until they are.
-  void SkipFramePasses() {
-    geometry_timer.Skip();
-    shading_timer.Skip();
-    encoding_timer.Skip();
-  }
+  PassClock pass_clock;  // RendererOptions::time_passes
   // The kept part of this view, or a new one (replacing the least recently used).
   FramePart& FramePartOf(const PinholeCamera& camera, const Rigid3d& proj_from_world) {
     ++frame_count;
@@ -776,9 +769,7 @@ ProjectorRenderer::ProjectorRenderer(const std::vector<TriangleMesh>& meshes, co
   SL_CHECK_EQ(meshes.size(), reflectance.size());
   SL_CHECK_GE(options.cached_views, 0);
   impl_->max_frame_parts = options.cached_views;
-  for (PassTimer* timer : {&impl_->shadow_maps_timer, &impl_->geometry_timer, &impl_->shading_timer, &impl_->encoding_timer}) {
-    timer->timed = options.time_passes;
-  }
+  impl_->pass_clock.timed = options.time_passes;
   SL_CHECK_EQ(meshes.size(), appearance.materials.size());
   impl_->appearance = appearance;
   for (size_t m = 0; m < meshes.size(); ++m) {
@@ -883,7 +874,7 @@ void ProjectorRenderer::SetLights(const std::vector<VirtualLight>& lights) {
   impl_->shadow_maps.resize(lights.size());
   glEnable(GL_DEPTH_TEST);
   glDepthFunc(GL_LESS);
-  impl_->shadow_maps_timer.Begin();
+  impl_->pass_clock.Begin();
   bool drew_maps = false;
   for (size_t i = 0; i < lights.size(); ++i) {
     const VirtualLight& light = lights[i];
@@ -995,8 +986,8 @@ void ProjectorRenderer::SetLights(const std::vector<VirtualLight>& lights) {
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
     map.drawn_for = light;
   }
-  impl_->shadow_maps_timer.End();
-  if (!drew_maps) impl_->shadow_maps_timer.Skip();
+  impl_->pass_clock.End(&PassTimes::shadow_maps_ms);
+  if (!drew_maps) impl_->pass_clock.times.shadow_maps_ms = 0;
   LightSetVariant& set = impl_->light_set;
   set = {static_cast<int>(lights.size()), 0, 0, 0, 0};
   for (size_t i = 0; i < lights.size(); ++i) {
@@ -1145,9 +1136,9 @@ void ProjectorRenderer::DrawLinearFrame(const PinholeCamera& camera_in, const Ri
 
   // The geometry pass: the nearest surface per pixel. A kept part comes with its view's,
   // which the scene (fixed at construction) does not change.
-  impl_->SkipFramePasses();
+  impl_->pass_clock.StartFrame();
   if (part == nullptr || !part->geometry_drawn) {
-    impl_->geometry_timer.Begin();
+    impl_->pass_clock.Begin();
     glBindFramebuffer(GL_FRAMEBUFFER, geometry.geometry.id());
     const float one = 1.0f;
     glClearNamedFramebufferfv(geometry.geometry.id(), GL_DEPTH, 0, &one);
@@ -1162,7 +1153,7 @@ void ProjectorRenderer::DrawLinearFrame(const PinholeCamera& camera_in, const Ri
       glProgramUniform1ui(program.id(), program.Location("slot"), static_cast<GLuint>(impl_->slot_base[m] + g.material_id));
       impl_->BindMaterial(program, m, g.material_id, 0);
     });
-    impl_->geometry_timer.End();
+    impl_->pass_clock.End(&PassTimes::geometry_ms);
     if (part != nullptr) part->geometry_drawn = true;
   }
 
@@ -1250,10 +1241,10 @@ void ProjectorRenderer::DrawLinearFrame(const PinholeCamera& camera_in, const Ri
   // pixel reads its own texel once, then writes it, which GL 4.5 defines after a barrier (the
   // last writes made visible).
   if (part_mode == 3 || resolve_surface) glTextureBarrier();
-  impl_->shading_timer.Begin();
+  impl_->pass_clock.Begin();
   glBindVertexArray(impl_->empty_vao.id());
   glDrawArrays(GL_TRIANGLES, 0, 3);
-  impl_->shading_timer.End();
+  impl_->pass_clock.End(&PassTimes::shading_ms);
   if (resolve_surface) part->surface_resolved = true;
   glBindVertexArray(0);
   glDisable(GL_SCISSOR_TEST);
@@ -1315,7 +1306,7 @@ Image16 ProjectorRenderer::EncodeFrame(const ImageF& linear, const PinholeCamera
   SL_CHECK(linear.width() == camera.width && linear.height() == camera.height && linear.channels() == 3);
   GlTexture source = UploadTexture(linear, GL_RGB32F, true, false);
   Image16 frame;
-  impl_->SkipFramePasses();
+  impl_->pass_clock.StartFrame();
   EncodeTexture(source.id(), camera, brightness, response, &frame);
   return frame;
 }
@@ -1356,10 +1347,10 @@ void ProjectorRenderer::EncodeTexture(unsigned source_texture, const PinholeCame
   glBindFramebuffer(GL_FRAMEBUFFER, framebuffer.id());
   glViewport(0, 0, w, h);
   glDisable(GL_DEPTH_TEST);
-  impl_->encoding_timer.Begin();
+  impl_->pass_clock.Begin();
   glBindVertexArray(impl_->empty_vao.id());
   glDrawArrays(GL_TRIANGLES, 0, 3);
-  impl_->encoding_timer.End();
+  impl_->pass_clock.End(&PassTimes::encoding_ms);
   glBindVertexArray(0);
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
   ReadTexture<uint16_t>(target, w, h, 3, GL_RGBA, GL_UNSIGNED_SHORT, &impl_->staging_16, frame);
@@ -1369,12 +1360,7 @@ bool ProjectorRenderer::LastFrameReusedPart() const { return impl_->last_frame_r
 
 unsigned ProjectorRenderer::LastFrameShadedLights() const { return impl_->last_frame_shaded_lights; }
 
-PassTimes ProjectorRenderer::LastPassTimes() const {
-  return {.shadow_maps_ms = impl_->shadow_maps_timer.ms(),
-          .geometry_ms = impl_->geometry_timer.ms(),
-          .shading_ms = impl_->shading_timer.ms(),
-          .encoding_ms = impl_->encoding_timer.ms()};
-}
+PassTimes ProjectorRenderer::LastPassTimes() const { return impl_->pass_clock.times; }
 
 double ProjectorRenderer::ShadowNormalOffset(size_t light, const Vec3d& point) const {
   const ShadowMap& map = impl_->shadow_maps.at(light);
@@ -1415,15 +1401,15 @@ void ProjectorRenderer::RenderAlbedo(const PinholeCamera& camera, const Rigid3d&
   glBindFramebuffer(GL_FRAMEBUFFER, target.framebuffer.id());
   glViewport(0, 0, w, h);
   glEnable(GL_DEPTH_TEST);
-  impl_->SkipFramePasses();
-  impl_->geometry_timer.Begin();
+  impl_->pass_clock.StartFrame();
+  impl_->pass_clock.Begin();
   impl_->DrawNearestSurfaces(proj_from_world.InverseOrigin(), [&](size_t m, const GpuGroup& g) {
     const GlProgram& program = impl_->AlbedoProgram(m, g.material_id);
     program.Use();
     SetMatrix(program, "clip_from_world", matrices.ClipFromWorld());
     impl_->BindMaterial(program, m, g.material_id, 0);
   });
-  impl_->geometry_timer.End();
+  impl_->pass_clock.End(&PassTimes::geometry_ms);
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
   ReadTexture<float>(target.color, w, h, 3, GL_RGBA, GL_FLOAT, &impl_->staging_float, albedo);
 }
