@@ -17,7 +17,9 @@
 // encoding). Smaller shadow maps against the width of their shadow edges in projector
 // pixels (edge_px). The same ratios with the projector zoomed until the palace fills its
 // frame (the ratio grows with the share of the frame the object covers, covered_px), and
-// each frame's passes timed (BM_PalacePassTimes).
+// each frame's passes timed (BM_PalacePassTimes). Frames that shade their unlit pixels too
+// (RendererOptions::skip_unlit_pixels off: the `_no_skip` variants), for the gain of leaving
+// them out in the same run.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -62,6 +64,10 @@ enum class Variant {
   kTimedKeptPartAutomaticMap,     // the same, the kept part, the automatic map
   kFilledFromScratchAutomaticMap,  // from scratch, the automatic map, the projector zoomed onto the palace (PalaceRig::filled)
   kFilledKeptPartAutomaticMap,     // the same, the kept part
+  // RendererOptions::skip_unlit_pixels off: the shading pass runs for every covered pixel.
+  kFromScratchAutomaticMapNoSkip,       // from scratch, the automatic map
+  kKeptPartAutomaticMapNoSkip,          // the kept part, the automatic map
+  kTimedFromScratchAutomaticMapNoSkip,  // from scratch, the automatic map, time_passes
   kCount,
 };
 
@@ -71,6 +77,7 @@ struct VariantOptions {
   bool shadows = true, lights = true;
   bool time_passes = false;  // RendererOptions::time_passes
   bool filled = false;       // the projector zoomed so that the palace fills its frame (PalaceRig::filled)
+  bool skip_unlit = true;    // RendererOptions::skip_unlit_pixels
   // The palace's light, or in its place Lamp(), SpotLamp() or SpotLamp() widened to 75
   // degrees, or FourLights().
   enum class Light { kPalace, kLamp, kSpotLamp, kWideSpotLamp, kFour } light = Light::kPalace;
@@ -141,6 +148,10 @@ VariantOptions OptionsOf(Variant variant) {
     case Variant::kTimedKeptPartAutomaticMap: return {.kept_part = true, .shadow_map_size = 0, .time_passes = true};
     case Variant::kFilledFromScratchAutomaticMap: return {.shadow_map_size = 0, .filled = true};
     case Variant::kFilledKeptPartAutomaticMap: return {.kept_part = true, .shadow_map_size = 0, .filled = true};
+    case Variant::kFromScratchAutomaticMapNoSkip: return {.shadow_map_size = 0, .skip_unlit = false};
+    case Variant::kKeptPartAutomaticMapNoSkip: return {.kept_part = true, .shadow_map_size = 0, .skip_unlit = false};
+    case Variant::kTimedFromScratchAutomaticMapNoSkip:
+      return {.shadow_map_size = 0, .time_passes = true, .skip_unlit = false};
     case Variant::kCount: break;
   }
   return {};
@@ -195,6 +206,7 @@ struct PalaceRig {
     RendererOptions options;
     if (!variant_options.kept_part) options.cached_views = 0;
     options.time_passes = variant_options.time_passes;
+    options.skip_unlit_pixels = variant_options.skip_unlit;
     options.shadow_map_size =
         variant_options.shadow_map_size > 0 ? variant_options.shadow_map_size : ViewOf(variant).automatic_map_size;
     variant_appearance.lights = LightsOf(variant);
@@ -469,6 +481,15 @@ BENCHMARK_CAPTURE(BM_PalaceRatioToBare, kept_part_moving_light_automatic_map, Va
     ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime()->ComputeStatistics("min", Min);
 BENCHMARK_CAPTURE(BM_PalaceRatioToBare, from_scratch_automatic_map, Variant::kFromScratchAutomaticMap, Change::kViewer)
     ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime()->ComputeStatistics("min", Min);
+// The same two without the stencil test that leaves the unlit pixels out of the shading pass
+// (RendererOptions::skip_unlit_pixels; where the GL has no GL_ARB_shader_stencil_export, they
+// are the frames above).
+BENCHMARK_CAPTURE(BM_PalaceRatioToBare, kept_part_automatic_map_no_skip, Variant::kKeptPartAutomaticMapNoSkip,
+                  Change::kViewer)
+    ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime()->ComputeStatistics("min", Min);
+BENCHMARK_CAPTURE(BM_PalaceRatioToBare, from_scratch_automatic_map_no_skip, Variant::kFromScratchAutomaticMapNoSkip,
+                  Change::kViewer)
+    ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime()->ComputeStatistics("min", Min);
 // The projector zoomed onto the palace (PalaceRig::filled): how the ratios depend on how much
 // of the frame the object covers (covered_px).
 BENCHMARK_CAPTURE(BM_PalaceRatioToBare, filled_from_scratch_automatic_map, Variant::kFilledFromScratchAutomaticMap,
@@ -511,19 +532,22 @@ BENCHMARK_CAPTURE(BM_PalaceRatioToBare, kept_part_four_lights_one_moving, Varian
 // pass (bare_draw_ms), the full frame's wall time (frame_ms), its geometry pass (geometry_ms,
 // 0 for a kept part's frame) and shading pass (shading_ms); what is left of each (the rest:
 // the clear of the target, the read back and the copy into the frame, the waits) as
-// bare_rest_ms and frame_rest_ms; and the pixels that see the palace (covered_px), which the
-// shading pass runs for.
+// bare_rest_ms and frame_rest_ms; the pixels that see the palace (covered_px) and those of
+// them the shading pass shades (shaded_px: without the ones the stencil test leaves out as
+// unlit, RendererOptions::skip_unlit_pixels).
 void BM_PalacePassTimes(benchmark::State& state, Variant variant) {
   PalaceRig& rig = Rig(static_cast<int>(state.range(0)));
   ProjectorRenderer& full = rig.Renderer(variant);
   ProjectorRenderer& bare = rig.Renderer(Variant::kTimedBare);
   FrameOptions options = FrameOptionsFor(rig);
   double bare_draw_ms = 0, geometry_ms = 0, shading_ms = 0;
+  int64_t shaded_pixels = 0;
   const PairedFrames times = DrawPairedFrames(state, rig, rig.ViewOf(variant).camera, bare, full, options, [](int64_t) {}, [&] {
     bare_draw_ms += bare.LastPassTimes().geometry_ms;
     const PassTimes passes = full.LastPassTimes();
     geometry_ms += passes.geometry_ms;
     shading_ms += passes.shading_ms;
+    shaded_pixels = passes.shaded_pixels;
   });
   state.counters["bare_ms"] = 1e3 * times.PerFrame(times.bare_s);
   state.counters["bare_draw_ms"] = times.PerFrame(bare_draw_ms);
@@ -533,8 +557,11 @@ void BM_PalacePassTimes(benchmark::State& state, Variant variant) {
   state.counters["shading_ms"] = times.PerFrame(shading_ms);
   state.counters["frame_rest_ms"] = times.PerFrame(1e3 * times.full_s - geometry_ms - shading_ms);
   state.counters["covered_px"] = rig.ViewOf(variant).covered_pixels;
+  state.counters["shaded_px"] = static_cast<double>(shaded_pixels);
 }
 BENCHMARK_CAPTURE(BM_PalacePassTimes, from_scratch_automatic_map, Variant::kTimedFromScratchAutomaticMap)
+    ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime();
+BENCHMARK_CAPTURE(BM_PalacePassTimes, from_scratch_automatic_map_no_skip, Variant::kTimedFromScratchAutomaticMapNoSkip)
     ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime();
 BENCHMARK_CAPTURE(BM_PalacePassTimes, kept_part_automatic_map, Variant::kTimedKeptPartAutomaticMap)
     ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime();

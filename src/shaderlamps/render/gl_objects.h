@@ -59,6 +59,8 @@ inline void GenTextureName(GLuint* id) { glGenTextures(1, id); }
 inline void DeleteTexture(GLuint id) { glDeleteTextures(1, &id); }
 inline void CreateRenderbuffer(GLuint* id) { glCreateRenderbuffers(1, id); }
 inline void DeleteRenderbuffer(GLuint id) { glDeleteRenderbuffers(1, &id); }
+inline void CreateSamplesQuery(GLuint* id) { glCreateQueries(GL_SAMPLES_PASSED, 1, id); }
+inline void DeleteQuery(GLuint id) { glDeleteQueries(1, &id); }
 inline void NoCreate(GLuint* id) { *id = 0; }
 inline void DeleteProgram(GLuint id) { glDeleteProgram(id); }
 }  // namespace gl_internal
@@ -71,5 +73,7 @@ using GlTextureArray = GlObject<gl_internal::CreateTexture2DArray, gl_internal::
 // A name for glTextureView to make a view of another texture's storage (MaterialTextures).
 using GlTextureView = GlObject<gl_internal::GenTextureName, gl_internal::DeleteTexture>;
 using GlRenderbuffer = GlObject<gl_internal::CreateRenderbuffer, gl_internal::DeleteRenderbuffer>;
+// An occlusion query: the samples that pass the depth and stencil tests between its begin and end.
+using GlSamplesQuery = GlObject<gl_internal::CreateSamplesQuery, gl_internal::DeleteQuery>;
 
 }  // namespace shaderlamps

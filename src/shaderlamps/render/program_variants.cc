@@ -13,10 +13,12 @@ ProgramVariant AlbedoProgramVariant(bool has_texture) {
   return {{"mesh.vert"}, {"albedo.frag"}, {{"HAS_TEXTURE", has_texture}}};
 }
 
-ProgramVariant GeometryProgramVariant(bool has_texture, bool deferred_texture) {
+ProgramVariant GeometryProgramVariant(bool has_texture, bool deferred_texture, bool cos_levels) {
   return {{"mesh.vert"},
           {"gbuffer.frag"},
-          {{"HAS_TEXTURE", has_texture && !deferred_texture}, {"DEFERRED_TEXTURE", deferred_texture}}};
+          {{"HAS_TEXTURE", has_texture && !deferred_texture},
+           {"DEFERRED_TEXTURE", deferred_texture},
+           {"COS_LEVELS", cos_levels ? kCosLevels : 0}}};
 }
 
 // frame.frag unrolls its lights one call each and keeps their S factors in two targets (four
@@ -24,7 +26,8 @@ ProgramVariant GeometryProgramVariant(bool has_texture, bool deferred_texture) {
 static_assert(kMaxVirtualLights == 4, "frame.frag is written for 4 lights");
 
 ProgramVariant FrameProgramVariant(const LightSetVariant& lights, bool specular, bool weights, bool encode, bool lut,
-                                   int part_mode, unsigned stale_lights, int texture_groups, bool resolve_surface) {
+                                   int part_mode, unsigned stale_lights, int texture_groups, bool resolve_surface,
+                                   bool stencil_leaves_unlit) {
   return {{"fullscreen.vert"},
           {"shading.glsl", "response.glsl", "frame.frag"},
           {{"MAX_LIGHTS", kMaxVirtualLights},
@@ -41,6 +44,7 @@ ProgramVariant FrameProgramVariant(const LightSetVariant& lights, bool specular,
            {"STALE_LIGHT_BITS", static_cast<int>(stale_lights)},
            {"TEXTURE_GROUPS", texture_groups},
            {"RESOLVE_SURFACE", resolve_surface},
+           {"STENCIL_LEAVES_UNLIT", stencil_leaves_unlit},
            {"AT_FAR_PLANE", 1}}};
 }
 
@@ -79,11 +83,15 @@ std::vector<ProgramVariant> EveryProgramVariant(const std::vector<LightSetVarian
   for (const LightSetVariant& lights : light_sets) {
     if (lights.num_lights > 3) variants.push_back(FrameProgramVariant(lights, true, true, true, false, 1, 0, 1, true));
   }
+  // Modes 0 and 1 with the stencil test leaving out the unlit pixels (no early return).
+  for (const int part_mode : {0, 1}) {
+    variants.push_back(FrameProgramVariant(light_sets.back(), true, true, true, false, part_mode, 0, 1, false, true));
+  }
   for (const bool texture : {false, true}) {
-    variants.push_back(GeometryProgramVariant(texture, false));
+    for (const bool cos_levels : {false, true}) variants.push_back(GeometryProgramVariant(texture, false, cos_levels));
     variants.push_back(AlbedoProgramVariant(texture));
   }
-  variants.push_back(GeometryProgramVariant(true, true));
+  for (const bool cos_levels : {false, true}) variants.push_back(GeometryProgramVariant(true, true, cos_levels));
   for (const bool remap : {false, true}) {
     for (const bool lut : {false, true}) variants.push_back(EncodeProgramVariant(remap, lut));
   }

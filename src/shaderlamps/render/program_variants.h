@@ -35,16 +35,20 @@ struct LightSetVariant {
 // The bare textured render (albedo.frag) of a material group with or without a texture.
 ProgramVariant AlbedoProgramVariant(bool has_texture);
 // The frame's geometry pass (gbuffer.frag) of a material group with or without a texture,
-// which the shading pass samples or not (MaterialTextures' deferred texturing).
-ProgramVariant GeometryProgramVariant(bool has_texture, bool deferred_texture);
+// which the shading pass samples or not (MaterialTextures' deferred texturing), writing the
+// stencil levels of cos theta_p (kCosLevels of them per unit; GL_ARB_shader_stencil_export) or
+// not.
+ProgramVariant GeometryProgramVariant(bool has_texture, bool deferred_texture, bool cos_levels);
+constexpr int kCosLevels = 254;
 // The frame's shading pass (frame.frag): the renderer's lights, whether some material has a
 // specular colour, and the frame's weights, encoding in the same pass, response LUT, part
 // mode (0..3), for mode 3 the lights whose S it shades anew (bit i for light i), the deferred
-// texture groups it samples (0..MaterialTextures::kMaxDeferredGroups) and, for mode 1,
-// whether it writes the surface texels resolved (their base colours).
+// texture groups it samples (0..MaterialTextures::kMaxDeferredGroups), for mode 1 whether it
+// writes the surface texels resolved (their base colours), and whether the stencil test
+// leaves out the pixels that cannot be lit (the geometry pass's levels of cos theta_p).
 ProgramVariant FrameProgramVariant(const LightSetVariant& lights, bool specular, bool weights, bool encode, bool lut,
                                    int part_mode, unsigned stale_lights = 0, int texture_groups = 0,
-                                   bool resolve_surface = false);
+                                   bool resolve_surface = false, bool stencil_leaves_unlit = false);
 // The encoding pass (encode.frag): lens pre-distortion or not, response LUT or gamma.
 ProgramVariant EncodeProgramVariant(bool remap, bool lut);
 // The coverage pass (coverage.frag).

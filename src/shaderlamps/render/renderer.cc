@@ -51,9 +51,11 @@ void SetInt(const GlProgram& program, const std::string& name, int v) {
 // reads: for a 1024x768 weight image, one call per row cost about 1 ms a frame on llvmpipe).
 enum class RowOrder { kBottomFirst, kTopFirst };
 
-// Allocates a depth renderbuffer's storage, GlResourceError where the GL cannot.
-void RenderbufferDepthStorage(const GlRenderbuffer& depth, int width, int height) {
-  glNamedRenderbufferStorage(depth.id(), GL_DEPTH_COMPONENT32F, width, height);
+// Allocates a depth (or depth and stencil) renderbuffer's storage, GlResourceError where the
+// GL cannot.
+void RenderbufferDepthStorage(const GlRenderbuffer& depth, int width, int height,
+                              GLenum format = GL_DEPTH_COMPONENT32F) {
+  glNamedRenderbufferStorage(depth.id(), format, width, height);
   GLint got_width = 0;
   glGetNamedRenderbufferParameteriv(depth.id(), GL_RENDERBUFFER_WIDTH, &got_width);
   if (got_width == width) return;
@@ -159,6 +161,15 @@ void ReadTexture(const GlTexture& texture, int width, int height, int channels, 
   }
 }
 
+// The stencil reference of the frame's shading pass for theta_max: the pixels whose stencil
+// value (gbuffer.frag's level of cos theta_p) is at least this one may be lit, the others
+// are not. gbuffer.frag says why floor(kCosLevels cos theta_max) + 1 is low enough; at least
+// 1, which leaves out the back faces (0).
+int StencilReferenceOf(double theta_max_deg) {
+  const double levels = std::floor(kCosLevels * std::cos(theta_max_deg * M_PI / 180.0)) + 1;
+  return static_cast<int>(std::clamp(levels, 1.0, 255.0));
+}
+
 // A colour texture of one format, with a depth buffer where the pass drawing into it tests
 // depth itself (the bare render; the frame passes draw with their geometry buffer's depth).
 struct RenderTarget {
@@ -219,26 +230,37 @@ struct GpuMesh {
 
 // The wall times of the passes (RendererOptions::time_passes, where `timed`): Begin waits for
 // the work before a pass (glFinish) and starts the clock, End(&PassTimes::x) waits for the
-// pass and records its time as x. Passes never nest, so one clock serves them all.
+// pass and records its time as x. Passes never nest, so one clock serves them all. The
+// shading pass's also counts the samples it shades (Begin(true): PassTimes::shaded_pixels).
 class PassClock {
  public:
   bool timed = false;
   PassTimes times;  // the latest of each kind of pass (0: not drawn)
-  void Begin() {
+  void Begin(bool count_samples = false) {
     if (!timed) return;
     glFinish();
+    counting_ = count_samples;
+    if (counting_) glBeginQuery(GL_SAMPLES_PASSED, samples_.id());
     start_ = std::chrono::steady_clock::now();
   }
   void End(double PassTimes::*pass) {
     if (!timed) return;
+    if (counting_) glEndQuery(GL_SAMPLES_PASSED);
     glFinish();
     times.*pass = 1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    if (counting_) glGetQueryObjecti64v(samples_.id(), GL_QUERY_RESULT, &times.shaded_pixels);
+    counting_ = false;
   }
   // A new frame: its passes not drawn until they are.
-  void StartFrame() { times.geometry_ms = times.shading_ms = times.encoding_ms = 0; }
+  void StartFrame() {
+    times.geometry_ms = times.shading_ms = times.encoding_ms = 0;
+    times.shaded_pixels = 0;
+  }
 
  private:
   std::chrono::steady_clock::time_point start_;
+  GlSamplesQuery samples_;
+  bool counting_ = false;
 };
 
 struct ShadowMap {
@@ -269,13 +291,15 @@ struct ShadowMap {
 // (tested, not written) and the frame's colour as output 0, attached per frame.
 struct GeometryBuffer {
   GlTexture surface;  // RGBA32UI, packed as gbuffer.frag says
+  // The depth (32-bit float, as the bare render's and the coverage pass's) with the stencil
+  // values gbuffer.frag writes where it writes them (COS_LEVELS).
   GlRenderbuffer depth;
   GlFramebuffer geometry, shade;
   GeometryBuffer(int w, int h) : surface(MakeTarget(GL_RGBA32UI, w, h)) {
-    RenderbufferDepthStorage(depth, w, h);
+    RenderbufferDepthStorage(depth, w, h, GL_DEPTH32F_STENCIL8);
     glNamedFramebufferTexture(geometry.id(), GL_COLOR_ATTACHMENT0, surface.id(), 0);
-    glNamedFramebufferRenderbuffer(geometry.id(), GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth.id());
-    glNamedFramebufferRenderbuffer(shade.id(), GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth.id());
+    glNamedFramebufferRenderbuffer(geometry.id(), GL_DEPTH_STENCIL_ATTACHMENT, GL_RENDERBUFFER, depth.id());
+    glNamedFramebufferRenderbuffer(shade.id(), GL_DEPTH_STENCIL_ATTACHMENT, GL_RENDERBUFFER, depth.id());
   }
 };
 
@@ -325,7 +349,7 @@ struct FramePart {
     lights_0 = MakeTarget(GL_RGBA32F, camera.width, camera.height);
     glNamedFramebufferTexture(write.id(), GL_COLOR_ATTACHMENT1, lights_0.id(), 0);
     glNamedFramebufferTexture(write.id(), GL_COLOR_ATTACHMENT3, geometry.surface.id(), 0);
-    glNamedFramebufferRenderbuffer(write.id(), GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, geometry.depth.id());
+    glNamedFramebufferRenderbuffer(write.id(), GL_DEPTH_STENCIL_ATTACHMENT, GL_RENDERBUFFER, geometry.depth.id());
     SetNumLights(num_lights);
   }
   // For the renderer's (new) lights: a and S to be shaded anew, with the textures they need.
@@ -394,15 +418,21 @@ struct ProjectorRenderer::Impl {
   const GlProgram& AlbedoProgram(size_t m, int material_id) {
     return Variant(AlbedoProgramVariant(HasTexture(m, material_id)));
   }
+  // The geometry pass writes each pixel's level of cos theta_p as its stencil value
+  // (RendererOptions::skip_unlit_pixels, where the GL can).
+  bool cos_levels = false;
   const GlProgram& GeometryProgram(size_t m, int material_id) {
-    return Variant(GeometryProgramVariant(HasTexture(m, material_id), textures->Of(m, material_id).deferred));
+    return Variant(
+        GeometryProgramVariant(HasTexture(m, material_id), textures->Of(m, material_id).deferred, cos_levels));
   }
   // `surface_resolved`: the geometry pass's surface texels hold base colours everywhere (a kept
-  // part's after its first frame); `resolve_surface`: the frame writes them so (mode 1).
+  // part's after its first frame); `resolve_surface`: the frame writes them so (mode 1);
+  // `stencil_leaves_unlit`: the stencil test leaves out the unlit pixels.
   const GlProgram& FrameProgram(bool weights, bool encode, bool lut, int part_mode, unsigned stale_lights,
-                                bool surface_resolved, bool resolve_surface) {
+                                bool surface_resolved, bool resolve_surface, bool stencil_leaves_unlit) {
     return Variant(FrameProgramVariant(light_set, any_specular, weights, encode, lut, part_mode, stale_lights,
-                                       surface_resolved ? 0 : textures->num_deferred_groups(), resolve_surface));
+                                       surface_resolved ? 0 : textures->num_deferred_groups(), resolve_surface,
+                                       stencil_leaves_unlit));
   }
   const GlProgram& EncodeProgram(bool remap, bool lut) { return Variant(EncodeProgramVariant(remap, lut)); }
 
@@ -770,6 +800,7 @@ ProjectorRenderer::ProjectorRenderer(const std::vector<TriangleMesh>& meshes, co
   SL_CHECK_GE(options.cached_views, 0);
   impl_->max_frame_parts = options.cached_views;
   impl_->pass_clock.timed = options.time_passes;
+  impl_->cos_levels = options.skip_unlit_pixels && epoxy_has_gl_extension("GL_ARB_shader_stencil_export");
   SL_CHECK_EQ(meshes.size(), appearance.materials.size());
   impl_->appearance = appearance;
   for (size_t m = 0; m < meshes.size(); ++m) {
@@ -1140,9 +1171,13 @@ void ProjectorRenderer::DrawLinearFrame(const PinholeCamera& camera_in, const Ri
   if (part == nullptr || !part->geometry_drawn) {
     impl_->pass_clock.Begin();
     glBindFramebuffer(GL_FRAMEBUFFER, geometry.geometry.id());
-    const float one = 1.0f;
-    glClearNamedFramebufferfv(geometry.geometry.id(), GL_DEPTH, 0, &one);
+    glClearNamedFramebufferfi(geometry.geometry.id(), GL_DEPTH_STENCIL, 0, 1.0f, 0);
     glDepthFunc(GL_LESS);
+    if (impl_->cos_levels) {  // the nearest fragment's stencil value, gbuffer.frag's
+      glEnable(GL_STENCIL_TEST);
+      glStencilFunc(GL_ALWAYS, 0, 0xff);
+      glStencilOp(GL_KEEP, GL_KEEP, GL_REPLACE);
+    }
     const Mat34d rows = proj_from_world.ToMatrix3x4();
     impl_->DrawNearestSurfaces(proj_from_world.InverseOrigin(), [&](size_t m, const GpuGroup& g) {
       const GlProgram& program = impl_->GeometryProgram(m, g.material_id);
@@ -1151,9 +1186,11 @@ void ProjectorRenderer::DrawLinearFrame(const PinholeCamera& camera_in, const Ri
       glProgramUniform4f(program.id(), program.Location("depth_row"), float(rows(2, 0)), float(rows(2, 1)),
                          float(rows(2, 2)), float(rows(2, 3)));
       glProgramUniform1ui(program.id(), program.Location("slot"), static_cast<GLuint>(impl_->slot_base[m] + g.material_id));
+      if (impl_->cos_levels) SetVec3(program, "projector_centre", proj_from_world.InverseOrigin());
       impl_->BindMaterial(program, m, g.material_id, 0);
     });
     impl_->pass_clock.End(&PassTimes::geometry_ms);
+    glDisable(GL_STENCIL_TEST);
     if (part != nullptr) part->geometry_drawn = true;
   }
 
@@ -1162,8 +1199,13 @@ void ProjectorRenderer::DrawLinearFrame(const PinholeCamera& camera_in, const Ri
   // that its later frames sample no textures (modes 2 and 3 come after a mode 1).
   const bool surface_resolved = part != nullptr && part->surface_resolved;
   const bool resolve_surface = part_mode == 1 && !surface_resolved && impl_->textures->num_deferred_groups() > 0;
+  // The stencil test leaves out the pixels that cannot be lit, but where the frame resolves
+  // its surface texels, which must be resolved everywhere for a later frame's theta_max. A
+  // kept part's pixels left out hold what its last mode 1 wrote there, but the kept part's
+  // theta_max is its frames' and so is the stencil reference: no frame reads them.
+  const bool stencil_leaves_unlit = impl_->cos_levels && !resolve_surface;
   const GlProgram& program = impl_->FrameProgram(has_weights, encode_brightness.has_value(), lut, part_mode, stale_lights,
-                                                 surface_resolved, resolve_surface);
+                                                 surface_resolved, resolve_surface, stencil_leaves_unlit);
   program.Use();
   impl_->BindResponseLut(options.response, 6);
   const Eigen::Matrix3f world_ray_f = WorldRayFromWindow(camera, proj_from_world).cast<float>();
@@ -1241,10 +1283,16 @@ void ProjectorRenderer::DrawLinearFrame(const PinholeCamera& camera_in, const Ri
   // pixel reads its own texel once, then writes it, which GL 4.5 defines after a barrier (the
   // last writes made visible).
   if (part_mode == 3 || resolve_surface) glTextureBarrier();
-  impl_->pass_clock.Begin();
+  if (stencil_leaves_unlit) {
+    glEnable(GL_STENCIL_TEST);
+    glStencilFunc(GL_LEQUAL, StencilReferenceOf(options.theta_max_deg), 0xff);  // passes where ref <= value
+    glStencilOp(GL_KEEP, GL_KEEP, GL_KEEP);
+  }
+  impl_->pass_clock.Begin(/*count_samples=*/true);
   glBindVertexArray(impl_->empty_vao.id());
   glDrawArrays(GL_TRIANGLES, 0, 3);
   impl_->pass_clock.End(&PassTimes::shading_ms);
+  glDisable(GL_STENCIL_TEST);
   if (resolve_surface) part->surface_resolved = true;
   glBindVertexArray(0);
   glDisable(GL_SCISSOR_TEST);

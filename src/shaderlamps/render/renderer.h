@@ -9,6 +9,7 @@
 // life. Meshes are in the world frame; images come back with row 0 = top.
 #pragma once
 
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -53,6 +54,13 @@ struct RendererOptions {
   // GL_MAX_TEXTURE_IMAGE_UNITS - 16 (render/material_textures.h). Textures of further sizes
   // are sampled in the geometry pass; 0 samples every texture there.
   int deferred_texture_sizes = 8;
+  // The frame's shading pass leaves out, by a stencil test before its shader, the pixels
+  // whose surface faces away from the projector or lies beyond theta_max (a third of the
+  // palace's from the benchmarked projector), which it would give 0: the geometry pass writes
+  // each pixel's level of cos theta_p as its stencil value. Where the GL has
+  // GL_ARB_shader_stencil_export (Mesa's drivers, llvmpipe among them; not NVIDIA's), else
+  // ignored. The frames are the same bit for bit either way; false is for comparing.
+  bool skip_unlit_pixels = true;
   // Times each pass (PassTimes, LastPassTimes), waiting for the GL to finish (glFinish)
   // before and after it: for a breakdown of where a frame's time goes (bench/render_bench),
   // not for a show, whose frames it slows by the waits. GL timer queries would not wait, but
@@ -72,6 +80,10 @@ struct PassTimes {
   double geometry_ms = 0;  // 0 for a frame of a kept view (its geometry pass is kept)
   double shading_ms = 0;   // frame.frag's pass, once per covered pixel
   double encoding_ms = 0;  // the separate encoding pass (lens pre-distortion, EncodeFrame)
+  // The pixels (of supersampled frames, samples) that the last frame's shading pass shaded:
+  // those the depth and stencil tests let through (a GL occlusion query), 0 where no shading
+  // pass was drawn.
+  int64_t shaded_pixels = 0;
 };
 
 // A light's shadow map frames the scene: a point light's as a cone about the scene's bounding

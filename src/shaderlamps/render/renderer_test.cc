@@ -779,6 +779,105 @@ TEST(ProjectorRenderer, KeptPartFramesEqualFramesShadedFromScratch) {
   EXPECT_LE(worst_drive, 2);
 }
 
+// RendererOptions::skip_unlit_pixels: the stencil test leaves out of the shading pass the
+// pixels it would give 0 as unlit (facing away, beyond theta_max), and no others. With and
+// without it, kept views and frames from scratch are the same bit for bit (linear and
+// encoded) through a first frame (a kept part resolving its deferred textures everywhere), a
+// moving viewer, weights with zeros, theta_max widened after the part was kept (its pixels
+// left out before are shaded now) and narrowed, a light moved (mode 3) and supersampling.
+// Where the GL exports stencil values, the pixels shaded are between the coverage pass's lit
+// pixels with cos theta_p a level above cos theta_max and its hits with cos theta_p two levels
+// below (and those where it sees a back face): every lit pixel, and no unlit one further than
+// the levels' step from theta_max.
+TEST(ProjectorRenderer, SkippingUnlitPixelsChangesNoFrame) {
+  Context();
+  const bool stencil = epoxy_has_gl_extension("GL_ARB_shader_stencil_export");
+  for (const std::string example : {"vase_2proj.json", "palace_3proj.json"}) {
+    const auto scene = LoadScene(example);
+    RendererOptions options;
+    options.shadow_map_size = 512;
+    options.time_passes = true;
+    const auto make = [&](int cached_views, bool skip) {
+      RendererOptions o = options;
+      o.cached_views = cached_views;
+      o.skip_unlit_pixels = skip;
+      return std::make_unique<ProjectorRenderer>(scene->meshes, scene->reflectance, scene->appearance, o);
+    };
+    // Kept views, and frames from scratch: skipping, and not.
+    const std::array<std::unique_ptr<ProjectorRenderer>, 4> renderers = {make(1, true), make(1, false), make(0, true),
+                                                                          make(0, false)};
+    ImageF weights(scene->camera.width, scene->camera.height, 1, 1.0f);
+    FrameOptions frame = ViewerFrameOptions(*scene);
+    frame.weights = &weights;
+    std::vector<VirtualLight> lights = scene->appearance.lights;
+    for (const std::string what : {"first frame", "viewer moved", "weights zeroed", "theta_max widened",
+                                   "theta_max narrowed", "light moved", "supersampled"}) {
+      const std::string where = example + ", " + what;
+      frame.viewer_position += Vec3d(0.04, -0.02, 0.01);
+      if (what == "weights zeroed") {
+        for (int y = 0; y < weights.height(); ++y) {
+          for (int x = 0; x < weights.width() / 3; ++x) weights.at(x, y) = 0.0f;
+        }
+      }
+      if (what == "theta_max widened") frame.theta_max_deg = 80;
+      if (what == "theta_max narrowed") frame.theta_max_deg = 35;
+      if (what == "light moved") {
+        lights[0].position += Vec3d(0.05, 0.0, 0.03);
+        lights[0].direction = (lights[0].direction + Vec3d(0.05, 0.0, 0.0)).normalized();
+        for (const auto& renderer : renderers) renderer->SetLights(lights);
+      }
+      frame.supersampling = what == "supersampled" ? 2 : 1;
+      std::array<ImageF, 4> linear;
+      std::array<int64_t, 4> shaded{};
+      for (size_t r = 0; r < renderers.size(); ++r) {
+        linear[r] = renderers[r]->RenderLinearFrame(scene->camera, scene->proj_from_world, frame);
+        shaded[r] = renderers[r]->LastPassTimes().shaded_pixels;
+      }
+      EXPECT_EQ(renderers[0]->LastFrameReusedPart(), what == "viewer moved" || what == "weights zeroed") << where;
+      EXPECT_EQ(linear[0].values(), linear[1].values()) << where << " (kept view)";
+      EXPECT_EQ(linear[2].values(), linear[3].values()) << where << " (from scratch)";
+      if (frame.supersampling == 1) {
+        const Image16 kept = renderers[0]->RenderEncodedFrame(scene->camera, scene->proj_from_world, frame, 0.5);
+        EXPECT_EQ(kept.values(),
+                  renderers[1]->RenderEncodedFrame(scene->camera, scene->proj_from_world, frame, 0.5).values())
+            << where << " (kept view, encoded)";
+        const Image16 scratch = renderers[2]->RenderEncodedFrame(scene->camera, scene->proj_from_world, frame, 0.5);
+        EXPECT_EQ(scratch.values(),
+                  renderers[3]->RenderEncodedFrame(scene->camera, scene->proj_from_world, frame, 0.5).values())
+            << where << " (from scratch, encoded)";
+      }
+      if (!stencil || frame.supersampling != 1) continue;
+      // The coverage pass's pixels by cos theta_p.
+      const Coverage coverage =
+          renderers[3]->RenderCoverage(scene->camera, scene->proj_from_world, frame.theta_max_deg);
+      const double cos_max = std::cos(frame.theta_max_deg * M_PI / 180.0), level = 1.0 / 254;
+      int64_t surely_lit = 0, maybe_lit = 0, hits = 0, back = 0;
+      for (size_t i = 0; i < coverage.lit.size(); ++i) {
+        if (!coverage.Hit(i)) continue;
+        ++hits;
+        if (coverage.lit[i] && coverage.cos_theta[i] >= cos_max + level) ++surely_lit;
+        if (coverage.cos_theta[i] >= cos_max - 2 * level) ++maybe_lit;
+        // The coverage pass draws back faces, which the geometry pass culls from closed
+        // meshes: where one is nearest in the coverage pass, a surface behind it may be shaded.
+        if (coverage.cos_theta[i] < 0) ++back;
+      }
+      std::printf("%s: %lld of %lld hits shaded (%lld surely lit, %lld maybe, %lld back), %lld without skipping\n",
+                  where.c_str(), static_cast<long long>(shaded[2]), static_cast<long long>(hits),
+                  static_cast<long long>(surely_lit), static_cast<long long>(maybe_lit), static_cast<long long>(back),
+                  static_cast<long long>(shaded[3]));
+      // A kept view's stencil values are its geometry pass's, but its first frame resolves its
+      // surface texels everywhere (the palace's deferred textures), with no stencil test.
+      if (what != "first frame") {
+        EXPECT_EQ(shaded[0], shaded[2]) << where;
+      }
+      EXPECT_GE(shaded[2], surely_lit) << where;
+      EXPECT_LE(shaded[2], maybe_lit + back) << where;
+      EXPECT_EQ(shaded[1], shaded[3]) << where;
+      EXPECT_EQ(shaded[3], hits) << where;  // without skipping, every pixel the geometry covers
+    }
+  }
+}
+
 // Two kept views taking turns, each with its own weights (a live show's projectors, drawn one
 // after the other every frame): each view's part keeps its own weights, so frames reuse their
 // parts and equal frames shaded from scratch, also after one view's weights change.
@@ -828,7 +927,8 @@ TEST(ProjectorRenderer, KeptViewsTakingTurnsKeepTheirOwnWeights) {
 }
 
 // With RendererOptions::time_passes, LastPassTimes has a time for each pass the last frame
-// drew and 0 for the others: a kept view's later frames draw no geometry, the encoding
+// drew and 0 for the others (and the pixels its shading pass shaded, 0 where it drew none): a
+// kept view's later frames draw no geometry, the encoding
 // pass comes with a lens to pre-distort for or EncodeFrame, the bare render is one pass, and
 // SetLights draws maps only for lights that moved. Timing changes no frame, and a renderer
 // that does not time its passes reports 0 throughout.
@@ -852,6 +952,8 @@ TEST(ProjectorRenderer, TimedPassesAreThePassesEachFrameDraws) {
     EXPECT_EQ(times.geometry_ms > 0, drawn.geometry) << what << ": " << times.geometry_ms;
     EXPECT_EQ(times.shading_ms > 0, drawn.shading) << what << ": " << times.shading_ms;
     EXPECT_EQ(times.encoding_ms > 0, drawn.encoding) << what << ": " << times.encoding_ms;
+    EXPECT_EQ(times.shaded_pixels > 0, drawn.shading) << what << ": " << times.shaded_pixels;
+    EXPECT_LE(times.shaded_pixels, int64_t{scene->camera.width} * scene->camera.height) << what;
     for (const double ms : {times.shadow_maps_ms, times.geometry_ms, times.shading_ms, times.encoding_ms}) {
       EXPECT_GE(ms, 0.0) << what;
       EXPECT_LT(ms, 60e3) << what;  // a minute: far beyond any pass of this 160 x 120 frame
@@ -860,6 +962,7 @@ TEST(ProjectorRenderer, TimedPassesAreThePassesEachFrameDraws) {
     for (const double ms : {none.shadow_maps_ms, none.geometry_ms, none.shading_ms, none.encoding_ms}) {
       EXPECT_EQ(ms, 0.0) << what << " (untimed)";
     }
+    EXPECT_EQ(none.shaded_pixels, 0) << what << " (untimed)";
   };
   expect_drawn({true, false, false, false}, "constructed");
 

@@ -18,8 +18,11 @@
 // projector-frame depth, material slot, base colour or the coordinates of a texture this pass
 // samples); this pass runs once per covered pixel on a full-screen triangle at the far plane,
 // the depth test (GL_GREATER against the geometry pass's depth, before the shader) leaving
-// out the pixels no surface covers. A kept part comes with its geometry pass, so a frame of a
-// moving viewer draws no geometry (and samples no textures: RESOLVE_SURFACE).
+// out the pixels no surface covers, and where the GL can export a stencil value from a
+// shader, the stencil test (before the shader too) the pixels whose surface faces away from
+// the projector or lies beyond theta_max (gbuffer.frag's COS_LEVELS). A kept part comes with
+// its geometry pass, so a frame of a moving viewer draws no geometry (and samples no
+// textures: RESOLVE_SURFACE).
 // The point is rebuilt from the depth along the pixel's ray (the point the geometry pass
 // interpolated, to float rounding).
 //
@@ -34,6 +37,10 @@
 //                                                           (MaterialTextures) it samples: 0
 //                                                           where there are none, or the
 //                                                           surface texels are resolved
+//   STENCIL_LEAVES_UNLIT                                    the stencil test leaves out the pixels
+//                                                           that cannot be lit (gbuffer.frag's
+//                                                           COS_LEVELS): no early return where
+//                                                           a pixel gives 0
 //   RESOLVE_SURFACE                                         mode 1: also write the surface
 //                                                           texels resolved, each pixel's base
 //                                                           colour in place of its texture
@@ -367,31 +374,34 @@ void main() {
 
 void main() {
   float s[kMaxLights] = float[](0.0, 0.0, 0.0, 0.0);
-  // What gives 0 first, cheapest first (a GPU skips the rest; a CPU driver runs it under a
-  // mask anyway): a back face, theta_p beyond theta_max and, where no part is kept (which
-  // must hold for any weights), blend weight 0 (another projector lights the point).
+  // What gives 0: a back face, theta_p beyond theta_max and, where no part is kept (which must
+  // hold for any weights), blend weight 0 (another projector lights the point).
   vec3 n, base;
   int slot;
   float reflectance;
   ReadSurface(n, base, slot, reflectance);
-  if (slot < 0) {
-    WriteParts(0.0, s);
-    Output(vec3(0.0));
-    return;
-  }
   float weight = Weight();
   float a = RadianceAdjustment(surface_point, n, projector_centre, reflectance, cos_theta_max);
-  if (a <= 0.0 || (PART_MODE == 0 && weight <= 0.0)) {
+  bool shaded = slot >= 0 && a > 0.0 && (PART_MODE == 1 || weight > 0.0);
+#if !STENCIL_LEAVES_UNLIT
+  // A GPU skips the rest where a whole group of pixels returns here.
+  if (!shaded) {
     WriteParts(0.0, s);
     Output(vec3(0.0));
     return;
   }
+#endif
+  // Where the stencil test has left out the unlit pixels, no early return: a CPU driver runs
+  // the rest under a mask anyway, and the mask's bookkeeping cost more (measured on llvmpipe).
+  // a = 0 makes every S 0, as the return would have written them.
+  a = shaded ? a : 0.0;
   if (NUM_LIGHTS > 0) s[0] = LightScale(0, n, a);
   if (NUM_LIGHTS > 1) s[1] = LightScale(1, n, a);
   if (NUM_LIGHTS > 2) s[2] = LightScale(2, n, a);
   if (NUM_LIGHTS > 3) s[3] = LightScale(3, n, a);
   WriteParts(a, s);
-  Output(Value(weight, a, s, n, base));
+  vec3 v = Value(weight, a, s, n, base);
+  Output(shaded ? v : vec3(0.0));
 }
 
 #endif

@@ -5,8 +5,14 @@
 // samples (deferred texturing: once per covered pixel instead of at each of the fragments
 // this pass draws there), its texture coordinates; packed into one RGBA32UI texel (16 bytes,
 // as the bare render's RGBA32F colour). frame.frag then shades each pixel once from these.
-// The program defines HAS_TEXTURE (0 or 1: the group's texture sampled here) and
-// DEFERRED_TEXTURE (0 or 1: the group's texture coordinates stored).
+// The program defines HAS_TEXTURE (0 or 1: the group's texture sampled here),
+// DEFERRED_TEXTURE (0 or 1: the group's texture coordinates stored) and COS_LEVELS (0, or the
+// levels per unit of cos theta_p of the stencil value written, below).
+#if COS_LEVELS > 0
+#extension GL_ARB_shader_stencil_export : require
+in vec3 v_position;
+uniform vec3 projector_centre;
+#endif
 in float v_depth;  // mesh.vert's: z in the projector frame
 in vec3 v_normal;
 in vec2 v_uv;
@@ -42,6 +48,21 @@ void main() {
   base *= texture(albedo_texture, v_uv).rgb;
 #endif
   uvec2 zw = uvec2(packHalf2x16(base.rg), packHalf2x16(vec2(base.b, 0.0)) & 0xffffu);
+#endif
+#if COS_LEVELS > 0
+  // The stencil value, so that frame.frag's stencil test leaves out the pixels it would give 0
+  // as unlit (a CPU driver runs a shader over whole 4 x 4 blocks under a mask, a test before
+  // the shader skips the blocks it leaves empty): 0 for a back face, else the level of
+  // cos theta_p here, floor(COS_LEVELS cos) + 2 within [1, 255], 255 where the cosine is not
+  // a number. The shading pass rebuilds the point from the depth and decodes the normal
+  // stored at 16 bits a coordinate, so its cosine differs from this one by far less than
+  // 1 / COS_LEVELS; a pixel it finds lit (cos >= cos theta_max) has a level of at least
+  // floor(COS_LEVELS cos theta_max) + 1, the reference the renderer tests against
+  // (renderer.cc's StencilReferenceOf).
+  vec3 to_projector = projector_centre - v_position;
+  float cos_theta = dot(v_normal, to_projector) * inversesqrt(dot(v_normal, v_normal) * dot(to_projector, to_projector));
+  int level = isnan(cos_theta) ? 255 : clamp(int(floor(cos_theta * float(COS_LEVELS))) + 2, 1, 255);
+  gl_FragStencilRefARB = gl_FrontFacing ? level : 0;
 #endif
   out_surface = uvec4(packSnorm2x16(OctahedralFromDirection(v_normal)), floatBitsToUint(v_depth), zw.x,
                       zw.y | ((gl_FrontFacing ? slot + 1u : 0u) << 16));
