@@ -10,8 +10,7 @@
 // levels per unit of cos theta_p of the stencil value written, below).
 #if COS_LEVELS > 0
 #extension GL_ARB_shader_stencil_export : require
-in vec3 v_position;
-uniform vec3 projector_centre;
+in vec3 v_to_projector;  // mesh.vert's: the projector's centre minus the position
 #endif
 in float v_depth;  // mesh.vert's: z in the projector frame
 in vec3 v_normal;
@@ -59,8 +58,7 @@ void main() {
   // 1 / COS_LEVELS; a pixel it finds lit (cos >= cos theta_max) has a level of at least
   // floor(COS_LEVELS cos theta_max) + 1, the reference the renderer tests against
   // (renderer.cc's StencilReferenceOf).
-  vec3 to_projector = projector_centre - v_position;
-  float cos_theta = dot(v_normal, to_projector) * inversesqrt(dot(v_normal, v_normal) * dot(to_projector, to_projector));
+  float cos_theta = dot(v_normal, v_to_projector) * inversesqrt(dot(v_normal, v_normal) * dot(v_to_projector, v_to_projector));
   int level = isnan(cos_theta) ? 255 : clamp(int(floor(cos_theta * float(COS_LEVELS))) + 2, 1, 255);
   gl_FragStencilRefARB = gl_FrontFacing ? level : 0;
 #endif
