@@ -34,12 +34,14 @@ struct LightSetVariant {
 
 // The bare textured render (albedo.frag) of a material group with or without a texture.
 ProgramVariant AlbedoProgramVariant(bool has_texture);
+// The levels per unit of cos theta_p of the stencil values the frame's geometry pass writes
+// (gbuffer.frag's COS_LEVELS; renderer.cc's stencil reference): with 2 more for the back faces
+// and the cosines up to 0, the 8 stencil bits.
+constexpr int kCosLevels = 254;
 // The frame's geometry pass (gbuffer.frag) of a material group with or without a texture,
 // which the shading pass samples or not (MaterialTextures' deferred texturing), writing the
-// stencil levels of cos theta_p (kCosLevels of them per unit; GL_ARB_shader_stencil_export) or
-// not.
+// stencil levels of cos theta_p (GL_ARB_shader_stencil_export) or not.
 ProgramVariant GeometryProgramVariant(bool has_texture, bool deferred_texture, bool cos_levels);
-constexpr int kCosLevels = 254;
 // The frame's shading pass (frame.frag): the renderer's lights, whether some material has a
 // specular colour, and the frame's weights, encoding in the same pass, response LUT, part
 // mode (0..3), for mode 3 the lights whose S it shades anew (bit i for light i), the deferred
