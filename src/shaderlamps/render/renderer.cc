@@ -1131,6 +1131,7 @@ void ProjectorRenderer::DrawLinearFrame(const PinholeCamera& camera_in, const Ri
   double near = 0, far = 0;
   DepthRangeForBounds(proj_from_world, impl_->bounds, &near, &far);
   const GlCameraMatrices matrices = MakeGlCameraMatrices(camera, proj_from_world, near, far);
+  const Vec3d projector_centre = proj_from_world.InverseOrigin();
   const bool has_weights = options.weights != nullptr;
   if (has_weights) {
     const ImageF& image = *options.weights;
@@ -1179,14 +1180,14 @@ void ProjectorRenderer::DrawLinearFrame(const PinholeCamera& camera_in, const Ri
       glStencilOp(GL_KEEP, GL_KEEP, GL_REPLACE);
     }
     const Mat34d rows = proj_from_world.ToMatrix3x4();
-    impl_->DrawNearestSurfaces(proj_from_world.InverseOrigin(), [&](size_t m, const GpuGroup& g) {
+    impl_->DrawNearestSurfaces(projector_centre, [&](size_t m, const GpuGroup& g) {
       const GlProgram& program = impl_->GeometryProgram(m, g.material_id);
       program.Use();
       SetMatrix(program, "clip_from_world", matrices.ClipFromWorld());
       glProgramUniform4f(program.id(), program.Location("depth_row"), float(rows(2, 0)), float(rows(2, 1)),
                          float(rows(2, 2)), float(rows(2, 3)));
       glProgramUniform1ui(program.id(), program.Location("slot"), static_cast<GLuint>(impl_->slot_base[m] + g.material_id));
-      if (impl_->cos_levels) SetVec3(program, "projector_centre", proj_from_world.InverseOrigin());
+      if (impl_->cos_levels) SetVec3(program, "projector_centre", projector_centre);
       impl_->BindMaterial(program, m, g.material_id, 0);
     });
     impl_->pass_clock.End(&PassTimes::geometry_ms);
@@ -1212,7 +1213,7 @@ void ProjectorRenderer::DrawLinearFrame(const PinholeCamera& camera_in, const Ri
   glProgramUniformMatrix3fv(program.id(), program.Location("world_ray_from_fragcoord"), 1, GL_FALSE, world_ray_f.data());
   SetVec3(program, "viewer_position", options.viewer_position);
   SetVec3(program, "ambient", impl_->appearance.ambient);
-  SetVec3(program, "projector_centre", proj_from_world.InverseOrigin());
+  SetVec3(program, "projector_centre", projector_centre);
   SetFloat(program, "cos_theta_max", std::cos(options.theta_max_deg * M_PI / 180.0));
   SetFloat(program, "inverse_max_intensity", 1.0 / options.response.max_intensity);
   SetVec3(program, "inverse_gain", options.response.gain.cwiseInverse());
