@@ -861,10 +861,8 @@ TEST(ProjectorRenderer, SkippingUnlitPixelsChangesNoFrame) {
         // meshes: where one is nearest in the coverage pass, a surface behind it may be shaded.
         if (coverage.cos_theta[i] < 0) ++back;
       }
-      std::printf("%s: %lld of %lld hits shaded (%lld surely lit, %lld maybe, %lld back), %lld without skipping\n",
-                  where.c_str(), static_cast<long long>(shaded[2]), static_cast<long long>(hits),
-                  static_cast<long long>(surely_lit), static_cast<long long>(maybe_lit), static_cast<long long>(back),
-                  static_cast<long long>(shaded[3]));
+      fmt::print("{}: {} of {} hits shaded ({} surely lit, {} maybe, {} back), {} without skipping\n", where, shaded[2],
+                 hits, surely_lit, maybe_lit, back, shaded[3]);
       // A kept view's stencil values are its geometry pass's, but its first frame resolves its
       // surface texels everywhere (the palace's deferred textures), with no stencil test.
       if (what != "first frame") {
