@@ -19,7 +19,8 @@
 // frame (the ratio grows with the share of the frame the object covers, covered_px), and
 // each frame's passes timed (BM_PalacePassTimes). Frames that shade their unlit pixels too
 // (RendererOptions::skip_unlit_pixels off: the `_no_skip` variants), for the gain of leaving
-// them out in the same run.
+// them out in the same run; frames read back through an RGBA16 texture instead of a buffer in
+// the frame's layout (RendererOptions::write_frames_to_buffer off: the `_texture` variants).
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -68,6 +69,10 @@ enum class Variant {
   kFromScratchAutomaticMapNoSkip,       // from scratch, the automatic map
   kKeptPartAutomaticMapNoSkip,          // the kept part, the automatic map
   kTimedFromScratchAutomaticMapNoSkip,  // from scratch, the automatic map, time_passes
+  // RendererOptions::write_frames_to_buffer off: the frame through an RGBA16 texture.
+  kFromScratchAutomaticMapTexture,       // from scratch, the automatic map
+  kKeptPartAutomaticMapTexture,          // the kept part, the automatic map
+  kTimedFromScratchAutomaticMapTexture,  // from scratch, the automatic map, time_passes
   kCount,
 };
 
@@ -78,6 +83,7 @@ struct VariantOptions {
   bool time_passes = false;  // RendererOptions::time_passes
   bool filled = false;       // the projector zoomed so that the palace fills its frame (PalaceRig::filled)
   bool skip_unlit = true;    // RendererOptions::skip_unlit_pixels
+  bool to_buffer = true;     // RendererOptions::write_frames_to_buffer
   // The palace's light, or in its place Lamp(), SpotLamp() or SpotLamp() widened to 75
   // degrees, or FourLights().
   enum class Light { kPalace, kLamp, kSpotLamp, kWideSpotLamp, kFour } light = Light::kPalace;
@@ -152,6 +158,10 @@ VariantOptions OptionsOf(Variant variant) {
     case Variant::kKeptPartAutomaticMapNoSkip: return {.kept_part = true, .shadow_map_size = 0, .skip_unlit = false};
     case Variant::kTimedFromScratchAutomaticMapNoSkip:
       return {.shadow_map_size = 0, .time_passes = true, .skip_unlit = false};
+    case Variant::kFromScratchAutomaticMapTexture: return {.shadow_map_size = 0, .to_buffer = false};
+    case Variant::kKeptPartAutomaticMapTexture: return {.kept_part = true, .shadow_map_size = 0, .to_buffer = false};
+    case Variant::kTimedFromScratchAutomaticMapTexture:
+      return {.shadow_map_size = 0, .time_passes = true, .to_buffer = false};
     case Variant::kCount: break;
   }
   return {};
@@ -207,6 +217,7 @@ struct PalaceRig {
     if (!variant_options.kept_part) options.cached_views = 0;
     options.time_passes = variant_options.time_passes;
     options.skip_unlit_pixels = variant_options.skip_unlit;
+    options.write_frames_to_buffer = variant_options.to_buffer;
     options.shadow_map_size =
         variant_options.shadow_map_size > 0 ? variant_options.shadow_map_size : ViewOf(variant).automatic_map_size;
     variant_appearance.lights = LightsOf(variant);
@@ -279,10 +290,9 @@ PalaceRig& Rig(int width) {
     zoomed.cx = 0.5 * zoomed.width - zoom * (centre.x() - framed.camera.cx);
     zoomed.cy = 0.5 * zoomed.height - zoom * (centre.y() - framed.camera.cy);
     rig->filled = measure(zoomed);
-    for (const Variant variant : {Variant::kKeptPartAutomaticMap, Variant::kFromScratchAutomaticMap, Variant::kKeptPartFourLights,
-                                  Variant::kTimedFromScratchAutomaticMap, Variant::kTimedKeptPartAutomaticMap,
-                                  Variant::kFilledFromScratchAutomaticMap, Variant::kFilledKeptPartAutomaticMap}) {
-      rig->renderers[static_cast<int>(variant)].reset();  // made again with this width's size
+    // The renderers with the automatic shadow map, made again with this width's size.
+    for (int variant = 0; variant < static_cast<int>(Variant::kCount); ++variant) {
+      if (OptionsOf(static_cast<Variant>(variant)).shadow_map_size == 0) rig->renderers[variant].reset();
     }
     current = width;
   }
@@ -490,6 +500,14 @@ BENCHMARK_CAPTURE(BM_PalaceRatioToBare, kept_part_automatic_map_no_skip, Variant
 BENCHMARK_CAPTURE(BM_PalaceRatioToBare, from_scratch_automatic_map_no_skip, Variant::kFromScratchAutomaticMapNoSkip,
                   Change::kViewer)
     ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime()->ComputeStatistics("min", Min);
+// The same two read back through an RGBA16 texture (cleared, read back, repacked into rgb)
+// instead of a buffer in the frame's layout (RendererOptions::write_frames_to_buffer).
+BENCHMARK_CAPTURE(BM_PalaceRatioToBare, kept_part_automatic_map_texture, Variant::kKeptPartAutomaticMapTexture,
+                  Change::kViewer)
+    ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime()->ComputeStatistics("min", Min);
+BENCHMARK_CAPTURE(BM_PalaceRatioToBare, from_scratch_automatic_map_texture, Variant::kFromScratchAutomaticMapTexture,
+                  Change::kViewer)
+    ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime()->ComputeStatistics("min", Min);
 // The projector zoomed onto the palace (PalaceRig::filled): how the ratios depend on how much
 // of the frame the object covers (covered_px).
 BENCHMARK_CAPTURE(BM_PalaceRatioToBare, filled_from_scratch_automatic_map, Variant::kFilledFromScratchAutomaticMap,
@@ -562,6 +580,8 @@ void BM_PalacePassTimes(benchmark::State& state, Variant variant) {
 BENCHMARK_CAPTURE(BM_PalacePassTimes, from_scratch_automatic_map, Variant::kTimedFromScratchAutomaticMap)
     ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime();
 BENCHMARK_CAPTURE(BM_PalacePassTimes, from_scratch_automatic_map_no_skip, Variant::kTimedFromScratchAutomaticMapNoSkip)
+    ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime();
+BENCHMARK_CAPTURE(BM_PalacePassTimes, from_scratch_automatic_map_texture, Variant::kTimedFromScratchAutomaticMapTexture)
     ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime();
 BENCHMARK_CAPTURE(BM_PalacePassTimes, kept_part_automatic_map, Variant::kTimedKeptPartAutomaticMap)
     ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime();

@@ -54,6 +54,7 @@ inline void CreateFramebuffer(GLuint* id) { glCreateFramebuffers(1, id); }
 inline void DeleteFramebuffer(GLuint id) { glDeleteFramebuffers(1, &id); }
 inline void CreateTexture2D(GLuint* id) { glCreateTextures(GL_TEXTURE_2D, 1, id); }
 inline void CreateTexture2DArray(GLuint* id) { glCreateTextures(GL_TEXTURE_2D_ARRAY, 1, id); }
+inline void CreateBufferTexture(GLuint* id) { glCreateTextures(GL_TEXTURE_BUFFER, 1, id); }
 // A texture name without an object yet, as glTextureView needs it.
 inline void GenTextureName(GLuint* id) { glGenTextures(1, id); }
 inline void DeleteTexture(GLuint id) { glDeleteTextures(1, &id); }
@@ -70,6 +71,9 @@ using GlVertexArray = GlObject<gl_internal::CreateVertexArray, gl_internal::Dele
 using GlFramebuffer = GlObject<gl_internal::CreateFramebuffer, gl_internal::DeleteFramebuffer>;
 using GlTexture = GlObject<gl_internal::CreateTexture2D, gl_internal::DeleteTexture>;
 using GlTextureArray = GlObject<gl_internal::CreateTexture2DArray, gl_internal::DeleteTexture>;
+// A buffer's store as a 1D texel array (glTextureBuffer), which a shader reads or writes as an
+// imageBuffer.
+using GlBufferTexture = GlObject<gl_internal::CreateBufferTexture, gl_internal::DeleteTexture>;
 // A name for glTextureView to make a view of another texture's storage (MaterialTextures).
 using GlTextureView = GlObject<gl_internal::GenTextureName, gl_internal::DeleteTexture>;
 using GlRenderbuffer = GlObject<gl_internal::CreateRenderbuffer, gl_internal::DeleteRenderbuffer>;

@@ -27,7 +27,7 @@ static_assert(kMaxVirtualLights == 4, "frame.frag is written for 4 lights");
 
 ProgramVariant FrameProgramVariant(const LightSetVariant& lights, bool specular, bool weights, bool encode, bool lut,
                                    int part_mode, unsigned stale_lights, int texture_groups, bool resolve_surface,
-                                   bool stencil_leaves_unlit) {
+                                   bool stencil_leaves_unlit, bool output_buffer) {
   return {{"fullscreen.vert"},
           {"shading.glsl", "response.glsl", "frame.frag"},
           {{"MAX_LIGHTS", kMaxVirtualLights},
@@ -45,6 +45,7 @@ ProgramVariant FrameProgramVariant(const LightSetVariant& lights, bool specular,
            {"TEXTURE_GROUPS", texture_groups},
            {"RESOLVE_SURFACE", resolve_surface},
            {"STENCIL_LEAVES_UNLIT", stencil_leaves_unlit},
+           {"OUTPUT_BUFFER", output_buffer},
            {"AT_FAR_PLANE", 1}}};
 }
 
@@ -87,6 +88,14 @@ std::vector<ProgramVariant> EveryProgramVariant(const std::vector<LightSetVarian
   for (const int part_mode : {0, 1}) {
     variants.push_back(FrameProgramVariant(light_sets.back(), true, true, true, false, part_mode, 0, 1, false, true));
   }
+  // Encoded frames written to a buffer, in each part mode (gamma and LUT), and with the stencil test.
+  for (const int part_mode : {0, 1, 2, 3}) {
+    for (const bool lut : {false, true}) {
+      variants.push_back(FrameProgramVariant(light_sets.back(), true, true, true, lut, part_mode, part_mode == 3 ? 1u : 0u,
+                                             part_mode == 2 ? 0 : 1, false, false, true));
+    }
+  }
+  variants.push_back(FrameProgramVariant(light_sets.back(), true, true, true, false, 0, 0, 1, false, true, true));
   for (const bool texture : {false, true}) {
     for (const bool cos_levels : {false, true}) variants.push_back(GeometryProgramVariant(texture, false, cos_levels));
     variants.push_back(AlbedoProgramVariant(texture));

@@ -50,7 +50,8 @@ ProgramVariant GeometryProgramVariant(bool has_texture, bool deferred_texture, b
 // leaves out the pixels that cannot be lit (the geometry pass's levels of cos theta_p).
 ProgramVariant FrameProgramVariant(const LightSetVariant& lights, bool specular, bool weights, bool encode, bool lut,
                                    int part_mode, unsigned stale_lights = 0, int texture_groups = 0,
-                                   bool resolve_surface = false, bool stencil_leaves_unlit = false);
+                                   bool resolve_surface = false, bool stencil_leaves_unlit = false,
+                                   bool output_buffer = false);
 // The encoding pass (encode.frag): lens pre-distortion or not, response LUT or gamma.
 ProgramVariant EncodeProgramVariant(bool remap, bool lut);
 // The coverage pass (coverage.frag).

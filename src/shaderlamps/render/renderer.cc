@@ -429,10 +429,11 @@ struct ProjectorRenderer::Impl {
   // part's after its first frame); `resolve_surface`: the frame writes them so (mode 1);
   // `stencil_leaves_unlit`: the stencil test leaves out the unlit pixels.
   const GlProgram& FrameProgram(bool weights, bool encode, bool lut, int part_mode, unsigned stale_lights,
-                                bool surface_resolved, bool resolve_surface, bool stencil_leaves_unlit) {
+                                bool surface_resolved, bool resolve_surface, bool stencil_leaves_unlit,
+                                bool output_buffer) {
     return Variant(FrameProgramVariant(light_set, any_specular, weights, encode, lut, part_mode, stale_lights,
                                        surface_resolved ? 0 : textures->num_deferred_groups(), resolve_surface,
-                                       stencil_leaves_unlit));
+                                       stencil_leaves_unlit, output_buffer));
   }
   const GlProgram& EncodeProgram(bool remap, bool lut) { return Variant(EncodeProgramVariant(remap, lut)); }
 
@@ -468,6 +469,41 @@ struct ProjectorRenderer::Impl {
   // Read-back buffers of ReadTexture, kept from frame to frame.
   std::vector<float> staging_float;
   std::vector<uint16_t> staging_16;
+  // The drive values of the last encoded frame written to a buffer
+  // (RendererOptions::write_frames_to_buffer), as frame.frag's frame_values: made again when
+  // a frame has another number of values.
+  struct FrameValues {
+    GlBuffer buffer;
+    GlBufferTexture texture;
+    size_t values = 0;
+  };
+  std::optional<FrameValues> frame_values;
+  bool write_frames_to_buffer = true;
+  GLint max_buffer_texels = 0;  // GL_MAX_TEXTURE_BUFFER_SIZE
+  // The buffer for `values` 16-bit values, cleared to 0 and bound to image unit 0 for
+  // frame.frag; none where the GL's texel buffers hold fewer.
+  const FrameValues* ClearedFrameValues(size_t values) {
+    if (!write_frames_to_buffer || values > static_cast<size_t>(max_buffer_texels)) return nullptr;
+    if (!frame_values || frame_values->values != values) {
+      frame_values.reset();
+      frame_values.emplace();
+      glNamedBufferStorage(frame_values->buffer.id(), static_cast<GLsizeiptr>(values * sizeof(uint16_t)), nullptr,
+                           GL_DYNAMIC_STORAGE_BIT);
+      GLint64 size = 0;
+      glGetNamedBufferParameteri64v(frame_values->buffer.id(), GL_BUFFER_SIZE, &size);
+      if (size != static_cast<GLint64>(values * sizeof(uint16_t))) {
+        frame_values.reset();
+        return nullptr;  // out of memory: the frame goes through a texture, which says so where it fails too
+      }
+      glTextureBuffer(frame_values->texture.id(), GL_R16, frame_values->buffer.id());
+      frame_values->values = values;
+    }
+    // Zero bytes: llvmpipe clears a buffer with a 1-byte value by memset.
+    const uint8_t zero = 0;
+    glClearNamedBufferData(frame_values->buffer.id(), GL_R8, GL_RED, GL_UNSIGNED_BYTE, &zero);
+    glBindImageTexture(0, frame_values->texture.id(), 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_R16);
+    return &*frame_values;
+  }
   // The frame parts of the last RendererOptions::cached_views projector views.
   int max_frame_parts = 0;
   std::vector<std::unique_ptr<FramePart>> frame_parts;
@@ -801,6 +837,8 @@ ProjectorRenderer::ProjectorRenderer(const std::vector<TriangleMesh>& meshes, co
   impl_->max_frame_parts = options.cached_views;
   impl_->pass_clock.timed = options.time_passes;
   impl_->cos_levels = options.skip_unlit_pixels && epoxy_has_gl_extension("GL_ARB_shader_stencil_export");
+  impl_->write_frames_to_buffer = options.write_frames_to_buffer;
+  glGetIntegerv(GL_MAX_TEXTURE_BUFFER_SIZE, &impl_->max_buffer_texels);
   SL_CHECK_EQ(meshes.size(), appearance.materials.size());
   impl_->appearance = appearance;
   for (size_t m = 0; m < meshes.size(); ++m) {
@@ -1205,8 +1243,10 @@ void ProjectorRenderer::DrawLinearFrame(const PinholeCamera& camera_in, const Ri
   // kept part's pixels left out hold what its last mode 1 wrote there, but the kept part's
   // theta_max is its frames' and so is the stencil reference: no frame reads them.
   const bool stencil_leaves_unlit = impl_->cos_levels && !resolve_surface;
+  const bool output_buffer = target_color == 0;
+  SL_CHECK(!output_buffer || (k == 1 && encode_brightness.has_value()));
   const GlProgram& program = impl_->FrameProgram(has_weights, encode_brightness.has_value(), lut, part_mode, stale_lights,
-                                                 surface_resolved, resolve_surface, stencil_leaves_unlit);
+                                                 surface_resolved, resolve_surface, stencil_leaves_unlit, output_buffer);
   program.Use();
   impl_->BindResponseLut(options.response, 6);
   const Eigen::Matrix3f world_ray_f = WorldRayFromWindow(camera, proj_from_world).cast<float>();
@@ -1220,6 +1260,7 @@ void ProjectorRenderer::DrawLinearFrame(const PinholeCamera& camera_in, const Ri
   SetInt(program, "weight_texture", 1);
   SetInt(program, "supersampling", k);
   SetInt(program, "weight_rows", camera_in.height);
+  SetInt(program, "frame_width", camera_in.width);
   SetFloat(program, "brightness", encode_brightness.value_or(1.0));
   SetResponse(program, options.response, 6);
   SetInt(program, "part_lights_0", 7);
@@ -1332,7 +1373,19 @@ Image16 ProjectorRenderer::RenderEncodedFrame(const PinholeCamera& camera, const
 void ProjectorRenderer::RenderEncodedFrame(const PinholeCamera& camera, const Rigid3d& proj_from_world,
                                            const FrameOptions& options, double brightness, Image16* frame) {
   if (camera.distortion.IsZero()) {
-    // One pass: the frame shader encodes its own output.
+    // One pass: the frame shader encodes its own output, into a buffer in the frame's layout
+    // where it can (one copy back) or a texture.
+    const size_t values = static_cast<size_t>(camera.width) * static_cast<size_t>(camera.height) * 3;
+    if (const Impl::FrameValues* buffer = impl_->ClearedFrameValues(values)) {
+      DrawLinearFrame(camera, proj_from_world, options, 1, 0, brightness);
+      glBindImageTexture(0, 0, 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_R16);
+      glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT);  // the shader's stores made visible to the read back
+      if (frame->width() != camera.width || frame->height() != camera.height || frame->channels() != 3) {
+        *frame = Image16(camera.width, camera.height, 3);
+      }
+      glGetNamedBufferSubData(buffer->buffer.id(), 0, static_cast<GLsizeiptr>(values * sizeof(uint16_t)), frame->data());
+      return;
+    }
     RenderTarget& target = impl_->ClearedTarget(GL_RGBA16, camera.width, camera.height);
     DrawLinearFrame(camera, proj_from_world, options, 1, target.color.id(), brightness);
     ReadTexture<uint16_t>(target.color, camera.width, camera.height, 3, GL_RGBA, GL_UNSIGNED_SHORT, &impl_->staging_16,

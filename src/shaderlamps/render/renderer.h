@@ -61,6 +61,14 @@ struct RendererOptions {
   // GL_ARB_shader_stencil_export (Mesa's drivers, llvmpipe among them; not NVIDIA's), else
   // ignored. The frames are the same bit for bit either way; false is for comparing.
   bool skip_unlit_pixels = true;
+  // A frame encoded in one pass (RenderEncodedFrame without lens distortion) is written by the
+  // shading pass as 16-bit drive values straight into a GL buffer laid out as Image16 (rgb,
+  // rows top first), cleared to 0 and read back in one copy, instead of into an RGBA16
+  // texture cleared, read back and repacked into rgb (on llvmpipe the texture's clear runs
+  // pixel by pixel: 2.7 ms of a 1920x1080 frame's 28). Where the frame would hold more values
+  // than the GL's texel buffers (GL_MAX_TEXTURE_BUFFER_SIZE, 3 per pixel), the texture. The
+  // frames are the same bit for bit either way; false is for comparing.
+  bool write_frames_to_buffer = true;
   // Times each pass (PassTimes, LastPassTimes), waiting for the GL to finish (glFinish)
   // before and after it: for a breakdown of where a frame's time goes (bench/render_bench),
   // not for a show, whose frames it slows by the waits. GL timer queries would not wait, but
@@ -192,7 +200,10 @@ class ProjectorRenderer {
   // Draws the frame pass into the colour texture `target_color` (cleared to 0, k x the
   // camera's resolution): linear values, or drive values encoded with this brightness. The
   // passes draw with their own framebuffers (the view's kept part's, or a geometry buffer
-  // kept per size), `target_color` as output 0.
+  // kept per size), `target_color` as output 0. With `target_color` 0 (k = 1, encoded), the
+  // shading pass writes the drive values into the buffer texture bound to image unit 0
+  // instead (cleared to 0, 3 16-bit values per pixel in Image16's layout:
+  // RendererOptions::write_frames_to_buffer).
   void DrawLinearFrame(const PinholeCamera& camera, const Rigid3d& proj_from_world, const FrameOptions& options,
                        int k, unsigned target_color, std::optional<double> encode_brightness);
   // The encoding pass reading the linear frame from a GL texture name.

@@ -876,6 +876,73 @@ TEST(ProjectorRenderer, SkippingUnlitPixelsChangesNoFrame) {
   }
 }
 
+// RendererOptions::write_frames_to_buffer: encoded frames written by the shading pass into a
+// buffer in Image16's layout are the same bit for bit as those through an RGBA16 texture, from
+// kept views and from scratch, through a first frame, a moving viewer, weights with zeros, a
+// new theta_max, a moved light (mode 3), a response LUT and another frame size (the buffer
+// made again, an odd number of pixels per row), into an image of another size (made anew).
+TEST(ProjectorRenderer, FramesWrittenToABufferEqualThoseThroughATexture) {
+  Context();
+  for (const std::string example : {"vase_2proj.json", "palace_3proj.json"}) {
+    const auto scene = LoadScene(example);
+    RendererOptions options;
+    options.shadow_map_size = 512;
+    const auto make = [&](int cached_views, bool to_buffer) {
+      RendererOptions o = options;
+      o.cached_views = cached_views;
+      o.write_frames_to_buffer = to_buffer;
+      return std::make_unique<ProjectorRenderer>(scene->meshes, scene->reflectance, scene->appearance, o);
+    };
+    // Kept views, and frames from scratch: to a buffer, and through a texture.
+    const std::array<std::unique_ptr<ProjectorRenderer>, 4> renderers = {make(1, true), make(1, false), make(0, true),
+                                                                          make(0, false)};
+    PinholeCamera camera = scene->camera;
+    ImageF weights(camera.width, camera.height, 1, 1.0f);
+    FrameOptions frame = ViewerFrameOptions(*scene);
+    frame.weights = &weights;
+    std::vector<VirtualLight> lights = scene->appearance.lights;
+    std::array<Image16, 4> frames;  // kept from frame to frame, as a live show keeps them
+    for (const std::string what : {"first frame", "viewer moved", "weights zeroed", "theta_max changed", "light moved",
+                                   "response LUT", "smaller frame"}) {
+      const std::string where = example + ", " + what;
+      frame.viewer_position += Vec3d(0.04, -0.02, 0.01);
+      if (what == "weights zeroed") {
+        for (int y = 0; y < weights.height(); ++y) {
+          for (int x = 0; x < weights.width() / 3; ++x) weights.at(x, y) = 0.0f;
+        }
+      }
+      if (what == "theta_max changed") frame.theta_max_deg = 50;
+      if (what == "light moved") {
+        lights[0].position += Vec3d(0.05, 0.0, 0.03);
+        lights[0].direction = (lights[0].direction + Vec3d(0.05, 0.0, 0.0)).normalized();
+        for (const auto& renderer : renderers) renderer->SetLights(lights);
+      }
+      if (what == "response LUT") {
+        for (int i = 0; i <= 32; ++i) frame.response.lut.push_back({std::pow(i / 32.0, 2.0), std::pow(i / 32.0, 2.3), i / 32.0});
+      }
+      if (what == "smaller frame") {
+        camera = camera.Scaled(0.5, camera.width / 2 + 1, camera.height / 2 + 1);
+        ASSERT_EQ(camera.width % 2, 1) << where;
+        weights = ImageF(camera.width, camera.height, 1, 0.75f);
+      }
+      for (size_t r = 0; r < renderers.size(); ++r) {
+        renderers[r]->RenderEncodedFrame(camera, scene->proj_from_world, frame, 0.5, &frames[r]);
+        ASSERT_EQ(frames[r].width(), camera.width) << where;
+        ASSERT_EQ(frames[r].height(), camera.height) << where;
+        ASSERT_EQ(frames[r].channels(), 3) << where;
+      }
+      EXPECT_EQ(renderers[0]->LastFrameReusedPart(), what == "viewer moved" || what == "weights zeroed" ||
+                                                         what == "response LUT")
+          << where;
+      EXPECT_EQ(frames[0].values(), frames[1].values()) << where << " (kept view)";
+      EXPECT_EQ(frames[2].values(), frames[3].values()) << where << " (from scratch)";
+      int lit = 0;
+      for (const uint16_t value : frames[0].values()) lit += value > 0;
+      EXPECT_GT(lit, static_cast<int>(frames[0].values().size() / 100)) << where;  // not a black frame
+    }
+  }
+}
+
 // Two kept views taking turns, each with its own weights (a live show's projectors, drawn one
 // after the other every frame): each view's part keeps its own weights, so frames reuse their
 // parts and equal frames shaded from scratch, also after one view's weights change.
