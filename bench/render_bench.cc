@@ -546,34 +546,39 @@ BENCHMARK_CAPTURE(BM_PalaceRatioToBare, kept_part_four_lights_one_moving, Varian
 // time_passes: the GL finishes the work before each pass and the pass before its clock
 // stops, which slows every frame by the waits, so the ratios stay BM_PalaceRatioToBare's).
 // Each iteration draws a bare frame and a full frame (viewer moving), the iteration time the
-// full frame's; counters, per frame in ms: the bare render's wall time (bare_ms) and its one
-// pass (bare_draw_ms), the full frame's wall time (frame_ms), its geometry pass (geometry_ms,
-// 0 for a kept part's frame) and shading pass (shading_ms); what is left of each (the rest:
-// the clear of the target, the read back and the copy into the frame, the waits) as
-// bare_rest_ms and frame_rest_ms; the pixels that see the palace (covered_px) and those of
-// them the shading pass shades (shaded_px: without the ones the stencil test leaves out as
-// unlit, RendererOptions::skip_unlit_pixels).
+// full frame's; counters, per frame in ms: the bare render's wall time (bare_ms), its one
+// pass (bare_draw_ms) and the clearing of its target (bare_clear_ms), the full frame's wall
+// time (frame_ms), its geometry pass (geometry_ms, 0 for a kept part's frame), shading pass
+// (shading_ms) and the clearing of its output (clear_ms); what is left of each (the rest:
+// the read back and the copy into the frame, the waits) as bare_rest_ms and frame_rest_ms;
+// the pixels that see the palace (covered_px) and those of them the shading pass shades
+// (shaded_px: without the ones the stencil test leaves out as unlit,
+// RendererOptions::skip_unlit_pixels).
 void BM_PalacePassTimes(benchmark::State& state, Variant variant) {
   PalaceRig& rig = Rig(static_cast<int>(state.range(0)));
   ProjectorRenderer& full = rig.Renderer(variant);
   ProjectorRenderer& bare = rig.Renderer(Variant::kTimedBare);
   FrameOptions options = FrameOptionsFor(rig);
-  double bare_draw_ms = 0, geometry_ms = 0, shading_ms = 0;
+  double bare_draw_ms = 0, bare_clear_ms = 0, geometry_ms = 0, shading_ms = 0, clear_ms = 0;
   int64_t shaded_pixels = 0;
   const PairedFrames times = DrawPairedFrames(state, rig, rig.ViewOf(variant).camera, bare, full, options, [](int64_t) {}, [&] {
     bare_draw_ms += bare.LastPassTimes().geometry_ms;
+    bare_clear_ms += bare.LastPassTimes().clear_ms;
     const PassTimes passes = full.LastPassTimes();
     geometry_ms += passes.geometry_ms;
     shading_ms += passes.shading_ms;
+    clear_ms += passes.clear_ms;
     shaded_pixels = passes.shaded_pixels;
   });
   state.counters["bare_ms"] = 1e3 * times.PerFrame(times.bare_s);
   state.counters["bare_draw_ms"] = times.PerFrame(bare_draw_ms);
-  state.counters["bare_rest_ms"] = times.PerFrame(1e3 * times.bare_s - bare_draw_ms);
+  state.counters["bare_clear_ms"] = times.PerFrame(bare_clear_ms);
+  state.counters["bare_rest_ms"] = times.PerFrame(1e3 * times.bare_s - bare_draw_ms - bare_clear_ms);
   state.counters["frame_ms"] = 1e3 * times.PerFrame(times.full_s);
   state.counters["geometry_ms"] = times.PerFrame(geometry_ms);
   state.counters["shading_ms"] = times.PerFrame(shading_ms);
-  state.counters["frame_rest_ms"] = times.PerFrame(1e3 * times.full_s - geometry_ms - shading_ms);
+  state.counters["clear_ms"] = times.PerFrame(clear_ms);
+  state.counters["frame_rest_ms"] = times.PerFrame(1e3 * times.full_s - geometry_ms - shading_ms - clear_ms);
   state.counters["covered_px"] = rig.ViewOf(variant).covered_pixels;
   state.counters["shaded_px"] = static_cast<double>(shaded_pixels);
 }

@@ -243,17 +243,20 @@ class PassClock {
     if (counting_) glBeginQuery(GL_SAMPLES_PASSED, samples_.id());
     start_ = std::chrono::steady_clock::now();
   }
-  void End(double PassTimes::*pass) {
+  // `adding`: to the pass's time so far this frame (a frame that clears two targets).
+  void End(double PassTimes::*pass, bool adding = false) {
     if (!timed) return;
     if (counting_) glEndQuery(GL_SAMPLES_PASSED);
     glFinish();
-    times.*pass = 1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    const double ms = 1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    times.*pass = adding ? times.*pass + ms : ms;
     if (counting_) glGetQueryObjecti64v(samples_.id(), GL_QUERY_RESULT, &times.shaded_pixels);
     counting_ = false;
   }
-  // A new frame: its passes not drawn until they are.
+  // A new frame (each public frame function starts one, before clearing its targets): its
+  // passes not drawn until they are.
   void StartFrame() {
-    times.geometry_ms = times.shading_ms = times.encoding_ms = 0;
+    times.geometry_ms = times.shading_ms = times.encoding_ms = times.clear_ms = 0;
     times.shaded_pixels = 0;
   }
 
@@ -446,7 +449,9 @@ struct ProjectorRenderer::Impl {
   // The kept target of this format and size, with or without a depth buffer, cleared.
   RenderTarget& ClearedTarget(GLenum format, int w, int h, bool with_depth = false) {
     RenderTarget& target = targets.try_emplace({format, w, h, with_depth}, format, w, h, with_depth).first->second;
+    pass_clock.Begin();
     target.Clear();
+    pass_clock.End(&PassTimes::clear_ms, /*adding=*/true);
     return target;
   }
   // The geometry buffers of frames drawn without a kept part, by size.
@@ -500,7 +505,9 @@ struct ProjectorRenderer::Impl {
     }
     // Zero bytes: llvmpipe clears a buffer with a 1-byte value by memset.
     const uint8_t zero = 0;
+    pass_clock.Begin();
     glClearNamedBufferData(frame_values->buffer.id(), GL_R8, GL_RED, GL_UNSIGNED_BYTE, &zero);
+    pass_clock.End(&PassTimes::clear_ms, /*adding=*/true);
     glBindImageTexture(0, frame_values->texture.id(), 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_R16);
     return &*frame_values;
   }
@@ -1206,7 +1213,6 @@ void ProjectorRenderer::DrawLinearFrame(const PinholeCamera& camera_in, const Ri
 
   // The geometry pass: the nearest surface per pixel. A kept part comes with its view's,
   // which the scene (fixed at construction) does not change.
-  impl_->pass_clock.StartFrame();
   if (part == nullptr || !part->geometry_drawn) {
     impl_->pass_clock.Begin();
     glBindFramebuffer(GL_FRAMEBUFFER, geometry.geometry.id());
@@ -1347,6 +1353,7 @@ ImageF ProjectorRenderer::RenderLinearFrame(const PinholeCamera& camera_in, cons
                                            const FrameOptions& options) {
   const int k = std::max(1, options.supersampling);
   const int w = camera_in.width * k, h = camera_in.height * k;
+  impl_->pass_clock.StartFrame();
   RenderTarget& target = impl_->ClearedTarget(GL_RGBA32F, w, h);
   DrawLinearFrame(camera_in, proj_from_world, options, k, target.color.id(), std::nullopt);
   ImageF rgba;
@@ -1372,6 +1379,7 @@ Image16 ProjectorRenderer::RenderEncodedFrame(const PinholeCamera& camera, const
 
 void ProjectorRenderer::RenderEncodedFrame(const PinholeCamera& camera, const Rigid3d& proj_from_world,
                                            const FrameOptions& options, double brightness, Image16* frame) {
+  impl_->pass_clock.StartFrame();
   if (camera.distortion.IsZero()) {
     // One pass: the frame shader encodes its own output, into a buffer in the frame's layout
     // where it can (one copy back) or a texture.
@@ -1499,11 +1507,11 @@ void ProjectorRenderer::RenderAlbedo(const PinholeCamera& camera, const Rigid3d&
   double near = 0, far = 0;
   DepthRangeForBounds(proj_from_world, impl_->bounds, &near, &far);
   const GlCameraMatrices matrices = MakeGlCameraMatrices(camera, proj_from_world, near, far);
+  impl_->pass_clock.StartFrame();
   RenderTarget& target = impl_->ClearedTarget(GL_RGBA32F, w, h, /*with_depth=*/true);
   glBindFramebuffer(GL_FRAMEBUFFER, target.framebuffer.id());
   glViewport(0, 0, w, h);
   glEnable(GL_DEPTH_TEST);
-  impl_->pass_clock.StartFrame();
   impl_->pass_clock.Begin();
   impl_->DrawNearestSurfaces(proj_from_world.InverseOrigin(), [&](size_t m, const GpuGroup& g) {
     const GlProgram& program = impl_->AlbedoProgram(m, g.material_id);

@@ -64,10 +64,10 @@ struct RendererOptions {
   // A frame encoded in one pass (RenderEncodedFrame without lens distortion) is written by the
   // shading pass as 16-bit drive values straight into a GL buffer laid out as Image16 (rgb,
   // rows top first), cleared to 0 and read back in one copy, instead of into an RGBA16
-  // texture cleared, read back and repacked into rgb (on llvmpipe the texture's clear runs
-  // pixel by pixel: 2.7 ms of a 1920x1080 frame's 28). Where the frame would hold more values
-  // than the GL's texel buffers (GL_MAX_TEXTURE_BUFFER_SIZE, 3 per pixel), the texture. The
-  // frames are the same bit for bit either way; false is for comparing.
+  // texture cleared, read back and repacked into rgb: on llvmpipe, which clears such a
+  // texture pixel by pixel, about 3 ms less of a 1920x1080 frame's 28. Where the frame would
+  // hold more values than the GL's texel buffers (GL_MAX_TEXTURE_BUFFER_SIZE, 3 per pixel),
+  // the texture. The frames are the same bit for bit either way; false is for comparing.
   bool write_frames_to_buffer = true;
   // Times each pass (PassTimes, LastPassTimes), waiting for the GL to finish (glFinish)
   // before and after it: for a breakdown of where a frame's time goes (bench/render_bench),
@@ -80,7 +80,7 @@ struct RendererOptions {
 // without), 0 for a pass that was not drawn: from the GL having finished the work before the
 // pass to its having finished the pass, so on a CPU driver such as llvmpipe the calling
 // thread's vertex processing and binning with its threads' drawing, on a GPU the time to
-// submit and execute it; neither the clearing of the frame's target nor its read back.
+// submit and execute it. Not the read back of the frame.
 struct PassTimes {
   double shadow_maps_ms = 0;  // the shadow maps the last SetLights (or the constructor) drew, 0 where it drew none
   // The last frame's (RenderLinearFrame, RenderEncodedFrame, EncodeFrame) or bare render's
@@ -88,6 +88,7 @@ struct PassTimes {
   double geometry_ms = 0;  // 0 for a frame of a kept view (its geometry pass is kept)
   double shading_ms = 0;   // frame.frag's pass, once per covered pixel
   double encoding_ms = 0;  // the separate encoding pass (lens pre-distortion, EncodeFrame)
+  double clear_ms = 0;     // the clearing of the targets it draws its output into to 0 (the bare render's: and its depth)
   // The pixels (of supersampled frames, samples) that the last frame's shading pass shaded:
   // those the depth and stencil tests let through (a GL occlusion query), 0 where no shading
   // pass was drawn.

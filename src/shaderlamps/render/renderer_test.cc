@@ -1017,14 +1017,16 @@ TEST(ProjectorRenderer, TimedPassesAreThePassesEachFrameDraws) {
     EXPECT_EQ(times.geometry_ms > 0, drawn.geometry) << what << ": " << times.geometry_ms;
     EXPECT_EQ(times.shading_ms > 0, drawn.shading) << what << ": " << times.shading_ms;
     EXPECT_EQ(times.encoding_ms > 0, drawn.encoding) << what << ": " << times.encoding_ms;
+    // Every frame clears its targets; the times stay the last frame's until the next one.
+    EXPECT_EQ(times.clear_ms > 0, what != "constructed") << what << ": " << times.clear_ms;
     EXPECT_EQ(times.shaded_pixels > 0, drawn.shading) << what << ": " << times.shaded_pixels;
     EXPECT_LE(times.shaded_pixels, int64_t{scene->camera.width} * scene->camera.height) << what;
-    for (const double ms : {times.shadow_maps_ms, times.geometry_ms, times.shading_ms, times.encoding_ms}) {
+    for (const double ms : {times.shadow_maps_ms, times.geometry_ms, times.shading_ms, times.encoding_ms, times.clear_ms}) {
       EXPECT_GE(ms, 0.0) << what;
       EXPECT_LT(ms, 60e3) << what;  // a minute: far beyond any pass of this 160 x 120 frame
     }
     const PassTimes none = untimed.LastPassTimes();
-    for (const double ms : {none.shadow_maps_ms, none.geometry_ms, none.shading_ms, none.encoding_ms}) {
+    for (const double ms : {none.shadow_maps_ms, none.geometry_ms, none.shading_ms, none.encoding_ms, none.clear_ms}) {
       EXPECT_EQ(ms, 0.0) << what << " (untimed)";
     }
     EXPECT_EQ(none.shaded_pixels, 0) << what << " (untimed)";
@@ -1043,6 +1045,10 @@ TEST(ProjectorRenderer, TimedPassesAreThePassesEachFrameDraws) {
   frames_equal("viewer moved");
   EXPECT_TRUE(timed.LastFrameReusedPart());
   expect_drawn({true, false, true, false}, "viewer moved");
+  // Encoded in the shading pass, into a buffer (RendererOptions::write_frames_to_buffer).
+  EXPECT_EQ(timed.RenderEncodedFrame(scene->camera, scene->proj_from_world, frame, 1.0).values(),
+            untimed.RenderEncodedFrame(scene->camera, scene->proj_from_world, frame, 1.0).values());
+  expect_drawn({true, false, true, false}, "encoded, the view kept");
 
   PinholeCamera distorted = scene->camera;
   distorted.distortion.k1 = -0.08;
