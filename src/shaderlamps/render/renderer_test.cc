@@ -779,6 +779,21 @@ TEST(ProjectorRenderer, KeptPartFramesEqualFramesShadedFromScratch) {
   EXPECT_LE(worst_drive, 2);
 }
 
+// Four renderers of `scene` with `options` but for two of their fields: kept views
+// (cached_views 1) with `toggled` on and off, then frames from scratch (0) with it on and off.
+std::array<std::unique_ptr<ProjectorRenderer>, 4> KeptAndScratchWithAndWithout(const TestScene& scene,
+                                                                              const RendererOptions& options,
+                                                                              bool RendererOptions::*toggled) {
+  std::array<std::unique_ptr<ProjectorRenderer>, 4> renderers;
+  for (int r = 0; r < 4; ++r) {
+    RendererOptions o = options;
+    o.cached_views = r < 2 ? 1 : 0;
+    o.*toggled = r % 2 == 0;
+    renderers[r] = std::make_unique<ProjectorRenderer>(scene.meshes, scene.reflectance, scene.appearance, o);
+  }
+  return renderers;
+}
+
 // RendererOptions::skip_unlit_pixels: the stencil test leaves out of the shading pass the
 // pixels it would give 0 as unlit (facing away, beyond theta_max), and no others. With and
 // without it, kept views and frames from scratch are the same bit for bit (linear and
@@ -797,15 +812,8 @@ TEST(ProjectorRenderer, SkippingUnlitPixelsChangesNoFrame) {
     RendererOptions options;
     options.shadow_map_size = 512;
     options.time_passes = true;
-    const auto make = [&](int cached_views, bool skip) {
-      RendererOptions o = options;
-      o.cached_views = cached_views;
-      o.skip_unlit_pixels = skip;
-      return std::make_unique<ProjectorRenderer>(scene->meshes, scene->reflectance, scene->appearance, o);
-    };
     // Kept views, and frames from scratch: skipping, and not.
-    const std::array<std::unique_ptr<ProjectorRenderer>, 4> renderers = {make(1, true), make(1, false), make(0, true),
-                                                                          make(0, false)};
+    const auto renderers = KeptAndScratchWithAndWithout(*scene, options, &RendererOptions::skip_unlit_pixels);
     ImageF weights(scene->camera.width, scene->camera.height, 1, 1.0f);
     FrameOptions frame = ViewerFrameOptions(*scene);
     frame.weights = &weights;
@@ -887,15 +895,8 @@ TEST(ProjectorRenderer, FramesWrittenToABufferEqualThoseThroughATexture) {
     const auto scene = LoadScene(example);
     RendererOptions options;
     options.shadow_map_size = 512;
-    const auto make = [&](int cached_views, bool to_buffer) {
-      RendererOptions o = options;
-      o.cached_views = cached_views;
-      o.write_frames_to_buffer = to_buffer;
-      return std::make_unique<ProjectorRenderer>(scene->meshes, scene->reflectance, scene->appearance, o);
-    };
     // Kept views, and frames from scratch: to a buffer, and through a texture.
-    const std::array<std::unique_ptr<ProjectorRenderer>, 4> renderers = {make(1, true), make(1, false), make(0, true),
-                                                                          make(0, false)};
+    const auto renderers = KeptAndScratchWithAndWithout(*scene, options, &RendererOptions::write_frames_to_buffer);
     PinholeCamera camera = scene->camera;
     ImageF weights(camera.width, camera.height, 1, 1.0f);
     FrameOptions frame = ViewerFrameOptions(*scene);
