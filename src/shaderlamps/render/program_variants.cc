@@ -49,8 +49,10 @@ ProgramVariant FrameProgramVariant(const LightSetVariant& lights, bool specular,
            {"AT_FAR_PLANE", 1}}};
 }
 
-ProgramVariant EncodeProgramVariant(bool remap, bool lut) {
-  return {{"fullscreen.vert"}, {"shading.glsl", "response.glsl", "encode.frag"}, {{"HAS_REMAP", remap}, {"RESPONSE_LUT", lut}}};
+ProgramVariant EncodeProgramVariant(bool remap, bool lut, bool output_buffer) {
+  return {{"fullscreen.vert"},
+          {"shading.glsl", "response.glsl", "encode.frag"},
+          {{"HAS_REMAP", remap}, {"RESPONSE_LUT", lut}, {"OUTPUT_BUFFER", output_buffer}}};
 }
 
 ProgramVariant CoverageProgramVariant() { return {{"mesh.vert"}, {"shading.glsl", "coverage.frag"}, {}}; }
@@ -102,7 +104,9 @@ std::vector<ProgramVariant> EveryProgramVariant(const std::vector<LightSetVarian
   }
   for (const bool cos_levels : {false, true}) variants.push_back(GeometryProgramVariant(true, true, cos_levels));
   for (const bool remap : {false, true}) {
-    for (const bool lut : {false, true}) variants.push_back(EncodeProgramVariant(remap, lut));
+    for (const bool lut : {false, true}) {
+      for (const bool output_buffer : {false, true}) variants.push_back(EncodeProgramVariant(remap, lut, output_buffer));
+    }
   }
   variants.push_back(CoverageProgramVariant());
   variants.push_back(ShadowDepthProgramVariant());

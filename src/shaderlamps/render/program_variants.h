@@ -46,14 +46,16 @@ ProgramVariant GeometryProgramVariant(bool has_texture, bool deferred_texture, b
 // specular colour, and the frame's weights, encoding in the same pass, response LUT, part
 // mode (0..3), for mode 3 the lights whose S it shades anew (bit i for light i), the deferred
 // texture groups it samples (0..MaterialTextures::kMaxDeferredGroups), for mode 1 whether it
-// writes the surface texels resolved (their base colours), and whether the stencil test
-// leaves out the pixels that cannot be lit (the geometry pass's levels of cos theta_p).
+// writes the surface texels resolved (their base colours), whether the stencil test leaves
+// out the pixels that cannot be lit (the geometry pass's levels of cos theta_p), and whether
+// it stores its drive values in a buffer (response.glsl's OUTPUT_BUFFER, with encoding).
 ProgramVariant FrameProgramVariant(const LightSetVariant& lights, bool specular, bool weights, bool encode, bool lut,
                                    int part_mode, unsigned stale_lights = 0, int texture_groups = 0,
                                    bool resolve_surface = false, bool stencil_leaves_unlit = false,
                                    bool output_buffer = false);
-// The encoding pass (encode.frag): lens pre-distortion or not, response LUT or gamma.
-ProgramVariant EncodeProgramVariant(bool remap, bool lut);
+// The encoding pass (encode.frag): lens pre-distortion or not, response LUT or gamma, into a
+// buffer or output 0.
+ProgramVariant EncodeProgramVariant(bool remap, bool lut, bool output_buffer);
 // The coverage pass (coverage.frag).
 ProgramVariant CoverageProgramVariant();
 // The shadow maps' depth-only pass (depth.frag).

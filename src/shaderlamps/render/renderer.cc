@@ -438,7 +438,9 @@ struct ProjectorRenderer::Impl {
                                        surface_resolved ? 0 : textures->num_deferred_groups(), resolve_surface,
                                        stencil_leaves_unlit, output_buffer));
   }
-  const GlProgram& EncodeProgram(bool remap, bool lut) { return Variant(EncodeProgramVariant(remap, lut)); }
+  const GlProgram& EncodeProgram(bool remap, bool lut, bool output_buffer) {
+    return Variant(EncodeProgramVariant(remap, lut, output_buffer));
+  }
 
   // GL objects kept from frame to frame (a live show renders the same projectors every
   // frame; creating and freeing them per frame costs more than drawing on a CPU driver):
@@ -446,9 +448,13 @@ struct ProjectorRenderer::Impl {
   // weights of the last frame without a kept part (a kept part has its own), the lens
   // pre-distortion map of the last distorted camera, the last response LUT.
   std::map<std::tuple<GLenum, int, int, bool>, RenderTarget> targets;
-  // The kept target of this format and size, with or without a depth buffer, cleared.
+  // The kept target of this format and size, with or without a depth buffer.
+  RenderTarget& Target(GLenum format, int w, int h, bool with_depth = false) {
+    return targets.try_emplace({format, w, h, with_depth}, format, w, h, with_depth).first->second;
+  }
+  // The same, cleared (for a pass that does not write every pixel).
   RenderTarget& ClearedTarget(GLenum format, int w, int h, bool with_depth = false) {
-    RenderTarget& target = targets.try_emplace({format, w, h, with_depth}, format, w, h, with_depth).first->second;
+    RenderTarget& target = Target(format, w, h, with_depth);
     pass_clock.Begin();
     target.Clear();
     pass_clock.End(&PassTimes::clear_ms, /*adding=*/true);
@@ -485,9 +491,12 @@ struct ProjectorRenderer::Impl {
   std::optional<FrameValues> frame_values;
   bool write_frames_to_buffer = true;
   GLint max_buffer_texels = 0;  // GL_MAX_TEXTURE_BUFFER_SIZE
-  // The buffer for `values` 16-bit values, cleared to 0 and bound to image unit 0 for
-  // frame.frag; none where the GL's texel buffers hold fewer.
-  const FrameValues* ClearedFrameValues(size_t values) {
+  // A framebuffer without attachments, for the encoding pass storing into frame_values.
+  GlFramebuffer no_attachments;
+  // The buffer for `values` 16-bit values, cleared to 0 where `clear` (the shading pass
+  // stores only the pixels it shades; the encoding pass stores every pixel), bound to image
+  // unit 0 for response.glsl's frame_values; none where the GL's texel buffers hold fewer.
+  const FrameValues* FrameValuesFor(size_t values, bool clear) {
     if (!write_frames_to_buffer || values > static_cast<size_t>(max_buffer_texels)) return nullptr;
     if (!frame_values || frame_values->values != values) {
       frame_values.reset();
@@ -503,13 +512,26 @@ struct ProjectorRenderer::Impl {
       glTextureBuffer(frame_values->texture.id(), GL_R16, frame_values->buffer.id());
       frame_values->values = values;
     }
-    // Zero bytes: llvmpipe clears a buffer with a 1-byte value by memset.
-    const uint8_t zero = 0;
-    pass_clock.Begin();
-    glClearNamedBufferData(frame_values->buffer.id(), GL_R8, GL_RED, GL_UNSIGNED_BYTE, &zero);
-    pass_clock.End(&PassTimes::clear_ms, /*adding=*/true);
+    if (clear) {
+      // Zero bytes: llvmpipe clears a buffer with a 1-byte value by memset.
+      const uint8_t zero = 0;
+      pass_clock.Begin();
+      glClearNamedBufferData(frame_values->buffer.id(), GL_R8, GL_RED, GL_UNSIGNED_BYTE, &zero);
+      pass_clock.End(&PassTimes::clear_ms, /*adding=*/true);
+    }
     glBindImageTexture(0, frame_values->texture.id(), 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_R16);
     return &*frame_values;
+  }
+  // Reads `buffer` back into `frame` (made `camera`'s size where it is not) once a pass has
+  // stored the frame's drive values, and unbinds it.
+  void ReadFrameValues(const FrameValues& buffer, const PinholeCamera& camera, Image16* frame) {
+    glBindImageTexture(0, 0, 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_R16);
+    glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT);  // the shader's stores made visible to the read back
+    if (frame->width() != camera.width || frame->height() != camera.height || frame->channels() != 3) {
+      *frame = Image16(camera.width, camera.height, 3);
+    }
+    glGetNamedBufferSubData(buffer.buffer.id(), 0, static_cast<GLsizeiptr>(buffer.values * sizeof(uint16_t)),
+                            frame->data());
   }
   // The frame parts of the last RendererOptions::cached_views projector views.
   int max_frame_parts = 0;
@@ -1266,7 +1288,7 @@ void ProjectorRenderer::DrawLinearFrame(const PinholeCamera& camera_in, const Ri
   SetInt(program, "weight_texture", 1);
   SetInt(program, "supersampling", k);
   SetInt(program, "weight_rows", camera_in.height);
-  SetInt(program, "frame_width", camera_in.width);
+  glProgramUniform2i(program.id(), program.Location("frame_size"), camera_in.width, camera_in.height);
   SetFloat(program, "brightness", encode_brightness.value_or(1.0));
   SetResponse(program, options.response, 6);
   SetInt(program, "part_lights_0", 7);
@@ -1384,14 +1406,9 @@ void ProjectorRenderer::RenderEncodedFrame(const PinholeCamera& camera, const Ri
     // One pass: the frame shader encodes its own output, into a buffer in the frame's layout
     // where it can (one copy back) or a texture.
     const size_t values = static_cast<size_t>(camera.width) * static_cast<size_t>(camera.height) * 3;
-    if (const Impl::FrameValues* buffer = impl_->ClearedFrameValues(values)) {
+    if (const Impl::FrameValues* buffer = impl_->FrameValuesFor(values, /*clear=*/true)) {
       DrawLinearFrame(camera, proj_from_world, options, 1, 0, brightness);
-      glBindImageTexture(0, 0, 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_R16);
-      glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT);  // the shader's stores made visible to the read back
-      if (frame->width() != camera.width || frame->height() != camera.height || frame->channels() != 3) {
-        *frame = Image16(camera.width, camera.height, 3);
-      }
-      glGetNamedBufferSubData(buffer->buffer.id(), 0, static_cast<GLsizeiptr>(values * sizeof(uint16_t)), frame->data());
+      impl_->ReadFrameValues(*buffer, camera, frame);
       return;
     }
     RenderTarget& target = impl_->ClearedTarget(GL_RGBA16, camera.width, camera.height);
@@ -1442,11 +1459,18 @@ void ProjectorRenderer::EncodeTexture(unsigned source_texture, const PinholeCame
     impl_->remap_camera = camera;
   }
   const GlTexture& remap = impl_->remap;
-  RenderTarget& encode_target = impl_->ClearedTarget(GL_RGBA16, w, h);
-  const GlTexture& target = encode_target.color;
-  const GlFramebuffer& framebuffer = encode_target.framebuffer;
-  const GlProgram& program = impl_->EncodeProgram(distorted, !response.lut.empty());
+  // The pass writes every pixel: into the frame's buffer where it can (no clear), or a texture.
+  const Impl::FrameValues* buffer = impl_->FrameValuesFor(static_cast<size_t>(w) * static_cast<size_t>(h) * 3,
+                                                          /*clear=*/false);
+  RenderTarget* encode_target = buffer != nullptr ? nullptr : &impl_->Target(GL_RGBA16, w, h);
+  if (buffer != nullptr) {
+    glNamedFramebufferParameteri(impl_->no_attachments.id(), GL_FRAMEBUFFER_DEFAULT_WIDTH, w);
+    glNamedFramebufferParameteri(impl_->no_attachments.id(), GL_FRAMEBUFFER_DEFAULT_HEIGHT, h);
+  }
+  const GLuint framebuffer = buffer != nullptr ? impl_->no_attachments.id() : encode_target->framebuffer.id();
+  const GlProgram& program = impl_->EncodeProgram(distorted, !response.lut.empty(), buffer != nullptr);
   program.Use();
+  glProgramUniform2i(program.id(), program.Location("frame_size"), w, h);
   SetInt(program, "linear_frame", 0);
   SetFloat(program, "brightness", brightness);
   impl_->BindResponseLut(response, 1);
@@ -1454,7 +1478,7 @@ void ProjectorRenderer::EncodeTexture(unsigned source_texture, const PinholeCame
   SetInt(program, "remap", 2);
   glBindTextureUnit(0, source_texture);
   glBindTextureUnit(2, distorted ? remap.id() : 0);
-  glBindFramebuffer(GL_FRAMEBUFFER, framebuffer.id());
+  glBindFramebuffer(GL_FRAMEBUFFER, framebuffer);
   glViewport(0, 0, w, h);
   glDisable(GL_DEPTH_TEST);
   impl_->pass_clock.Begin();
@@ -1463,7 +1487,11 @@ void ProjectorRenderer::EncodeTexture(unsigned source_texture, const PinholeCame
   impl_->pass_clock.End(&PassTimes::encoding_ms);
   glBindVertexArray(0);
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
-  ReadTexture<uint16_t>(target, w, h, 3, GL_RGBA, GL_UNSIGNED_SHORT, &impl_->staging_16, frame);
+  if (buffer != nullptr) {
+    impl_->ReadFrameValues(*buffer, camera, frame);
+  } else {
+    ReadTexture<uint16_t>(encode_target->color, w, h, 3, GL_RGBA, GL_UNSIGNED_SHORT, &impl_->staging_16, frame);
+  }
 }
 
 bool ProjectorRenderer::LastFrameReusedPart() const { return impl_->last_frame_reused_part; }

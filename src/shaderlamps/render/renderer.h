@@ -65,9 +65,11 @@ struct RendererOptions {
   // shading pass as 16-bit drive values straight into a GL buffer laid out as Image16 (rgb,
   // rows top first), cleared to 0 and read back in one copy, instead of into an RGBA16
   // texture cleared, read back and repacked into rgb: on llvmpipe, which clears such a
-  // texture pixel by pixel, about 3 ms less of a 1920x1080 frame's 28. Where the frame would
-  // hold more values than the GL's texel buffers (GL_MAX_TEXTURE_BUFFER_SIZE, 3 per pixel),
-  // the texture. The frames are the same bit for bit either way; false is for comparing.
+  // texture pixel by pixel, about 3 ms less of a 1920x1080 frame's 28. The encoding pass
+  // (a distorted lens, EncodeFrame) writes its every pixel into the buffer, uncleared. Where
+  // the frame would hold more values than the GL's texel buffers (GL_MAX_TEXTURE_BUFFER_SIZE,
+  // 3 per pixel), the texture. The frames are the same bit for bit either way; false is for
+  // comparing.
   bool write_frames_to_buffer = true;
   // Times each pass (PassTimes, LastPassTimes), waiting for the GL to finish (glFinish)
   // before and after it: for a breakdown of where a frame's time goes (bench/render_bench),

@@ -884,11 +884,13 @@ TEST(ProjectorRenderer, SkippingUnlitPixelsChangesNoFrame) {
   }
 }
 
-// RendererOptions::write_frames_to_buffer: encoded frames written by the shading pass into a
-// buffer in Image16's layout are the same bit for bit as those through an RGBA16 texture, from
-// kept views and from scratch, through a first frame, a moving viewer, weights with zeros, a
-// new theta_max, a moved light (mode 3), a response LUT and another frame size (the buffer
-// made again, an odd number of pixels per row), into an image of another size (made anew).
+// RendererOptions::write_frames_to_buffer: encoded frames written by the shading pass (or the
+// encoding pass) into a buffer in Image16's layout are the same bit for bit as those through
+// an RGBA16 texture, from kept views and from scratch, through a first frame, a moving viewer,
+// weights with zeros, a new theta_max, a moved light (mode 3), a response LUT, another frame
+// size (the buffer made again, an odd number of pixels per row; into an image of another
+// size, made anew) and a distorted lens (the encoding pass pre-distorting); and so are
+// EncodeFrame's.
 TEST(ProjectorRenderer, FramesWrittenToABufferEqualThoseThroughATexture) {
   Context();
   for (const std::string example : {"vase_2proj.json", "palace_3proj.json"}) {
@@ -904,7 +906,7 @@ TEST(ProjectorRenderer, FramesWrittenToABufferEqualThoseThroughATexture) {
     std::vector<VirtualLight> lights = scene->appearance.lights;
     std::array<Image16, 4> frames;  // kept from frame to frame, as a live show keeps them
     for (const std::string what : {"first frame", "viewer moved", "weights zeroed", "theta_max changed", "light moved",
-                                   "response LUT", "smaller frame"}) {
+                                   "response LUT", "smaller frame", "distorted lens"}) {
       const std::string where = example + ", " + what;
       frame.viewer_position += Vec3d(0.04, -0.02, 0.01);
       if (what == "weights zeroed") {
@@ -926,6 +928,7 @@ TEST(ProjectorRenderer, FramesWrittenToABufferEqualThoseThroughATexture) {
         ASSERT_EQ(camera.width % 2, 1) << where;
         weights = ImageF(camera.width, camera.height, 1, 0.75f);
       }
+      if (what == "distorted lens") camera.distortion.k1 = -0.08;
       for (size_t r = 0; r < renderers.size(); ++r) {
         renderers[r]->RenderEncodedFrame(camera, scene->proj_from_world, frame, 0.5, &frames[r]);
         ASSERT_EQ(frames[r].width(), camera.width) << where;
@@ -935,6 +938,10 @@ TEST(ProjectorRenderer, FramesWrittenToABufferEqualThoseThroughATexture) {
       EXPECT_EQ(renderers[0]->LastFrameReusedPart(), what == "viewer moved" || what == "weights zeroed" ||
                                                          what == "response LUT")
           << where;
+      const ImageF linear = renderers[3]->RenderLinearFrame(camera, scene->proj_from_world, frame);
+      EXPECT_EQ(renderers[2]->EncodeFrame(linear, camera, 0.5, frame.response).values(),
+                renderers[3]->EncodeFrame(linear, camera, 0.5, frame.response).values())
+          << where << " (EncodeFrame)";
       EXPECT_EQ(frames[0].values(), frames[1].values()) << where << " (kept view)";
       EXPECT_EQ(frames[2].values(), frames[3].values()) << where << " (from scratch)";
       int lit = 0;
@@ -1011,6 +1018,7 @@ TEST(ProjectorRenderer, TimedPassesAreThePassesEachFrameDraws) {
   ProjectorRenderer untimed(scene->meshes, scene->reflectance, scene->appearance, options);
   struct Drawn {
     bool shadow_maps, geometry, shading, encoding;
+    bool cleared = true;  // some target cleared (the times stay the last frame's until the next one)
   };
   const auto expect_drawn = [&](const Drawn& drawn, const std::string& what) {
     const PassTimes times = timed.LastPassTimes();
@@ -1018,8 +1026,7 @@ TEST(ProjectorRenderer, TimedPassesAreThePassesEachFrameDraws) {
     EXPECT_EQ(times.geometry_ms > 0, drawn.geometry) << what << ": " << times.geometry_ms;
     EXPECT_EQ(times.shading_ms > 0, drawn.shading) << what << ": " << times.shading_ms;
     EXPECT_EQ(times.encoding_ms > 0, drawn.encoding) << what << ": " << times.encoding_ms;
-    // Every frame clears its targets; the times stay the last frame's until the next one.
-    EXPECT_EQ(times.clear_ms > 0, what != "constructed") << what << ": " << times.clear_ms;
+    EXPECT_EQ(times.clear_ms > 0, drawn.cleared) << what << ": " << times.clear_ms;
     EXPECT_EQ(times.shaded_pixels > 0, drawn.shading) << what << ": " << times.shaded_pixels;
     EXPECT_LE(times.shaded_pixels, int64_t{scene->camera.width} * scene->camera.height) << what;
     for (const double ms : {times.shadow_maps_ms, times.geometry_ms, times.shading_ms, times.encoding_ms, times.clear_ms}) {
@@ -1032,7 +1039,7 @@ TEST(ProjectorRenderer, TimedPassesAreThePassesEachFrameDraws) {
     }
     EXPECT_EQ(none.shaded_pixels, 0) << what << " (untimed)";
   };
-  expect_drawn({true, false, false, false}, "constructed");
+  expect_drawn({true, false, false, false, false}, "constructed");
 
   FrameOptions frame = ViewerFrameOptions(*scene);
   const auto frames_equal = [&](const std::string& what) {
@@ -1058,7 +1065,8 @@ TEST(ProjectorRenderer, TimedPassesAreThePassesEachFrameDraws) {
   expect_drawn({true, true, true, true}, "a distorted lens, another view");
   const ImageF linear = timed.RenderLinearFrame(scene->camera, scene->proj_from_world, frame);
   timed.EncodeFrame(linear, scene->camera, 1.0, frame.response);
-  expect_drawn({true, false, false, true}, "EncodeFrame");
+  // The encoding pass writes every pixel: no target cleared.
+  expect_drawn({true, false, false, true, false}, "EncodeFrame");
   EXPECT_EQ(timed.RenderAlbedo(scene->camera, scene->proj_from_world).values(),
             untimed.RenderAlbedo(scene->camera, scene->proj_from_world).values());
   expect_drawn({true, true, false, false}, "bare render");

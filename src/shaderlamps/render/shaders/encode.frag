@@ -1,7 +1,8 @@
 // Encoding pass: global brightness s, then the projector's response (response.glsl). With
 // lens distortion, each physical pixel reads the rendered (ideal pinhole) frame where its ray
-// lands (remap; the program defines HAS_REMAP 0 or 1). Built after shading.glsl (#version)
-// and response.glsl.
+// lands (remap; the program defines HAS_REMAP 0 or 1). Every pixel is written: as output 0,
+// or with response.glsl's OUTPUT_BUFFER into frame_values. Built after shading.glsl
+// (#version) and response.glsl.
 in vec2 v_uv;
 
 uniform sampler2D linear_frame;
@@ -17,5 +18,9 @@ void main() {
 #else
   vec3 v = texelFetch(linear_frame, ivec2(gl_FragCoord.xy), 0).rgb;
 #endif
+#if OUTPUT_BUFFER
+  StoreDrive(gl_FragCoord.xy, EncodeScaled(v, brightness));
+#else
   out_drive = EncodeScaled(v, brightness);
+#endif
 }

@@ -34,9 +34,8 @@
 //   HAS_SPECULAR                                            some material has specular reflection
 //   HAS_WEIGHTS, ENCODE_OUTPUT                              the frame's
 //   OUTPUT_BUFFER                                           with ENCODE_OUTPUT: the drive values
-//                                                           go to frame_values (3 16-bit values
-//                                                           a pixel, rows top first: Image16's
-//                                                           layout), not to output 0
+//                                                           go to response.glsl's frame_values
+//                                                           (Image16's layout), not to output 0
 //   TEXTURE_GROUPS (0..8)                                   the deferred texture groups
 //                                                           (MaterialTextures) it samples: 0
 //                                                           where there are none, or the
@@ -97,12 +96,6 @@ uniform int supersampling;
 uniform sampler2D weight_texture;  // the weight image's rows top first (row y at texel row y)
 uniform int weight_rows;           // its height
 uniform float brightness;  // s, with ENCODE_OUTPUT
-#if OUTPUT_BUFFER
-// The frame's drive values, r, g, b of pixel (x, row y top first) at 3 (y width + x): cleared
-// to 0, so that a pixel no invocation writes is black as in an output cleared to 0.
-layout(r16, binding = 0) uniform writeonly imageBuffer frame_values;
-uniform int frame_width;  // the frame's pixels per row (its rows are weight_rows)
-#endif
 uniform sampler2D part_lights_0;  // modes 2, 3: a, S_0, S_1, S_2
 uniform sampler2D part_lights_1;  // modes 2, 3: S_3 (r)
 
@@ -257,12 +250,8 @@ float Weight() {
 
 void Output(vec3 v) {
 #if OUTPUT_BUFFER
-  // Converted to 16-bit unsigned normalised values as output 0 would be (an RGBA16 texture).
-  vec4 drive = EncodeScaled(v, brightness);
-  int first = 3 * ((weight_rows - 1 - int(gl_FragCoord.y)) * frame_width + int(gl_FragCoord.x));
-  imageStore(frame_values, first, drive.rrrr);
-  imageStore(frame_values, first + 1, drive.gggg);
-  imageStore(frame_values, first + 2, drive.bbbb);
+  // The buffer is cleared to 0: a pixel no invocation stores is black, as in an output cleared to 0.
+  StoreDrive(gl_FragCoord.xy, EncodeScaled(v, brightness));
 #elif ENCODE_OUTPUT
   out_linear = EncodeScaled(v, brightness);
 #else

@@ -1,7 +1,9 @@
 // The projector's response, as shading/EncodeDrive: linear value (after the global
 // brightness s) to drive value, through a gamma or a per-channel LUT, black level aware.
 // Used by the encoding pass and by the frame pass when it encodes in the same pass. The
-// program defines RESPONSE_LUT: 1 for a per-channel LUT, 0 for a gamma curve.
+// program defines RESPONSE_LUT: 1 for a per-channel LUT, 0 for a gamma curve, and
+// OUTPUT_BUFFER: 1 where the pass stores its drive values in frame_values (StoreDrive), 0
+// where it writes them as output 0.
 uniform float black_level;
 uniform float inverse_black_range;  // 1 / (1 - black_level)
 #if RESPONSE_LUT
@@ -34,3 +36,19 @@ vec4 EncodeScaled(vec3 v, float s) {
   v *= s;
   return vec4(Encode(v.r, 0), Encode(v.g, 1), Encode(v.b, 2), 1.0);
 }
+
+#if OUTPUT_BUFFER
+// The frame's drive values in Image16's layout: r, g, b of pixel (x, row y counted from the
+// top) at 3 (y width + x), 16-bit unsigned normalised as an RGBA16 output would hold them
+// (RendererOptions::write_frames_to_buffer).
+layout(r16, binding = 0) uniform writeonly imageBuffer frame_values;
+uniform ivec2 frame_size;  // its width and height in pixels
+
+// Stores the drive values of the pixel at window position `fragcoord` (GL's origin, the bottom row).
+void StoreDrive(vec2 fragcoord, vec4 drive) {
+  int first = 3 * ((frame_size.y - 1 - int(fragcoord.y)) * frame_size.x + int(fragcoord.x));
+  imageStore(frame_values, first, drive.rrrr);
+  imageStore(frame_values, first + 1, drive.gggg);
+  imageStore(frame_values, first + 2, drive.bbbb);
+}
+#endif
