@@ -481,8 +481,8 @@ struct ProjectorRenderer::Impl {
   std::vector<float> staging_float;
   std::vector<uint16_t> staging_16;
   // The drive values of the last encoded frame written to a buffer
-  // (RendererOptions::write_frames_to_buffer), as frame.frag's frame_values: made again when
-  // a frame has another number of values.
+  // (RendererOptions::write_frames_to_buffer), as response.glsl's frame_values: made again
+  // when a frame has another number of values.
   struct FrameValues {
     GlBuffer buffer;
     GlBufferTexture texture;
