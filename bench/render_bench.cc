@@ -41,6 +41,10 @@ namespace {
 
 double Min(const std::vector<double>& v) { return *std::min_element(v.begin(), v.end()); }
 
+// The projector widths every benchmark of the palace runs at (1024x768 and 1920x1080, the
+// projector's aspect kept), timed in milliseconds.
+void PalaceSizes(benchmark::internal::Benchmark* family) { family->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond); }
+
 // The renderers the benchmarks compare, each made on first use (a renderer with shadows
 // holds a 4096 x 4096 shadow map per light unless said).
 enum class Variant {
@@ -326,7 +330,7 @@ void BM_PalaceBareTexturedRender(benchmark::State& state) {
   state.counters["fps"] = benchmark::Counter(1, benchmark::Counter::kIsIterationInvariantRate);
   state.SetLabel(rig.context.Description());  // the device every figure of the run comes from
 }
-BENCHMARK(BM_PalaceBareTexturedRender)->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseRealTime()->ComputeStatistics("min", Min);
+BENCHMARK(BM_PalaceBareTexturedRender)->Apply(PalaceSizes)->UseRealTime()->ComputeStatistics("min", Min);
 
 // Encoded frames of `renderer` with the viewer moving every frame (after one warm-up frame).
 void MovingViewerFrames(benchmark::State& state, const PalaceRig& rig, ProjectorRenderer& renderer) {
@@ -346,13 +350,13 @@ void BM_PalaceFullFramePass(benchmark::State& state) {
   PalaceRig& rig = Rig(static_cast<int>(state.range(0)));
   MovingViewerFrames(state, rig, rig.Renderer(Variant::kKeptPart));
 }
-BENCHMARK(BM_PalaceFullFramePass)->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseRealTime()->ComputeStatistics("min", Min);
+BENCHMARK(BM_PalaceFullFramePass)->Apply(PalaceSizes)->UseRealTime()->ComputeStatistics("min", Min);
 
 void BM_PalaceFullFramePassWithoutKeptPart(benchmark::State& state) {
   PalaceRig& rig = Rig(static_cast<int>(state.range(0)));
   MovingViewerFrames(state, rig, rig.Renderer(Variant::kFromScratch));
 }
-BENCHMARK(BM_PalaceFullFramePassWithoutKeptPart)->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseRealTime()->ComputeStatistics("min", Min);
+BENCHMARK(BM_PalaceFullFramePassWithoutKeptPart)->Apply(PalaceSizes)->UseRealTime()->ComputeStatistics("min", Min);
 
 // Frames shaded from scratch by one of the rig's variant renderers (the viewer moving).
 void BM_PalaceFromScratch(benchmark::State& state, Variant variant) {
@@ -360,11 +364,11 @@ void BM_PalaceFromScratch(benchmark::State& state, Variant variant) {
   MovingViewerFrames(state, rig, rig.Renderer(variant));
 }
 BENCHMARK_CAPTURE(BM_PalaceFromScratch, without_shadows, Variant::kWithoutShadows)
-    ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseRealTime()->ComputeStatistics("min", Min);
+    ->Apply(PalaceSizes)->UseRealTime()->ComputeStatistics("min", Min);
 BENCHMARK_CAPTURE(BM_PalaceFromScratch, shadow_map_1024, Variant::kShadowMap1024)
-    ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseRealTime()->ComputeStatistics("min", Min);
+    ->Apply(PalaceSizes)->UseRealTime()->ComputeStatistics("min", Min);
 BENCHMARK_CAPTURE(BM_PalaceFromScratch, without_lights, Variant::kWithoutLights)
-    ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseRealTime()->ComputeStatistics("min", Min);
+    ->Apply(PalaceSizes)->UseRealTime()->ComputeStatistics("min", Min);
 
 // The ratio measured within one loop: each iteration draws a bare frame and a full
 // frame (viewer moving) one after the other, so that both see the same phase of a machine
@@ -467,80 +471,80 @@ void BM_PalaceRatioToBare(benchmark::State& state, Variant variant, Change chang
   state.counters["covered_px"] = rig.ViewOf(variant).covered_pixels;
 }
 BENCHMARK_CAPTURE(BM_PalaceRatioToBare, kept_part, Variant::kKeptPart, Change::kViewer)
-    ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime()->ComputeStatistics("min", Min);
+    ->Apply(PalaceSizes)->UseManualTime()->ComputeStatistics("min", Min);
 BENCHMARK_CAPTURE(BM_PalaceRatioToBare, kept_part_new_weights, Variant::kKeptPart, Change::kWeights)
-    ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime()->ComputeStatistics("min", Min);
+    ->Apply(PalaceSizes)->UseManualTime()->ComputeStatistics("min", Min);
 BENCHMARK_CAPTURE(BM_PalaceRatioToBare, kept_part_moving_light, Variant::kKeptPart, Change::kLight)
-    ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime()->ComputeStatistics("min", Min);
+    ->Apply(PalaceSizes)->UseManualTime()->ComputeStatistics("min", Min);
 BENCHMARK_CAPTURE(BM_PalaceRatioToBare, kept_part_dimming_light, Variant::kKeptPart, Change::kLightIntensity)
-    ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime()->ComputeStatistics("min", Min);
+    ->Apply(PalaceSizes)->UseManualTime()->ComputeStatistics("min", Min);
 BENCHMARK_CAPTURE(BM_PalaceRatioToBare, kept_part_new_theta_max, Variant::kKeptPart, Change::kThetaMax)
-    ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime()->ComputeStatistics("min", Min);
+    ->Apply(PalaceSizes)->UseManualTime()->ComputeStatistics("min", Min);
 BENCHMARK_CAPTURE(BM_PalaceRatioToBare, from_scratch, Variant::kFromScratch, Change::kViewer)
-    ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime()->ComputeStatistics("min", Min);
+    ->Apply(PalaceSizes)->UseManualTime()->ComputeStatistics("min", Min);
 // What a smaller shadow map (RendererOptions::shadow_map_size, a project's
 // render.shadow_map_size) saves where it is drawn or read, against its wider edges (edge_px).
 BENCHMARK_CAPTURE(BM_PalaceRatioToBare, kept_part_moving_light_map_2048, Variant::kKeptPartShadowMap2048, Change::kLight)
-    ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime()->ComputeStatistics("min", Min);
+    ->Apply(PalaceSizes)->UseManualTime()->ComputeStatistics("min", Min);
 BENCHMARK_CAPTURE(BM_PalaceRatioToBare, kept_part_moving_light_map_1024, Variant::kKeptPartShadowMap1024, Change::kLight)
-    ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime()->ComputeStatistics("min", Min);
+    ->Apply(PalaceSizes)->UseManualTime()->ComputeStatistics("min", Min);
 // The shadow map the render and evaluate jobs choose (render.shadow_map_size "auto").
 BENCHMARK_CAPTURE(BM_PalaceRatioToBare, kept_part_automatic_map, Variant::kKeptPartAutomaticMap, Change::kViewer)
-    ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime()->ComputeStatistics("min", Min);
+    ->Apply(PalaceSizes)->UseManualTime()->ComputeStatistics("min", Min);
 BENCHMARK_CAPTURE(BM_PalaceRatioToBare, kept_part_moving_light_automatic_map, Variant::kKeptPartAutomaticMap, Change::kLight)
-    ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime()->ComputeStatistics("min", Min);
+    ->Apply(PalaceSizes)->UseManualTime()->ComputeStatistics("min", Min);
 BENCHMARK_CAPTURE(BM_PalaceRatioToBare, from_scratch_automatic_map, Variant::kFromScratchAutomaticMap, Change::kViewer)
-    ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime()->ComputeStatistics("min", Min);
+    ->Apply(PalaceSizes)->UseManualTime()->ComputeStatistics("min", Min);
 // The same two without the stencil test that leaves the unlit pixels out of the shading pass
 // (RendererOptions::skip_unlit_pixels; where the GL has no GL_ARB_shader_stencil_export, they
 // are the frames above).
 BENCHMARK_CAPTURE(BM_PalaceRatioToBare, kept_part_automatic_map_no_skip, Variant::kKeptPartAutomaticMapNoSkip,
                   Change::kViewer)
-    ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime()->ComputeStatistics("min", Min);
+    ->Apply(PalaceSizes)->UseManualTime()->ComputeStatistics("min", Min);
 BENCHMARK_CAPTURE(BM_PalaceRatioToBare, from_scratch_automatic_map_no_skip, Variant::kFromScratchAutomaticMapNoSkip,
                   Change::kViewer)
-    ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime()->ComputeStatistics("min", Min);
+    ->Apply(PalaceSizes)->UseManualTime()->ComputeStatistics("min", Min);
 // The same two read back through an RGBA16 texture (cleared, read back, repacked into rgb)
 // instead of a buffer in the frame's layout (RendererOptions::write_frames_to_buffer).
 BENCHMARK_CAPTURE(BM_PalaceRatioToBare, kept_part_automatic_map_texture, Variant::kKeptPartAutomaticMapTexture,
                   Change::kViewer)
-    ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime()->ComputeStatistics("min", Min);
+    ->Apply(PalaceSizes)->UseManualTime()->ComputeStatistics("min", Min);
 BENCHMARK_CAPTURE(BM_PalaceRatioToBare, from_scratch_automatic_map_texture, Variant::kFromScratchAutomaticMapTexture,
                   Change::kViewer)
-    ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime()->ComputeStatistics("min", Min);
+    ->Apply(PalaceSizes)->UseManualTime()->ComputeStatistics("min", Min);
 // The projector zoomed onto the palace (PalaceRig::filled): how the ratios depend on how much
 // of the frame the object covers (covered_px).
 BENCHMARK_CAPTURE(BM_PalaceRatioToBare, filled_from_scratch_automatic_map, Variant::kFilledFromScratchAutomaticMap,
                   Change::kViewer)
-    ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime()->ComputeStatistics("min", Min);
+    ->Apply(PalaceSizes)->UseManualTime()->ComputeStatistics("min", Min);
 BENCHMARK_CAPTURE(BM_PalaceRatioToBare, filled_kept_part_automatic_map, Variant::kFilledKeptPartAutomaticMap, Change::kViewer)
-    ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime()->ComputeStatistics("min", Min);
+    ->Apply(PalaceSizes)->UseManualTime()->ComputeStatistics("min", Min);
 BENCHMARK_CAPTURE(BM_PalaceRatioToBare, from_scratch_map_2048, Variant::kShadowMap2048, Change::kViewer)
-    ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime()->ComputeStatistics("min", Min);
+    ->Apply(PalaceSizes)->UseManualTime()->ComputeStatistics("min", Min);
 BENCHMARK_CAPTURE(BM_PalaceRatioToBare, from_scratch_map_1024, Variant::kShadowMap1024, Change::kViewer)
-    ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime()->ComputeStatistics("min", Min);
+    ->Apply(PalaceSizes)->UseManualTime()->ComputeStatistics("min", Min);
 // A lamp among the objects: its cube map's six faces drawn where it moves, one face read per
 // pixel (beside from_scratch_map_2048 and kept_part_moving_light_map_2048).
 BENCHMARK_CAPTURE(BM_PalaceRatioToBare, from_scratch_lamp_map_2048, Variant::kLampMap2048, Change::kViewer)
-    ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime()->ComputeStatistics("min", Min);
+    ->Apply(PalaceSizes)->UseManualTime()->ComputeStatistics("min", Min);
 BENCHMARK_CAPTURE(BM_PalaceRatioToBare, kept_part_moving_lamp_map_2048, Variant::kKeptPartLampMap2048, Change::kLight)
-    ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime()->ComputeStatistics("min", Min);
+    ->Apply(PalaceSizes)->UseManualTime()->ComputeStatistics("min", Min);
 // The lamp as a spot light: one view of its cone drawn where it moves.
 BENCHMARK_CAPTURE(BM_PalaceRatioToBare, from_scratch_spot_lamp_map_2048, Variant::kSpotLampMap2048, Change::kViewer)
-    ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime()->ComputeStatistics("min", Min);
+    ->Apply(PalaceSizes)->UseManualTime()->ComputeStatistics("min", Min);
 BENCHMARK_CAPTURE(BM_PalaceRatioToBare, kept_part_moving_spot_lamp_map_2048, Variant::kKeptPartSpotLampMap2048, Change::kLight)
-    ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime()->ComputeStatistics("min", Min);
+    ->Apply(PalaceSizes)->UseManualTime()->ComputeStatistics("min", Min);
 // The spot widened past 60 degrees: a cube map, the faces that see none of its cone cleared only.
 BENCHMARK_CAPTURE(BM_PalaceRatioToBare, kept_part_moving_wide_spot_lamp_map_2048, Variant::kKeptPartWideSpotLampMap2048,
                   Change::kLight)
-    ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime()->ComputeStatistics("min", Min);
+    ->Apply(PalaceSizes)->UseManualTime()->ComputeStatistics("min", Min);
 
 // Four lights with shadows (FourLights), the viewer moving, then the first light alone moving
 // as well.
 BENCHMARK_CAPTURE(BM_PalaceRatioToBare, kept_part_four_lights, Variant::kKeptPartFourLights, Change::kViewer)
-    ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime()->ComputeStatistics("min", Min);
+    ->Apply(PalaceSizes)->UseManualTime()->ComputeStatistics("min", Min);
 BENCHMARK_CAPTURE(BM_PalaceRatioToBare, kept_part_four_lights_one_moving, Variant::kKeptPartFourLights, Change::kFirstLight)
-    ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime()->ComputeStatistics("min", Min);
+    ->Apply(PalaceSizes)->UseManualTime()->ComputeStatistics("min", Min);
 
 // Where the time of BM_PalaceRatioToBare's frames goes, pass by pass (RendererOptions::
 // time_passes: the GL finishes the work before each pass and the pass before its clock
@@ -583,13 +587,13 @@ void BM_PalacePassTimes(benchmark::State& state, Variant variant) {
   state.counters["shaded_px"] = static_cast<double>(shaded_pixels);
 }
 BENCHMARK_CAPTURE(BM_PalacePassTimes, from_scratch_automatic_map, Variant::kTimedFromScratchAutomaticMap)
-    ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime();
+    ->Apply(PalaceSizes)->UseManualTime();
 BENCHMARK_CAPTURE(BM_PalacePassTimes, from_scratch_automatic_map_no_skip, Variant::kTimedFromScratchAutomaticMapNoSkip)
-    ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime();
+    ->Apply(PalaceSizes)->UseManualTime();
 BENCHMARK_CAPTURE(BM_PalacePassTimes, from_scratch_automatic_map_texture, Variant::kTimedFromScratchAutomaticMapTexture)
-    ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime();
+    ->Apply(PalaceSizes)->UseManualTime();
 BENCHMARK_CAPTURE(BM_PalacePassTimes, kept_part_automatic_map, Variant::kTimedKeptPartAutomaticMap)
-    ->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseManualTime();
+    ->Apply(PalaceSizes)->UseManualTime();
 
 // Weights that change every frame (a re-blend): the view's kept part holds, the weights are
 // uploaded again.
@@ -608,7 +612,7 @@ void BM_PalaceFullFramePassNewWeights(benchmark::State& state) {
   }
   state.counters["fps"] = benchmark::Counter(1, benchmark::Counter::kIsIterationInvariantRate);
 }
-BENCHMARK(BM_PalaceFullFramePassNewWeights)->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseRealTime()->ComputeStatistics("min", Min);
+BENCHMARK(BM_PalaceFullFramePassNewWeights)->Apply(PalaceSizes)->UseRealTime()->ComputeStatistics("min", Min);
 
 // A first frame as `shaderlamps render` draws it (shaded from scratch, the global brightness
 // computed on the CPU from the read-back linear frame: upload, encode, read back again).
@@ -623,7 +627,7 @@ void BM_PalaceFullFramePassTwoStep(benchmark::State& state) {
   }
   state.counters["fps"] = benchmark::Counter(1, benchmark::Counter::kIsIterationInvariantRate);
 }
-BENCHMARK(BM_PalaceFullFramePassTwoStep)->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseRealTime()->ComputeStatistics("min", Min);
+BENCHMARK(BM_PalaceFullFramePassTwoStep)->Apply(PalaceSizes)->UseRealTime()->ComputeStatistics("min", Min);
 
 // The full pass with the kept part, linear values read back as float (no encoding).
 void BM_PalaceFramePassWithoutEncoding(benchmark::State& state) {
@@ -636,7 +640,7 @@ void BM_PalaceFramePassWithoutEncoding(benchmark::State& state) {
   }
   state.counters["fps"] = benchmark::Counter(1, benchmark::Counter::kIsIterationInvariantRate);
 }
-BENCHMARK(BM_PalaceFramePassWithoutEncoding)->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond)->UseRealTime()->ComputeStatistics("min", Min);
+BENCHMARK(BM_PalaceFramePassWithoutEncoding)->Apply(PalaceSizes)->UseRealTime()->ComputeStatistics("min", Min);
 
 // What render.json records of the frames' source (pipeline/frames_source.h), computed by
 // `render` once and by `simulate` once: the palace project (3 projectors at 1024x768, 21k

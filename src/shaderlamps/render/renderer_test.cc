@@ -794,6 +794,21 @@ std::array<std::unique_ptr<ProjectorRenderer>, 4> KeptAndScratchWithAndWithout(c
   return renderers;
 }
 
+// Steps of the tests that compare renderers frame by frame: weights 0 over the left third of
+// the frame (another projector lights it), and the first light moved (position and direction)
+// in every renderer.
+void ZeroTheLeftThird(ImageF* weights) {
+  for (int y = 0; y < weights->height(); ++y) {
+    for (int x = 0; x < weights->width() / 3; ++x) weights->at(x, y) = 0.0f;
+  }
+}
+void MoveTheFirstLight(std::vector<VirtualLight>* lights,
+                       const std::array<std::unique_ptr<ProjectorRenderer>, 4>& renderers) {
+  (*lights)[0].position += Vec3d(0.05, 0.0, 0.03);
+  (*lights)[0].direction = ((*lights)[0].direction + Vec3d(0.05, 0.0, 0.0)).normalized();
+  for (const auto& renderer : renderers) renderer->SetLights(*lights);
+}
+
 // RendererOptions::skip_unlit_pixels: the stencil test leaves out of the shading pass the
 // pixels it would give 0 as unlit (facing away, beyond theta_max), and no others. With and
 // without it, kept views and frames from scratch are the same bit for bit (linear and
@@ -822,18 +837,10 @@ TEST(ProjectorRenderer, SkippingUnlitPixelsChangesNoFrame) {
                                    "theta_max narrowed", "light moved", "supersampled"}) {
       const std::string where = example + ", " + what;
       frame.viewer_position += Vec3d(0.04, -0.02, 0.01);
-      if (what == "weights zeroed") {
-        for (int y = 0; y < weights.height(); ++y) {
-          for (int x = 0; x < weights.width() / 3; ++x) weights.at(x, y) = 0.0f;
-        }
-      }
+      if (what == "weights zeroed") ZeroTheLeftThird(&weights);
       if (what == "theta_max widened") frame.theta_max_deg = 80;
       if (what == "theta_max narrowed") frame.theta_max_deg = 35;
-      if (what == "light moved") {
-        lights[0].position += Vec3d(0.05, 0.0, 0.03);
-        lights[0].direction = (lights[0].direction + Vec3d(0.05, 0.0, 0.0)).normalized();
-        for (const auto& renderer : renderers) renderer->SetLights(lights);
-      }
+      if (what == "light moved") MoveTheFirstLight(&lights, renderers);
       frame.supersampling = what == "supersampled" ? 2 : 1;
       std::array<ImageF, 4> linear;
       std::array<int64_t, 4> shaded{};
@@ -909,17 +916,9 @@ TEST(ProjectorRenderer, FramesWrittenToABufferEqualThoseThroughATexture) {
                                    "response LUT", "smaller frame", "distorted lens"}) {
       const std::string where = example + ", " + what;
       frame.viewer_position += Vec3d(0.04, -0.02, 0.01);
-      if (what == "weights zeroed") {
-        for (int y = 0; y < weights.height(); ++y) {
-          for (int x = 0; x < weights.width() / 3; ++x) weights.at(x, y) = 0.0f;
-        }
-      }
+      if (what == "weights zeroed") ZeroTheLeftThird(&weights);
       if (what == "theta_max changed") frame.theta_max_deg = 50;
-      if (what == "light moved") {
-        lights[0].position += Vec3d(0.05, 0.0, 0.03);
-        lights[0].direction = (lights[0].direction + Vec3d(0.05, 0.0, 0.0)).normalized();
-        for (const auto& renderer : renderers) renderer->SetLights(lights);
-      }
+      if (what == "light moved") MoveTheFirstLight(&lights, renderers);
       if (what == "response LUT") {
         for (int i = 0; i <= 32; ++i) frame.response.lut.push_back({std::pow(i / 32.0, 2.0), std::pow(i / 32.0, 2.3), i / 32.0});
       }
