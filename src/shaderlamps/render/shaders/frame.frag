@@ -259,6 +259,13 @@ void Output(vec3 v) {
 #endif
 }
 
+// Output(vec3(0.0)), a drive of 0 (Encode(0) is 0): which a buffer cleared to 0 already holds.
+void OutputZero() {
+#if !OUTPUT_BUFFER
+  Output(vec3(0.0));
+#endif
+}
+
 #if TEXTURE_GROUPS > 0
 // Deferred texture group g's array at (u, v, layer), rgb (one branch per group: the index of
 // a sampler array must be the same for every invocation).
@@ -365,7 +372,7 @@ void main() {
   ReadSurface(n, base, slot, reflectance);
   if (a <= 0.0) {  // a back face, or theta_p beyond theta_max: every S is 0, as mode 1 wrote it
     WriteParts(a, s);
-    Output(vec3(0.0));
+    OutputZero();
     return;
   }
   if (NUM_LIGHTS > 0 && LightIsStale(0)) s[0] = LightScale(0, n, a);
@@ -393,7 +400,7 @@ void main() {
   // A GPU skips the rest where a whole group of pixels returns here.
   if (!shaded) {
     WriteParts(0.0, s);
-    Output(vec3(0.0));
+    OutputZero();
     return;
   }
 #endif
