@@ -482,35 +482,41 @@ struct ProjectorRenderer::Impl {
   std::vector<uint16_t> staging_16;
   // The drive values of the last encoded frame written to a buffer
   // (RendererOptions::write_frames_to_buffer), as response.glsl's frame_values: made again
-  // when a frame has another number of values.
+  // for a frame of another size.
   struct FrameValues {
     GlBuffer buffer;
     GlBufferTexture texture;
-    size_t values = 0;
+    int width = 0, height = 0;
+    // Three per pixel.
+    static size_t ValuesOf(int width, int height) { return static_cast<size_t>(width) * static_cast<size_t>(height) * 3; }
+    size_t values() const { return ValuesOf(width, height); }
   };
   std::optional<FrameValues> frame_values;
   bool write_frames_to_buffer = true;
   GLint max_buffer_texels = 0;  // GL_MAX_TEXTURE_BUFFER_SIZE
   // A framebuffer without attachments, for the encoding pass storing into frame_values.
   GlFramebuffer no_attachments;
-  // The buffer for `values` 16-bit values, cleared to 0 where `clear` (the shading pass
-  // stores only the pixels it shades; the encoding pass stores every pixel), bound to image
-  // unit 0 for response.glsl's frame_values; none where the GL's texel buffers hold fewer.
-  const FrameValues* FrameValuesFor(size_t values, bool clear) {
+  // The buffer for the drive values of a `width` x `height` frame (3 16-bit values per
+  // pixel), cleared to 0 where `clear` (the shading pass stores only the pixels it shades; the
+  // encoding pass stores every pixel), bound to image unit 0 for response.glsl's
+  // frame_values; none where the GL's texel buffers hold fewer values.
+  const FrameValues* FrameValuesFor(int width, int height, bool clear) {
+    const size_t values = FrameValues::ValuesOf(width, height);
     if (!write_frames_to_buffer || values > static_cast<size_t>(max_buffer_texels)) return nullptr;
-    if (!frame_values || frame_values->values != values) {
+    if (!frame_values || frame_values->width != width || frame_values->height != height) {
       frame_values.reset();
       frame_values.emplace();
-      glNamedBufferStorage(frame_values->buffer.id(), static_cast<GLsizeiptr>(values * sizeof(uint16_t)), nullptr,
-                           GL_DYNAMIC_STORAGE_BIT);
+      const GLsizeiptr bytes = static_cast<GLsizeiptr>(values * sizeof(uint16_t));
+      glNamedBufferStorage(frame_values->buffer.id(), bytes, nullptr, GL_DYNAMIC_STORAGE_BIT);
       GLint64 size = 0;
       glGetNamedBufferParameteri64v(frame_values->buffer.id(), GL_BUFFER_SIZE, &size);
-      if (size != static_cast<GLint64>(values * sizeof(uint16_t))) {
+      if (size != bytes) {
         frame_values.reset();
         return nullptr;  // out of memory: the frame goes through a texture, which says so where it fails too
       }
       glTextureBuffer(frame_values->texture.id(), GL_R16, frame_values->buffer.id());
-      frame_values->values = values;
+      frame_values->width = width;
+      frame_values->height = height;
     }
     if (clear) {
       // Zero bytes: llvmpipe clears a buffer with a 1-byte value by memset.
@@ -522,15 +528,15 @@ struct ProjectorRenderer::Impl {
     glBindImageTexture(0, frame_values->texture.id(), 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_R16);
     return &*frame_values;
   }
-  // Reads `buffer` back into `frame` (made `camera`'s size where it is not) once a pass has
+  // Reads `buffer` back into `frame` (made the buffer's size where it is not) once a pass has
   // stored the frame's drive values, and unbinds it.
-  void ReadFrameValues(const FrameValues& buffer, const PinholeCamera& camera, Image16* frame) {
+  void ReadFrameValues(const FrameValues& buffer, Image16* frame) {
     glBindImageTexture(0, 0, 0, GL_FALSE, 0, GL_WRITE_ONLY, GL_R16);
     glMemoryBarrier(GL_BUFFER_UPDATE_BARRIER_BIT);  // the shader's stores made visible to the read back
-    if (frame->width() != camera.width || frame->height() != camera.height || frame->channels() != 3) {
-      *frame = Image16(camera.width, camera.height, 3);
+    if (frame->width() != buffer.width || frame->height() != buffer.height || frame->channels() != 3) {
+      *frame = Image16(buffer.width, buffer.height, 3);
     }
-    glGetNamedBufferSubData(buffer.buffer.id(), 0, static_cast<GLsizeiptr>(buffer.values * sizeof(uint16_t)),
+    glGetNamedBufferSubData(buffer.buffer.id(), 0, static_cast<GLsizeiptr>(buffer.values() * sizeof(uint16_t)),
                             frame->data());
   }
   // The frame parts of the last RendererOptions::cached_views projector views.
@@ -1405,10 +1411,9 @@ void ProjectorRenderer::RenderEncodedFrame(const PinholeCamera& camera, const Ri
   if (camera.distortion.IsZero()) {
     // One pass: the frame shader encodes its own output, into a buffer in the frame's layout
     // where it can (one copy back) or a texture.
-    const size_t values = static_cast<size_t>(camera.width) * static_cast<size_t>(camera.height) * 3;
-    if (const Impl::FrameValues* buffer = impl_->FrameValuesFor(values, /*clear=*/true)) {
+    if (const Impl::FrameValues* buffer = impl_->FrameValuesFor(camera.width, camera.height, /*clear=*/true)) {
       DrawLinearFrame(camera, proj_from_world, options, 1, 0, brightness);
-      impl_->ReadFrameValues(*buffer, camera, frame);
+      impl_->ReadFrameValues(*buffer, frame);
       return;
     }
     RenderTarget& target = impl_->ClearedTarget(GL_RGBA16, camera.width, camera.height);
@@ -1460,8 +1465,7 @@ void ProjectorRenderer::EncodeTexture(unsigned source_texture, const PinholeCame
   }
   const GlTexture& remap = impl_->remap;
   // The pass writes every pixel: into the frame's buffer where it can (no clear), or a texture.
-  const Impl::FrameValues* buffer = impl_->FrameValuesFor(static_cast<size_t>(w) * static_cast<size_t>(h) * 3,
-                                                          /*clear=*/false);
+  const Impl::FrameValues* buffer = impl_->FrameValuesFor(w, h, /*clear=*/false);
   RenderTarget* encode_target = buffer != nullptr ? nullptr : &impl_->Target(GL_RGBA16, w, h);
   if (buffer != nullptr) {
     glNamedFramebufferParameteri(impl_->no_attachments.id(), GL_FRAMEBUFFER_DEFAULT_WIDTH, w);
@@ -1488,7 +1492,7 @@ void ProjectorRenderer::EncodeTexture(unsigned source_texture, const PinholeCame
   glBindVertexArray(0);
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
   if (buffer != nullptr) {
-    impl_->ReadFrameValues(*buffer, camera, frame);
+    impl_->ReadFrameValues(*buffer, frame);
   } else {
     ReadTexture<uint16_t>(encode_target->color, w, h, 3, GL_RGBA, GL_UNSIGNED_SHORT, &impl_->staging_16, frame);
   }
