@@ -41,9 +41,25 @@ namespace {
 
 double Min(const std::vector<double>& v) { return *std::min_element(v.begin(), v.end()); }
 
-// The projector widths every benchmark of the palace runs at (1024x768 and 1920x1080, the
-// projector's aspect kept), timed in milliseconds.
+// The projector widths every benchmark of the palace runs at (1024x768 and 1920x1080: the
+// resolutions PalaceProjectorAt gives), timed in milliseconds.
 void PalaceSizes(benchmark::internal::Benchmark* family) { family->Arg(1024)->Arg(1920)->Unit(benchmark::kMillisecond); }
+
+// The palace project's first projector (4:3, 1024x768) at `width` columns: its lens scaled
+// (Projector::Resize, the throw ratio fx / width kept), and at 1920 a 16:9 projector's 1080
+// rows, the lens shift (cy / height) kept, so the rows cut are those above and below the
+// principal point in the same proportion.
+Projector PalaceProjectorAt(const Project& project, int width) {
+  Projector projector = project.projectors.at(0);
+  projector.Resize(width);
+  if (width == 1920) {
+    const int rows = 1080;
+    PinholeCamera& camera = *projector.intrinsics;
+    camera.cy *= static_cast<double>(rows) / camera.height;
+    camera.height = projector.height = rows;
+  }
+  return projector;
+}
 
 // The renderers the benchmarks compare, each made on first use (a renderer with shadows
 // holds a 4096 x 4096 shadow map per light unless said).
@@ -253,8 +269,7 @@ PalaceRig& Rig(int width) {
     rig->appearance = ResolveAppearance(rig->project, {rig->meshes[0].material_names});
   }
   if (current != width) {
-    Projector projector = rig->project.projectors[0];
-    projector.Resize(width);
+    const Projector projector = PalaceProjectorAt(rig->project, width);
     rig->pose = *projector.proj_from_world;
     rig->weights = ImageF(projector.intrinsics->width, projector.intrinsics->height, 1, 0.5f);
     const auto measure = [&](const PinholeCamera& camera) {
