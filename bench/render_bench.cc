@@ -93,6 +93,10 @@ enum class Variant {
   kFromScratchAutomaticMapTexture,       // from scratch, the automatic map
   kKeptPartAutomaticMapTexture,          // the kept part, the automatic map
   kTimedFromScratchAutomaticMapTexture,  // from scratch, the automatic map, time_passes
+  // RendererOptions::shadow_filter ShadowFilter::kBilinear, the automatic map sized for it.
+  kFromScratchBilinearShadows,       // from scratch
+  kKeptPartBilinearShadows,          // the kept part
+  kTimedFromScratchBilinearShadows,  // from scratch, time_passes
   kCount,
 };
 
@@ -104,6 +108,7 @@ struct VariantOptions {
   bool filled = false;       // the projector zoomed so that the palace fills its frame (PalaceRig::filled)
   bool skip_unlit = true;    // RendererOptions::skip_unlit_pixels
   bool to_buffer = true;     // RendererOptions::write_frames_to_buffer
+  ShadowFilter shadow_filter = ShadowFilter::kTent;  // RendererOptions'; the automatic map sized for it
   // The palace's light, or in its place Lamp(), SpotLamp() or SpotLamp() widened to 75
   // degrees, or FourLights().
   enum class Light { kPalace, kLamp, kSpotLamp, kWideSpotLamp, kFour } light = Light::kPalace;
@@ -182,6 +187,11 @@ VariantOptions OptionsOf(Variant variant) {
     case Variant::kKeptPartAutomaticMapTexture: return {.kept_part = true, .shadow_map_size = 0, .to_buffer = false};
     case Variant::kTimedFromScratchAutomaticMapTexture:
       return {.shadow_map_size = 0, .time_passes = true, .to_buffer = false};
+    case Variant::kFromScratchBilinearShadows: return {.shadow_map_size = 0, .shadow_filter = ShadowFilter::kBilinear};
+    case Variant::kKeptPartBilinearShadows:
+      return {.kept_part = true, .shadow_map_size = 0, .shadow_filter = ShadowFilter::kBilinear};
+    case Variant::kTimedFromScratchBilinearShadows:
+      return {.shadow_map_size = 0, .time_passes = true, .shadow_filter = ShadowFilter::kBilinear};
     case Variant::kCount: break;
   }
   return {};
@@ -201,7 +211,8 @@ struct PalaceRig {
     double pixel_on_scene = 0;   // the median size of a projector pixel on the palace, metres
     int covered_pixels = 0;      // the pixels that see the palace (the coverage pass's hits)
     Eigen::AlignedBox2d covered_rect;  // their bounding rectangle in the frame (pixel edges)
-    int automatic_map_size = 0;  // pipeline's AutomaticShadowMapSize for the view
+    int automatic_map_size = 0;           // pipeline's AutomaticShadowMapSize for the view
+    int automatic_bilinear_map_size = 0;  // the same for ShadowFilter::kBilinear
   };
   // The project's first projector at the benchmark's width; and the same (pose, resolution)
   // zoomed, its principal point moved, until the palace's bounding rectangle fills the frame:
@@ -238,8 +249,8 @@ struct PalaceRig {
     options.time_passes = variant_options.time_passes;
     options.skip_unlit_pixels = variant_options.skip_unlit;
     options.write_frames_to_buffer = variant_options.to_buffer;
-    options.shadow_map_size =
-        variant_options.shadow_map_size > 0 ? variant_options.shadow_map_size : ViewOf(variant).automatic_map_size;
+    options.shadow_filter = variant_options.shadow_filter;
+    options.shadow_map_size = MapSizeOf(variant);
     variant_appearance.lights = LightsOf(variant);
     for (VirtualLight& light : variant_appearance.lights) light.shadows = variant_options.shadows;
     if (!variant_options.lights) variant_appearance.lights.clear();
@@ -247,15 +258,21 @@ struct PalaceRig {
     return *renderer;
   }
 
+  // `variant`'s shadow map size: its own, or the automatic one for its view and filter.
+  int MapSizeOf(Variant variant) const {
+    const VariantOptions variant_options = OptionsOf(variant);
+    if (variant_options.shadow_map_size > 0) return variant_options.shadow_map_size;
+    return variant_options.shadow_filter == ShadowFilter::kTent ? ViewOf(variant).automatic_map_size
+                                                                : ViewOf(variant).automatic_bilinear_map_size;
+  }
+
   // The width of a filtered shadow edge of `variant`'s map (the narrowest: ShadowEdgeWidth)
   // in projector pixels on the palace (its one light).
   double ShadowEdgePixels(Variant variant) const {
     Box3d bounds;
     for (const TriangleMesh& mesh : meshes) bounds.extend(mesh.Bounds());
-    const int size = OptionsOf(variant).shadow_map_size;
     const VirtualLight light = LightsOf(variant).at(0);
-    const View& view = ViewOf(variant);
-    return ShadowEdgeWidth(bounds, light, size > 0 ? size : view.automatic_map_size) / view.pixel_on_scene;
+    return ShadowEdgeWidth(bounds, light, MapSizeOf(variant), OptionsOf(variant).shadow_filter) / ViewOf(variant).pixel_on_scene;
   }
 };
 
@@ -292,8 +309,10 @@ PalaceRig& Rig(int width) {
       Project one_projector = rig->project;
       one_projector.projectors = {projector};
       one_projector.projectors[0].intrinsics = camera;
-      view.automatic_map_size =
-          AutomaticShadowMapSize(BuildPhysicalScene(one_projector), rig->appearance.lights, {camera}, {rig->pose});
+      const PhysicalScene scene = BuildPhysicalScene(one_projector);
+      view.automatic_map_size = AutomaticShadowMapSize(scene, rig->appearance.lights, {camera}, {rig->pose});
+      view.automatic_bilinear_map_size =
+          AutomaticShadowMapSize(scene, rig->appearance.lights, {camera}, {rig->pose}, ShadowFilter::kBilinear);
       return view;
     };
     rig->framed = measure(*projector.intrinsics);
@@ -482,7 +501,7 @@ void BM_PalaceRatioToBare(benchmark::State& state, Variant variant, Change chang
     state.counters["edge_px"] = rig.ShadowEdgePixels(variant);
     state.counters["faces_drawn"] = full.ShadowMapFacesDrawn(0);
   }
-  if (OptionsOf(variant).shadow_map_size == 0) state.counters["map_size"] = rig.ViewOf(variant).automatic_map_size;
+  if (OptionsOf(variant).shadow_map_size == 0) state.counters["map_size"] = rig.MapSizeOf(variant);
   state.counters["covered_px"] = rig.ViewOf(variant).covered_pixels;
 }
 BENCHMARK_CAPTURE(BM_PalaceRatioToBare, kept_part, Variant::kKeptPart, Change::kViewer)
@@ -526,6 +545,16 @@ BENCHMARK_CAPTURE(BM_PalaceRatioToBare, kept_part_automatic_map_texture, Variant
     ->Apply(PalaceSizes)->UseManualTime()->ComputeStatistics("min", Min);
 BENCHMARK_CAPTURE(BM_PalaceRatioToBare, from_scratch_automatic_map_texture, Variant::kFromScratchAutomaticMapTexture,
                   Change::kViewer)
+    ->Apply(PalaceSizes)->UseManualTime()->ComputeStatistics("min", Min);
+// The bilinear shadow filter (one lookup per pixel, not the tent's four; the automatic map
+// sized for its edges, half as many texels per side): from scratch, kept, and with the light
+// turning every frame (its map drawn anew).
+BENCHMARK_CAPTURE(BM_PalaceRatioToBare, from_scratch_bilinear_shadows, Variant::kFromScratchBilinearShadows, Change::kViewer)
+    ->Apply(PalaceSizes)->UseManualTime()->ComputeStatistics("min", Min);
+BENCHMARK_CAPTURE(BM_PalaceRatioToBare, kept_part_bilinear_shadows, Variant::kKeptPartBilinearShadows, Change::kViewer)
+    ->Apply(PalaceSizes)->UseManualTime()->ComputeStatistics("min", Min);
+BENCHMARK_CAPTURE(BM_PalaceRatioToBare, kept_part_moving_light_bilinear_shadows, Variant::kKeptPartBilinearShadows,
+                  Change::kLight)
     ->Apply(PalaceSizes)->UseManualTime()->ComputeStatistics("min", Min);
 // The projector zoomed onto the palace (PalaceRig::filled): how the ratios depend on how much
 // of the frame the object covers (covered_px).
@@ -608,6 +637,8 @@ BENCHMARK_CAPTURE(BM_PalacePassTimes, from_scratch_automatic_map_no_skip, Varian
 BENCHMARK_CAPTURE(BM_PalacePassTimes, from_scratch_automatic_map_texture, Variant::kTimedFromScratchAutomaticMapTexture)
     ->Apply(PalaceSizes)->UseManualTime();
 BENCHMARK_CAPTURE(BM_PalacePassTimes, kept_part_automatic_map, Variant::kTimedKeptPartAutomaticMap)
+    ->Apply(PalaceSizes)->UseManualTime();
+BENCHMARK_CAPTURE(BM_PalacePassTimes, from_scratch_bilinear_shadows, Variant::kTimedFromScratchBilinearShadows)
     ->Apply(PalaceSizes)->UseManualTime();
 
 // Weights that change every frame (a re-blend): the view's kept part holds, the weights are

@@ -49,8 +49,9 @@ int RunRender(const RenderCommandOptions& options) {
   const bool any_shadows = std::any_of(project.appearance.lights.begin(), project.appearance.lights.end(),
                                        [](const VirtualLight& light) { return light.shadows; });
   if (any_shadows) {
-    std::printf("shadow maps %d x %d texels (%s)\n", report.shadow_map_size, report.shadow_map_size,
-                project.render.shadow_map_size ? "set" : "automatic, edges one pixel of the finest projector");
+    std::printf("shadow maps %d x %d texels (%s), %s filter\n", report.shadow_map_size, report.shadow_map_size,
+                project.render.shadow_map_size ? "set" : "automatic, edges one pixel of the finest projector",
+                ShadowFilterName(project.render.shadow_filter).c_str());
     for (const int light : report.cube_shadow_lights) {
       std::printf("light %d is among the objects: a cube map, 6 faces of %d x %d texels\n", light,
                   report.shadow_map_size, report.shadow_map_size);

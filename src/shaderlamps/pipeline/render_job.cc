@@ -27,7 +27,8 @@
 namespace shaderlamps {
 
 int AutomaticShadowMapSize(const PhysicalScene& scene, const std::vector<VirtualLight>& lights,
-                           const std::vector<PinholeCamera>& cameras, const std::vector<Rigid3d>& poses) {
+                           const std::vector<PinholeCamera>& cameras, const std::vector<Rigid3d>& poses,
+                           ShadowFilter filter) {
   SL_CHECK_EQ(cameras.size(), poses.size());
   constexpr int kGridX = 32, kGridY = 24;
   double finest_pixel = std::numeric_limits<double>::infinity();  // world size of a projector pixel
@@ -57,7 +58,9 @@ int AutomaticShadowMapSize(const PhysicalScene& scene, const std::vector<Virtual
   if (!std::isfinite(finest_pixel)) return kMaxShadowMapSize;
   int size = kMinShadowMapSize;
   for (const VirtualLight& light : lights) {
-    if (light.shadows) size = std::max(size, std::min(ShadowMapSizeForEdgeWidth(scene.bounds, light, finest_pixel), kMaxShadowMapSize));
+    if (light.shadows) {
+      size = std::max(size, std::min(ShadowMapSizeForEdgeWidth(scene.bounds, light, finest_pixel, filter), kMaxShadowMapSize));
+    }
   }
   return size;
 }
@@ -65,8 +68,10 @@ int AutomaticShadowMapSize(const PhysicalScene& scene, const std::vector<Virtual
 RendererOptions RendererOptionsFor(const Project& project, const PhysicalScene& scene,
                                    const std::vector<PinholeCamera>& cameras, const std::vector<Rigid3d>& poses) {
   RendererOptions options;
-  options.shadow_map_size = project.render.shadow_map_size ? *project.render.shadow_map_size
-                                                           : AutomaticShadowMapSize(scene, project.appearance.lights, cameras, poses);
+  options.shadow_filter = project.render.shadow_filter;
+  options.shadow_map_size = project.render.shadow_map_size
+                                ? *project.render.shadow_map_size
+                                : AutomaticShadowMapSize(scene, project.appearance.lights, cameras, poses, options.shadow_filter);
   return options;
 }
 

@@ -70,13 +70,17 @@ struct RendererOptions;
 // meets the scene, a pixel's size there taken as the median depth over rays through a
 // 32 x 24 grid of its pixels (Embree) divided by its focal length; the largest over the
 // lights, within kMinShadowMapSize..kMaxShadowMapSize (the largest where no projector sees
-// the scene, the smallest where no light casts shadows). Finer maps would draw and read more
-// texels for edges sharper than a projector pixel shows (and alias them).
+// the scene, the smallest where no light casts shadows), for the edges of `filter` (the
+// bilinear filter's are half the tent's texels wide, so its map is half as many texels per
+// side). Finer maps would draw and read more texels for edges sharper than a projector pixel
+// shows (and alias them).
 int AutomaticShadowMapSize(const PhysicalScene& scene, const std::vector<VirtualLight>& lights,
-                           const std::vector<PinholeCamera>& cameras, const std::vector<Rigid3d>& poses);
+                           const std::vector<PinholeCamera>& cameras, const std::vector<Rigid3d>& poses,
+                           ShadowFilter filter = ShadowFilter::kTent);
 
 // The renderer options a project asks for (render.shadow_map_size, automatic for the
-// projectors when not set). Shared by the render and evaluate jobs.
+// projectors and render.shadow_filter when not set; render.shadow_filter). Shared by the
+// render and evaluate jobs.
 RendererOptions RendererOptionsFor(const Project& project, const PhysicalScene& scene,
                                    const std::vector<PinholeCamera>& cameras, const std::vector<Rigid3d>& poses);
 

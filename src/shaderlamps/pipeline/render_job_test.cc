@@ -176,6 +176,26 @@ TEST(RunRenderJob, ProjectShadowMapSizeIsRendered) {
   EXPECT_EQ(JsonReader(json, "render.json").GetInt("shadow_map_size"), 64);
 }
 
+// A project's render.shadow_filter reaches the renderer, and the automatic map is sized for
+// its edges; a size the project sets stays as set.
+TEST(RendererOptionsFor, CarriesTheShadowFilterAndSizesTheMapForIt) {
+  Project project = SmallExample("palace_3proj.json", 160);
+  const PhysicalScene scene = BuildPhysicalScene(project);
+  const std::vector<PinholeCamera> cameras = ProjectorCameras(project);
+  const std::vector<Rigid3d> poses = ProjectorPoses(project);
+  const RendererOptions tent = RendererOptionsFor(project, scene, cameras, poses);
+  EXPECT_EQ(tent.shadow_filter, ShadowFilter::kTent);
+  EXPECT_EQ(tent.shadow_map_size, AutomaticShadowMapSize(scene, project.appearance.lights, cameras, poses));
+  project.render.shadow_filter = ShadowFilter::kBilinear;
+  const RendererOptions bilinear = RendererOptionsFor(project, scene, cameras, poses);
+  EXPECT_EQ(bilinear.shadow_filter, ShadowFilter::kBilinear);
+  EXPECT_EQ(bilinear.shadow_map_size,
+            AutomaticShadowMapSize(scene, project.appearance.lights, cameras, poses, ShadowFilter::kBilinear));
+  EXPECT_LT(bilinear.shadow_map_size, tent.shadow_map_size);
+  project.render.shadow_map_size = 512;
+  EXPECT_EQ(RendererOptionsFor(project, scene, cameras, poses).shadow_map_size, 512);
+}
+
 // The automatic shadow map size puts the filtered shadow edge at one pixel of the finest
 // projector, checked against a second path: the median depth of the GL coverage pass over all
 // of each projector's pixels (the size's own estimate casts rays through a grid of them); for
@@ -214,6 +234,15 @@ TEST(AutomaticShadowMapSize, MakesTheShadowEdgeOnePixelOfTheFinestProjector) {
                   size, edge_pixels);
       EXPECT_GT(edge_pixels, 0.9) << example << " " << width;
       EXPECT_LT(edge_pixels, 1.1) << example << " " << width;
+      // The bilinear filter's edge is 1 texel, the tent's 2: the same edge from a map half as
+      // many texels per side (a cube map's guard bands on top of each).
+      const int bilinear = AutomaticShadowMapSize(scene, project.appearance.lights, cameras, poses, ShadowFilter::kBilinear);
+      const double bilinear_edge_pixels =
+          ShadowEdgeWidth(scene.bounds, project.appearance.lights[0], bilinear, ShadowFilter::kBilinear) / finest_pixel;
+      std::printf("  bilinear filter: %d^2, edge %.3f pixels\n", bilinear, bilinear_edge_pixels);
+      EXPECT_GT(bilinear_edge_pixels, 0.9) << example << " " << width;
+      EXPECT_LT(bilinear_edge_pixels, 1.1) << example << " " << width;
+      EXPECT_NEAR(double(size) / bilinear, 2.0, among ? 0.1 : 0.02) << example << " " << width;
       sizes.push_back(size);
     }
     EXPECT_NEAR(double(sizes[1]) / sizes[0], 2.0, 0.02) << example;  // twice the resolution, half the pixel

@@ -30,6 +30,7 @@ struct LightSetVariant {
   int shadow_bits = 0;
   int cube_bits = 0;
   int spot_bits = 0;
+  bool bilinear_shadows = false;  // the shadow filter (RendererOptions::shadow_filter) is ShadowFilter::kBilinear
 };
 
 // The bare textured render (albedo.frag) of a material group with or without a texture.

@@ -399,6 +399,7 @@ struct ProjectorRenderer::Impl {
   GlVertexArray empty_vao;
   std::vector<ShadowMap> shadow_maps;  // one per light (size 0 if no shadows)
   int shadow_map_size = 0;             // RendererOptions'
+  ShadowFilter shadow_filter = ShadowFilter::kTent;  // RendererOptions'
 
   // Every (mesh, material) pair has a slot, a column of the material table (frame.frag's
   // header says its rows): slot_base[m] + material id.
@@ -618,11 +619,7 @@ struct ProjectorRenderer::Impl {
 
 namespace {
 
-// frame.frag's ShadowVisibility (2 x 2 bilinear comparison taps half a texel apart, a tent
-// over 3 x 3 texels) turns from lit to shadowed over 2 texels across an edge that runs along
-// the map's rows or columns, up to 2 sqrt 2 across a diagonal one: an edge is at least this
-// wide. A lookup moves its point 3 texels along the normal.
-constexpr double kShadowEdgeTexels = 2.0;
+// A shadow lookup moves its point 3 texels along the normal (frame.frag's ShadowVisibility).
 constexpr double kShadowNormalOffsetTexels = 3.0;
 // A point light's cone about the scene's bounding sphere at most this wide each side of its
 // axis; a light nearer the sphere's centre has a cube map (ShadowMapIsCube). A spot light's
@@ -849,13 +846,18 @@ double ShadowTexelWidth(const Box3d& bounds, const VirtualLight& light, int size
   return TexelWidthTimesViewTexels(bounds, light) / std::max(ViewTexels(bounds, light, size), 1);
 }
 
-double ShadowEdgeWidth(const Box3d& bounds, const VirtualLight& light, int size) {
-  return kShadowEdgeTexels * ShadowTexelWidth(bounds, light, size);
+// frame.frag's ShadowVisibility: the tent (2 x 2 bilinear comparison taps half a texel apart,
+// over 3 x 3 texels) turns from lit to shadowed over 2 texels across an edge that runs along
+// the map's rows or columns, one bilinear tap over 1: an edge is at least this wide.
+double ShadowEdgeTexels(ShadowFilter filter) { return filter == ShadowFilter::kTent ? 2.0 : 1.0; }
+
+double ShadowEdgeWidth(const Box3d& bounds, const VirtualLight& light, int size, ShadowFilter filter) {
+  return ShadowEdgeTexels(filter) * ShadowTexelWidth(bounds, light, size);
 }
 
-int ShadowMapSizeForEdgeWidth(const Box3d& bounds, const VirtualLight& light, double edge_width) {
+int ShadowMapSizeForEdgeWidth(const Box3d& bounds, const VirtualLight& light, double edge_width, ShadowFilter filter) {
   SL_CHECK_GT(edge_width, 0.0);
-  const double texels = kShadowEdgeTexels * TexelWidthTimesViewTexels(bounds, light) / edge_width;
+  const double texels = ShadowEdgeTexels(filter) * TexelWidthTimesViewTexels(bounds, light) / edge_width;
   double size = std::ceil(texels * (1 - 1e-12));  // a size's own edge width gives that size back
   // A cube map's guard bands on top, where the map is large enough to have them.
   if (ShadowMapIsCube(bounds, light) && size + 2 * kCubeGuardTexels >= kMinGuardedCubeSize) {
@@ -962,6 +964,7 @@ ProjectorRenderer::ProjectorRenderer(const std::vector<TriangleMesh>& meshes, co
                "shadow maps of 1..{} texels per side are rendered (GL_MAX_TEXTURE_SIZE), asked for {}",
                max_texture_size, options.shadow_map_size);
   impl_->shadow_map_size = options.shadow_map_size;
+  impl_->shadow_filter = options.shadow_filter;
   SetLights(impl_->appearance.lights);
 }
 
@@ -1093,7 +1096,7 @@ void ProjectorRenderer::SetLights(const std::vector<VirtualLight>& lights) {
   impl_->pass_clock.End(&PassTimes::shadow_maps_ms);
   if (!drew_maps) impl_->pass_clock.times.shadow_maps_ms = 0;
   LightSetVariant& set = impl_->light_set;
-  set = {static_cast<int>(lights.size()), 0, 0, 0, 0};
+  set = {static_cast<int>(lights.size()), 0, 0, 0, 0, impl_->shadow_filter == ShadowFilter::kBilinear};
   for (size_t i = 0; i < lights.size(); ++i) {
     if (lights[i].IsPositional()) set.point_bits |= 1 << i;
     if (lights[i].type == VirtualLight::Type::kSpot) set.spot_bits |= 1 << i;
@@ -1513,6 +1516,8 @@ double ProjectorRenderer::ShadowNormalOffset(size_t light, const Vec3d& point) c
 }
 
 int ProjectorRenderer::ShadowMapSize(size_t light) const { return impl_->shadow_maps.at(light).size; }
+
+ShadowFilter ProjectorRenderer::shadow_filter() const { return impl_->shadow_filter; }
 
 int ProjectorRenderer::ShadowMapFacesDrawn(size_t light) const {
   const ShadowMap& map = impl_->shadow_maps.at(light);

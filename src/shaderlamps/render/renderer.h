@@ -35,6 +35,9 @@ struct RendererOptions {
   // ShadowTexelWidth says. The jobs pass a project's render.shadow_map_size or pipeline's
   // automatic size for the projectors.
   int shadow_map_size = 4096;
+  // How the shading pass filters the shadow edges (scene/project.h ShadowFilter): the tent
+  // over 3 x 3 texels, or one bilinear tap (a quarter of the lookups; ShadowEdgeWidth halves).
+  ShadowFilter shadow_filter = ShadowFilter::kTent;
   // Projector views (camera and pose) whose frame keeps its view-independent factors on the
   // GPU (frame.frag's a and S: the radiance adjustment, and per light its shadows, n.l and
   // fall-off; 16 bytes per pixel, 20 with four lights) with the view's geometry pass (16
@@ -110,15 +113,18 @@ struct PassTimes {
 // light's cone would be, and is otherwise the point light's.
 // ShadowTexelWidth: the width on the scene of one texel of a map of `size` texels per side,
 // at the sphere's centre (for a point light at its distance from the light, at least the
-// radius; for a cube map along a face's axis at that distance). frame.frag's filter (a tent
-// over 3 x 3 texels) turns from lit to shadowed over 2 texels across an edge along the map's
-// rows or columns, up to 2 sqrt 2 across a diagonal one: ShadowEdgeWidth is the narrowest,
-// 2 texels; ShadowMapSizeForEdgeWidth is the size whose narrowest edge is `edge_width` wide
-// there (rounded up, at most INT_MAX).
+// radius; for a cube map along a face's axis at that distance). frame.frag's filter turns
+// from lit to shadowed over ShadowEdgeTexels across an edge along the map's rows or columns
+// (the tent over 3 x 3 texels: 2, up to 2 sqrt 2 across a diagonal edge; one bilinear tap: 1,
+// up to sqrt 2): ShadowEdgeWidth is the narrowest, that many texels wide;
+// ShadowMapSizeForEdgeWidth is the size whose narrowest edge is `edge_width` wide there
+// (rounded up, at most INT_MAX).
 bool ShadowMapIsCube(const Box3d& bounds, const VirtualLight& light);
+double ShadowEdgeTexels(ShadowFilter filter);
 double ShadowTexelWidth(const Box3d& bounds, const VirtualLight& light, int size);
-double ShadowEdgeWidth(const Box3d& bounds, const VirtualLight& light, int size);
-int ShadowMapSizeForEdgeWidth(const Box3d& bounds, const VirtualLight& light, double edge_width);
+double ShadowEdgeWidth(const Box3d& bounds, const VirtualLight& light, int size, ShadowFilter filter = ShadowFilter::kTent);
+int ShadowMapSizeForEdgeWidth(const Box3d& bounds, const VirtualLight& light, double edge_width,
+                              ShadowFilter filter = ShadowFilter::kTent);
 
 class ProjectorRenderer {
  public:
@@ -190,6 +196,7 @@ class ProjectorRenderer {
   // map draws only the faces that see some of its cone (ShadowMapFacesDrawn of them); the
   // others hold the far depth (lit), where the spot's cone factor is 0 anyway.
   int ShadowMapSize(size_t light) const;
+  ShadowFilter shadow_filter() const;  // RendererOptions'
   int ShadowMapFaces(size_t light) const;
   int ShadowMapFacesDrawn(size_t light) const;
   Mat4d ShadowClipFromWorld(size_t light, int face = 0) const;

@@ -199,7 +199,8 @@ struct LightVisibility {
 };
 LightVisibility RenderLightVisibility(
     const TestScene& scene, VirtualLight light, int shadow_map_size,
-    const std::function<void(const ProjectorRenderer&, const Coverage&)>& with_shadows = nullptr) {
+    const std::function<void(const ProjectorRenderer&, const Coverage&)>& with_shadows = nullptr,
+    ShadowFilter filter = ShadowFilter::kTent) {
   ResolvedAppearance appearance = scene.appearance;
   appearance.ambient = Vec3d::Zero();
   for (auto& object : appearance.materials) {
@@ -209,6 +210,7 @@ LightVisibility RenderLightVisibility(
   appearance.lights = {light};
   RendererOptions options;
   options.shadow_map_size = shadow_map_size;
+  options.shadow_filter = filter;
   ProjectorRenderer renderer(scene.meshes, scene.reflectance, appearance, options);
   const FrameOptions frame_options = ViewerFrameOptions(scene);
   LightVisibility result;
@@ -299,8 +301,12 @@ double ReferenceShadowVisibility(const TestScene& scene, const ProjectorRenderer
     const Vec4d h = clip_from_world * (from + double(hit.t) * (to - from)).homogeneous();
     return h.z() / h.w() * 0.5 + 0.5;
   };
+  // The tent's 2 x 2 bilinear taps half a texel apart, or one bilinear tap.
+  const std::vector<Vec2d> taps = renderer.shadow_filter() == ShadowFilter::kTent
+                                      ? std::vector<Vec2d>{Vec2d(-0.5, -0.5), Vec2d(0.5, -0.5), Vec2d(-0.5, 0.5), Vec2d(0.5, 0.5)}
+                                      : std::vector<Vec2d>{Vec2d(0, 0)};
   double sum = 0;
-  for (const Vec2d& offset : {Vec2d(-0.5, -0.5), Vec2d(0.5, -0.5), Vec2d(-0.5, 0.5), Vec2d(0.5, 0.5)}) {
+  for (const Vec2d& offset : taps) {
     const Vec2d t = coord.head<2>() * size + offset - Vec2d(0.5, 0.5);
     const int x0 = int(std::floor(t.x())), y0 = int(std::floor(t.y()));
     const double fx = t.x() - x0, fy = t.y() - y0;
@@ -310,7 +316,7 @@ double ReferenceShadowVisibility(const TestScene& scene, const ProjectorRenderer
       if (weight > 0) sum += weight * (coord.z() <= texel_depth(x0 + dx, y0 + dy) ? 1.0 : 0.0);
     }
   }
-  return sum / 4;
+  return sum / static_cast<double>(taps.size());
 }
 
 // The CPU reference of one lit coverage pixel: shading/ formulas with the CPU shadow filter.
@@ -368,15 +374,18 @@ TEST(ProjectorRenderer, FramePassEqualsTheCpuReferenceAtTheCoveragePoints) {
   // would round).
   // The vases on a floor have a point light among them, whose shadows come from a cube map,
   // or a spot light over them with its cones' edges in view (its map one view of its cone, or
-  // for a cone wider than 120 degrees a cube map).
+  // for a cone wider than 120 degrees a cube map). The palace and the vases with the lamp
+  // again with the bilinear shadow filter (one view, and a cube map).
   for (const std::string example :
        {"vase_2proj.json", "palace_3proj.json", "wall_occluder_2proj.json split", "wall_occluder_2proj.json split after 3001",
-        "vases on a floor", "vases under a spot", "vases under a wide spot"}) {
+        "vases on a floor", "vases under a spot", "vases under a wide spot", "palace_3proj.json bilinear",
+        "vases on a floor bilinear"}) {
     const bool split = example.find(" split") != std::string::npos;
     const int unused_groups = example.find(" after 3001") != std::string::npos ? 3001 : 0;
     std::unique_ptr<TestScene> scene;
     RendererOptions renderer_options;
-    if (example == "vases on a floor") {
+    if (example.find(" bilinear") != std::string::npos) renderer_options.shadow_filter = ShadowFilter::kBilinear;
+    if (example.find("vases on a floor") == 0) {
       renderer_options.shadow_map_size = 1024;  // six faces
       scene = VasesOnAFloor();
       scene->appearance.lights = {LampAmongTheVases()};
@@ -388,7 +397,7 @@ TEST(ProjectorRenderer, FramePassEqualsTheCpuReferenceAtTheCoveragePoints) {
       scene->appearance.ambient = Vec3d::Constant(0.02);
     } else {
       scene = split ? SplitByMaterial(LoadScene(example.substr(0, example.find(' '))), {0.8, 0.45}, unused_groups)
-                    : LoadScene(example);
+                    : LoadScene(example.substr(0, example.find(' ')));
     }
     ProjectorRenderer renderer(scene->meshes, scene->reflectance, scene->appearance, renderer_options);
     const Coverage coverage = renderer.RenderCoverage(scene->camera, scene->proj_from_world, 60.0);
@@ -1466,7 +1475,8 @@ TEST(ProjectorRenderer, ShadowDepthStepsAreFarBelowTheNormalOffset) {
 // straight down (a pixel 0.75 cm on the floor, a texel about 2 cm). Across each edge, down
 // the columns that see the floor beside the box, visibility (the frame with shadows over the
 // frame without) goes from 0 to 1 over ShadowEdgeWidth: the last pixel still dark and the
-// first fully lit lie between that width and that width plus two pixels apart.
+// first fully lit lie between that width and that width plus two pixels apart. With either
+// filter: the tent's edge 2 texels wide, the bilinear tap's 1.
 TEST(ProjectorRenderer, ShadowEdgeIsShadowEdgeWidthWideInTheFrame) {
   Context();
   TriangleMesh box = WallOccluderPart("checker");  // x -0.1..0.1, y -0.4..-0.2, z 0..0.3
@@ -1478,46 +1488,48 @@ TEST(ProjectorRenderer, ShadowEdgeIsShadowEdgeWidthWideInTheFrame) {
   light.type = VirtualLight::Type::kDirectional;
   light.direction = Vec3d(0.5, 0, -1);
   light.intensity = Vec3d::Ones();
-  const LightVisibility rendered = RenderLightVisibility(*scene, light, 64);
-  const Coverage& coverage = rendered.coverage;
-  const double edge = ShadowEdgeWidth(bounds, light, 64);
-  std::vector<double> widths;
-  double pixel = 0;
-  for (int x = 0; x < scene->camera.width; ++x) {
-    // The column's floor points and visibilities, rows in order of the world's y.
-    std::vector<std::pair<double, double>> y_and_visibility;
-    for (int y = 0; y < scene->camera.height; ++y) {
-      const size_t i = coverage.Index(x, y);
-      if (!coverage.lit[i] || coverage.object_id[i] != 0 || std::isnan(rendered.visibility.at(x, y))) continue;
-      const Vec3f p = coverage.point_in_world[i];
-      if (p.x() < 0.17 || p.x() > 0.33) continue;  // beside the box, inside its shadow's x extent
-      y_and_visibility.push_back({p.y(), rendered.visibility.at(x, y)});
-    }
-    std::sort(y_and_visibility.begin(), y_and_visibility.end());
-    for (size_t k = 1; k + 1 < y_and_visibility.size(); ++k) {
-      pixel = std::max(pixel, y_and_visibility[k].first - y_and_visibility[k - 1].first);
-    }
-    // Each edge: from the last dark point to the first lit one beyond it, both ways.
-    for (const double side : {-1.0, 1.0}) {
-      std::optional<double> dark, lit;
-      for (const auto& [y, v] : y_and_visibility) {
-        if (side * y < 0) continue;
-        if (v < 0.005 && (!dark || side * y > side * *dark)) dark = y;
+  for (const ShadowFilter filter : {ShadowFilter::kTent, ShadowFilter::kBilinear}) {
+    const LightVisibility rendered = RenderLightVisibility(*scene, light, 64, nullptr, filter);
+    const Coverage& coverage = rendered.coverage;
+    const double edge = ShadowEdgeWidth(bounds, light, 64, filter);
+    std::vector<double> widths;
+    double pixel = 0;
+    for (int x = 0; x < scene->camera.width; ++x) {
+      // The column's floor points and visibilities, rows in order of the world's y.
+      std::vector<std::pair<double, double>> y_and_visibility;
+      for (int y = 0; y < scene->camera.height; ++y) {
+        const size_t i = coverage.Index(x, y);
+        if (!coverage.lit[i] || coverage.object_id[i] != 0 || std::isnan(rendered.visibility.at(x, y))) continue;
+        const Vec3f p = coverage.point_in_world[i];
+        if (p.x() < 0.17 || p.x() > 0.33) continue;  // beside the box, inside its shadow's x extent
+        y_and_visibility.push_back({p.y(), rendered.visibility.at(x, y)});
       }
-      if (!dark) continue;
-      for (const auto& [y, v] : y_and_visibility) {
-        if (side * y > side * *dark && v > 0.995 && (!lit || side * y < side * *lit)) lit = y;
+      std::sort(y_and_visibility.begin(), y_and_visibility.end());
+      for (size_t k = 1; k + 1 < y_and_visibility.size(); ++k) {
+        pixel = std::max(pixel, y_and_visibility[k].first - y_and_visibility[k - 1].first);
       }
-      if (lit) widths.push_back(std::abs(*lit - *dark));
+      // Each edge: from the last dark point to the first lit one beyond it, both ways.
+      for (const double side : {-1.0, 1.0}) {
+        std::optional<double> dark, lit;
+        for (const auto& [y, v] : y_and_visibility) {
+          if (side * y < 0) continue;
+          if (v < 0.005 && (!dark || side * y > side * *dark)) dark = y;
+        }
+        if (!dark) continue;
+        for (const auto& [y, v] : y_and_visibility) {
+          if (side * y > side * *dark && v > 0.995 && (!lit || side * y < side * *lit)) lit = y;
+        }
+        if (lit) widths.push_back(std::abs(*lit - *dark));
+      }
     }
+    ASSERT_GE(widths.size(), 20u);
+    std::sort(widths.begin(), widths.end());
+    const double median = widths[widths.size() / 2];
+    std::printf("shadow edge, %s filter: %zu crossings, %.4f m median from dark to lit (ShadowEdgeWidth %.4f m, pixel %.4f m)\n",
+                ShadowFilterName(filter).c_str(), widths.size(), median, edge, pixel);
+    EXPECT_GE(median, edge - 0.1 * pixel) << ShadowFilterName(filter);
+    EXPECT_LE(median, edge + 2 * pixel) << ShadowFilterName(filter);
   }
-  ASSERT_GE(widths.size(), 20u);
-  std::sort(widths.begin(), widths.end());
-  const double median = widths[widths.size() / 2];
-  std::printf("shadow edge: %zu crossings, %.4f m median from dark to lit (ShadowEdgeWidth %.4f m, pixel %.4f m)\n",
-              widths.size(), median, edge, pixel);
-  EXPECT_GE(median, edge - 0.1 * pixel);
-  EXPECT_LE(median, edge + 2 * pixel);
 }
 
 // A directional light's map frames the scene's bounds tightly: every corner of the bounds

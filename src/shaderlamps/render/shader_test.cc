@@ -18,10 +18,16 @@ namespace {
 // The programs the renderer and the window compile (program_variants.h), with every frame
 // pass variant for no light, one shadowed point light, two lights of both kinds with and
 // without shadows, four, three with a cube map, a directional light's map and a point
-// light's cone, and two spot lights (one shadowed) with a directional light.
+// light's cone, two spot lights (one shadowed) with a directional light, and the three with a
+// cube map again with the bilinear shadow filter.
 std::vector<ProgramVariant> Programs() {
-  return EveryProgramVariant(
-      {{0, 0, 0, 0, 0}, {1, 1, 1, 0, 0}, {2, 1, 2, 0, 0}, {4, 5, 11, 0, 0}, {3, 5, 7, 1, 0}, {3, 6, 3, 0, 6}});
+  return EveryProgramVariant({{0, 0, 0, 0, 0},
+                              {1, 1, 1, 0, 0},
+                              {2, 1, 2, 0, 0},
+                              {4, 5, 11, 0, 0},
+                              {3, 5, 7, 1, 0},
+                              {3, 6, 3, 0, 6},
+                              {3, 5, 7, 1, 0, true}});
 }
 
 // A stage's source strings as one text.

@@ -371,6 +371,10 @@ bool IsUsableInFileNames(const std::string& name) {
 
 std::string Project::Resolve(const std::string& path) const { return ResolveAgainst(base_dir, path); }
 
+std::vector<std::string> ShadowFilterNames() { return {"tent", "bilinear"}; }
+
+std::string ShadowFilterName(ShadowFilter filter) { return ShadowFilterNames().at(static_cast<size_t>(filter)); }
+
 std::vector<std::string> BlendMethodNames() { return {"paper", "hard", "edge", "angle"}; }
 
 PinholeCamera IntrinsicsFromJson(const JsonReader& reader, int width, int height) {
@@ -573,6 +577,15 @@ Project ProjectFromJson(const nlohmann::json& json, const std::string& file, con
         r.shadow_map_size = static_cast<int>(texels);
       }
     }
+    if (render->Has("shadow_filter")) {
+      const std::string filter = render->GetString("shadow_filter", ShadowFilterName(r.shadow_filter));
+      const std::vector<std::string> names = ShadowFilterNames();
+      const auto it = std::find(names.begin(), names.end(), filter);
+      if (it == names.end()) {
+        render->Child("shadow_filter").Fail(fmt::format("expected one of: {}, found \"{}\"", fmt::join(names, ", "), filter));
+      }
+      r.shadow_filter = static_cast<ShadowFilter>(it - names.begin());
+    }
     render->Finish();
   }
   if (auto blend = root.OptionalChild("blend")) {
@@ -697,7 +710,8 @@ nlohmann::json ProjectToJson(const Project& project) {
                            {"frame_bits", project.render.frame_bits},
                            {"dither", project.render.dither},
                            {"shadow_map_size", project.render.shadow_map_size ? nlohmann::json(*project.render.shadow_map_size)
-                                                                              : nlohmann::json("auto")}};
+                                                                              : nlohmann::json("auto")},
+                           {"shadow_filter", ShadowFilterName(project.render.shadow_filter)}};
   if (project.render.brightness) render["brightness"] = *project.render.brightness;
   else render["brightness"] = "auto";
   j["render"] = render;

@@ -121,6 +121,22 @@ struct Viewer {
 inline constexpr int kMinShadowMapSize = 64;
 inline constexpr int kMaxShadowMapSize = 8192;
 
+// How the shading pass filters a shadow's edge from a light's shadow map
+// (RenderOptions::shadow_filter; render/shaders/frame.frag's ShadowVisibility).
+enum class ShadowFilter {
+  // 2 x 2 hardware-bilinear comparison taps half a texel apart, a tent over 3 x 3 texels: lit
+  // to shadowed over 2 texels across an edge along the map's rows or columns.
+  kTent,
+  // One bilinear comparison tap: lit to shadowed over 1 texel, at a quarter of the tent's
+  // lookups; the bilinear weights show as steps a texel apart along an edge oblique to the
+  // map's rows. At the automatic map size (edges a projector pixel wide) the map also has a
+  // quarter of the tent's texels, drawn again where a light moves.
+  kBilinear,
+};
+// "tent", "bilinear": the project file's names, in ShadowFilter's order.
+std::vector<std::string> ShadowFilterNames();
+std::string ShadowFilterName(ShadowFilter filter);
+
 struct RenderOptions {
   double theta_max_deg = 60.0;        // paper §4.2: surfaces more oblique than this are unlit
   std::optional<double> brightness;   // global scale s; empty = automatic
@@ -133,10 +149,12 @@ struct RenderOptions {
   // so that smooth gradients show fine noise instead of bands.
   bool dither = true;
   // Texels per side of each virtual light's shadow map (it frames the scene: render/renderer.h
-  // ShadowTexelWidth; the filtered shadow edge is 3 texels wide on it). Empty = automatic: the
-  // edge about one pixel of the finest projector wide (pipeline/render_job.h). Smaller maps
-  // draw faster where a light moves and blur the edges (docs/performance.md).
+  // ShadowTexelWidth; the filtered shadow edge is ShadowEdgeWidth wide on it: 2 texels with
+  // the tent filter, 1 with bilinear). Empty = automatic: the edge about one pixel of the
+  // finest projector wide (pipeline/render_job.h). Smaller maps draw faster where a light
+  // moves and blur the edges (docs/performance.md).
   std::optional<int> shadow_map_size;
+  ShadowFilter shadow_filter = ShadowFilter::kTent;
 };
 
 struct BlendOptions {

@@ -52,12 +52,16 @@ TEST(WriteProject, RoundTrips) {
   for (const char* name : {"vase_2proj.json", "palace_3proj.json", "wall_occluder_2proj.json"}) {
     Project project = ReadProject(kExamples + name);
     const bool set_size = std::string(name) == "palace_3proj.json";
-    if (set_size) project.render.shadow_map_size = 2048;  // a setting none of the examples makes
+    if (set_size) {  // settings none of the examples makes
+      project.render.shadow_map_size = 2048;
+      project.render.shadow_filter = ShadowFilter::kBilinear;
+    }
     const std::string path = OutPath(name);
     WriteProject(path, project);
     const Project again = ReadProject(path);
     EXPECT_TRUE(NearlyEqual(ProjectToJson(again), ProjectToJson(project))) << name;
     EXPECT_EQ(again.render.shadow_map_size, set_size ? std::optional<int>(2048) : std::nullopt) << name;
+    EXPECT_EQ(again.render.shadow_filter, set_size ? ShadowFilter::kBilinear : ShadowFilter::kTent) << name;
   }
 }
 
@@ -117,6 +121,12 @@ TEST(ProjectFromJson, ImpossibleValuesNameThePath) {
             "no error");
   EXPECT_EQ(ErrorFor(R"({"schema_version": 1, "objects": [{"builtin": "vase"}], "render": {"shadow_map_size": 1024.5}})"),
             "p.json: at /render/shadow_map_size: expected an integer, found a number");
+  EXPECT_EQ(ErrorFor(R"({"schema_version": 1, "objects": [{"builtin": "vase"}], "render": {"shadow_filter": "box"}})"),
+            "p.json: at /render/shadow_filter: expected one of: tent, bilinear, found \"box\"");
+  EXPECT_EQ(ErrorFor(R"({"schema_version": 1, "objects": [{"builtin": "vase"}], "render": {"shadow_filter": 1}})"),
+            "p.json: at /render/shadow_filter: expected a string, found a number");
+  EXPECT_EQ(ErrorFor(R"({"schema_version": 1, "objects": [{"builtin": "vase"}], "render": {"shadow_filter": "bilinear"}})"),
+            "no error");
   EXPECT_EQ(ErrorFor(R"({"schema_version": 1, "objects": [{"builtin": "vase"}], "render": {"dither": 1}})"),
             "p.json: at /render/dither: expected true or false, found a number");
   EXPECT_EQ(ErrorFor(R"({"schema_version": 2, "objects": []})"),

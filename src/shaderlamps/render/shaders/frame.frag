@@ -31,6 +31,8 @@
 //                                                           the renderer's lights, bit i for light i
 //                                                           (point: positional, a point or spot light;
 //                                                           cube: its shadows from a cube map)
+//   BILINEAR_SHADOWS                                        ShadowVisibility's one bilinear tap
+//                                                           instead of the tent (ShadowFilter)
 //   HAS_SPECULAR                                            some material has specular reflection
 //   HAS_WEIGHTS, ENCODE_OUTPUT                              the frame's
 //   OUTPUT_BUFFER                                           with ENCODE_OUTPUT: the drive values
@@ -162,10 +164,11 @@ vec4 CubeShadowCoord(int i, vec3 p) {
 // Percentage-closer filtering: 2 x 2 hardware-bilinear comparison taps half a texel apart,
 // a tent filter over 3 x 3 texels (soft, filtered shadow edges at a quarter of the lookups
 // of a 3 x 3 tap kernel): lit to shadowed over 2 texels across an edge along the map's rows
-// or columns, 2 sqrt 2 across a diagonal one. Normal-offset lookup: the point is moved along
-// the normal by a few texels so that a sloped surface does not shadow itself between the
-// taps (acne). A cube map's taps stay on the point's face: its guard band holds what they
-// reach past the face's 90 degrees.
+// or columns, 2 sqrt 2 across a diagonal one. With BILINEAR_SHADOWS one such tap at the
+// point: over 1 texel (sqrt 2 across a diagonal edge), at a quarter of the lookups.
+// Normal-offset lookup: the point is moved along the normal by a few texels so that a sloped
+// surface does not shadow itself between the taps (acne). A cube map's taps stay on the
+// point's face: its guard band holds what they reach past the face's 90 degrees.
 float ShadowVisibility(int i, vec3 point, vec3 normal) {
   if (!LightHasShadow(i)) return 1.0;
   float h = 0.5 * shadow_texel[i];
@@ -174,10 +177,14 @@ float ShadowVisibility(int i, vec3 point, vec3 normal) {
   if (LightHasCubeShadow(i)) {
     vec3 a = abs(point - light_position[i]);
     vec4 c = CubeShadowCoord(i, point + shadow_normal_offset[i] * max(a.x, max(a.y, a.z)) * normal);
+#if BILINEAR_SHADOWS
+    return texture(light_cube_shadow_map[i], c);
+#else
     return 0.25 * (texture(light_cube_shadow_map[i], vec4(c.xy + vec2(-h, -h), c.zw)) +
                    texture(light_cube_shadow_map[i], vec4(c.xy + vec2(h, -h), c.zw)) +
                    texture(light_cube_shadow_map[i], vec4(c.xy + vec2(-h, h), c.zw)) +
                    texture(light_cube_shadow_map[i], vec4(c.xy + vec2(h, h), c.zw)));
+#endif
   }
   mat4 clip_from_world = light_clip_from_world[i];
   vec3 ndc;
@@ -191,10 +198,14 @@ float ShadowVisibility(int i, vec3 point, vec3 normal) {
   }
   vec3 coord = ndc * 0.5 + 0.5;
   if (any(lessThan(coord, vec3(0.0))) || any(greaterThan(coord, vec3(1.0)))) return 1.0;
+#if BILINEAR_SHADOWS
+  return texture(light_shadow_map[i], coord);
+#else
   return 0.25 * (texture(light_shadow_map[i], vec3(coord.xy + vec2(-h, -h), coord.z)) +
                  texture(light_shadow_map[i], vec3(coord.xy + vec2(h, -h), coord.z)) +
                  texture(light_shadow_map[i], vec3(coord.xy + vec2(-h, h), coord.z)) +
                  texture(light_shadow_map[i], vec3(coord.xy + vec2(h, h), coord.z)));
+#endif
 }
 
 // Light i's term of v's sum for its view-independent factor S_i: what the surface reflects of
