@@ -201,6 +201,7 @@ RenderJobReport RenderJob(const Project& project, const RenderJobOptions& option
                               {"frame_bits", project.render.frame_bits}, {"dither", project.render.dither},
                               {"shadow_map_size", report.shadow_map_size},
                               {"automatic_shadow_map_size", !project.render.shadow_map_size.has_value()},
+                              {"shadow_filter", ShadowFilterName(project.render.shadow_filter)},
                               {"cube_shadow_lights", report.cube_shadow_lights},
                               {"gl", report.gl_description},
                               {"coverage_seconds", report.coverage_seconds}, {"blend_seconds", report.blend_seconds},

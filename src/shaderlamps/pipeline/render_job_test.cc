@@ -174,6 +174,7 @@ TEST(RunRenderJob, ProjectShadowMapSizeIsRendered) {
   EXPECT_LT(differ, 3 * lit / 2);
   const nlohmann::json json = ReadJsonFile(options.out_dir + "/render.json");
   EXPECT_EQ(JsonReader(json, "render.json").GetInt("shadow_map_size"), 64);
+  EXPECT_EQ(JsonReader(json, "render.json").GetString("shadow_filter"), "tent");
 }
 
 // A project's render.shadow_filter reaches the renderer, and the automatic map is sized for
