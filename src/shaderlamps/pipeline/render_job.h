@@ -78,9 +78,9 @@ int AutomaticShadowMapSize(const PhysicalScene& scene, const std::vector<Virtual
                            const std::vector<PinholeCamera>& cameras, const std::vector<Rigid3d>& poses,
                            ShadowFilter filter = ShadowFilter::kTent);
 
-// The renderer options a project asks for (render.shadow_map_size, automatic for the
-// projectors and render.shadow_filter when not set; render.shadow_filter). Shared by the
-// render and evaluate jobs.
+// The renderer options a project asks for: render.shadow_filter, and render.shadow_map_size
+// or, where it is not set, the automatic size for the projectors and that filter. Shared by
+// the render and evaluate jobs.
 RendererOptions RendererOptionsFor(const Project& project, const PhysicalScene& scene,
                                    const std::vector<PinholeCamera>& cameras, const std::vector<Rigid3d>& poses);
 

@@ -154,6 +154,7 @@ struct RenderOptions {
   // finest projector wide (pipeline/render_job.h). Smaller maps draw faster where a light
   // moves and blur the edges (docs/performance.md).
   std::optional<int> shadow_map_size;
+  // How the frames filter the shadows' edges (ShadowFilter; "tent" or "bilinear").
   ShadowFilter shadow_filter = ShadowFilter::kTent;
 };
 
