@@ -365,6 +365,14 @@ TEST(Render, WritesFramesAndReportsBrightness) {
   const Result twelve = RunBinary("render " + std::string(SL_SOURCE_DIR) + "/examples/wall_occluder_2proj.json --frame-bits 12 --out " + out);
   EXPECT_EQ(twelve.exit_code, 1);
   EXPECT_EQ(twelve.err, "error: --frame-bits: expected 8 or 16, found 12\n");
+  const Result bilinear =
+      RunBinary("render " + std::string(SL_SOURCE_DIR) + "/examples/wall_occluder_2proj.json --shadow-filter bilinear --out " + out + "b");
+  ASSERT_EQ(bilinear.exit_code, 0) << bilinear.err;
+  EXPECT_NE(bilinear.out.find(", bilinear filter\n"), std::string::npos) << bilinear.out;
+  EXPECT_EQ(shaderlamps::ReadJsonFile(out + "b/render.json").at("shadow_filter"), "bilinear");
+  const Result box = RunBinary("render " + std::string(SL_SOURCE_DIR) + "/examples/wall_occluder_2proj.json --shadow-filter box --out " + out);
+  EXPECT_EQ(box.exit_code, 1);
+  EXPECT_EQ(box.err, "error: --shadow-filter: expected one of: tent, bilinear, found 'box'\n");
   // The light moved among the objects (low in front of the box): its shadows from a cube map.
   nlohmann::json among = shaderlamps::ReadJsonFile(std::string(SL_SOURCE_DIR) + "/examples/wall_occluder_2proj.json");
   among["appearance"]["lights"][0]["position"] = {0.25, -0.6, 0.15};

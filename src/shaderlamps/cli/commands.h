@@ -48,6 +48,7 @@ struct RenderCommandOptions {
   std::string viewer;  // "x,y,z", empty: the project's first viewer
   std::optional<double> brightness;
   std::optional<int> frame_bits;  // 8 or 16; empty: the project's render.frame_bits
+  std::string shadow_filter;      // tent or bilinear; empty: the project's render.shadow_filter
 };
 
 struct SimulateCommandOptions {

@@ -61,6 +61,8 @@ int main(int argc, char** argv) {
   render_cmd->add_option("--viewer", render.viewer, "Viewer position x,y,z (the shading view)");
   render_cmd->add_option("--brightness", render.brightness, "Global brightness s (default: automatic)");
   render_cmd->add_option("--frame-bits", render.frame_bits, "Bits per channel of the frames, 8 or 16 (default: the project's, 16)");
+  render_cmd->add_option("--shadow-filter", render.shadow_filter,
+                         "Shadow edges: tent or bilinear (one lookup, a coarser map; default: the project's, tent)");
 
   SimulateCommandOptions simulate;
   CLI::App* simulate_cmd = app.add_subcommand("simulate", "The digital twin: what the viewers see, against the target");
