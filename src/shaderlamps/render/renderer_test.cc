@@ -421,6 +421,9 @@ TEST(ProjectorRenderer, FramePassEqualsTheCpuReferenceAtTheCoveragePoints) {
     const double s = AutomaticBrightnessScale(values, 99.9);
     const Image16 frame = renderer.EncodeFrame(linear, scene->camera, s, options.response);
     size_t lit = 0, within = 0;
+    // The pixels on a shadow's filtered edge (the reference's visibility of the first light
+    // strictly between 0 and 1), where the two filters differ: most of them agree too.
+    size_t edge = 0, edge_within = 0;
     double worst = 0;
     for (int y = 0; y < scene->camera.height; ++y) {
       for (int x = 0; x < scene->camera.width; ++x) {
@@ -436,13 +439,22 @@ TEST(ProjectorRenderer, FramePassEqualsTheCpuReferenceAtTheCoveragePoints) {
           ok = ok && std::abs(rendered - reference) <= 1.0 / 255.0;
         }
         within += ok;
+        if (!scene->appearance.lights.empty() && scene->appearance.lights[0].shadows) {
+          const double visibility = ReferenceShadowVisibility(*scene, renderer, 0, coverage.point_in_world[i].cast<double>(),
+                                                              coverage.normal_in_world[i].cast<double>());
+          if (visibility > 0 && visibility < 1) {
+            ++edge;
+            edge_within += ok;
+          }
+        }
       }
     }
     const double share = double(within) / lit;
-    std::printf("%s: %.2f%% of %zu lit pixels within 1/255 of the CPU reference (worst %.3f), s = %.4g\n",
-                example.c_str(), 100 * share, lit, worst, s);
+    std::printf("%s: %.2f%% of %zu lit pixels within 1/255 of the CPU reference (worst %.3f), %zu of %zu on shadow edges, s = %.4g\n",
+                example.c_str(), 100 * share, lit, worst, edge_within, edge, s);
     EXPECT_GT(lit, 1000u);
     EXPECT_GE(share, 0.995) << example;
+    if (edge >= 20) EXPECT_GE(double(edge_within) / edge, 0.9) << example;
   }
 }
 
