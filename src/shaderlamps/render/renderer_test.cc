@@ -454,7 +454,9 @@ TEST(ProjectorRenderer, FramePassEqualsTheCpuReferenceAtTheCoveragePoints) {
                 example.c_str(), 100 * share, lit, worst, edge_within, edge, s);
     EXPECT_GT(lit, 1000u);
     EXPECT_GE(share, 0.995) << example;
-    if (edge >= 20) EXPECT_GE(double(edge_within) / edge, 0.9) << example;
+    if (edge >= 20) {
+      EXPECT_GE(double(edge_within) / edge, 0.9) << example;
+    }
   }
 }
 
