@@ -21,6 +21,8 @@
 // (RendererOptions::skip_unlit_pixels off: the `_no_skip` variants), for the gain of leaving
 // them out in the same run; frames read back through an RGBA16 texture instead of a buffer in
 // the frame's layout (RendererOptions::write_frames_to_buffer off: the `_texture` variants).
+// Frames with the bilinear shadow filter (RendererOptions::shadow_filter: the
+// `_bilinear_shadows` variants, their automatic map sized for it) against the tent's.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
