@@ -1,9 +1,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <regex>
 #include <string>
-#include <vector>
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -44,14 +44,14 @@ int RunRender(const RenderCommandOptions& options) {
   if (options.frame_bits && *options.frame_bits != 8 && *options.frame_bits != 16) {
     throw InputError("--frame-bits", fmt::format("expected 8 or 16, found {}", *options.frame_bits));
   }
-  const std::vector<std::string> filters = ShadowFilterNames();
-  const auto filter = std::find(filters.begin(), filters.end(), options.shadow_filter);
-  if (!options.shadow_filter.empty() && filter == filters.end()) {
-    throw InputError("--shadow-filter", fmt::format("expected one of: {}, found '{}'", fmt::join(filters, ", "), options.shadow_filter));
+  const std::optional<ShadowFilter> filter = ShadowFilterFromName(options.shadow_filter);
+  if (!options.shadow_filter.empty() && !filter) {
+    throw InputError("--shadow-filter", fmt::format("expected one of: {}, found '{}'", fmt::join(ShadowFilterNames(), ", "),
+                                                    options.shadow_filter));
   }
   Project project = ReadProject(options.project_file);
   if (options.frame_bits) project.render.frame_bits = *options.frame_bits;
-  if (!options.shadow_filter.empty()) project.render.shadow_filter = static_cast<ShadowFilter>(filter - filters.begin());
+  if (filter) project.render.shadow_filter = *filter;
   const RenderJobReport report = RunRenderJob(project, job);
   std::printf("global brightness s = %.6g (%s)\n", report.brightness,
               report.automatic_brightness ? fmt::format("automatic, {}th percentile fits", project.render.clip_percentile).c_str() : "set");

@@ -375,6 +375,13 @@ std::vector<std::string> ShadowFilterNames() { return {"tent", "bilinear"}; }
 
 std::string ShadowFilterName(ShadowFilter filter) { return ShadowFilterNames().at(static_cast<size_t>(filter)); }
 
+std::optional<ShadowFilter> ShadowFilterFromName(const std::string& name) {
+  const std::vector<std::string> names = ShadowFilterNames();
+  const auto it = std::find(names.begin(), names.end(), name);
+  if (it == names.end()) return std::nullopt;
+  return static_cast<ShadowFilter>(it - names.begin());
+}
+
 std::vector<std::string> BlendMethodNames() { return {"paper", "hard", "edge", "angle"}; }
 
 PinholeCamera IntrinsicsFromJson(const JsonReader& reader, int width, int height) {
@@ -578,13 +585,13 @@ Project ProjectFromJson(const nlohmann::json& json, const std::string& file, con
       }
     }
     if (render->Has("shadow_filter")) {
-      const std::string filter = render->GetString("shadow_filter", ShadowFilterName(r.shadow_filter));
-      const std::vector<std::string> names = ShadowFilterNames();
-      const auto it = std::find(names.begin(), names.end(), filter);
-      if (it == names.end()) {
-        render->Child("shadow_filter").Fail(fmt::format("expected one of: {}, found \"{}\"", fmt::join(names, ", "), filter));
+      const std::string name = render->GetString("shadow_filter");
+      const std::optional<ShadowFilter> filter = ShadowFilterFromName(name);
+      if (!filter) {
+        render->Child("shadow_filter")
+            .Fail(fmt::format("expected one of: {}, found \"{}\"", fmt::join(ShadowFilterNames(), ", "), name));
       }
-      r.shadow_filter = static_cast<ShadowFilter>(it - names.begin());
+      r.shadow_filter = *filter;
     }
     render->Finish();
   }

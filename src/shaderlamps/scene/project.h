@@ -133,9 +133,11 @@ enum class ShadowFilter {
   // quarter of the tent's texels, drawn again where a light moves.
   kBilinear,
 };
-// "tent", "bilinear": the project file's names, in ShadowFilter's order.
+// "tent", "bilinear": the project file's names, in ShadowFilter's order; the filter of a
+// name (empty for none of them).
 std::vector<std::string> ShadowFilterNames();
 std::string ShadowFilterName(ShadowFilter filter);
+std::optional<ShadowFilter> ShadowFilterFromName(const std::string& name);
 
 struct RenderOptions {
   double theta_max_deg = 60.0;        // paper §4.2: surfaces more oblique than this are unlit
