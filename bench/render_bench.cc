@@ -368,6 +368,17 @@ void BM_PalaceBareTexturedRender(benchmark::State& state) {
 }
 BENCHMARK(BM_PalaceBareTexturedRender)->Apply(PalaceSizes)->UseRealTime()->ComputeStatistics("min", Min);
 
+// The coverage pass (what blending/ reads: per pixel the surface point, normal, depth, ids, lit
+// flag), its four targets read back into a Coverage, as the render and evaluate jobs draw it
+// once per projector.
+void BM_PalaceCoveragePass(benchmark::State& state) {
+  PalaceRig& rig = Rig(static_cast<int>(state.range(0)));
+  ProjectorRenderer& renderer = rig.Renderer(Variant::kKeptPart);
+  benchmark::DoNotOptimize(renderer.RenderCoverage(rig.framed.camera, rig.pose, 60.0));  // warm-up
+  for (auto _ : state) benchmark::DoNotOptimize(renderer.RenderCoverage(rig.framed.camera, rig.pose, 60.0));
+}
+BENCHMARK(BM_PalaceCoveragePass)->Apply(PalaceSizes)->UseRealTime()->ComputeStatistics("min", Min);
+
 // Encoded frames of `renderer` with the viewer moving every frame (after one warm-up frame).
 void MovingViewerFrames(benchmark::State& state, const PalaceRig& rig, ProjectorRenderer& renderer) {
   FrameOptions options = FrameOptionsFor(rig);

@@ -1156,7 +1156,9 @@ Coverage ProjectorRenderer::RenderCoverage(const PinholeCamera& camera, const Ri
   const Mat34d rows = proj_from_world.ToMatrix3x4();
   glProgramUniform4f(program.id(), program.Location("depth_row"), float(rows(2, 0)), float(rows(2, 1)), float(rows(2, 2)), float(rows(2, 3)));
   SetFloat(program, "cos_theta_max", std::cos(theta_max_deg * M_PI / 180.0));
-  impl_->DrawAll([&](size_t m, const GpuGroup& g) {
+  // The nearest surfaces only, as the geometry pass keeps them: from outside a closed solid the
+  // first surface along a ray faces the projector, so culling its back faces changes no pixel.
+  impl_->DrawNearestSurfaces(proj_from_world.InverseOrigin(), [&](size_t m, const GpuGroup& g) {
     SetInt(program, "object_id", static_cast<int>(m));
     SetInt(program, "material_id", g.material_id);
     SetInt(program, "triangle_base", g.first_triangle);

@@ -840,8 +840,8 @@ void MoveTheFirstLight(std::vector<VirtualLight>* lights,
 // left out before are shaded now) and narrowed, a light moved (mode 3) and supersampling.
 // Where the GL exports stencil values, the pixels shaded are between the coverage pass's lit
 // pixels with cos theta_p a level above cos theta_max and its hits with cos theta_p two levels
-// below (and those where it sees a back face): every lit pixel, and no unlit one further than
-// the levels' step from theta_max.
+// below (both passes keep the same nearest surfaces, culling alike): every lit pixel, and no
+// unlit one further than the levels' step from theta_max.
 TEST(ProjectorRenderer, SkippingUnlitPixelsChangesNoFrame) {
   Context();
   const bool stencil = epoxy_has_gl_extension("GL_ARB_shader_stencil_export");
@@ -889,25 +889,22 @@ TEST(ProjectorRenderer, SkippingUnlitPixelsChangesNoFrame) {
       const Coverage coverage =
           renderers[3]->RenderCoverage(scene->camera, scene->proj_from_world, frame.theta_max_deg);
       const double cos_max = std::cos(frame.theta_max_deg * M_PI / 180.0), level = 1.0 / 254;
-      int64_t surely_lit = 0, maybe_lit = 0, hits = 0, back = 0;
+      int64_t surely_lit = 0, maybe_lit = 0, hits = 0;
       for (size_t i = 0; i < coverage.lit.size(); ++i) {
         if (!coverage.Hit(i)) continue;
         ++hits;
         if (coverage.lit[i] && coverage.cos_theta[i] >= cos_max + level) ++surely_lit;
         if (coverage.cos_theta[i] >= cos_max - 2 * level) ++maybe_lit;
-        // The coverage pass draws back faces, which the geometry pass culls from closed
-        // meshes: where one is nearest in the coverage pass, a surface behind it may be shaded.
-        if (coverage.cos_theta[i] < 0) ++back;
       }
-      fmt::print("{}: {} of {} hits shaded ({} surely lit, {} maybe, {} back), {} without skipping\n", where, shaded[2],
-                 hits, surely_lit, maybe_lit, back, shaded[3]);
+      fmt::print("{}: {} of {} hits shaded ({} surely lit, {} maybe), {} without skipping\n", where, shaded[2], hits,
+                 surely_lit, maybe_lit, shaded[3]);
       // A kept view's stencil values are its geometry pass's, but its first frame resolves its
       // surface texels everywhere (the palace's deferred textures), with no stencil test.
       if (what != "first frame") {
         EXPECT_EQ(shaded[0], shaded[2]) << where;
       }
       EXPECT_GE(shaded[2], surely_lit) << where;
-      EXPECT_LE(shaded[2], maybe_lit + back) << where;
+      EXPECT_LE(shaded[2], maybe_lit) << where;
       EXPECT_EQ(shaded[1], shaded[3]) << where;
       EXPECT_EQ(shaded[3], hits) << where;  // without skipping, every pixel the geometry covers
     }
