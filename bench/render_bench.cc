@@ -22,7 +22,9 @@
 // them out in the same run; frames read back through an RGBA16 texture instead of a buffer in
 // the frame's layout (RendererOptions::write_frames_to_buffer off: the `_texture` variants).
 // Frames with the bilinear shadow filter (RendererOptions::shadow_filter: the
-// `_bilinear_shadows` variants, their automatic map sized for it) against the tent's.
+// `_bilinear_shadows` variants, their automatic map sized for it) against the tent's. And the
+// coverage pass that blending reads, once per projector (BM_PalaceCoveragePass).
+// scripts/bench-render runs the ratios of the target in rounds and prints them as a table.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
