@@ -465,7 +465,15 @@ PairedFrames DrawPairedFrames(benchmark::State& state, const PalaceRig& rig, con
   ImageF albedo;
   Image16 drive;
   bare.RenderAlbedo(camera, rig.pose, &albedo);  // warm-up: shaders compiled, targets made
-  full.RenderEncodedFrame(camera, rig.pose, options, 2.0, &drive);
+  // Two full frames changed as the loop's are (frames 1 and 2), so that the program variants
+  // its frames use (a kept part's with stale lights, say) are compiled before the clock runs;
+  // the loop's first frame, 1 again, then differs from the last of these as every later frame
+  // does from the one before.
+  for (const int64_t frame : {1, 2}) {
+    options.viewer_position = MovingViewer(rig, frame);
+    before_full(frame);
+    full.RenderEncodedFrame(camera, rig.pose, options, 2.0, &drive);
+  }
   using Clock = std::chrono::steady_clock;
   PairedFrames times;
   for (auto _ : state) {
