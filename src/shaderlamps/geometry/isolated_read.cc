@@ -12,6 +12,7 @@
 #include <csignal>
 #include <cstdint>
 #include <cstring>
+#include <new>
 #include <optional>
 #include <stdexcept>
 #include <string_view>
@@ -104,11 +105,20 @@ TriangleMesh ReadMeshInChildProcess(const std::string& path, const std::string& 
     // reporter's, or AddressSanitizer's, which would exit with a status instead).
     close(fds[0]);
     for (const int crash : {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT}) std::signal(crash, SIG_DFL);
+    // The first process the kernel ends when memory runs out: a file that declares more than
+    // fits then costs the reader, not the caller or the user's other programs (a process may
+    // raise its own score; where it cannot, nothing changes).
+    if (const int adj = open("/proc/self/oom_score_adj", O_WRONLY | O_CLOEXEC); adj >= 0) {
+      [[maybe_unused]] const ssize_t n = write(adj, "1000", 4);
+      close(adj);
+    }
     std::string message;
     try {
       message = "M" + SerializeMesh(read());
     } catch (const InputError& e) {
       message = "E" + e.location() + '\0' + e.message();
+    } catch (const std::bad_alloc&) {
+      message = "A";
     } catch (const std::exception& e) {
       message = std::string("X") + e.what();
     } catch (...) {
@@ -186,6 +196,11 @@ TriangleMesh ReadMeshInChildProcess(const std::string& path, const std::string& 
     const size_t split = rest.find('\0');
     throw InputError(std::string(rest.substr(0, split)),
                      split == std::string_view::npos ? std::string() : std::string(rest.substr(split + 1)));
+  }
+  if (tag == 'A') {
+    throw FileError(path, fmt::format("cannot read mesh: {} ran out of memory on it; the file is broken (it declares "
+                                      "more than it holds) or too large for this machine's memory",
+                                      which));
   }
   if (tag == 'X') throw std::runtime_error(std::string(rest));
   std::optional<TriangleMesh> mesh = DeserializeMesh(rest);

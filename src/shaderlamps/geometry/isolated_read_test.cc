@@ -7,7 +7,10 @@
 #include <csignal>
 #include <cstdint>
 #include <cstdlib>
+#include <algorithm>
+#include <fstream>
 #include <functional>
+#include <new>
 #include <stdexcept>
 #include <string>
 
@@ -92,6 +95,27 @@ TEST(ReadMeshInChildProcess, ErrorsInTheChildArriveWhole) {
   } catch (const std::runtime_error& e) {
     EXPECT_EQ(std::string(e.what()), "a bug");
   }
+}
+
+// A reader that runs out of memory (a file declaring more than fits) is an error naming the
+// file and the reader, as a crash is; and the kernel ends the child first when the system
+// runs out: its oom_score_adj, read in the child, comes back as the mesh's vertex count.
+TEST(ReadMeshInChildProcess, ReadersOutOfMemoryAreErrorsNamingTheReader) {
+  EXPECT_EQ(ChildError([]() -> TriangleMesh { throw std::bad_alloc(); }),
+            "model.dae: cannot read mesh: Assimp's reader (Collada Importer) ran out of memory on it; the file is "
+            "broken (it declares more than it holds) or too large for this machine's memory");
+  if (std::ifstream("/proc/self/oom_score_adj").fail()) GTEST_SKIP() << "no /proc/self/oom_score_adj";
+  const TriangleMesh received = ReadMeshInChildProcess("model.dae", "", [] {
+    int adj = 0;
+    std::ifstream("/proc/self/oom_score_adj") >> adj;
+    TriangleMesh mesh;
+    mesh.positions.resize(static_cast<size_t>(std::max(adj, 0)));
+    return mesh;
+  });
+  EXPECT_EQ(received.num_vertices(), 1000u);
+  int here = -1;
+  std::ifstream("/proc/self/oom_score_adj") >> here;
+  EXPECT_NE(here, 1000) << "the caller's own score is left as it was";
 }
 
 // A reader that never finishes, waiting or busy, is stopped at the limit and reaped; one that
