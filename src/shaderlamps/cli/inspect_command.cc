@@ -49,6 +49,7 @@ int InspectMesh(const InspectOptions& options) {
                       {"reader", import.reader},
                       {"file_frame", DescribeFrame(import)},
                       {"metres_per_file_unit", import.metres_per_unit},
+                      {"import_warnings", import.warnings},
                       {"bounds", BoundsJson(bounds)},
                       {"surface_area", mesh.SurfaceArea()},
                       {"materials", mesh.material_names},

@@ -163,7 +163,7 @@ class FbxChecker {
   FbxChecker(const std::string& path, std::string_view file)
       : path_(path), file_(file), binary_(file.substr(0, 18) == "Kaydara FBX Binary") {}
 
-  FbxFrame Run() {
+  FbxCheck Run() {
     if (binary_) {
       ReadBinaryTree();
     } else {
@@ -181,12 +181,16 @@ class FbxChecker {
       }
     }
     CheckModelConnections();
-    return ReadFrame();
+    return {.frame = ReadFrame(), .warnings = std::move(warnings_)};
   }
 
  private:
   [[noreturn]] void Fail(size_t at, const std::string& message) const {
     throw FileError(path_, fmt::format("FBX {} {}: {}", binary_ ? "byte" : "line", at, message));
+  }
+
+  void Warn(size_t at, const std::string& message) {
+    warnings_.push_back(fmt::format("{}: FBX {} {}: {}", path_, binary_ ? "byte" : "line", at, message));
   }
 
   const Node* Root(std::string_view name) const {
@@ -729,6 +733,19 @@ class FbxChecker {
                                         indices[i], values, data_name));
       }
     }
+    // Assimp's ResolveVertexDataArray wants as many indices as the mesh has polygon corners here
+    // too, and else logs an error and reads on without the channel. Of the channels ImportMesh
+    // keeps (the first texture coordinates and normals), that is a mesh read without them.
+    const bool kept = typed_index == 0 && (type == "LayerElementUV" || type == "LayerElementNormal");
+    if (by_vertex && kept && vertices != corners) {
+      const bool uv = type == "LayerElementUV";
+      Warn(index_node.at, fmt::format("{} maps ByVertice, IndexToDirect, which Assimp 5.2 drops (it expects one {} per "
+                                      "polygon corner, {}, not per vertex, {}): the mesh is read without {}; exported "
+                                      "by polygon vertex (ByPolygonVertex), they are read",
+                                      owner, index_name, corners, vertices,
+                                      uv ? "texture coordinates, and a texture on it is ignored"
+                                         : "these normals, and gets computed ones"));
+    }
   }
 
   // ---- the Model hierarchy: Assimp's converter recurses from a Model to the Models connected
@@ -861,10 +878,11 @@ class FbxChecker {
   bool binary_;
   bool is64_ = false;
   std::vector<Node> roots_;
+  std::vector<std::string> warnings_;
 };
 
 }  // namespace
 
-FbxFrame CheckFbx(const std::string& path, std::string_view file) { return FbxChecker(path, file).Run(); }
+FbxCheck CheckFbx(const std::string& path, std::string_view file) { return FbxChecker(path, file).Run(); }
 
 }  // namespace shaderlamps

@@ -18,11 +18,12 @@
 // form a cycle. Files older than FBX 7.1, which Assimp refuses by name, are left to it.
 //
 // The same read gives the frame the file declares, which Assimp 5.2 leaves unapplied: the
-// axes and the unit of its GlobalSettings.
+// axes and the unit of its GlobalSettings; and what Assimp drops of sound files, as warnings.
 #pragma once
 
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "shaderlamps/geometry/types.h"
 
@@ -40,10 +41,20 @@ struct FbxFrame {
   double metres_per_unit = 0.01;
 };
 
+// What CheckFbx finds in a file it lets Assimp read.
+struct FbxCheck {
+  FbxFrame frame;  // the frame the file declares
+  // What Assimp 5.2 reads without, with no error, in sound files: a mesh's first texture
+  // coordinates or normals mapped by vertex through an index (ByVertice, IndexToDirect, as the
+  // FBX SDK may write them), which its reader takes for one index per polygon corner and drops
+  // unless the mesh has as many corners as vertices. One line each, "path: FBX line N: ..."
+  // (or "byte N"), saying what the mesh is read without.
+  std::vector<std::string> warnings;
+};
+
 // Throws FileError naming `path` and the line (ASCII) or byte offset (binary) of the first
 // problem in `file`, the FBX file's bytes, among them GlobalSettings' axes that are not three
 // different ones of 0, 1, 2 with signs of 1 or -1, or a unit that is not a number > 0.
-// Returns the frame the file declares.
-FbxFrame CheckFbx(const std::string& path, std::string_view file);
+FbxCheck CheckFbx(const std::string& path, std::string_view file);
 
 }  // namespace shaderlamps

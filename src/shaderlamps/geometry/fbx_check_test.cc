@@ -275,6 +275,62 @@ TEST(CheckFbx, WhatAssimpWouldDropIsAnErrorNamingTheLine) {
   }
 }
 
+// Sound files whose first texture coordinates or normals are mapped by vertex through an index
+// (ByVertice, IndexToDirect: one UVIndex per vertex, as the FBX specification has it): Assimp
+// 5.2 takes them for one index per polygon corner and reads the mesh without them, with no
+// error. The import reads on and warns, naming the line; without the index (Direct) Assimp
+// reads them, and there is no warning. What the warning says Assimp lost, the mesh lacks.
+TEST(CheckFbx, WhatAssimpDropsOfSoundFilesIsAWarningNamingTheLine) {
+  FbxMesh by_vertex = Tetrahedron(0);
+  by_vertex.uv_mapping = "ByVertice";  // one per vertex: 4 values, 4 indices
+  by_vertex.uv_indices = {3, 2, 1, 0};
+  const std::string uv_path = Write("uv_by_vertex_indexed.fbx", AsciiFbx({by_vertex}));
+  MeshImportReport report;
+  EXPECT_FALSE(ImportMesh(uv_path, {}, &report).has_uvs());
+  ASSERT_EQ(report.warnings.size(), 1u);
+  EXPECT_EQ(report.warnings[0],
+            uv_path + ": FBX line 20: Geometry 100 ('g0')'s LayerElementUV 0 maps ByVertice, IndexToDirect, which "
+            "Assimp 5.2 drops (it expects one UVIndex per polygon corner, 12, not per vertex, 4): the mesh is read "
+            "without texture coordinates, and a texture on it is ignored; exported by polygon vertex "
+            "(ByPolygonVertex), they are read");
+  const std::string binary = Write("uv_by_vertex_indexed_binary.fbx", BinaryFbx({by_vertex}, 7400, true));
+  EXPECT_FALSE(ImportMesh(binary, {}, &report).has_uvs());
+  ASSERT_EQ(report.warnings.size(), 1u);
+  EXPECT_THAT(report.warnings[0], HasSubstr(binary + ": FBX byte "));
+  // By vertex directly (the UVIndex there is not read): read.
+  FbxMesh direct = by_vertex;
+  direct.uv_reference = "Direct";
+  const std::string direct_path = Write("uv_by_vertex_direct.fbx", AsciiFbx({direct}));
+  EXPECT_TRUE(ImportMesh(direct_path, {}, &report).has_uvs());
+  EXPECT_TRUE(report.warnings.empty());
+  // Normals the same way (a layer element of the first normals added to the sound mesh):
+  // read without them, and the mesh's normals come from the repair.
+  std::string normals_file = AsciiFbx({Tetrahedron(0)});
+  normals_file.replace(normals_file.find("\t\tLayer: 0 {"), 0,
+                       "\t\tLayerElementNormal: 0 {\n\t\t\tMappingInformationType: \"ByVertice\"\n"
+                       "\t\t\tReferenceInformationType: \"IndexToDirect\"\n"
+                       "\t\t\tNormals: *6 {\n\t\t\t\ta: 0,0,1,1,0,0\n\t\t\t}\n"
+                       "\t\t\tNormalsIndex: *4 {\n\t\t\t\ta: 0,1,0,1\n\t\t\t}\n\t\t}\n");
+  normals_file.replace(normals_file.find("\t\t}\n\t}\n\tModel:"), 0,
+                       "\t\t\tLayerElement:  {\n\t\t\t\tType: \"LayerElementNormal\"\n\t\t\t\tTypedIndex: 0\n"
+                       "\t\t\t}\n");
+  const std::string normals_path = Write("normals_by_vertex_indexed.fbx", normals_file);
+  EXPECT_FALSE(ImportMesh(normals_path, {}, &report).has_normals());
+  ASSERT_EQ(report.warnings.size(), 1u) << normals_file;
+  EXPECT_THAT(report.warnings[0], HasSubstr("'s LayerElementNormal 0 maps ByVertice, IndexToDirect, which Assimp 5.2 "
+                                            "drops (it expects one NormalsIndex per polygon corner, 12, not per "
+                                            "vertex, 4): the mesh is read without these normals, and gets computed "
+                                            "ones"));
+  // The same mesh with its normals by polygon corner: read, no warning.
+  std::string by_corner = normals_file;
+  by_corner.replace(by_corner.find("\"ByVertice\""), 11, "\"ByPolygonVertex\"");
+  by_corner.replace(by_corner.find("NormalsIndex: *4 {\n\t\t\t\ta: 0,1,0,1"), 36,
+                    "NormalsIndex: *12 {\n\t\t\t\ta: 0,1,0,1,0,1,0,1,0,1,0,1");
+  const std::string by_corner_path = Write("normals_by_corner_indexed.fbx", by_corner);
+  EXPECT_TRUE(ImportMesh(by_corner_path, {}, &report).has_normals()) << by_corner;
+  EXPECT_TRUE(report.warnings.empty());
+}
+
 // ASCII numbers as Assimp misreads them, strings and braces as its tokenizer splits them.
 TEST(CheckFbx, AsciiWordsAreCheckedAsAssimpReadsThem) {
   const std::string sound = AsciiFbx({Tetrahedron(0), Tetrahedron(2)});

@@ -27,6 +27,7 @@
 
 #include "shaderlamps/core/atomic_file.h"
 #include "shaderlamps/core/error.h"
+#include "shaderlamps/core/logging.h"
 #include "shaderlamps/core/json.h"
 #include "shaderlamps/geometry/assimp_words.h"
 #include "shaderlamps/geometry/fbx_check.h"
@@ -1213,8 +1214,9 @@ void CheckOffCountsFitTheFile(const std::string& path, const OffCounts& counts, 
 }
 
 // Runs the check of `ext`, FormatToCheck's answer for the file ("" for none), on the file.
-// Returns the frame an FBX file declares (FBX's default frame for one too large to read).
-std::optional<FbxFrame> CheckFileForAssimp(const std::string& path, const std::string& ext, uintmax_t file_size) {
+// Returns an FBX file's check: the frame it declares (FBX's default frame for one too large to
+// read) and its warnings.
+std::optional<FbxCheck> CheckFileForAssimp(const std::string& path, const std::string& ext, uintmax_t file_size) {
   if (ext.empty()) return std::nullopt;
   // The checked files are read in full for their checks; files in the gigabytes are not
   // (Assimp's own limits apply there).
@@ -1251,7 +1253,7 @@ std::optional<FbxFrame> CheckFileForAssimp(const std::string& path, const std::s
     }
     return std::nullopt;
   }
-  if (ext == ".fbx") return FbxFrame{};
+  if (ext == ".fbx") return FbxCheck{};
   if (ext != ".off") return std::nullopt;
   // Of a larger OFF file only the counts are checked, from its first bytes, where they lie
   // unless comment lines come first.
@@ -1406,7 +1408,8 @@ TriangleMesh ImportMesh(const std::string& path, const MeshImportOptions& option
   const auto removed = NarrowContentDetection(&importer, path);
   const Assimp::BaseImporter* chosen = ImporterReadFileUses(importer, path);
   const std::string format = FormatToCheck(chosen);
-  const std::optional<FbxFrame> fbx_frame = CheckFileForAssimp(path, format, file_size);
+  const std::optional<FbxCheck> fbx_check = CheckFileForAssimp(path, format, file_size);
+  const std::optional<FbxFrame> fbx_frame = fbx_check ? std::optional<FbxFrame>(fbx_check->frame) : std::nullopt;
 
   const double time_limit_s =
       options.reader_time_limit_s > 0 ? options.reader_time_limit_s : ReaderTimeLimit(file_size);
@@ -1423,6 +1426,8 @@ TriangleMesh ImportMesh(const std::string& path, const MeshImportOptions& option
   const std::string reader_format = ReaderFormat(chosen);
   MeshImportReport read;
   read.reader = MeshImporterName(chosen);
+  if (fbx_check) read.warnings = fbx_check->warnings;
+  for (const std::string& warning : read.warnings) LogWarning("{}", warning);
   read.unit_scale = options.unit_scale;
   read.frame_from = options.up_axis != UpAxis::kAuto   ? FrameFrom::kCaller
                     : fbx_frame                        ? FrameFrom::kFile

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "shaderlamps/geometry/triangle_mesh.h"
 
@@ -73,6 +74,9 @@ struct MeshImportReport {
   // (it turns every Collada and 3DS file y up, a Collada file's <up_axis> and <unit>
   // applied), or the file (FBX's GlobalSettings).
   enum class FrameFrom { kCaller, kFormat, kReader, kFile } frame_from = FrameFrom::kFormat;
+  // What the reader read without, of a sound file, one line each naming the file and where in
+  // it (FbxCheck::warnings); ImportMesh also logs them as warnings.
+  std::vector<std::string> warnings;
 };
 
 // The frame of `report` in words: "+y up, +z to the front, centimetres (the file's
