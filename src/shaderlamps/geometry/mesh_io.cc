@@ -27,8 +27,8 @@
 
 #include "shaderlamps/core/atomic_file.h"
 #include "shaderlamps/core/error.h"
-#include "shaderlamps/core/logging.h"
 #include "shaderlamps/core/json.h"
+#include "shaderlamps/core/logging.h"
 #include "shaderlamps/geometry/assimp_words.h"
 #include "shaderlamps/geometry/fbx_check.h"
 #include "shaderlamps/geometry/isolated_read.h"
