@@ -570,19 +570,13 @@ struct ProjectorRenderer::Impl {
     return *part;
   }
 
-  // Draws every group; `per_group(mesh, group)` sets the uniforms before each draw.
-  template <typename F>
-  void DrawAll(F&& per_group) {
-    for (size_t m = 0; m < meshes.size(); ++m) DrawMesh(m, per_group);
-    glBindVertexArray(0);
-  }
-
-  // DrawAll for a depth-tested pass that keeps only the nearest surfaces (the frame's geometry
-  // pass, the bare render, shadow maps), seen from `eye` (none: a directional light's view,
-  // from outside everything): a closed, outward mesh is drawn with its back faces culled where
-  // the eye is outside its solid (outside its bounds, or IsOutsideSolids). From outside such a
-  // solid the first surface along a ray faces the eye, so the pass keeps what it kept without
-  // culling, for about half the triangles.
+  // Draws every group, `per_group(mesh, group)` setting the uniforms before each draw, for a
+  // depth-tested pass that keeps only the nearest surfaces (the coverage pass, the frame's
+  // geometry pass, the bare render, shadow maps), seen from `eye` (none: a directional light's
+  // view, from outside everything): a closed, outward mesh is drawn with its back faces
+  // culled where the eye is outside its solid (outside its bounds, or IsOutsideSolids). From
+  // outside such a solid the first surface along a ray faces the eye, so the pass keeps what
+  // it kept without culling, for about half the triangles.
   template <typename F>
   void DrawNearestSurfaces(const std::optional<Vec3d>& eye, F&& per_group) {
     glCullFace(GL_BACK);
